@@ -1,0 +1,76 @@
+//! Headless commands. Progress goes to stderr; results to stdout as a table, JSON or CSV.
+
+use clap::{Parser, Subcommand};
+
+pub mod uq_cmd;
+
+/// A command-line failure: the message to print and the process exit code.
+#[derive(Debug)]
+pub struct CliError {
+    pub message: String,
+    pub code: i32,
+}
+
+impl CliError {
+    /// A usage or input error (exit code 2).
+    pub fn input(message: impl Into<String>) -> Self {
+        CliError {
+            message: message.into(),
+            code: 2,
+        }
+    }
+
+    /// A failure while computing (exit code 1).
+    pub fn failed(message: impl Into<String>) -> Self {
+        CliError {
+            message: message.into(),
+            code: 1,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// Output format of a command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Default)]
+pub enum Format {
+    #[default]
+    Table,
+    Json,
+    Csv,
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "pulsescope",
+    version,
+    about = "Uncertainty quantification of pulse-wave propagation in the 55-artery human arterial tree"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Sparse-grid (or tensor) design: points and weights, one row per point.
+    Design(uq_cmd::DesignArgs),
+    /// Polynomial-chaos analysis of model outputs on a design: moments, Sobol' indices,
+    /// correlations.
+    Analyze(uq_cmd::AnalyzeArgs),
+}
+
+/// Runs the parsed command line.
+pub fn dispatch(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Some(Command::Design(a)) => uq_cmd::design(&a),
+        Some(Command::Analyze(a)) => uq_cmd::analyze(&a),
+        None => Err(CliError::input(
+            "no command given; see `pulsescope --help`",
+        )),
+    }
+}

@@ -1,0 +1,24 @@
+//! # pulsescope
+//!
+//! Uncertainty quantification of pulse-wave propagation in the human arterial tree, after
+//! Brault, Dumas & Lucor, "Uncertainty quantification of inflow boundary condition and proximal
+//! arterial stiffness coupled effect on pulse wave propagation in a vascular network",
+//! Int. J. Numer. Meth. Biomed. Engng (2017), doi:10.1002/cnm.2859.
+//!
+//! - [`solver`]: a 1D discontinuous-Galerkin solver of the area-velocity equations in a network
+//!   of elastic tubes, with junctions, RCR outlets and a parametric cardiac inflow.
+//! - [`analysis`]: wave separation and the per-artery quantities PP, AD, RM, AF.
+//! - [`uq`]: Gauss-Patterson Smolyak grids, Legendre polynomial chaos, Sobol' indices,
+//!   Karhunen-Loève random fields.
+//!
+//! Units are SI everywhere inside (m, s, Pa, m^3/s, kg/m^3); presets and reports convert at
+//! the edges (ml/s, mmHg, cm).
+#![forbid(unsafe_code)]
+#![deny(clippy::unwrap_used)]
+
+pub mod cli;
+pub mod inflow;
+pub mod network;
+pub mod solver;
+pub mod uq;
+pub mod units;

@@ -1,0 +1,214 @@
+//! Arterial networks as a flat arena of vessels in topological order.
+//!
+//! A network is a directed graph: every vessel runs from a *start node* (the network inlet or a
+//! junction) to an *end node* (a junction or a terminal outlet). Junctions join any number of
+//! vessels, so bifurcations, trifurcations and merging (anastomosis) nodes are all the same thing.
+//! Vessels are stored in topological order (every vessel after the vessels that feed it), so a
+//! single forward pass visits parents before daughters.
+//!
+//! Units are SI throughout: m, m^2, Pa, Pa/m (beta), kg/m^3, Pa s, m^3/s.
+
+use serde::{Deserialize, Serialize};
+
+/// Index of a vessel in [`Network::vessels`].
+pub type VesselIdx = usize;
+
+/// Blood properties shared by every vessel.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Blood {
+    /// Density rho [kg/m^3].
+    pub rho: f64,
+    /// Dynamic viscosity mu [Pa s].
+    pub mu: f64,
+    /// Velocity-profile parameter zeta of the friction law `f = -2 (zeta + 2) pi mu u`
+    /// (`zeta = (2 - alpha)/(alpha - 1)`; 9 in Brault et al., 2 for Poiseuille).
+    pub zeta: f64,
+}
+
+impl Blood {
+    /// Friction coefficient `K_r = 2 (zeta + 2) pi mu` [Pa s], so that `f = -K_r u`.
+    pub fn friction_coefficient(&self) -> f64 {
+        2.0 * (self.zeta + 2.0) * std::f64::consts::PI * self.mu
+    }
+}
+
+/// Wall stiffness `beta(x)` [Pa/m] along one vessel, in the tube law
+/// `p = p_ext + beta(x) (sqrt(A) - sqrt(A0(x)))`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Stiffness {
+    /// The same beta over the whole vessel.
+    Uniform(f64),
+    /// Piecewise-linear through `(x_m, beta)` samples; `x` strictly increasing, covering
+    /// `[0, L]` (values are held constant outside the samples).
+    Table { x_m: Vec<f64>, beta: Vec<f64> },
+    /// A smooth stiffened section (stent or prosthesis): beta0 outside `[x1, x2]` and about
+    /// `factor * beta0` inside, with logistic transitions of steepness `k` [1/m]:
+    /// `beta = beta0 * (1 + (factor - 1) * (s(x - x1) - s(x - x2)))`, `s(y) = 1/(1 + exp(-2 k y))`.
+    Logistic {
+        beta0: f64,
+        factor: f64,
+        x1_m: f64,
+        x2_m: f64,
+        k_per_m: f64,
+    },
+}
+
+impl Stiffness {
+    /// beta at the axial coordinate `x` [m] (0 at the vessel inlet).
+    pub fn beta_at(&self, x: f64) -> f64 {
+        match self {
+            Stiffness::Uniform(b) => *b,
+            Stiffness::Table { x_m, beta } => interp_linear(x_m, beta, x),
+            Stiffness::Logistic {
+                beta0,
+                factor,
+                x1_m,
+                x2_m,
+                k_per_m,
+            } => {
+                let s = |y: f64| 1.0 / (1.0 + (-2.0 * k_per_m * y).exp());
+                beta0 * (1.0 + (factor - 1.0) * (s(x - x1_m) - s(x - x2_m)))
+            }
+        }
+    }
+}
+
+/// Linear interpolation in a table with strictly increasing abscissae; constant outside.
+pub fn interp_linear(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    debug_assert_eq!(xs.len(), ys.len());
+    let n = xs.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if x <= xs[0] {
+        return ys[0];
+    }
+    if x >= xs[n - 1] {
+        return ys[n - 1];
+    }
+    // Binary search for the interval [xs[i], xs[i+1]] that holds x.
+    let i = match xs.binary_search_by(|v| v.total_cmp(&x)) {
+        Ok(i) => return ys[i],
+        Err(i) => i - 1,
+    };
+    let t = (x - xs[i]) / (xs[i + 1] - xs[i]);
+    ys[i] + t * (ys[i + 1] - ys[i])
+}
+
+/// A terminal (outlet) boundary condition.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Outlet {
+    /// Three-element windkessel R1 - (C || R2) to the venous pressure.
+    /// `dp_C/dt = (Q - (p_C - p_venous)/R2) / C`, `Q = (p - p_C)/R1`.
+    Windkessel {
+        /// Proximal resistance [Pa s/m^3].
+        r1: f64,
+        /// Compliance [m^3/Pa].
+        c: f64,
+        /// Distal resistance [Pa s/m^3].
+        r2: f64,
+        /// Venous (outflow) pressure [Pa].
+        p_venous: f64,
+    },
+    /// Linear reflection of the outgoing characteristic:
+    /// `W_in - W_in,0 = -Rt (W_out - W_out,0)`. `Rt = 0` is non-reflecting.
+    Reflection { rt: f64 },
+}
+
+/// Where a vessel starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Start {
+    /// The network inlet (prescribed inflow).
+    Inlet,
+    /// Junction number `j` in [`Network::junctions`].
+    Junction(usize),
+}
+
+/// Where a vessel ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum End {
+    /// Junction number `j` in [`Network::junctions`].
+    Junction(usize),
+    /// Outlet number `k` in [`Network::outlets`].
+    Outlet(usize),
+}
+
+/// One arterial segment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Vessel {
+    /// The id users know the vessel by (1..55 in the 55-artery network).
+    pub id: u32,
+    pub name: String,
+    /// Index into [`Network::groups`].
+    pub group: usize,
+    /// Length L [m].
+    pub length_m: f64,
+    /// Reference area at the inlet, A0(0) [m^2].
+    pub a0_in_m2: f64,
+    /// Reference area at the outlet, A0(L) [m^2]; equal to `a0_in_m2` for an untapered vessel.
+    /// In between, the reference radius varies linearly.
+    pub a0_out_m2: f64,
+    pub stiffness: Stiffness,
+    /// External (reference) pressure p_ext [Pa].
+    pub p_ext_pa: f64,
+    pub start: Start,
+    pub end: End,
+}
+
+impl Vessel {
+    /// Reference area A0(x) [m^2]: linear taper of the reference radius.
+    pub fn a0_at(&self, x: f64) -> f64 {
+        if self.a0_in_m2 == self.a0_out_m2 {
+            return self.a0_in_m2;
+        }
+        let r_in = self.a0_in_m2.sqrt();
+        let r_out = self.a0_out_m2.sqrt();
+        let t = (x / self.length_m).clamp(0.0, 1.0);
+        let r = r_in + t * (r_out - r_in);
+        r * r
+    }
+
+    /// Wave speed at rest `c0 = sqrt(beta sqrt(A0) / (2 rho))` [m/s] at `x`.
+    pub fn c0_at(&self, x: f64, rho: f64) -> f64 {
+        (self.stiffness.beta_at(x) * self.a0_at(x).sqrt() / (2.0 * rho)).sqrt()
+    }
+
+    /// Characteristic impedance `Z0 = rho c0 / A0` [Pa s/m^3] at `x`.
+    pub fn impedance_at(&self, x: f64, rho: f64) -> f64 {
+        rho * self.c0_at(x, rho) / self.a0_at(x)
+    }
+}
+
+/// A junction: vessels ending at it (`incoming`) and vessels starting at it (`outgoing`).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Junction {
+    pub incoming: Vec<VesselIdx>,
+    pub outgoing: Vec<VesselIdx>,
+}
+
+/// A named group of vessels for reports (aorta, head & shoulders, ...).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Group {
+    pub name: String,
+}
+
+/// A whole arterial network. Construct it through the preset loader, which validates it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Network {
+    pub name: String,
+    pub blood: Blood,
+    /// Vessels in topological order (a vessel comes after every vessel feeding it).
+    pub vessels: Vec<Vessel>,
+    pub junctions: Vec<Junction>,
+    pub outlets: Vec<(VesselIdx, Outlet)>,
+    pub groups: Vec<Group>,
+    /// The vessel whose inlet receives the prescribed inflow.
+    pub root: VesselIdx,
+}
+
+impl Network {
+    /// The index of the vessel with user id `id`.
+    pub fn index_of(&self, id: u32) -> Option<VesselIdx> {
+        self.vessels.iter().position(|v| v.id == id)
+    }
+}

@@ -1,0 +1,66 @@
+//! The deterministic 1D blood-flow solver (SPEC §1).
+//!
+//! Pure: a run is a function of its inputs (network, inflow, configuration); no files, no
+//! globals, no printing, so many runs can share one process and a rayon pool.
+
+use serde::{Deserialize, Serialize};
+
+/// How the network is initialised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum InitialState {
+    /// Windkessel-informed start (Brault et al., eq. A_init): every vessel at the pressure
+    /// `p_w = R_T * mean(Q_inlet) + p_v`, at rest.
+    #[default]
+    Windkessel,
+    /// `A = A0`, `u = 0` everywhere (and windkessel capacitors at their venous pressure).
+    Plain,
+}
+
+/// A point at which waveforms are recorded: vessel index and position as a fraction of its
+/// length (0 = inlet, 0.5 = midpoint, 1 = outlet).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    pub vessel: usize,
+    pub fraction: f64,
+}
+
+/// Numerical settings of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SolverConfig {
+    /// Polynomial order p of the Legendre modal basis (default 3).
+    pub order: usize,
+    /// Target resolution in elements per metre (default 13; at least one element per vessel).
+    pub elements_per_m: f64,
+    /// Gauss-Legendre points per element; `None` = the 3/2 over-integration rule,
+    /// `ceil(3 (p + 1) / 2)`.
+    pub quadrature_points: Option<usize>,
+    /// Courant number relative to the DG stability limit of the integrator.
+    pub cfl: f64,
+    pub init: InitialState,
+    /// Periodic-state tolerance: the largest cycle-to-cycle change of pressure at any monitored
+    /// point, relative to that point's pulse pressure.
+    pub periodic_tolerance: f64,
+    /// Cycle cap.
+    pub max_cycles: usize,
+    /// Samples per cycle of the recorded last-cycle waveforms.
+    pub samples_per_cycle: usize,
+    /// Extra probes (every vessel's midpoint is always recorded).
+    pub probes: Vec<Probe>,
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        SolverConfig {
+            order: 3,
+            elements_per_m: 13.0,
+            quadrature_points: None,
+            cfl: 0.9,
+            init: InitialState::Windkessel,
+            periodic_tolerance: 1e-3,
+            max_cycles: 30,
+            samples_per_cycle: 100,
+            probes: Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Non-intrusive uncertainty quantification (SPEC §3, §4).
