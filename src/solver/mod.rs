@@ -17,6 +17,18 @@ pub enum InitialState {
     Plain,
 }
 
+/// Explicit time integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Integrator {
+    /// Second-order Adams-Bashforth (Brault et al.), variable-step form, one right-hand side
+    /// per step.
+    #[default]
+    Ab2,
+    /// Three-stage strong-stability-preserving Runge-Kutta (Shu & Osher 1988).
+    Rk3,
+}
+
 /// A point at which waveforms are recorded: vessel index and position as a fraction of its
 /// length (0 = inlet, 0.5 = midpoint, 1 = outlet).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -38,6 +50,8 @@ pub struct SolverConfig {
     /// Courant number relative to the DG stability limit of the integrator.
     pub cfl: f64,
     pub init: InitialState,
+    #[serde(default)]
+    pub integrator: Integrator,
     /// Periodic-state tolerance: the largest cycle-to-cycle change of pressure at any monitored
     /// point, relative to that point's pulse pressure.
     pub periodic_tolerance: f64,
@@ -57,6 +71,7 @@ impl Default for SolverConfig {
             quadrature_points: None,
             cfl: 0.9,
             init: InitialState::Windkessel,
+            integrator: Integrator::Ab2,
             periodic_tolerance: 1e-3,
             max_cycles: 30,
             samples_per_cycle: 100,
@@ -64,3 +79,16 @@ impl Default for SolverConfig {
         }
     }
 }
+
+pub mod basis;
+pub mod boundary;
+pub mod dg;
+pub mod error;
+pub mod init;
+pub mod junction;
+pub mod riemann;
+pub mod simulate;
+pub mod tube_law;
+
+pub use error::SolverError;
+pub use simulate::{simulate, Simulation, Waveform};

@@ -1,0 +1,590 @@
+//! The DG space discretisation of the whole network: mesh, reference-element operators and
+//! the right-hand side `dU/dt = L(U, t)`.
+//!
+//! Per vessel, with `U = (A, u)`, flux `F = (A u, u^2/2 + p(A, x)/rho)` and source
+//! `S = (0, -K_r u / (rho A))`, `K_r = 2 (zeta + 2) pi mu`:
+//!
+//! ```text
+//! U_t + F(U, x)_x = S
+//! ```
+//! The pressure in F is evaluated with the *local* beta(x) and A0(x) at every quadrature point,
+//! so `F_x` is the total derivative of the pressure along the vessel. This conservative form is
+//! the same equation as the paper's non-conservative one, whose source carries
+//! `-4 (sqrt(A/A0) - 1) c0 c0_x` for a varying stiffness: for smooth beta(x) the two are
+//! identical, and this one is well balanced (a fluid at rest at uniform pressure stays at rest
+//! whatever beta(x) and A0(x) are, because `u^2/2 + p/rho` is then constant).
+//!
+//! Galerkin on each element `[x_e, x_e + h]`, `x = x_e + (1 + xi) h/2`, modal Legendre basis
+//! `P_0..P_p`, mass matrix `(h/2) 2/(2i+1) delta_ij`:
+//!
+//! ```text
+//! da_i/dt = (2i+1)/h [ int F P_i' dxi - F*_R + (-1)^i F*_L + (h/2) int S P_i dxi ]
+//! ```
+//! with Gauss-Legendre quadrature (3/2 over-integration by default) and upwind interface fluxes
+//! `F* = F(U*)` (see [`super::riemann`], [`super::junction`], [`super::boundary`]).
+//! Reference: Sherwin, Franke, Peiró & Parker, J. Eng. Math. 47:217 (2003), §3;
+//! Karniadakis & Sherwin (2005).
+
+use super::basis::{gauss_legendre, legendre_all};
+use super::boundary;
+use super::error::SolverError;
+use super::junction::{self, MAX_JUNCTION_VESSELS};
+use super::riemann::flux;
+use super::tube_law::Wall;
+use super::SolverConfig;
+use crate::inflow::Inflow;
+use crate::network::{End, Network, Outlet, Start};
+
+/// An outlet as the discretisation sees it.
+#[derive(Clone, Debug)]
+pub(crate) enum OutletKind {
+    Windkessel {
+        r1: f64,
+        inv_c: f64,
+        inv_r2: f64,
+        p_venous: f64,
+        /// Index of this windkessel's capacitor pressure in the state vector.
+        state: usize,
+    },
+    Reflection {
+        rt: f64,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct OutletSpec {
+    pub vessel: usize,
+    pub element: usize,
+    pub kind: OutletKind,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct JunctionSpec {
+    /// (vessel, element at the junction, sign: +1 ends here / -1 starts here)
+    pub ends: Vec<(usize, usize, f64)>,
+}
+
+/// Mesh, operators and boundary data of one network. Immutable during a run.
+#[derive(Clone, Debug)]
+pub struct Discretization {
+    /// Number of modes per element, p + 1.
+    pub nm: usize,
+    /// Quadrature points per element.
+    pub nq: usize,
+    pub n_el: usize,
+    /// Length of the state vector: 2 nm n_el coefficients plus one capacitor pressure per
+    /// windkessel.
+    pub n_state: usize,
+    rho: f64,
+    inv_rho: f64,
+    friction: f64,
+    // Reference element, row-major [k * nm + i].
+    pub(crate) bq: Vec<f64>,
+    dq_w: Vec<f64>,
+    bq_w: Vec<f64>,
+    /// (2i+1)/2, the inverse reference mass matrix.
+    inv_mass: Vec<f64>,
+    /// Quadrature nodes on [-1, 1].
+    pub(crate) xi: Vec<f64>,
+    // Per element.
+    pub(crate) h: Vec<f64>,
+    pub(crate) x_left: Vec<f64>,
+    pub(crate) vessel_of: Vec<usize>,
+    /// Walls at quadrature points [el * nq + k].
+    pub(crate) wall_q: Vec<Wall>,
+    /// Walls at the element ends.
+    pub(crate) wall_l: Vec<Wall>,
+    pub(crate) wall_r: Vec<Wall>,
+    // Per vessel.
+    pub(crate) first_el: Vec<usize>,
+    pub(crate) n_el_v: Vec<usize>,
+    pub(crate) vessel_ids: Vec<u32>,
+    pub(crate) vessel_names: Vec<String>,
+    pub(crate) root: usize,
+    pub(crate) junctions: Vec<JunctionSpec>,
+    pub(crate) outlets: Vec<OutletSpec>,
+}
+
+/// Scratch space of the right-hand side, owned by the caller so the step loop never allocates.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    /// Traces at the element ends: (A, u, c) at xi = -1 and xi = +1.
+    al: Vec<f64>,
+    ul: Vec<f64>,
+    cl: Vec<f64>,
+    ar: Vec<f64>,
+    ur: Vec<f64>,
+    cr: Vec<f64>,
+    /// Upwind fluxes at the element ends.
+    fl: Vec<(f64, f64)>,
+    fr: Vec<(f64, f64)>,
+    /// Largest |u| + c at each element's ends (for the time step).
+    pub(crate) lambda: Vec<f64>,
+    /// Upwind boundary flows at the outlets, Q* [m^3/s].
+    pub(crate) outlet_q: Vec<f64>,
+    /// Upwind inlet state.
+    pub(crate) inlet_q: f64,
+}
+
+impl Discretization {
+    /// Meshes the network: `max(1, round(L * elements_per_m))` equal elements per vessel.
+    pub fn new(net: &Network, cfg: &SolverConfig) -> Result<Self, SolverError> {
+        if cfg.order > 12 {
+            return Err(SolverError::Setup(format!(
+                "order = {} is out of range: allowed 0..=12",
+                cfg.order
+            )));
+        }
+        if !(cfg.elements_per_m.is_finite() && cfg.elements_per_m > 0.0) {
+            return Err(SolverError::Setup(format!(
+                "elements_per_m = {} must be a positive number",
+                cfg.elements_per_m
+            )));
+        }
+        let nm = cfg.order + 1;
+        let nq = cfg.quadrature_points.unwrap_or((3 * nm).div_ceil(2)).max(1);
+        let (xi, wq) = gauss_legendre(nq);
+        let mut bq = vec![0.0; nq * nm];
+        let mut dq_w = vec![0.0; nq * nm];
+        let mut bq_w = vec![0.0; nq * nm];
+        let mut v = vec![0.0; nm];
+        let mut d = vec![0.0; nm];
+        for k in 0..nq {
+            legendre_all(xi[k], &mut v, &mut d);
+            for i in 0..nm {
+                bq[k * nm + i] = v[i];
+                dq_w[k * nm + i] = d[i] * wq[k];
+                bq_w[k * nm + i] = v[i] * wq[k];
+            }
+        }
+        let inv_mass = (0..nm).map(|i| (2.0 * i as f64 + 1.0) / 2.0).collect();
+        let rho = net.blood.rho;
+        let mut h = Vec::new();
+        let mut x_left = Vec::new();
+        let mut vessel_of = Vec::new();
+        let mut wall_q = Vec::new();
+        let mut wall_l = Vec::new();
+        let mut wall_r = Vec::new();
+        let mut first_el = Vec::new();
+        let mut n_el_v = Vec::new();
+        for (vi, ves) in net.vessels.iter().enumerate() {
+            let ne = ((ves.length_m * cfg.elements_per_m).round() as usize).max(1);
+            let he = ves.length_m / ne as f64;
+            first_el.push(h.len());
+            n_el_v.push(ne);
+            let wall_at =
+                |x: f64| Wall::new(ves.stiffness.beta_at(x), ves.a0_at(x), ves.p_ext_pa, rho);
+            for e in 0..ne {
+                let x0 = e as f64 * he;
+                h.push(he);
+                x_left.push(x0);
+                vessel_of.push(vi);
+                for &x in &xi {
+                    wall_q.push(wall_at(x0 + 0.5 * (1.0 + x) * he));
+                }
+                wall_l.push(wall_at(x0));
+                wall_r.push(wall_at(x0 + he));
+            }
+        }
+        let n_el = h.len();
+        let mut junctions = Vec::new();
+        for j in &net.junctions {
+            let mut ends = Vec::new();
+            for &v in &j.incoming {
+                ends.push((v, first_el[v] + n_el_v[v] - 1, 1.0));
+            }
+            for &v in &j.outgoing {
+                ends.push((v, first_el[v], -1.0));
+            }
+            if ends.len() < 2 || ends.len() > MAX_JUNCTION_VESSELS {
+                return Err(SolverError::Setup(format!(
+                    "a junction joins {} vessels; allowed 2..={MAX_JUNCTION_VESSELS}",
+                    ends.len()
+                )));
+            }
+            junctions.push(JunctionSpec { ends });
+        }
+        let mut outlets = Vec::new();
+        let mut n_state = 2 * nm * n_el;
+        for (v, o) in &net.outlets {
+            let element = first_el[*v] + n_el_v[*v] - 1;
+            let kind = match o {
+                Outlet::Windkessel {
+                    r1,
+                    c,
+                    r2,
+                    p_venous,
+                } => {
+                    let k = OutletKind::Windkessel {
+                        r1: *r1,
+                        inv_c: 1.0 / c,
+                        inv_r2: 1.0 / r2,
+                        p_venous: *p_venous,
+                        state: n_state,
+                    };
+                    n_state += 1;
+                    k
+                }
+                Outlet::Reflection { rt } => OutletKind::Reflection { rt: *rt },
+            };
+            outlets.push(OutletSpec {
+                vessel: *v,
+                element,
+                kind,
+            });
+        }
+        // Sanity of the topology the preset loader promised.
+        for (vi, ves) in net.vessels.iter().enumerate() {
+            match (ves.start, vi == net.root) {
+                (Start::Inlet, false) | (Start::Junction(_), true) => {
+                    return Err(SolverError::Setup(format!(
+                        "vessel {} ({}) and the network root disagree about the inlet",
+                        ves.id, ves.name
+                    )))
+                }
+                _ => {}
+            }
+            if let End::Outlet(k) = ves.end {
+                if k >= net.outlets.len() || net.outlets[k].0 != vi {
+                    return Err(SolverError::Setup(format!(
+                        "vessel {} ({}) ends at outlet {k}, which is not its own",
+                        ves.id, ves.name
+                    )));
+                }
+            }
+        }
+        Ok(Discretization {
+            nm,
+            nq,
+            n_el,
+            n_state,
+            rho,
+            inv_rho: 1.0 / rho,
+            friction: net.blood.friction_coefficient(),
+            bq,
+            dq_w,
+            bq_w,
+            inv_mass,
+            xi,
+            h,
+            x_left,
+            vessel_of,
+            wall_q,
+            wall_l,
+            wall_r,
+            first_el,
+            n_el_v,
+            vessel_ids: net.vessels.iter().map(|v| v.id).collect(),
+            vessel_names: net.vessels.iter().map(|v| v.name.clone()).collect(),
+            root: net.root,
+            junctions,
+            outlets,
+        })
+    }
+
+    /// A fresh workspace of the right size.
+    pub fn workspace(&self) -> Workspace {
+        let n = self.n_el;
+        Workspace {
+            al: vec![0.0; n],
+            ul: vec![0.0; n],
+            cl: vec![0.0; n],
+            ar: vec![0.0; n],
+            ur: vec![0.0; n],
+            cr: vec![0.0; n],
+            fl: vec![(0.0, 0.0); n],
+            fr: vec![(0.0, 0.0); n],
+            lambda: vec![0.0; n],
+            outlet_q: vec![0.0; self.outlets.len()],
+            inlet_q: 0.0,
+        }
+    }
+
+    /// Offset of element `el`'s area coefficients; the velocity ones follow at `+ nm`.
+    #[inline]
+    pub fn offset(&self, el: usize) -> usize {
+        2 * self.nm * el
+    }
+
+    fn non_physical(&self, el: usize, xi: f64, t: f64, what: String) -> SolverError {
+        let v = self.vessel_of[el];
+        SolverError::NonPhysical {
+            vessel: self.vessel_ids[v],
+            name: self.vessel_names[v].clone(),
+            x_m: self.x_left[el] + 0.5 * (1.0 + xi) * self.h[el],
+            t_s: t,
+            what,
+        }
+    }
+
+    fn newton_failure(&self, place: String, t: f64) -> SolverError {
+        SolverError::Newton {
+            place,
+            t_s: t,
+            residual: f64::NAN,
+        }
+    }
+
+    /// Evaluates `dy = L(y, t)`.
+    pub fn rhs(
+        &self,
+        t: f64,
+        inflow: &Inflow,
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        let nm = self.nm;
+        let nq = self.nq;
+        // 1. Traces, wave speeds, and the subcritical check.
+        for el in 0..self.n_el {
+            let o = self.offset(el);
+            let (a, u) = (&y[o..o + nm], &y[o + nm..o + 2 * nm]);
+            let (mut asum, mut aalt, mut usum, mut ualt) = (0.0, 0.0, 0.0, 0.0);
+            for i in 0..nm {
+                asum += a[i];
+                usum += u[i];
+                if i % 2 == 0 {
+                    aalt += a[i];
+                    ualt += u[i];
+                } else {
+                    aalt -= a[i];
+                    ualt -= u[i];
+                }
+            }
+            if !(aalt > 0.0 && asum > 0.0) || !(ualt.is_finite() && usum.is_finite()) {
+                let (xi, av) = if aalt > 0.0 {
+                    (1.0, asum)
+                } else {
+                    (-1.0, aalt)
+                };
+                return Err(self.non_physical(el, xi, t, format!("area {av:.4e} m^2")));
+            }
+            let cl = self.wall_l[el].wave_speed(aalt);
+            let cr = self.wall_r[el].wave_speed(asum);
+            if ualt.abs() >= cl || usum.abs() >= cr {
+                let (xi, u, c) = if ualt.abs() >= cl {
+                    (-1.0, ualt, cl)
+                } else {
+                    (1.0, usum, cr)
+                };
+                let v = self.vessel_of[el];
+                return Err(SolverError::Supercritical {
+                    vessel: self.vessel_ids[v],
+                    name: self.vessel_names[v].clone(),
+                    x_m: self.x_left[el] + 0.5 * (1.0 + xi) * self.h[el],
+                    t_s: t,
+                    u,
+                    c,
+                });
+            }
+            ws.al[el] = aalt;
+            ws.ul[el] = ualt;
+            ws.cl[el] = cl;
+            ws.ar[el] = asum;
+            ws.ur[el] = usum;
+            ws.cr[el] = cr;
+            ws.lambda[el] = (ualt.abs() + cl).max(usum.abs() + cr);
+        }
+        // 2. Interior interfaces (characteristic upwinding).
+        for v in 0..self.first_el.len() {
+            let e0 = self.first_el[v];
+            for el in e0..e0 + self.n_el_v[v] - 1 {
+                let wall = &self.wall_r[el];
+                let w1 = ws.ur[el] + 4.0 * ws.cr[el];
+                let w2 = ws.ul[el + 1] - 4.0 * ws.cl[el + 1];
+                let us = 0.5 * (w1 + w2);
+                let cs = 0.125 * (w1 - w2);
+                let f = flux(wall, self.inv_rho, wall.area_from_wave_speed(cs), us);
+                ws.fr[el] = f;
+                ws.fl[el + 1] = f;
+            }
+        }
+        // 3. Inlet.
+        {
+            let el = self.first_el[self.root];
+            let q = inflow.flow(t);
+            let wall = &self.wall_l[el];
+            let (a, u) = boundary::inlet(wall, ws.al[el], ws.ul[el], q)
+                .ok_or_else(|| self.newton_failure("inlet".into(), t))?;
+            ws.inlet_q = a * u;
+            ws.fl[el] = flux(wall, self.inv_rho, a, u);
+        }
+        // 4. Junctions.
+        let mut ends = [junction::End {
+            wall: self.wall_l[0],
+            sign: 1.0,
+            a: 0.0,
+            u: 0.0,
+        }; MAX_JUNCTION_VESSELS];
+        let mut ja = [0.0; MAX_JUNCTION_VESSELS];
+        let mut ju = [0.0; MAX_JUNCTION_VESSELS];
+        for (jn, j) in self.junctions.iter().enumerate() {
+            let n = j.ends.len();
+            for (i, &(_, el, sign)) in j.ends.iter().enumerate() {
+                ends[i] = if sign > 0.0 {
+                    junction::End {
+                        wall: self.wall_r[el],
+                        sign,
+                        a: ws.ar[el],
+                        u: ws.ur[el],
+                    }
+                } else {
+                    junction::End {
+                        wall: self.wall_l[el],
+                        sign,
+                        a: ws.al[el],
+                        u: ws.ul[el],
+                    }
+                };
+            }
+            junction::solve(&ends[..n], self.rho, &mut ja[..n], &mut ju[..n]).ok_or_else(|| {
+                let ids: Vec<String> = j
+                    .ends
+                    .iter()
+                    .map(|&(v, _, _)| self.vessel_ids[v].to_string())
+                    .collect();
+                self.newton_failure(format!("junction {jn} (vessels {})", ids.join(", ")), t)
+            })?;
+            for (i, &(_, el, sign)) in j.ends.iter().enumerate() {
+                let f = flux(&ends[i].wall, self.inv_rho, ja[i], ju[i]);
+                if sign > 0.0 {
+                    ws.fr[el] = f;
+                } else {
+                    ws.fl[el] = f;
+                }
+            }
+        }
+        // 5. Outlets.
+        for (k, o) in self.outlets.iter().enumerate() {
+            let el = o.element;
+            let wall = &self.wall_r[el];
+            let (a, u) = match o.kind {
+                OutletKind::Windkessel {
+                    r1,
+                    inv_c,
+                    inv_r2,
+                    p_venous,
+                    state,
+                } => {
+                    let pc = y[state];
+                    let (a, u) = boundary::windkessel(wall, ws.ar[el], ws.ur[el], r1, pc)
+                        .ok_or_else(|| {
+                            let v = o.vessel;
+                            self.newton_failure(
+                                format!(
+                                    "windkessel outlet of vessel {} ({})",
+                                    self.vessel_ids[v], self.vessel_names[v]
+                                ),
+                                t,
+                            )
+                        })?;
+                    dy[state] = (a * u - (pc - p_venous) * inv_r2) * inv_c;
+                    (a, u)
+                }
+                OutletKind::Reflection { rt } => {
+                    boundary::reflection(wall, ws.ar[el], ws.ur[el], rt)
+                }
+            };
+            ws.outlet_q[k] = a * u;
+            ws.fr[el] = flux(wall, self.inv_rho, a, u);
+        }
+        // 6. Volume terms and assembly.
+        let mut fa = [0.0; 32];
+        let mut fu = [0.0; 32];
+        let mut su = [0.0; 32];
+        debug_assert!(nq <= 32);
+        for el in 0..self.n_el {
+            let o = self.offset(el);
+            let (a, u) = (&y[o..o + nm], &y[o + nm..o + 2 * nm]);
+            let walls = &self.wall_q[el * nq..(el + 1) * nq];
+            for k in 0..nq {
+                let b = &self.bq[k * nm..(k + 1) * nm];
+                let (mut aq, mut uq) = (0.0, 0.0);
+                for i in 0..nm {
+                    aq += a[i] * b[i];
+                    uq += u[i] * b[i];
+                }
+                if !(aq > 0.0) {
+                    return Err(self.non_physical(el, self.xi[k], t, format!("area {aq:.4e} m^2")));
+                }
+                let w = &walls[k];
+                fa[k] = aq * uq;
+                fu[k] = 0.5 * uq * uq + (w.p_ext + w.beta * (aq.sqrt() - w.sqrt_a0)) * self.inv_rho;
+                su[k] = -self.friction * uq * self.inv_rho / aq;
+            }
+            let hj = 0.5 * self.h[el];
+            let scale = 2.0 / self.h[el];
+            let (fl, fr) = (ws.fl[el], ws.fr[el]);
+            for i in 0..nm {
+                let (mut ia, mut iu) = (0.0, 0.0);
+                for k in 0..nq {
+                    let d = self.dq_w[k * nm + i];
+                    ia += fa[k] * d;
+                    iu += fu[k] * d + hj * su[k] * self.bq_w[k * nm + i];
+                }
+                let sgn = if i % 2 == 0 { 1.0 } else { -1.0 };
+                let m = self.inv_mass[i] * scale;
+                dy[o + i] = m * (ia - fr.0 + sgn * fl.0);
+                dy[o + nm + i] = m * (iu - fr.1 + sgn * fl.1);
+            }
+        }
+        Ok(())
+    }
+
+    /// L2 projection of `f(x) -> (A, u)` onto the modes of every element of vessel `v`
+    /// (`x` is the axial coordinate in the vessel).
+    pub fn project(&self, v: usize, y: &mut [f64], f: impl Fn(f64) -> (f64, f64)) {
+        let nm = self.nm;
+        let (xi, wq) = gauss_legendre(self.nq.max(nm + 2));
+        let mut vals = vec![0.0; nm];
+        let mut ders = vec![0.0; nm];
+        let e0 = self.first_el[v];
+        for el in e0..e0 + self.n_el_v[v] {
+            let o = self.offset(el);
+            y[o..o + 2 * nm].iter_mut().for_each(|c| *c = 0.0);
+            for (k, &x) in xi.iter().enumerate() {
+                let (a, u) = f(self.x_left[el] + 0.5 * (1.0 + x) * self.h[el]);
+                legendre_all(x, &mut vals, &mut ders);
+                for i in 0..nm {
+                    let c = self.inv_mass[i] * wq[k] * vals[i];
+                    y[o + i] += c * a;
+                    y[o + nm + i] += c * u;
+                }
+            }
+        }
+    }
+
+    /// Area and velocity of element `el` at the reference coordinate `xi`.
+    pub fn eval(&self, y: &[f64], el: usize, basis: &[f64]) -> (f64, f64) {
+        let o = self.offset(el);
+        let nm = self.nm;
+        let (mut a, mut u) = (0.0, 0.0);
+        for i in 0..nm {
+            a += y[o + i] * basis[i];
+            u += y[o + nm + i] * basis[i];
+        }
+        (a, u)
+    }
+
+    /// Element containing `x` in vessel `v`, and the reference coordinate there.
+    pub fn locate(&self, v: usize, x: f64) -> (usize, f64) {
+        let e0 = self.first_el[v];
+        let ne = self.n_el_v[v];
+        let he = self.h[e0];
+        let e = ((x / he).floor().max(0.0) as usize).min(ne - 1);
+        let el = e0 + e;
+        let xi = 2.0 * (x - self.x_left[el]) / he - 1.0;
+        (el, xi.clamp(-1.0, 1.0))
+    }
+
+    /// Elements per vessel and time-step data for reports.
+    pub fn elements_of(&self, v: usize) -> usize {
+        self.n_el_v[v]
+    }
+
+    /// Element length h of element `el`.
+    pub fn element_length(&self, el: usize) -> f64 {
+        self.h[el]
+    }
+}
