@@ -15,6 +15,11 @@
 //! the edges (ml/s, mmHg, cm).
 #![forbid(unsafe_code)]
 #![deny(clippy::unwrap_used)]
+// `!(x > 0.0)` is used on purpose: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Numerical kernels index several arrays with one loop counter; iterator chains over four
+// zipped slices read worse than the formula they implement.
+#![allow(clippy::needless_range_loop)]
 
 pub mod cli;
 pub mod inflow;

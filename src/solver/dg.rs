@@ -35,6 +35,9 @@ use super::SolverConfig;
 use crate::inflow::Inflow;
 use crate::network::{End, Network, Outlet, Start};
 
+/// Basis values, weighted derivatives and weighted values at the quadrature points.
+type RefOps<const NM: usize, const NQ: usize> = ([[f64; NM]; NQ], [[f64; NM]; NQ], [[f64; NM]; NQ]);
+
 /// An outlet as the discretisation sees it.
 #[derive(Clone, Debug)]
 pub(crate) enum OutletKind {
@@ -103,6 +106,8 @@ pub struct Discretization {
     pub(crate) root: usize,
     pub(crate) junctions: Vec<JunctionSpec>,
     pub(crate) outlets: Vec<OutletSpec>,
+    /// Outlet index of each vessel that ends at one.
+    pub(crate) outlet_of: Vec<Option<usize>>,
 }
 
 /// Scratch space of the right-hand side, owned by the caller so the step loop never allocates.
@@ -129,9 +134,9 @@ pub struct Workspace {
 impl Discretization {
     /// Meshes the network: `max(1, round(L * elements_per_m))` equal elements per vessel.
     pub fn new(net: &Network, cfg: &SolverConfig) -> Result<Self, SolverError> {
-        if cfg.order > 12 {
+        if !(1..=8).contains(&cfg.order) {
             return Err(SolverError::Setup(format!(
-                "order = {} is out of range: allowed 0..=12",
+                "order = {} is out of range: allowed 1..=8",
                 cfg.order
             )));
         }
@@ -143,6 +148,15 @@ impl Discretization {
         }
         let nm = cfg.order + 1;
         let nq = cfg.quadrature_points.unwrap_or((3 * nm).div_ceil(2)).max(1);
+        if !Self::supported(cfg.order, nq) {
+            return Err(SolverError::Setup(format!(
+                "quadrature_points = {nq} is not supported at order {}: allowed {}, {} or {}",
+                cfg.order,
+                nm,
+                (3 * nm).div_ceil(2),
+                2 * nm
+            )));
+        }
         let (xi, wq) = gauss_legendre(nq);
         let mut bq = vec![0.0; nq * nm];
         let mut dq_w = vec![0.0; nq * nm];
@@ -278,6 +292,9 @@ impl Discretization {
             vessel_names: net.vessels.iter().map(|v| v.name.clone()).collect(),
             root: net.root,
             junctions,
+            outlet_of: (0..net.vessels.len())
+                .map(|v| outlets.iter().position(|o| o.vessel == v))
+                .collect(),
             outlets,
         })
     }
@@ -325,138 +342,86 @@ impl Discretization {
         }
     }
 
-    /// Evaluates `dy = L(y, t)`.
-    pub fn rhs(
+    /// Evaluates the vessel-local part of the right-hand side of vessel `v` at time `t`:
+    /// volume terms, interior interfaces, and the inlet and outlet conditions when `v` has
+    /// them. Junction ends get a zero flux here; their contribution is added with
+    /// [`Discretization::lift`], so that a junction can be integrated at its own rate.
+    /// Writes the vessel's coefficients of `dy` (and its windkessel's `dp_C/dt`).
+    pub fn vessel_rhs(
         &self,
+        v: usize,
         t: f64,
         inflow: &Inflow,
         y: &[f64],
         dy: &mut [f64],
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        let nm = self.nm;
-        let nq = self.nq;
-        // 1. Traces, wave speeds, and the subcritical check.
-        for el in 0..self.n_el {
-            let o = self.offset(el);
-            let (a, u) = (&y[o..o + nm], &y[o + nm..o + 2 * nm]);
-            let (mut asum, mut aalt, mut usum, mut ualt) = (0.0, 0.0, 0.0, 0.0);
-            for i in 0..nm {
-                asum += a[i];
-                usum += u[i];
-                if i % 2 == 0 {
-                    aalt += a[i];
-                    ualt += u[i];
-                } else {
-                    aalt -= a[i];
-                    ualt -= u[i];
+        // Specialised for every supported (modes, quadrature points) pair so that the small
+        // loops unroll.
+        macro_rules! dispatch {
+            ($(($m:literal: $($q:literal),*)),*) => {
+                match (self.nm, self.nq) {
+                    $($(($m, $q) => self.vessel_rhs_impl::<$m, $q>(v, t, inflow, y, dy, ws),)*)*
+                    _ => Err(SolverError::Setup(format!(
+                        "order {} with {} quadrature points is not supported", self.nm - 1, self.nq
+                    ))),
                 }
-            }
-            if !(aalt > 0.0 && asum > 0.0) || !(ualt.is_finite() && usum.is_finite()) {
-                let (xi, av) = if aalt > 0.0 {
-                    (1.0, asum)
-                } else {
-                    (-1.0, aalt)
-                };
-                return Err(self.non_physical(el, xi, t, format!("area {av:.4e} m^2")));
-            }
-            let cl = self.wall_l[el].wave_speed(aalt);
-            let cr = self.wall_r[el].wave_speed(asum);
-            if ualt.abs() >= cl || usum.abs() >= cr {
-                let (xi, u, c) = if ualt.abs() >= cl {
-                    (-1.0, ualt, cl)
-                } else {
-                    (1.0, usum, cr)
-                };
-                let v = self.vessel_of[el];
-                return Err(SolverError::Supercritical {
-                    vessel: self.vessel_ids[v],
-                    name: self.vessel_names[v].clone(),
-                    x_m: self.x_left[el] + 0.5 * (1.0 + xi) * self.h[el],
-                    t_s: t,
-                    u,
-                    c,
-                });
-            }
-            ws.al[el] = aalt;
-            ws.ul[el] = ualt;
-            ws.cl[el] = cl;
-            ws.ar[el] = asum;
-            ws.ur[el] = usum;
-            ws.cr[el] = cr;
-            ws.lambda[el] = (ualt.abs() + cl).max(usum.abs() + cr);
+            };
+        }
+        dispatch!(
+            (2: 2, 3, 4), (3: 3, 5, 6), (4: 4, 6, 8), (5: 5, 8, 10), (6: 6, 9, 12),
+            (7: 7, 11, 14), (8: 8, 12, 16), (9: 9, 14, 18)
+        )
+    }
+
+    /// The (modes, quadrature points) pairs the operator is compiled for.
+    pub fn supported(order: usize, nq: usize) -> bool {
+        let nm = order + 1;
+        (2..=9).contains(&nm) && (nq == nm || nq == (3 * nm).div_ceil(2) || nq == 2 * nm)
+    }
+
+    #[inline(always)]
+    fn vessel_rhs_impl<const NM: usize, const NQ: usize>(
+        &self,
+        v: usize,
+        t: f64,
+        inflow: &Inflow,
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        let e0 = self.first_el[v];
+        let e1 = e0 + self.n_el_v[v];
+        // 1. Traces, wave speeds, and the subcritical check.
+        for el in e0..e1 {
+            self.traces::<NM>(el, y, t, ws)?;
         }
         // 2. Interior interfaces (characteristic upwinding).
-        for v in 0..self.first_el.len() {
-            let e0 = self.first_el[v];
-            for el in e0..e0 + self.n_el_v[v] - 1 {
-                let wall = &self.wall_r[el];
-                let w1 = ws.ur[el] + 4.0 * ws.cr[el];
-                let w2 = ws.ul[el + 1] - 4.0 * ws.cl[el + 1];
-                let us = 0.5 * (w1 + w2);
-                let cs = 0.125 * (w1 - w2);
-                let f = flux(wall, self.inv_rho, wall.area_from_wave_speed(cs), us);
-                ws.fr[el] = f;
-                ws.fl[el + 1] = f;
-            }
+        for el in e0..e1 - 1 {
+            let wall = &self.wall_r[el];
+            let w1 = ws.ur[el] + 4.0 * ws.cr[el];
+            let w2 = ws.ul[el + 1] - 4.0 * ws.cl[el + 1];
+            let us = 0.5 * (w1 + w2);
+            let cs = 0.125 * (w1 - w2);
+            let f = flux(wall, self.inv_rho, wall.area_from_wave_speed(cs), us);
+            ws.fr[el] = f;
+            ws.fl[el + 1] = f;
         }
-        // 3. Inlet.
-        {
-            let el = self.first_el[self.root];
+        // 3. Start: inlet or junction (lifted separately).
+        if v == self.root {
             let q = inflow.flow(t);
-            let wall = &self.wall_l[el];
-            let (a, u) = boundary::inlet(wall, ws.al[el], ws.ul[el], q)
+            let wall = &self.wall_l[e0];
+            let (a, u) = boundary::inlet(wall, ws.al[e0], ws.ul[e0], q)
                 .ok_or_else(|| self.newton_failure("inlet".into(), t))?;
             ws.inlet_q = a * u;
-            ws.fl[el] = flux(wall, self.inv_rho, a, u);
+            ws.fl[e0] = flux(wall, self.inv_rho, a, u);
+        } else {
+            ws.fl[e0] = (0.0, 0.0);
         }
-        // 4. Junctions.
-        let mut ends = [junction::End {
-            wall: self.wall_l[0],
-            sign: 1.0,
-            a: 0.0,
-            u: 0.0,
-        }; MAX_JUNCTION_VESSELS];
-        let mut ja = [0.0; MAX_JUNCTION_VESSELS];
-        let mut ju = [0.0; MAX_JUNCTION_VESSELS];
-        for (jn, j) in self.junctions.iter().enumerate() {
-            let n = j.ends.len();
-            for (i, &(_, el, sign)) in j.ends.iter().enumerate() {
-                ends[i] = if sign > 0.0 {
-                    junction::End {
-                        wall: self.wall_r[el],
-                        sign,
-                        a: ws.ar[el],
-                        u: ws.ur[el],
-                    }
-                } else {
-                    junction::End {
-                        wall: self.wall_l[el],
-                        sign,
-                        a: ws.al[el],
-                        u: ws.ul[el],
-                    }
-                };
-            }
-            junction::solve(&ends[..n], self.rho, &mut ja[..n], &mut ju[..n]).ok_or_else(|| {
-                let ids: Vec<String> = j
-                    .ends
-                    .iter()
-                    .map(|&(v, _, _)| self.vessel_ids[v].to_string())
-                    .collect();
-                self.newton_failure(format!("junction {jn} (vessels {})", ids.join(", ")), t)
-            })?;
-            for (i, &(_, el, sign)) in j.ends.iter().enumerate() {
-                let f = flux(&ends[i].wall, self.inv_rho, ja[i], ju[i]);
-                if sign > 0.0 {
-                    ws.fr[el] = f;
-                } else {
-                    ws.fl[el] = f;
-                }
-            }
-        }
-        // 5. Outlets.
-        for (k, o) in self.outlets.iter().enumerate() {
+        // 4. End: outlet or junction (lifted separately).
+        ws.fr[e1 - 1] = (0.0, 0.0);
+        if let Some(k) = self.outlet_of[v] {
+            let o = &self.outlets[k];
             let el = o.element;
             let wall = &self.wall_r[el];
             let (a, u) = match o.kind {
@@ -470,7 +435,6 @@ impl Discretization {
                     let pc = y[state];
                     let (a, u) = boundary::windkessel(wall, ws.ar[el], ws.ur[el], r1, pc)
                         .ok_or_else(|| {
-                            let v = o.vessel;
                             self.newton_failure(
                                 format!(
                                     "windkessel outlet of vessel {} ({})",
@@ -489,47 +453,255 @@ impl Discretization {
             ws.outlet_q[k] = a * u;
             ws.fr[el] = flux(wall, self.inv_rho, a, u);
         }
-        // 6. Volume terms and assembly.
-        let mut fa = [0.0; 32];
-        let mut fu = [0.0; 32];
-        let mut su = [0.0; 32];
-        debug_assert!(nq <= 32);
-        for el in 0..self.n_el {
+        // 5. Volume terms and assembly.
+        self.volume_fixed::<NM, NQ>(e0, e1, t, y, dy, ws)
+    }
+
+    /// Traces of element `el` at both ends, their wave speeds, and the checks.
+    #[inline(always)]
+    fn traces<const NM: usize>(
+        &self,
+        el: usize,
+        y: &[f64],
+        t: f64,
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        let o = self.offset(el);
+        let a: &[f64; NM] = y[o..o + NM].try_into().expect("NM coefficients");
+        let u: &[f64; NM] = y[o + NM..o + 2 * NM].try_into().expect("NM coefficients");
+        let (mut asum, mut aalt, mut usum, mut ualt) = (0.0, 0.0, 0.0, 0.0);
+        for i in 0..NM {
+            asum += a[i];
+            usum += u[i];
+            if i % 2 == 0 {
+                aalt += a[i];
+                ualt += u[i];
+            } else {
+                aalt -= a[i];
+                ualt -= u[i];
+            }
+        }
+        self.check_trace(el, -1.0, aalt, ualt, t)?;
+        self.check_trace(el, 1.0, asum, usum, t)?;
+        let cl = self.wall_l[el].wave_speed(aalt);
+        let cr = self.wall_r[el].wave_speed(asum);
+        if ualt.abs() >= cl || usum.abs() >= cr {
+            let (xi, u, c) = if ualt.abs() >= cl {
+                (-1.0, ualt, cl)
+            } else {
+                (1.0, usum, cr)
+            };
+            return Err(self.supercritical(el, xi, t, u, c));
+        }
+        ws.al[el] = aalt;
+        ws.ul[el] = ualt;
+        ws.cl[el] = cl;
+        ws.ar[el] = asum;
+        ws.ur[el] = usum;
+        ws.cr[el] = cr;
+        ws.lambda[el] = (ualt.abs() + cl).max(usum.abs() + cr);
+        Ok(())
+    }
+
+    #[inline]
+    fn check_trace(&self, el: usize, xi: f64, a: f64, u: f64, t: f64) -> Result<(), SolverError> {
+        if !(a > 0.0 && a.is_finite() && u.is_finite()) {
+            return Err(self.non_physical(
+                el,
+                xi,
+                t,
+                format!("area {a:.4e} m^2, velocity {u:.4e} m/s"),
+            ));
+        }
+        Ok(())
+    }
+
+    fn supercritical(&self, el: usize, xi: f64, t: f64, u: f64, c: f64) -> SolverError {
+        let v = self.vessel_of[el];
+        SolverError::Supercritical {
+            vessel: self.vessel_ids[v],
+            name: self.vessel_names[v].clone(),
+            x_m: self.x_left[el] + 0.5 * (1.0 + xi) * self.h[el],
+            t_s: t,
+            u,
+            c,
+        }
+    }
+
+    /// Area and velocity at one end of element `el` from the coefficient vector `y` plus
+    /// `tau` times the rate vector `r` (a linear-in-time prediction; `tau = 0` for the state
+    /// itself). `side`: -1 for xi = -1, +1 for xi = +1.
+    #[inline]
+    pub fn end_state(&self, el: usize, side: f64, y: &[f64], r: &[f64], tau: f64) -> (f64, f64) {
+        let o = self.offset(el);
+        let nm = self.nm;
+        let (mut a, mut u) = (0.0, 0.0);
+        let mut s = 1.0;
+        for i in 0..nm {
+            let sgn = if side > 0.0 { 1.0 } else { s };
+            a += sgn * (y[o + i] + tau * r[o + i]);
+            u += sgn * (y[o + nm + i] + tau * r[o + nm + i]);
+            s = -s;
+        }
+        (a, u)
+    }
+
+    /// Solves junction `j` for the end states given in `states` (one per junction end, in
+    /// the order of the junction's ends) and writes the upwind fluxes into `fluxes`.
+    /// `guess` holds the initial areas for Newton and receives the solution.
+    pub fn junction_fluxes(
+        &self,
+        j: usize,
+        states: &[(f64, f64)],
+        guess: &mut [f64],
+        fluxes: &mut [(f64, f64)],
+        t: f64,
+    ) -> Result<(), SolverError> {
+        let spec = &self.junctions[j];
+        let n = spec.ends.len();
+        let mut ends = [junction::End {
+            wall: self.wall_l[0],
+            sign: 1.0,
+            a: 0.0,
+            u: 0.0,
+        }; MAX_JUNCTION_VESSELS];
+        for (i, &(_, el, sign)) in spec.ends.iter().enumerate() {
+            let (a, u) = states[i];
+            let xi = if sign > 0.0 { 1.0 } else { -1.0 };
+            self.check_trace(el, xi, a, u, t)?;
+            let wall = if sign > 0.0 {
+                self.wall_r[el]
+            } else {
+                self.wall_l[el]
+            };
+            let c = wall.wave_speed(a);
+            if u.abs() >= c {
+                return Err(self.supercritical(el, xi, t, u, c));
+            }
+            ends[i] = junction::End { wall, sign, a, u };
+        }
+        let mut ju = [0.0; MAX_JUNCTION_VESSELS];
+        let ja = guess;
+        junction::solve(&ends[..n], self.rho, &mut ja[..n], &mut ju[..n]).ok_or_else(|| {
+            let ids: Vec<String> = spec
+                .ends
+                .iter()
+                .map(|&(v, _, _)| self.vessel_ids[v].to_string())
+                .collect();
+            self.newton_failure(format!("junction of vessels {}", ids.join(", ")), t)
+        })?;
+        for i in 0..n {
+            fluxes[i] = flux(&ends[i].wall, self.inv_rho, ja[i], ju[i]);
+        }
+        Ok(())
+    }
+
+    /// Adds `scale` times the boundary-flux term of `f` at one end of element `el` to `dy`:
+    /// `-(2i+1)/h F` at xi = +1 and `+(2i+1)/h (-1)^i F` at xi = -1.
+    #[inline]
+    pub fn lift(&self, el: usize, side: f64, f: (f64, f64), scale: f64, dy: &mut [f64]) {
+        let o = self.offset(el);
+        let nm = self.nm;
+        let base = scale / self.h[el];
+        let mut s = 1.0;
+        for i in 0..nm {
+            let m = (2.0 * i as f64 + 1.0) * base;
+            let c = if side > 0.0 { -m } else { m * s };
+            dy[o + i] += c * f.0;
+            dy[o + nm + i] += c * f.1;
+            s = -s;
+        }
+    }
+
+    /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points.
+    #[inline(always)]
+    fn volume_fixed<const NM: usize, const NQ: usize>(
+        &self,
+        e0: usize,
+        e1: usize,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &Workspace,
+    ) -> Result<(), SolverError> {
+        let bq: &[[f64; NM]; NQ] = &self.op::<NM, NQ>().0;
+        let dq: &[[f64; NM]; NQ] = &self.op::<NM, NQ>().1;
+        let bw: &[[f64; NM]; NQ] = &self.op::<NM, NQ>().2;
+        let inv_rho = self.inv_rho;
+        let fric = self.friction * inv_rho;
+        for el in e0..e1 {
             let o = self.offset(el);
-            let (a, u) = (&y[o..o + nm], &y[o + nm..o + 2 * nm]);
-            let walls = &self.wall_q[el * nq..(el + 1) * nq];
-            for k in 0..nq {
-                let b = &self.bq[k * nm..(k + 1) * nm];
+            let a: &[f64; NM] = y[o..o + NM].try_into().expect("NM coefficients");
+            let u: &[f64; NM] = y[o + NM..o + 2 * NM].try_into().expect("NM coefficients");
+            let walls: &[Wall; NQ] = self.wall_q[el * NQ..(el + 1) * NQ]
+                .try_into()
+                .expect("NQ walls");
+            let mut fa = [0.0; NQ];
+            let mut fu = [0.0; NQ];
+            let mut su = [0.0; NQ];
+            let mut amin = f64::INFINITY;
+            for k in 0..NQ {
                 let (mut aq, mut uq) = (0.0, 0.0);
-                for i in 0..nm {
-                    aq += a[i] * b[i];
-                    uq += u[i] * b[i];
+                for i in 0..NM {
+                    aq += a[i] * bq[k][i];
+                    uq += u[i] * bq[k][i];
                 }
-                if !(aq > 0.0) {
-                    return Err(self.non_physical(el, self.xi[k], t, format!("area {aq:.4e} m^2")));
-                }
+                amin = amin.min(aq);
                 let w = &walls[k];
                 fa[k] = aq * uq;
-                fu[k] = 0.5 * uq * uq + (w.p_ext + w.beta * (aq.sqrt() - w.sqrt_a0)) * self.inv_rho;
-                su[k] = -self.friction * uq * self.inv_rho / aq;
+                fu[k] = 0.5 * uq * uq + (w.p_ext + w.beta * (aq.sqrt() - w.sqrt_a0)) * inv_rho;
+                su[k] = -fric * uq / aq;
+            }
+            if !(amin > 0.0) {
+                return Err(self.volume_error(el, t, y));
             }
             let hj = 0.5 * self.h[el];
             let scale = 2.0 / self.h[el];
             let (fl, fr) = (ws.fl[el], ws.fr[el]);
-            for i in 0..nm {
+            let (da, du) = dy[o..o + 2 * NM].split_at_mut(NM);
+            for i in 0..NM {
                 let (mut ia, mut iu) = (0.0, 0.0);
-                for k in 0..nq {
-                    let d = self.dq_w[k * nm + i];
-                    ia += fa[k] * d;
-                    iu += fu[k] * d + hj * su[k] * self.bq_w[k * nm + i];
+                for k in 0..NQ {
+                    ia += fa[k] * dq[k][i];
+                    iu += fu[k] * dq[k][i] + hj * su[k] * bw[k][i];
                 }
                 let sgn = if i % 2 == 0 { 1.0 } else { -1.0 };
-                let m = self.inv_mass[i] * scale;
-                dy[o + i] = m * (ia - fr.0 + sgn * fl.0);
-                dy[o + nm + i] = m * (iu - fr.1 + sgn * fl.1);
+                let m = (2.0 * i as f64 + 1.0) * 0.5 * scale;
+                da[i] = m * (ia - fr.0 + sgn * fl.0);
+                du[i] = m * (iu - fr.1 + sgn * fl.1);
             }
         }
         Ok(())
+    }
+
+    /// The reference operators as fixed-size arrays (built on the fly; the compiler keeps
+    /// them in registers or on the stack).
+    #[inline(always)]
+    fn op<const NM: usize, const NQ: usize>(&self) -> RefOps<NM, NQ> {
+        let mut bq = [[0.0; NM]; NQ];
+        let mut dq = [[0.0; NM]; NQ];
+        let mut bw = [[0.0; NM]; NQ];
+        for k in 0..NQ {
+            for i in 0..NM {
+                bq[k][i] = self.bq[k * NM + i];
+                dq[k][i] = self.dq_w[k * NM + i];
+                bw[k][i] = self.bq_w[k * NM + i];
+            }
+        }
+        (bq, dq, bw)
+    }
+
+    /// The error for a non-positive area at some quadrature point of element `el`.
+    fn volume_error(&self, el: usize, t: f64, y: &[f64]) -> SolverError {
+        let nm = self.nm;
+        let o = self.offset(el);
+        for k in 0..self.nq {
+            let aq: f64 = (0..nm).map(|i| y[o + i] * self.bq[k * nm + i]).sum();
+            if !(aq > 0.0) {
+                return self.non_physical(el, self.xi[k], t, format!("area {aq:.4e} m^2"));
+            }
+        }
+        self.non_physical(el, 0.0, t, "area is not a number".into())
     }
 
     /// L2 projection of `f(x) -> (A, u)` onto the modes of every element of vessel `v`

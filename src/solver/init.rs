@@ -131,3 +131,66 @@ pub fn mean_flow(net: &Network, q_mean: f64) -> Result<MeanFlow, String> {
         junction_pressure: (0..nj).map(|j| p[1 + j]).collect(),
     })
 }
+
+/// Volume compliance of vessel `v` at rest, `int A0 / (rho c0^2) dx` [m^3/Pa] (the area
+/// derivative `dA/dp = 2 sqrt(A) / beta` at A = A0).
+pub fn vessel_compliance(net: &Network, v: usize) -> f64 {
+    let ves = &net.vessels[v];
+    let n = 32;
+    let h = ves.length_m / n as f64;
+    let g = |x: f64| 2.0 * ves.a0_at(x).sqrt() / ves.stiffness.beta_at(x);
+    let mut s = g(0.0) + g(ves.length_m);
+    for i in 1..n {
+        s += if i % 2 == 1 { 4.0 } else { 2.0 } * g(i as f64 * h);
+    }
+    s * h / 3.0
+}
+
+/// Total compliance of the network: every vessel's plus every windkessel's [m^3/Pa].
+pub fn total_compliance(net: &Network) -> f64 {
+    let c1d: f64 = (0..net.vessels.len())
+        .map(|v| vessel_compliance(net, v))
+        .sum();
+    let cwk: f64 = net
+        .outlets
+        .iter()
+        .map(|(_, o)| match o {
+            Outlet::Windkessel { c, .. } => *c,
+            Outlet::Reflection { .. } => 0.0,
+        })
+        .sum();
+    c1d + cwk
+}
+
+/// Periodic pressure at the start of the cycle of the two-element windkessel
+/// `C_T dp/dt = Q_in(t) - (p - p_v)/R_T` of the whole network [Pa].
+///
+/// ```text
+/// p(T) - p_v = a (p(0) - p_v) + b,  a = exp(-T / (R_T C_T)),  b = the response from rest
+/// periodic:   p(0) - p_v = b / (1 - a)
+/// ```
+/// `b` is integrated with the exact exponential integrator on a fine uniform grid (2000
+/// steps, trapezoidal in Q).
+pub fn windkessel_cycle_start(
+    period: f64,
+    flow: impl Fn(f64) -> f64,
+    r_total: f64,
+    c_total: f64,
+    p_venous: f64,
+) -> f64 {
+    let tau = r_total * c_total;
+    let n = 2000;
+    let dt = period / n as f64;
+    let e = (-dt / tau).exp();
+    // Exact for piecewise-linear Q: p' = Q/C - p/tau.
+    let mut p = 0.0;
+    for i in 0..n {
+        let (q0, q1) = (flow(i as f64 * dt), flow((i + 1) as f64 * dt));
+        // Integral of exp(-(dt - s)/tau) Q(s)/C over the step with Q linear.
+        let w1 = tau - tau * tau / dt * (1.0 - e); // weight of q1
+        let w0 = tau * (1.0 - e) - w1; // weight of q0
+        p = e * p + (w0 * q0 + w1 * q1) / c_total;
+    }
+    let a = (-period / tau).exp();
+    p_venous + p / (1.0 - a)
+}

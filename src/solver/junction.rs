@@ -30,7 +30,8 @@ pub struct End {
     pub u: f64,
 }
 
-/// Solves the junction; writes the upwind states into `a_out`, `u_out`.
+/// Solves the junction; `a_out` holds the initial areas (e.g. the traces, or the previous
+/// solution) and receives the upwind areas, `u_out` the upwind velocities.
 /// Returns the final mass residual relative to the largest flow, or `None` if Newton fails.
 pub fn solve(ends: &[End], rho: f64, a_out: &mut [f64], u_out: &mut [f64]) -> Option<f64> {
     let n = ends.len();
@@ -38,7 +39,9 @@ pub fn solve(ends: &[End], rho: f64, a_out: &mut [f64], u_out: &mut [f64]) -> Op
     let mut w = [0.0; MAX_JUNCTION_VESSELS];
     for (i, e) in ends.iter().enumerate() {
         w[i] = e.u + 4.0 * e.sign * e.wall.wave_speed(e.a);
-        a_out[i] = e.a;
+        if !(a_out[i] > 0.0) {
+            a_out[i] = e.a;
+        }
     }
     let mut m = [0.0; MAX_JUNCTION_VESSELS]; // d R_0 / d A_i
     let mut dp = [0.0; MAX_JUNCTION_VESSELS]; // d P_i / d A_i
@@ -93,8 +96,18 @@ pub fn solve(ends: &[End], rho: f64, a_out: &mut [f64], u_out: &mut [f64]) -> Op
                 lambda = lambda.min(0.5 * a_out[i] / step[i].abs());
             }
         }
+        let mut rel: f64 = 0.0;
         for i in 0..n {
             a_out[i] += lambda * step[i];
+            rel = rel.max((lambda * step[i]).abs() / a_out[i]);
+        }
+        // Quadratic convergence: after a full step this small the remaining error is below
+        // round-off, so finish without another residual evaluation.
+        if lambda == 1.0 && rel < 1e-7 {
+            for (i, e) in ends.iter().enumerate() {
+                u_out[i] = w[i] - 4.0 * e.sign * e.wall.wave_speed(a_out[i]);
+            }
+            return Some(r0.abs() / qscale);
         }
     }
     None
@@ -134,6 +147,7 @@ mod tests {
         ];
         let mut a = [0.0; 3];
         let mut u = [0.0; 3];
+        // Zero initial areas: start from the traces.
         solve(&ends, rho, &mut a, &mut u).expect("converges");
         let mass = a[0] * u[0] - a[1] * u[1] - a[2] * u[2];
         assert!(mass.abs() < 1e-12 * a[0] * u[0]);

@@ -13,20 +13,12 @@ pub enum InitialState {
     /// `p_w = R_T * mean(Q_inlet) + p_v`, at rest.
     #[default]
     Windkessel,
+    /// Like `Windkessel`, but at the pressure the whole network's two-element windkessel
+    /// (R_T, total compliance C_T) has at the start of its periodic cycle (end-diastole)
+    /// instead of the cycle mean: the start is then also right about the slow R_T C_T mode.
+    Diastolic,
     /// `A = A0`, `u = 0` everywhere (and windkessel capacitors at their venous pressure).
     Plain,
-}
-
-/// Explicit time integrator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Integrator {
-    /// Second-order Adams-Bashforth (Brault et al.), variable-step form, one right-hand side
-    /// per step.
-    #[default]
-    Ab2,
-    /// Three-stage strong-stability-preserving Runge-Kutta (Shu & Osher 1988).
-    Rk3,
 }
 
 /// A point at which waveforms are recorded: vessel index and position as a fraction of its
@@ -50,8 +42,14 @@ pub struct SolverConfig {
     /// Courant number relative to the DG stability limit of the integrator.
     pub cfl: f64,
     pub init: InitialState,
-    #[serde(default)]
-    pub integrator: Integrator,
+    /// Local time stepping: vessels step with strides up to `2^lts_levels` times the
+    /// smallest step (0 = one global step). See [`stepper`].
+    #[serde(default = "default_lts_levels")]
+    pub lts_levels: usize,
+    /// Remove the slow whole-network R_T C_T mode after each cycle (see [`simulate`]); on by
+    /// default.
+    #[serde(default = "default_true")]
+    pub accelerate: bool,
     /// Periodic-state tolerance: the largest cycle-to-cycle change of pressure at any monitored
     /// point, relative to that point's pulse pressure.
     pub periodic_tolerance: f64,
@@ -63,6 +61,14 @@ pub struct SolverConfig {
     pub probes: Vec<Probe>,
 }
 
+fn default_true() -> bool {
+    true
+}
+
+fn default_lts_levels() -> usize {
+    3
+}
+
 impl Default for SolverConfig {
     fn default() -> Self {
         SolverConfig {
@@ -71,7 +77,8 @@ impl Default for SolverConfig {
             quadrature_points: None,
             cfl: 0.9,
             init: InitialState::Windkessel,
-            integrator: Integrator::Ab2,
+            lts_levels: 3,
+            accelerate: true,
             periodic_tolerance: 1e-3,
             max_cycles: 30,
             samples_per_cycle: 100,
@@ -88,6 +95,7 @@ pub mod init;
 pub mod junction;
 pub mod riemann;
 pub mod simulate;
+pub mod stepper;
 pub mod tube_law;
 
 pub use error::SolverError;

@@ -6,13 +6,29 @@
 //! pressure of every vessel is compared with the previous cycle's on a uniform phase grid; the
 //! run stops when the largest difference, relative to that vessel's pulse pressure, is below
 //! the tolerance, or at the cycle cap (then `converged` is false).
+//!
+//! Slow-mode acceleration: whatever the start, the last transient to die is the whole
+//! network's R_T C_T mode — a pressure offset common to every vessel and capacitor that decays
+//! by `a = exp(-T / (R_T C_T))` per cycle (about 0.77 per cycle for the 55-artery network,
+//! which would take some 20 cycles to reach 1e-3). With `S = V_1D + sum_k C_k p_C,k` the stored
+//! volume at a cycle end and `E` its excess over the periodic state, the mode gives
+//! `S_k - S_k-1 = -(1 - a) E_k-1` and `E_k = a E_k-1`, so after each cycle (from the second
+//! on) the state is moved by the uniform pressure offset
+//!
+//! ```text
+//! delta = -E_k / C_T = a (S_k - S_k-1) / ((1 - a) C_T)
+//! ```
+//! (every vessel's area re-projected at `p + delta`, every capacitor at `p_C + delta`), with C_T
+//! the compliance of the current state. It changes only the transient, not the periodic state
+//! (the fixed point), and convergence is still judged by two consecutive cycles.
 
 use super::basis::legendre_all;
-use super::dg::{Discretization, OutletKind, Workspace};
+use super::dg::{Discretization, OutletKind};
 use super::error::SolverError;
 use super::init::{mean_flow, MeanFlow};
+use super::stepper::Stepper;
 use super::tube_law::Wall;
-use super::{InitialState, Integrator, SolverConfig};
+use super::{InitialState, SolverConfig};
 use crate::inflow::Inflow;
 use crate::network::Network;
 
@@ -101,7 +117,10 @@ pub struct Simulation {
     pub unknowns: usize,
     pub steps_last_cycle: usize,
     pub steps_total: usize,
+    /// Vessel right-hand-side evaluations (one vessel each).
     pub rhs_evaluations: usize,
+    /// Local-time-stepping stride of each vessel (1 = the finest step).
+    pub strides: Vec<usize>,
     /// The mean-flow solution used for the start (and R_T).
     pub mean_flow: MeanFlow,
     /// Times of the last cycle's samples, from its start [s] (first 0, last T).
@@ -159,23 +178,71 @@ fn volume(disc: &Discretization, y: &[f64]) -> f64 {
         .sum()
 }
 
-/// Stability limit of the explicit integrators for upwind DG of order p, as the largest
-/// `lambda dt / h` (lambda = |u| + c). Measured on the 55-artery network (see the README);
-/// close to the classical `1 / (2p + 1)` scaling of RK-DG (Cockburn & Shu 2001).
-fn stability_limit(order: usize, integrator: Integrator) -> f64 {
-    let base = 1.0 / (2.0 * order as f64 + 1.0);
-    match integrator {
-        Integrator::Ab2 => 0.45 * base,
-        Integrator::Rk3 => 0.9 * base,
+/// Stored volume `V_1D + sum C_k p_C,k` [m^3] (capacitor charge relative to 0 Pa).
+fn stored_volume(disc: &Discretization, y: &[f64]) -> f64 {
+    let mut s = volume(disc, y);
+    for o in &disc.outlets {
+        if let OutletKind::Windkessel { inv_c, state, .. } = o.kind {
+            s += y[state] / inv_c;
+        }
+    }
+    s
+}
+
+/// Compliance of the current state, `sum int 2 sqrt(A) / beta dx + sum C_k` [m^3/Pa].
+fn state_compliance(disc: &Discretization, net: &Network, y: &[f64]) -> f64 {
+    let nm = disc.nm;
+    let (xi, wq) = super::basis::gauss_legendre(disc.nq);
+    let mut b = vec![0.0; nm];
+    let mut db = vec![0.0; nm];
+    let mut c = 0.0;
+    for el in 0..disc.n_el {
+        let v = disc.vessel_of[el];
+        let ves = &net.vessels[v];
+        for (k, &x) in xi.iter().enumerate() {
+            legendre_all(x, &mut b, &mut db);
+            let (a, _) = disc.eval(y, el, &b);
+            let xs = disc.x_left[el] + 0.5 * (1.0 + x) * disc.h[el];
+            c += wq[k] * 0.5 * disc.h[el] * 2.0 * a.max(0.0).sqrt() / ves.stiffness.beta_at(xs);
+        }
+    }
+    for o in &disc.outlets {
+        if let OutletKind::Windkessel { inv_c, .. } = o.kind {
+            c += 1.0 / inv_c;
+        }
+    }
+    c
+}
+
+/// Moves the whole state by a uniform pressure offset `delta` [Pa].
+fn shift_pressure(disc: &Discretization, net: &Network, y: &mut [f64], delta: f64) {
+    let nm = disc.nm;
+    let old = y.to_vec();
+    for (v, ves) in net.vessels.iter().enumerate() {
+        let rho = net.blood.rho;
+        disc.project(v, y, |x| {
+            let (el, xi) = disc.locate(v, x);
+            let mut b = vec![0.0; nm];
+            let mut db = vec![0.0; nm];
+            legendre_all(xi, &mut b, &mut db);
+            let (a, u) = disc.eval(&old, el, &b);
+            let wall = Wall::new(ves.stiffness.beta_at(x), ves.a0_at(x), ves.p_ext_pa, rho);
+            (wall.area(wall.pressure(a) + delta), u)
+        });
+    }
+    for o in &disc.outlets {
+        if let OutletKind::Windkessel { state, .. } = o.kind {
+            y[state] += delta;
+        }
     }
 }
 
-fn stable_dt(disc: &Discretization, ws: &Workspace, limit: f64) -> f64 {
-    let mut dt = f64::INFINITY;
-    for el in 0..disc.n_el {
-        dt = dt.min(disc.element_length(el) / ws.lambda[el]);
-    }
-    limit * dt
+/// Stability limit of AB2 for upwind DG of order p, as the largest `lambda dt / h`
+/// (lambda = |u| + c): `0.45 / (2p + 1)`. Measured on the 55-artery network at p = 3 (a
+/// Courant number 10 % above it already shows a slow cycle-to-cycle drift); the `1/(2p+1)`
+/// scaling is the classical one of RK-DG (Cockburn & Shu, J. Sci. Comput. 16:173, 2001).
+fn stability_limit(order: usize) -> f64 {
+    0.45 / (2.0 * order as f64 + 1.0)
 }
 
 /// Runs the network to its periodic state. See [`simulate_with`] for cancellation.
@@ -211,13 +278,32 @@ pub fn simulate_with(
     let mf = mean_flow(net, inflow.mean()).map_err(SolverError::Setup)?;
 
     // Initial state.
+    let p_start = match cfg.init {
+        InitialState::Windkessel | InitialState::Plain => mf.inlet_pressure,
+        InitialState::Diastolic => {
+            let pv = mf.inlet_pressure - mf.total_resistance * inflow.mean();
+            super::init::windkessel_cycle_start(
+                period,
+                |t| inflow.flow(t),
+                mf.total_resistance,
+                super::init::total_compliance(net),
+                pv,
+            )
+        }
+    };
+    let pv0 = mf.inlet_pressure - mf.total_resistance * inflow.mean();
+    let start_scale = if mf.inlet_pressure > pv0 {
+        (p_start - pv0) / (mf.inlet_pressure - pv0)
+    } else {
+        1.0
+    };
     let mut y = vec![0.0; disc.n_state];
     for (v, ves) in net.vessels.iter().enumerate() {
         let rho = net.blood.rho;
         disc.project(v, &mut y, |x| {
             let wall = Wall::new(ves.stiffness.beta_at(x), ves.a0_at(x), ves.p_ext_pa, rho);
             let a = match cfg.init {
-                InitialState::Windkessel => wall.area(mf.inlet_pressure),
+                InitialState::Windkessel | InitialState::Diastolic => wall.area(p_start),
                 InitialState::Plain => ves.a0_at(x),
             };
             (a, 0.0)
@@ -232,7 +318,9 @@ pub fn simulate_with(
         } = o.kind
         {
             y[state] = match cfg.init {
-                InitialState::Windkessel => p_venous + mf.outlet_flow[k] / inv_r2,
+                InitialState::Windkessel | InitialState::Diastolic => {
+                    p_venous + start_scale * mf.outlet_flow[k] / inv_r2
+                }
                 InitialState::Plain => p_venous,
             };
         }
@@ -260,42 +348,34 @@ pub fn simulate_with(
     let n_mid = net.vessels.len();
 
     let mut ws = disc.workspace();
-    let mut f_cur = vec![0.0; disc.n_state];
-    let mut f_prev = vec![0.0; disc.n_state];
-    let mut y_tmp = vec![0.0; disc.n_state];
-    let mut f_tmp = vec![0.0; disc.n_state];
-    let mut f_tmp2 = vec![0.0; disc.n_state];
-    let limit = stability_limit(cfg.order, cfg.integrator) * cfg.cfl;
-    let n_out = disc.outlets.len();
+    // One evaluation of every vessel fills the element time scales for the strides.
+    let mut scratch = vec![0.0; disc.n_state];
+    for v in 0..net.vessels.len() {
+        disc.vessel_rhs(v, 0.0, inflow, &y, &mut scratch, &mut ws)?;
+    }
+    let mut stepper = Stepper::new(&disc, &ws, cfg.lts_levels);
+    let limit = stability_limit(cfg.order) * cfg.cfl;
 
     let mut t = 0.0;
     let mut times = vec![0.0];
-    let mut inlet_q = Vec::new();
+    let mut inlet_q = vec![inflow.flow(0.0)];
     record(&disc, &y, &probes, &mut series);
     let mut prev_cycle: Option<Vec<Waveform>> = None;
     let mut history = Vec::new();
     let mut steps_total = 0usize;
-    let mut rhs_evals = 0usize;
-    let mut have_prev = false;
-    let mut dt_prev = 0.0;
-    let (mut qin_prev, mut qout_prev) = (0.0, 0.0);
     let mut cycles = 0;
     let mut converged = false;
     let mut periodic_error = f64::INFINITY;
     let mut steps_cycle = 0;
     let mut vol_start = volume(&disc, &y);
-    let (mut vol_in, mut vol_out) = (0.0, 0.0);
+    let mut stored: Vec<f64> = vec![stored_volume(&disc, &y)];
 
     for cycle in 1..=cfg.max_cycles {
         let t_end = cycle as f64 * period;
         let t_start = t;
         steps_cycle = 0;
         while t < t_end - 1e-9 * period {
-            disc.rhs(t, inflow, &y, &mut f_cur, &mut ws)?;
-            rhs_evals += 1;
-            let qin = ws.inlet_q;
-            let qout: f64 = ws.outlet_q.iter().sum();
-            let dt_cfl = stable_dt(&disc, &ws, limit);
+            let dt_cfl = stepper.fine_dt(&disc, &ws, limit) * stepper.macro_len as f64;
             if !(dt_cfl.is_finite() && dt_cfl > 0.0) {
                 return Err(SolverError::Setup(format!(
                     "time step {dt_cfl} s is not positive"
@@ -303,75 +383,35 @@ pub fn simulate_with(
             }
             let remaining = t_end - t;
             let n_rem = (remaining / dt_cfl).ceil().max(1.0);
-            let dt = remaining / n_rem;
-            let (din, dout);
-            match (cfg.integrator, have_prev) {
-                (Integrator::Ab2, true) => {
-                    let w = dt / dt_prev;
-                    let (c1, c0) = (1.0 + 0.5 * w, -0.5 * w);
-                    for i in 0..disc.n_state {
-                        y[i] += dt * (c1 * f_cur[i] + c0 * f_prev[i]);
-                    }
-                    din = dt * (c1 * qin + c0 * qin_prev);
-                    dout = dt * (c1 * qout + c0 * qout_prev);
-                }
-                (Integrator::Ab2, false) => {
-                    // Heun start-up step.
-                    for i in 0..disc.n_state {
-                        y_tmp[i] = y[i] + dt * f_cur[i];
-                    }
-                    disc.rhs(t + dt, inflow, &y_tmp, &mut f_tmp, &mut ws)?;
-                    rhs_evals += 1;
-                    for i in 0..disc.n_state {
-                        y[i] += 0.5 * dt * (f_cur[i] + f_tmp[i]);
-                    }
-                    din = 0.5 * dt * (qin + ws.inlet_q);
-                    dout = 0.5 * dt * (qout + ws.outlet_q.iter().sum::<f64>());
-                }
-                (Integrator::Rk3, _) => {
-                    for i in 0..disc.n_state {
-                        y_tmp[i] = y[i] + dt * f_cur[i];
-                    }
-                    disc.rhs(t + dt, inflow, &y_tmp, &mut f_tmp, &mut ws)?;
-                    let (qin2, qout2) = (ws.inlet_q, ws.outlet_q.iter().sum::<f64>());
-                    for i in 0..disc.n_state {
-                        y_tmp[i] = 0.75 * y[i] + 0.25 * (y_tmp[i] + dt * f_tmp[i]);
-                    }
-                    disc.rhs(t + 0.5 * dt, inflow, &y_tmp, &mut f_tmp2, &mut ws)?;
-                    let (qin3, qout3) = (ws.inlet_q, ws.outlet_q.iter().sum::<f64>());
-                    for i in 0..disc.n_state {
-                        y[i] = y[i] / 3.0 + 2.0 / 3.0 * (y_tmp[i] + dt * f_tmp2[i]);
-                    }
-                    rhs_evals += 2;
-                    din = dt * (qin + qin2 + 4.0 * qin3) / 6.0;
-                    dout = dt * (qout + qout2 + 4.0 * qout3) / 6.0;
-                }
-            }
-            vol_in += din;
-            vol_out += dout;
-            std::mem::swap(&mut f_prev, &mut f_cur);
-            qin_prev = qin;
-            qout_prev = qout;
-            have_prev = true;
-            dt_prev = dt;
-            t += dt;
-            steps_cycle += 1;
-            steps_total += 1;
-            inlet_q.push(din / dt);
+            let big = remaining / n_rem;
+            let delta = big / stepper.macro_len as f64;
+            stepper.macro_step(&disc, inflow, &mut y, t, delta, &mut ws)?;
+            t += big;
             times.push(t - t_start);
+            inlet_q.push(inflow.flow(t));
             record(&disc, &y, &probes, &mut series);
-            if steps_total % 512 == 0 && cancelled() {
+            steps_cycle += stepper.macro_len;
+            steps_total += stepper.macro_len;
+            if steps_total % 512 < stepper.macro_len && cancelled() {
                 return Err(SolverError::Cancelled);
             }
         }
         t = t_end;
         cycles = cycle;
-        let _ = n_out;
         // Periodicity check on the midpoint pressures.
         let cur: Vec<Waveform> = series[..n_mid]
             .iter()
             .map(|s| resample(&times, &s.p, 0.0, period, cfg.samples_per_cycle))
             .collect();
+        let pulse_scale = cur
+            .iter()
+            .map(|c| {
+                let (mx, mn) = c
+                    .iter()
+                    .fold((f64::MIN, f64::MAX), |(a, b), &v| (a.max(v), b.min(v)));
+                mx - mn
+            })
+            .fold(f64::INFINITY, f64::min);
         if let Some(prev) = &prev_cycle {
             let mut err: f64 = 0.0;
             for (c, p) in cur.iter().zip(prev) {
@@ -398,17 +438,31 @@ pub fn simulate_with(
             return Err(SolverError::Cancelled);
         }
         prev_cycle = Some(cur);
+        stored.push(stored_volume(&disc, &y));
+        let k = stored.len() - 1;
+        if cfg.accelerate && cycle >= 2 {
+            // Slow-mode estimate from this cycle's change of stored volume.
+            let c_total = state_compliance(&disc, net, &y);
+            let a = (-period / (mf.total_resistance * c_total)).exp();
+            let ds = stored[k] - stored[k - 1];
+            let delta = a * ds / ((1.0 - a) * c_total);
+            if delta.abs() > 0.1 * cfg.periodic_tolerance * pulse_scale {
+                shift_pressure(&disc, net, &mut y, delta);
+                stored[k] = stored_volume(&disc, &y);
+            }
+        }
         // Start the next cycle's record from the current state.
         times.clear();
         times.push(0.0);
         inlet_q.clear();
+        inlet_q.push(inflow.flow(t));
         for s in series.iter_mut() {
             s.clear();
         }
         record(&disc, &y, &probes, &mut series);
         vol_start = volume(&disc, &y);
-        vol_in = 0.0;
-        vol_out = 0.0;
+        stepper.vol_in = 0.0;
+        stepper.vol_out = 0.0;
     }
     let volume_end = volume(&disc, &y);
     let probes_out = series.split_off(n_mid);
@@ -422,7 +476,8 @@ pub fn simulate_with(
         unknowns: disc.n_state,
         steps_last_cycle: steps_cycle,
         steps_total,
-        rhs_evaluations: rhs_evals,
+        rhs_evaluations: stepper.rhs_evaluations,
+        strides: stepper.stride.clone(),
         mean_flow: mf,
         t: times,
         midpoints: series,
@@ -430,7 +485,7 @@ pub fn simulate_with(
         inlet_q,
         volume_start: vol_start,
         volume_end,
-        volume_in: vol_in,
-        volume_out: vol_out,
+        volume_in: stepper.vol_in,
+        volume_out: stepper.vol_out,
     })
 }

@@ -1,0 +1,317 @@
+//! Time integration with local time stepping (multirate Adams-Bashforth 2).
+//!
+//! The CFL limit of the whole network is set by a few very short vessels (1 cm segments of
+//! the abdominal aorta and the coeliac trunk), while most elements could take steps several
+//! times larger. Each vessel therefore gets a *stride* `s_v = 2^l_v` (`l_v <= lts_levels`): it
+//! advances with steps `s_v delta`, where `delta` is the fine step, and a *macro step* is
+//! `M = max s_v` fine steps, after which every vessel is synchronised.
+//!
+//! ```text
+//! vessel v, step n of size dt_v = s_v delta (AB2, variable step, w = dt_v,n / dt_v,n-1):
+//!   y_v,n+1 = y_v,n + dt_v [(1 + w/2) L_v(y_n) - (w/2) L_v(y_n-1)] + J_v
+//! junction j, solved every s_j = min_{v at j} s_v fine steps with the traces of its vessels
+//! at that time (a slower vessel's trace is predicted linearly from its current step):
+//!   J_v += dt_j [(1 + w/2) B(F*_j,n) - (w/2) B(F*_j,n-1)]       for every vessel v at j
+//! ```
+//! `L_v` is the vessel-local operator (volume terms, interior interfaces, inlet and outlet),
+//! `B(F)` the lifting of a boundary flux onto the element modes. All vessels at a junction
+//! receive the *same* time combination of the junction fluxes, which balance exactly at every
+//! solve, so mass is conserved to round-off whatever the strides; with all strides 1 this is
+//! exactly the global AB2 scheme. The first step of each vessel and junction is forward Euler
+//! (the run goes on to a periodic state, which forgets the start).
+//! Reference for the multirate idea: Gear & Wells, BIT 24:484 (1984); for DG multirate
+//! Adams-Bashforth, Klöckner, Warburton & Hesthaven (2009).
+
+use super::dg::{Discretization, Workspace};
+use super::error::SolverError;
+use crate::inflow::Inflow;
+
+pub(crate) struct Stepper {
+    pub stride: Vec<usize>,
+    pub macro_len: usize,
+    /// For each fine step m of a macro step: the junctions solved at m, the vessels starting
+    /// a step at m, and the vessels whose step ends at m + 1.
+    due_j: Vec<Vec<usize>>,
+    start_v: Vec<Vec<usize>>,
+    end_v: Vec<Vec<usize>>,
+    j_stride: Vec<usize>,
+    /// Last solved junction areas (the next solve starts from them).
+    j_guess: Vec<Vec<f64>>,
+    /// Coefficient range of each vessel in the state, and its windkessel state.
+    range: Vec<(usize, usize)>,
+    /// Junction ends of each vessel: (junction, end index, element, sign).
+    ends_of: Vec<Vec<(usize, usize, usize, f64)>>,
+    wk_state: Vec<Option<usize>>,
+    f_cur: Vec<f64>,
+    f_prev: Vec<f64>,
+    have_prev: Vec<bool>,
+    dt_prev: Vec<f64>,
+    /// Prediction rate of each vessel's current step (only on the elements at junctions):
+    /// while a vessel is inside a step, its state in `y` is still the step's start state and
+    /// its junction traces are predicted as `y + tau * rate`.
+    rate: Vec<f64>,
+    t_start: Vec<f64>,
+    /// Whether the vessel's state in `y` is at the current time.
+    synced: Vec<bool>,
+    /// Accumulated junction increments J_v.
+    inc: Vec<f64>,
+    // Junction history.
+    jf_cur: Vec<Vec<(f64, f64)>>,
+    jf_prev: Vec<Vec<(f64, f64)>>,
+    j_have_prev: Vec<bool>,
+    j_dt_prev: Vec<f64>,
+    states: Vec<(f64, f64)>,
+    fluxes: Vec<(f64, f64)>,
+    // Boundary-flow history for the volume balance.
+    qin_prev: f64,
+    qout_prev: Vec<f64>,
+    /// Volume through the inlet and the outlets since the last reset [m^3].
+    pub vol_in: f64,
+    pub vol_out: f64,
+    pub rhs_evaluations: usize,
+}
+
+impl Stepper {
+    /// Strides from the element time scales of the current state (`ws.lambda` must be
+    /// filled for every element, e.g. by one `vessel_rhs` of each vessel).
+    pub fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> Self {
+        let nv = disc.first_el.len();
+        let dtv: Vec<f64> = (0..nv).map(|v| vessel_dt(disc, ws, v)).collect();
+        let dmin = dtv.iter().cloned().fold(f64::INFINITY, f64::min);
+        let stride: Vec<usize> = dtv
+            .iter()
+            .map(|d| {
+                let l = (d / dmin * (1.0 + 1e-9)).log2().floor().max(0.0) as usize;
+                1usize << l.min(levels)
+            })
+            .collect();
+        let j_stride: Vec<usize> = disc
+            .junctions
+            .iter()
+            .map(|j| j.ends.iter().map(|&(v, _, _)| stride[v]).min().unwrap_or(1))
+            .collect();
+        let macro_len = stride.iter().cloned().max().unwrap_or(1);
+        let due_j = (0..macro_len)
+            .map(|m| {
+                (0..j_stride.len())
+                    .filter(|&j| m % j_stride[j] == 0)
+                    .collect()
+            })
+            .collect();
+        let start_v = (0..macro_len)
+            .map(|m| (0..nv).filter(|&v| m % stride[v] == 0).collect())
+            .collect();
+        let end_v = (0..macro_len)
+            .map(|m| (0..nv).filter(|&v| (m + 1) % stride[v] == 0).collect())
+            .collect();
+        let range = (0..nv)
+            .map(|v| {
+                let e0 = disc.first_el[v];
+                (disc.offset(e0), disc.offset(e0 + disc.n_el_v[v]))
+            })
+            .collect();
+        let wk_state = (0..nv)
+            .map(|v| {
+                disc.outlet_of[v].and_then(|k| match disc.outlets[k].kind {
+                    super::dg::OutletKind::Windkessel { state, .. } => Some(state),
+                    _ => None,
+                })
+            })
+            .collect();
+        let mut ends_of = vec![Vec::new(); nv];
+        for (j, spec) in disc.junctions.iter().enumerate() {
+            for (i, &(v, el, sign)) in spec.ends.iter().enumerate() {
+                ends_of[v].push((j, i, el, sign));
+            }
+        }
+        let n = disc.n_state;
+        let nj = disc.junctions.len();
+        let maxe = disc
+            .junctions
+            .iter()
+            .map(|j| j.ends.len())
+            .max()
+            .unwrap_or(0);
+        Stepper {
+            stride,
+            macro_len,
+            due_j,
+            start_v,
+            end_v,
+            j_stride,
+            j_guess: disc
+                .junctions
+                .iter()
+                .map(|j| vec![0.0; j.ends.len()])
+                .collect(),
+            range,
+            ends_of,
+            wk_state,
+            f_cur: vec![0.0; n],
+            f_prev: vec![0.0; n],
+            have_prev: vec![false; nv],
+            dt_prev: vec![0.0; nv],
+            rate: vec![0.0; n],
+            t_start: vec![0.0; nv],
+            synced: vec![true; nv],
+            inc: vec![0.0; n],
+            jf_cur: disc
+                .junctions
+                .iter()
+                .map(|j| vec![(0.0, 0.0); j.ends.len()])
+                .collect(),
+            jf_prev: disc
+                .junctions
+                .iter()
+                .map(|j| vec![(0.0, 0.0); j.ends.len()])
+                .collect(),
+            j_have_prev: vec![false; nj],
+            j_dt_prev: vec![0.0; nj],
+            states: vec![(0.0, 0.0); maxe],
+            fluxes: vec![(0.0, 0.0); maxe],
+            qin_prev: 0.0,
+            qout_prev: vec![0.0; disc.outlets.len()],
+            vol_in: 0.0,
+            vol_out: 0.0,
+            rhs_evaluations: 0,
+        }
+    }
+
+    /// The largest fine step the current state allows, for a stability limit `limit`
+    /// (largest `lambda dt / h`).
+    pub fn fine_dt(&self, disc: &Discretization, ws: &Workspace, limit: f64) -> f64 {
+        (0..self.stride.len())
+            .map(|v| vessel_dt(disc, ws, v) / self.stride[v] as f64)
+            .fold(f64::INFINITY, f64::min)
+            * limit
+    }
+
+    /// One macro step of `macro_len` fine steps of size `delta` from time `t0`; at its end
+    /// every vessel is at `t0 + macro_len * delta`.
+    pub fn macro_step(
+        &mut self,
+        disc: &Discretization,
+        inflow: &Inflow,
+        y: &mut [f64],
+        t0: f64,
+        delta: f64,
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        for m in 0..self.macro_len {
+            let t = t0 + m as f64 * delta;
+            // (a) Junctions due now.
+            for &j in &self.due_j[m] {
+                let sj = self.j_stride[j];
+                let spec = &disc.junctions[j];
+                for (i, &(v, el, sign)) in spec.ends.iter().enumerate() {
+                    let side = if sign > 0.0 { 1.0 } else { -1.0 };
+                    let tau = if self.synced[v] {
+                        0.0
+                    } else {
+                        t - self.t_start[v]
+                    };
+                    self.states[i] = disc.end_state(el, side, y, &self.rate, tau);
+                }
+                let n = spec.ends.len();
+                let guess = &mut self.j_guess[j];
+                if !self.j_have_prev[j] {
+                    for i in 0..n {
+                        guess[i] = self.states[i].0;
+                    }
+                }
+                disc.junction_fluxes(j, &self.states[..n], guess, &mut self.fluxes[..n], t)?;
+                let dtj = sj as f64 * delta;
+                let (c1, c0) = ab2_weights(self.j_have_prev[j], dtj, self.j_dt_prev[j]);
+                for (i, &(_, el, sign)) in spec.ends.iter().enumerate() {
+                    let f = self.fluxes[i];
+                    let fp = self.jf_prev[j][i];
+                    let fw = (c1 * f.0 + c0 * fp.0, c1 * f.1 + c0 * fp.1);
+                    disc.lift(el, sign, fw, dtj, &mut self.inc);
+                    self.jf_prev[j][i] = f;
+                    self.jf_cur[j][i] = f;
+                }
+                self.j_have_prev[j] = true;
+                self.j_dt_prev[j] = dtj;
+            }
+            // (b) Vessels starting a step now.
+            for &v in &self.start_v[m] {
+                let sv = self.stride[v];
+                disc.vessel_rhs(v, t, inflow, y, &mut self.f_cur, ws)?;
+                self.rhs_evaluations += 1;
+                let dtv = sv as f64 * delta;
+                let (c1, c0) = ab2_weights(self.have_prev[v], dtv, self.dt_prev[v]);
+                if sv > 1 {
+                    // Vessels that do not step every fine step are predicted at junctions.
+                    for &(_, _, el, _) in &self.ends_of[v] {
+                        let o = disc.offset(el);
+                        for i in o..o + 2 * disc.nm {
+                            self.rate[i] = c1 * self.f_cur[i] + c0 * self.f_prev[i];
+                        }
+                    }
+                }
+                if v == disc.root {
+                    let q = ws.inlet_q;
+                    self.vol_in += dtv * (c1 * q + c0 * self.qin_prev);
+                    self.qin_prev = q;
+                }
+                if let Some(k) = disc.outlet_of[v] {
+                    let q = ws.outlet_q[k];
+                    self.vol_out += dtv * (c1 * q + c0 * self.qout_prev[k]);
+                    self.qout_prev[k] = q;
+                }
+                self.t_start[v] = t;
+                self.synced[v] = false;
+            }
+            // The prediction rates also carry the junction fluxes at the step start.
+            for &v in &self.start_v[m] {
+                if self.stride[v] == 1 {
+                    continue;
+                }
+                for &(j, i, el, sign) in &self.ends_of[v] {
+                    disc.lift(el, sign, self.jf_cur[j][i], 1.0, &mut self.rate);
+                }
+            }
+            // (c) Vessels whose step ends at the next fine time.
+            for &v in &self.end_v[m] {
+                let sv = self.stride[v];
+                let dtv = sv as f64 * delta;
+                let (c1, c0) = ab2_weights(self.have_prev[v], dtv, self.dt_prev[v]);
+                let (r0, r1) = self.range[v];
+                let (y_v, inc_v) = (&mut y[r0..r1], &mut self.inc[r0..r1]);
+                let (fc, fp) = (&self.f_cur[r0..r1], &mut self.f_prev[r0..r1]);
+                for i in 0..r1 - r0 {
+                    y_v[i] += dtv * (c1 * fc[i] + c0 * fp[i]) + inc_v[i];
+                    inc_v[i] = 0.0;
+                    fp[i] = fc[i];
+                }
+                if let Some(s) = self.wk_state[v] {
+                    y[s] += dtv * (c1 * self.f_cur[s] + c0 * self.f_prev[s]);
+                    self.f_prev[s] = self.f_cur[s];
+                }
+                self.have_prev[v] = true;
+                self.dt_prev[v] = dtv;
+                self.synced[v] = true;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// AB2 weights `(1 + w/2, -w/2)` with `w = dt / dt_prev`; forward Euler without history.
+#[inline]
+fn ab2_weights(have_prev: bool, dt: f64, dt_prev: f64) -> (f64, f64) {
+    if have_prev {
+        let w = dt / dt_prev;
+        (1.0 + 0.5 * w, -0.5 * w)
+    } else {
+        (1.0, 0.0)
+    }
+}
+
+/// The stable time scale `min h / (|u| + c)` of vessel `v`'s elements.
+fn vessel_dt(disc: &Discretization, ws: &Workspace, v: usize) -> f64 {
+    let e0 = disc.first_el[v];
+    (e0..e0 + disc.n_el_v[v])
+        .map(|el| disc.element_length(el) / ws.lambda[el])
+        .fold(f64::INFINITY, f64::min)
+}
