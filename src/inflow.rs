@@ -181,7 +181,10 @@ impl Table {
         if t_s.len() < 2 {
             return Err(InflowError::Table("needs at least two samples".into()));
         }
-        if let Some(i) = t_s.windows(2).position(|w| !(w[1] > w[0])) {
+        if let Some(i) = t_s
+            .windows(2)
+            .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
             return Err(InflowError::Table(format!(
                 "times must increase strictly: t[{}] = {} is followed by t[{}] = {}",
                 i,
@@ -191,11 +194,13 @@ impl Table {
             )));
         }
         if let Some(i) = q.iter().position(|v| !v.is_finite()) {
-            return Err(InflowError::Table(format!("flow[{i}] is not a finite number")));
+            return Err(InflowError::Table(format!(
+                "flow[{i}] is not a finite number"
+            )));
         }
         let last = *t_s.last().unwrap_or(&0.0);
         let period_s = period_s.unwrap_or(last);
-        if !(period_s > t_s[0]) || period_s < last {
+        if period_s.partial_cmp(&t_s[0]) != Some(std::cmp::Ordering::Greater) || period_s < last {
             return Err(InflowError::Table(format!(
                 "period {period_s} s must be positive and at least the last sample time {last} s"
             )));
@@ -215,7 +220,11 @@ impl Table {
             if span <= 0.0 {
                 return self.q[0];
             }
-            let d = if s > tl { s - tl } else { s + self.period_s - tl };
+            let d = if s > tl {
+                s - tl
+            } else {
+                s + self.period_s - tl
+            };
             return self.q[n - 1] + (self.q[0] - self.q[n - 1]) * d / span;
         }
         crate::network::interp_linear(&self.t_s, &self.q, s)

@@ -19,6 +19,7 @@
 pub mod cli;
 pub mod inflow;
 pub mod network;
+pub mod preset;
 pub mod solver;
-pub mod uq;
 pub mod units;
+pub mod uq;

@@ -177,6 +177,63 @@ impl Vessel {
     pub fn impedance_at(&self, x: f64, rho: f64) -> f64 {
         rho * self.c0_at(x, rho) / self.a0_at(x)
     }
+
+    /// Steady (Poiseuille-type) viscous resistance of the segment [Pa s/m^3]:
+    ///
+    /// ```text
+    /// R_f = K_r * integral_0^L dx / A0(x)^2,   K_r = 2 (zeta + 2) pi mu
+    /// ```
+    ///
+    /// which is `K_r L / A0^2` for an untapered vessel (Brault et al. 2017, footnote to eq. A_init).
+    /// With `s = sqrt(A0)` linear in x the integral is `L (s_in^-3 - s_out^-3) / (3 (s_out - s_in))`.
+    pub fn friction_resistance(&self, blood: &Blood) -> f64 {
+        let kr = blood.friction_coefficient();
+        let (s_in, s_out) = (self.a0_in_m2.sqrt(), self.a0_out_m2.sqrt());
+        let integral = if (s_out - s_in).abs() <= 1e-12 * s_in {
+            self.length_m / (self.a0_in_m2 * self.a0_in_m2)
+        } else {
+            self.length_m * (s_in.powi(-3) - s_out.powi(-3)) / (3.0 * (s_out - s_in))
+        };
+        kr * integral
+    }
+
+    /// Volume compliance of the segment at rest [m^3/Pa]:
+    ///
+    /// ```text
+    /// C_v = integral_0^L A0 / (rho c0^2) dx = integral_0^L 2 sqrt(A0(x)) / beta(x) dx
+    /// ```
+    ///
+    /// by composite Simpson quadrature on 256 intervals (exact for uniform vessels).
+    pub fn volume_compliance(&self) -> f64 {
+        let n = 256;
+        let h = self.length_m / n as f64;
+        let g = |x: f64| 2.0 * self.a0_at(x).sqrt() / self.stiffness.beta_at(x);
+        let mut sum = g(0.0) + g(self.length_m);
+        for i in 1..n {
+            let w = if i % 2 == 1 { 4.0 } else { 2.0 };
+            sum += w * g(i as f64 * h);
+        }
+        sum * h / 3.0
+    }
+}
+
+impl Outlet {
+    /// Steady resistance to the venous pressure, `R1 + R2` [Pa s/m^3]; `None` for a reflection
+    /// outlet, which has no steady resistance.
+    pub fn resistance(&self) -> Option<f64> {
+        match self {
+            Outlet::Windkessel { r1, r2, .. } => Some(r1 + r2),
+            Outlet::Reflection { .. } => None,
+        }
+    }
+
+    /// Compliance [m^3/Pa] (0 for a reflection outlet).
+    pub fn compliance(&self) -> f64 {
+        match self {
+            Outlet::Windkessel { c, .. } => *c,
+            Outlet::Reflection { .. } => 0.0,
+        }
+    }
 }
 
 /// A junction: vessels ending at it (`incoming`) and vessels starting at it (`outgoing`).
@@ -210,5 +267,76 @@ impl Network {
     /// The index of the vessel with user id `id`.
     pub fn index_of(&self, id: u32) -> Option<VesselIdx> {
         self.vessels.iter().position(|v| v.id == id)
+    }
+
+    /// The outlet condition at the end of vessel `v`, if it is a terminal vessel.
+    pub fn outlet_of(&self, v: VesselIdx) -> Option<&Outlet> {
+        match self.vessels.get(v)?.end {
+            End::Outlet(k) => self.outlets.get(k).map(|(_, o)| o),
+            End::Junction(_) => None,
+        }
+    }
+
+    /// Sum of the vessels' volume compliances [m^3/Pa] (see [`Vessel::volume_compliance`]).
+    pub fn volume_compliance(&self) -> f64 {
+        self.vessels.iter().map(Vessel::volume_compliance).sum()
+    }
+
+    /// Sum of the outlet compliances [m^3/Pa].
+    pub fn peripheral_compliance(&self) -> f64 {
+        self.outlets.iter().map(|(_, o)| o.compliance()).sum()
+    }
+
+    /// Total steady resistance `R_T` [Pa s/m^3] from the inlet to the venous side: every
+    /// segment's viscous resistance ([`Vessel::friction_resistance`]) and every outlet's
+    /// `R1 + R2`, combined as the resistive circuit the network forms. For a tree this is the
+    /// step-by-step series/parallel reduction of Brault et al. (2017, footnote to eq. A_init);
+    /// junctions where vessels merge are handled too (nodal analysis with a unit inflow).
+    ///
+    /// `None` if an outlet has no steady resistance (a reflection outlet) or the circuit is
+    /// singular. The initial windkessel pressure is `p_w = R_T * mean(Q_inlet) + p_venous`.
+    pub fn total_resistance(&self) -> Option<f64> {
+        let nj = self.junctions.len();
+        let no = self.outlets.len();
+        // Node 0: inlet; 1..=nj: junctions; nj+1..: the far end of each outlet's vessel.
+        let n = 1 + nj + no;
+        let node_of_start = |s: Start| match s {
+            Start::Inlet => 0,
+            Start::Junction(j) => 1 + j,
+        };
+        let node_of_end = |e: End| match e {
+            End::Junction(j) => 1 + j,
+            End::Outlet(k) => 1 + nj + k,
+        };
+        let mut terminal = vec![0.0; no];
+        for (k, (_, o)) in self.outlets.iter().enumerate() {
+            terminal[k] = o.resistance()?;
+        }
+        // A zero segment resistance (inviscid blood) is floored to a negligible value so the
+        // conductance stays finite.
+        let floor = 1e-12
+            * terminal
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min)
+                .min(1.0);
+        let mut g = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for v in &self.vessels {
+            let (a, b) = (node_of_start(v.start), node_of_end(v.end));
+            let cond = 1.0 / v.friction_resistance(&self.blood).max(floor);
+            g[(a, a)] += cond;
+            g[(b, b)] += cond;
+            g[(a, b)] -= cond;
+            g[(b, a)] -= cond;
+        }
+        for (k, r) in terminal.iter().enumerate() {
+            let i = 1 + nj + k;
+            g[(i, i)] += 1.0 / r;
+        }
+        let mut rhs = nalgebra::DVector::<f64>::zeros(n);
+        rhs[0] = 1.0;
+        let p = g.lu().solve(&rhs)?;
+        let r = p[0];
+        (r.is_finite() && r > 0.0).then_some(r)
     }
 }
