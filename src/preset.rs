@@ -48,7 +48,7 @@
 //! c0  = sqrt(beta sqrt(A0) / (2 rho)),   Z0 = rho c0 / A0      (terminal segment, at x = L)
 //! R_T = Z0 (1 + rt) / (1 - rt)
 //! R1  = Z0,   R2 = s R_T - Z0  (> 0 required),   s = resistance_scale
-//! C_k = C_periph (1 / R_T,k) / sum_j (1 / R_T,j)               (shared in proportion to flow)
+//! C_k = C_periph (1 / R_T,k) / sum_j (1 / R_T,j) (shared in proportion to flow)
 //! p_venous = p_venous_mmhg
 //! ```
 //!
@@ -641,6 +641,34 @@ fn list<T: Display>(xs: &[T]) -> String {
     format!("[{}]", items.join(", "))
 }
 
+/// A value as shown in error messages: numbers in plain notation when that is short,
+/// in scientific notation otherwise.
+trait Shown {
+    fn shown(&self) -> String;
+}
+
+impl Shown for f64 {
+    fn shown(&self) -> String {
+        let a = self.abs();
+        if a == 0.0 || (1e-4..1e7).contains(&a) || !a.is_finite() {
+            format!("{self}")
+        } else {
+            format!("{self:e}")
+        }
+    }
+}
+
+macro_rules! shown_display {
+    ($($t:ty),*) => {$(
+        impl Shown for $t {
+            fn shown(&self) -> String {
+                self.to_string()
+            }
+        }
+    )*};
+}
+shown_display!(usize, u32, &str, String);
+
 struct Validator<'a> {
     origin: &'a str,
 }
@@ -653,6 +681,8 @@ enum Node {
     EndOf(u32),
     /// A node number (sn/tn style).
     Num(u32),
+    /// The private start of a parentless artery other than the root (tree style).
+    Orphan(u32),
 }
 
 /// An artery after its own fields are checked, before the topology is built.
@@ -688,13 +718,13 @@ impl Validator<'_> {
     fn invalid(
         &self,
         field: impl Into<String>,
-        value: impl Display,
+        value: impl Shown,
         allowed: impl Into<String>,
     ) -> PresetError {
         PresetError::Invalid {
             origin: self.origin.to_string(),
             field: field.into(),
-            value: value.to_string(),
+            value: value.shown(),
             allowed: allowed.into(),
         }
     }
@@ -928,7 +958,7 @@ impl Validator<'_> {
         }
         for (k, v) in amp.iter().chain(phase.iter()).enumerate() {
             if !v.is_finite() {
-                return Err(self.invalid(format!("{p} coefficient #{k}"), v, "finite numbers"));
+                return Err(self.invalid(format!("{p} coefficient #{k}"), *v, "finite numbers"));
             }
         }
         let scale = match unit {
@@ -1411,7 +1441,7 @@ impl Validator<'_> {
             .collect::<Res<_>>()?;
 
         // Start and end nodes per artery (file order).
-        let (starts, ends) = self.nodes(&arteries, &ids, &pos, inlet_node)?;
+        let (starts, ends, inlet_num) = self.nodes(&arteries, &ids, &pos, inlet_node)?;
         let n = arteries.len();
 
         // Vessels in and out of every node.
@@ -1426,7 +1456,7 @@ impl Validator<'_> {
             return Err(self.topology(
                 TopologyError::Inlet,
                 format!("artery[id={}].tn", ids[k]),
-                inlet_node.unwrap_or(0),
+                inlet_num.unwrap_or(0),
                 "a vessel ends at the inlet node",
             ));
         }
@@ -1446,7 +1476,7 @@ impl Validator<'_> {
                 return Err(self.topology(
                     TopologyError::Inlet,
                     format!("artery[id={}].sn", which[1]),
-                    inlet_node.map_or_else(|| "inlet".to_string(), |v| v.to_string()),
+                    inlet_num.map_or_else(|| "inlet".to_string(), |v| v.to_string()),
                     format!(
                         "exactly one vessel must start at the inlet, but {} do (ids {})",
                         several.len(),
@@ -1601,7 +1631,7 @@ impl Validator<'_> {
         ids: &[u32],
         pos: &HashMap<u32, usize>,
         inlet_node: Option<u32>,
-    ) -> Res<(Vec<Node>, Vec<Node>)> {
+    ) -> Res<(Vec<Node>, Vec<Node>, Option<u32>)> {
         let n = arteries.len();
         let node_style = arteries.iter().any(|a| a.sn.is_some() || a.tn.is_some());
         if node_style {
@@ -1658,6 +1688,7 @@ impl Validator<'_> {
             return Ok((
                 starts.into_iter().map(map).collect(),
                 ends.into_iter().map(map).collect(),
+                Some(inlet),
             ));
         }
 
@@ -1757,11 +1788,11 @@ impl Validator<'_> {
                 None if k == root => Node::Inlet,
                 // A second parentless artery starts at its own private node, so the
                 // reachability check reports it as disconnected.
-                None => Node::Num(ids[k]),
+                None => Node::Orphan(ids[k]),
             })
             .collect();
         let ends = ids.iter().map(|&id| Node::EndOf(id)).collect();
-        Ok((starts, ends))
+        Ok((starts, ends, None))
     }
 
     /// The error for vessels left over by Kahn's algorithm: find one cycle and name it.
@@ -1837,7 +1868,7 @@ impl Validator<'_> {
                 None => {
                     return Err(self.missing(
                         format!("{p}.rt"),
-                        "an outlet model for this terminal artery: rt (with [outlets]),                          reflection, or r1_pa_s_per_m3 + c_m3_per_pa + r2_pa_s_per_m3",
+                        "an outlet model for this terminal artery: rt (with [outlets]), reflection, or r1_pa_s_per_m3 + c_m3_per_pa + r2_pa_s_per_m3",
                     ))
                 }
                 Some(OutletSpec::Reflection { rt }) => Outlet::Reflection { rt },
@@ -1852,7 +1883,7 @@ impl Validator<'_> {
                         self.missing(
                             "outlets",
                             format!(
-                                "an [outlets] table (resistance_scale,                                  peripheral_compliance_ml_per_mmhg) to derive {p}'s windkessel from rt"
+                                "an [outlets] table (resistance_scale, peripheral_compliance_ml_per_mmhg) to derive {p}'s windkessel from rt"
                             ),
                         )
                     })?;
@@ -1866,7 +1897,7 @@ impl Validator<'_> {
                             format!("{p}.rt"),
                             rt,
                             format!(
-                                "R2 = resistance_scale R_T - Z0 = {r2:.4e} Pa s/m^3 must be positive                                  (Z0 = {z0:.4e}, R_T = {r_t:.4e}, resistance_scale = {s}):                                  rt must exceed (1 - s)/(1 + s) = {:.4}",
+                                "R2 = resistance_scale R_T - Z0 = {r2:.4e} Pa s/m^3 must be positive (Z0 = {z0:.4e}, R_T = {r_t:.4e}, resistance_scale = {s}): rt must exceed (1 - s)/(1 + s) = {:.4}",
                                 (1.0 - s) / (1.0 + s)
                             ),
                         ));
