@@ -359,3 +359,20 @@ fn stent_preset() {
     assert_eq!(s.solver.probes.len(), 3);
     assert!(s.nominal_mean_pressure_pa().is_none());
 }
+
+#[test]
+fn files_on_disk_equal_the_embedded_presets() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
+    for (name, file) in [
+        ("network55", "network55.toml"),
+        ("stent", "stent.toml"),
+        ("adan56", "benchmarks/adan56/preset.toml"),
+    ] {
+        let from_file = preset::load(&dir.join(file)).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(from_file, load(name));
+        assert_eq!(
+            preset::resolve(name).unwrap_or_else(|e| panic!("{e}")),
+            from_file
+        );
+    }
+}
