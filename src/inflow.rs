@@ -181,7 +181,10 @@ impl Table {
         if t_s.len() < 2 {
             return Err(InflowError::Table("needs at least two samples".into()));
         }
-        if let Some(i) = t_s.windows(2).position(|w| !(w[1] > w[0])) {
+        if let Some(i) = t_s
+            .windows(2)
+            .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
             return Err(InflowError::Table(format!(
                 "times must increase strictly: t[{}] = {} is followed by t[{}] = {}",
                 i,
@@ -197,7 +200,7 @@ impl Table {
         }
         let last = *t_s.last().unwrap_or(&0.0);
         let period_s = period_s.unwrap_or(last);
-        if !(period_s > t_s[0]) || period_s < last {
+        if period_s.partial_cmp(&t_s[0]) != Some(std::cmp::Ordering::Greater) || period_s < last {
             return Err(InflowError::Table(format!(
                 "period {period_s} s must be positive and at least the last sample time {last} s"
             )));

@@ -24,6 +24,7 @@
 pub mod cli;
 pub mod inflow;
 pub mod network;
+pub mod preset;
 pub mod solver;
 pub mod units;
 pub mod uq;
