@@ -27,4 +27,5 @@ pub mod network;
 pub mod preset;
 pub mod solver;
 pub mod units;
+pub mod validation;
 pub mod uq;

@@ -573,6 +573,8 @@ struct RawSolver {
     periodic_tolerance: Option<f64>,
     max_cycles: Option<usize>,
     samples_per_cycle: Option<usize>,
+    lts_levels: Option<usize>,
+    accelerate: Option<bool>,
     probes: Option<Vec<RawProbe>>,
 }
 
@@ -1043,8 +1045,8 @@ impl Validator<'_> {
         let mut c = SolverConfig::default();
         let Some(r) = raw else { return Ok(c) };
         if let Some(o) = r.order {
-            if !(1..=10).contains(&o) {
-                return Err(self.invalid("solver.order", o, "a polynomial order from 1 to 10"));
+            if !(1..=8).contains(&o) {
+                return Err(self.invalid("solver.order", o, "a polynomial order from 1 to 8"));
             }
             c.order = o;
         }
@@ -1056,11 +1058,17 @@ impl Validator<'_> {
             )?;
         }
         if let Some(q) = r.quadrature_points {
-            if q < c.order + 1 || q > 64 {
+            if !crate::solver::dg::Discretization::supported(c.order, q) {
+                let nm = c.order + 1;
                 return Err(self.invalid(
                     "solver.quadrature_points",
                     q,
-                    format!("from order + 1 = {} to 64 Gauss points", c.order + 1),
+                    format!(
+                        "{nm} (order + 1), {} (the 3/2 rule) or {} Gauss points at order {}",
+                        (3 * nm).div_ceil(2),
+                        2 * nm,
+                        c.order
+                    ),
                 ));
             }
             c.quadrature_points = Some(q);
@@ -1086,6 +1094,19 @@ impl Validator<'_> {
                 return Err(self.invalid("solver.max_cycles", m, "at least one cycle"));
             }
             c.max_cycles = m;
+        }
+        if let Some(l) = r.lts_levels {
+            if l > 6 {
+                return Err(self.invalid(
+                    "solver.lts_levels",
+                    l,
+                    "0 (one global step) to 6 (strides up to 64)",
+                ));
+            }
+            c.lts_levels = l;
+        }
+        if let Some(a) = r.accelerate {
+            c.accelerate = a;
         }
         if let Some(s) = r.samples_per_cycle {
             if s < 2 {

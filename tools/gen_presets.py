@@ -462,7 +462,9 @@ def gen_single(folder, dst_name, name, desc, title, zeta, zeta_note, unit, fouri
     w("[solver]")
     w("order = 3")
     w("elements_per_m = 50.0")
-    w("cfl = 0.9")
+    # AB2 is only weakly stable for the weakly damped modes of the single-vessel cases:
+    # at 0.9 of the stability limit the upper thoracic aorta drifts from cycle to cycle.
+    w("cfl = %s" % ("0.7" if "thoracic" in name else "0.9"))
     w('init = "windkessel"')
     w("periodic_tolerance = 1e-3")
     w("max_cycles = 30")
