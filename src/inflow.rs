@@ -191,7 +191,9 @@ impl Table {
             )));
         }
         if let Some(i) = q.iter().position(|v| !v.is_finite()) {
-            return Err(InflowError::Table(format!("flow[{i}] is not a finite number")));
+            return Err(InflowError::Table(format!(
+                "flow[{i}] is not a finite number"
+            )));
         }
         let last = *t_s.last().unwrap_or(&0.0);
         let period_s = period_s.unwrap_or(last);
@@ -215,7 +217,11 @@ impl Table {
             if span <= 0.0 {
                 return self.q[0];
             }
-            let d = if s > tl { s - tl } else { s + self.period_s - tl };
+            let d = if s > tl {
+                s - tl
+            } else {
+                s + self.period_s - tl
+            };
             return self.q[n - 1] + (self.q[0] - self.q[n - 1]) * d / span;
         }
         crate::network::interp_linear(&self.t_s, &self.q, s)

@@ -20,5 +20,5 @@ pub mod cli;
 pub mod inflow;
 pub mod network;
 pub mod solver;
-pub mod uq;
 pub mod units;
+pub mod uq;

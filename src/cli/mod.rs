@@ -69,8 +69,6 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Some(Command::Design(a)) => uq_cmd::design(&a),
         Some(Command::Analyze(a)) => uq_cmd::analyze(&a),
-        None => Err(CliError::input(
-            "no command given; see `pulsescope --help`",
-        )),
+        None => Err(CliError::input("no command given; see `pulsescope --help`")),
     }
 }
