@@ -1,4 +1,5 @@
 //! Karhunen-Loève expansion by Nyström on Gauss-Legendre nodes (SPEC §3).
+#![allow(clippy::needless_range_loop)] // index notation mirrors the formulas
 
 use pulsescope::uq::quadrature::gauss_legendre_on;
 use pulsescope::uq::{KarhunenLoeve, Kernel};

@@ -1,4 +1,5 @@
 //! Polynomial chaos on sparse grids against functions with known moments and Sobol' indices.
+#![allow(clippy::needless_range_loop)] // index notation mirrors the formulas
 
 use faer::{Mat, MatRef};
 use pulsescope::uq::pce::{level_convergence, required_level};

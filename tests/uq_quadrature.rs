@@ -3,6 +3,7 @@
 //! Reference values: exact integrals `int_{-1}^{1} x^k dx = 2/(k+1)` (k even, 0 for k odd) and
 //! `int_{-1}^{1} P_k dx = 2 delta_k0`; the "one degree beyond" values are those of the 110-digit
 //! generator `src/uq/gauss_patterson_table.py`.
+#![allow(clippy::needless_range_loop)] // index notation mirrors the formulas
 
 use pulsescope::uq::legendre::legendre;
 use pulsescope::uq::quadrature::*;
@@ -66,7 +67,7 @@ fn gauss_patterson_fails_one_degree_beyond() {
     // monomials show the failure too where it is above round-off (levels 1..4)
     for (level, k) in [(1, 2), (2, 6), (3, 12), (4, 24)] {
         let r = gauss_patterson(level).expect("exists");
-        let q = r.integrate(|x| x.powi(k as i32));
+        let q = r.integrate(|x| x.powi(k));
         let exact = 2.0 / (k as f64 + 1.0);
         assert!(((q - exact) / exact).abs() > 1e-8, "level {level}, x^{k}");
     }
@@ -76,6 +77,7 @@ fn gauss_patterson_fails_one_degree_beyond() {
 /// 0.10465622602646727, 0.26848808986833344, 0.40139741477596222, 0.45091653865847414; the
 /// 3-point rule is Gauss-Legendre: +-sqrt(3/5), 5/9, 8/9.
 #[test]
+#[allow(clippy::excessive_precision)] // the published digits, as printed
 fn gauss_patterson_published_values() {
     let r3 = gauss_patterson(2).expect("exists");
     assert!((r3.nodes[2] - 0.6f64.sqrt()).abs() < 1e-16);

@@ -1,4 +1,5 @@
 //! Smolyak Gauss-Patterson grids: counts (SPEC §3), weights, exactness, nesting and keys.
+#![allow(clippy::needless_range_loop)] // index notation mirrors the formulas
 
 use pulsescope::uq::legendre::orthonormal_all;
 use pulsescope::uq::quadrature::{gp_key_level, gp_node};

@@ -68,7 +68,7 @@ impl Projector {
                 found: points.len(),
             });
         }
-        if let Some(x) = points.iter().find(|x| !(x.abs() <= 1.0)) {
+        if let Some(x) = points.iter().find(|x| x.is_nan() || x.abs() > 1.0) {
             return Err(UqError::Invalid {
                 what: "reference coordinate",
                 value: x.to_string(),

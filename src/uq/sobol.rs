@@ -88,7 +88,10 @@ impl TermClasses {
             variance += c2;
             match supp.as_slice() {
                 [i] => first[*i] += c2,
-                [i, j] => second[*i][*j] += c2,
+                [i, j] => {
+                    second[*i][*j] += c2;
+                    second[*j][*i] += c2;
+                }
                 _ => {}
             }
             for &i in supp {
@@ -105,13 +108,7 @@ impl TermClasses {
             let inv = 1.0 / variance;
             first.iter_mut().for_each(|v| *v *= inv);
             total.iter_mut().for_each(|v| *v *= inv);
-            for i in 0..d {
-                for j in i + 1..d {
-                    let v = second[i][j] * inv;
-                    second[i][j] = v;
-                    second[j][i] = v;
-                }
-            }
+            second.iter_mut().flatten().for_each(|v| *v *= inv);
             correlation.iter_mut().for_each(|v| *v /= std);
         } else {
             correlation.iter_mut().for_each(|v| *v = 0.0);
