@@ -72,6 +72,7 @@ fn point_counts() {
         (2, 3, 17),
     ] {
         assert_eq!(gp(d, l).len(), n, "d = {d}, l = {l}");
+        assert_eq!(SparseGrid::count(d, l, Rule::GaussPatterson), n as u128);
     }
 }
 
@@ -162,6 +163,8 @@ fn nesting_and_keys() {
     assert_eq!(g.keys()[0], PointKey::new(&[63, 63, 63]));
     assert_eq!(g.index_of(&PointKey::new(&[31, 63, 63])), Some(1));
     assert_eq!(g.new_at_level(9), 0..0);
+    let idx = g.key_index();
+    assert!(g.keys().iter().enumerate().all(|(i, k)| idx[k] == i));
 }
 
 /// Gauss-Legendre tensor grid: n^d points, exact to degree 2n - 1 in each variable.
@@ -197,6 +200,10 @@ fn physical_points_and_errors() {
     assert!(matches!(
         SparseGrid::new(3, 0, Rule::GaussPatterson),
         Err(UqError::Level { .. })
+    ));
+    assert!(matches!(
+        SparseGrid::new(18, 7, Rule::GaussPatterson),
+        Err(UqError::TooManyPoints { .. })
     ));
     assert!(matches!(
         SparseGrid::new(10, 100, Rule::GaussLegendre),

@@ -50,7 +50,7 @@ use std::ops::Range;
 pub const MAX_DIM: usize = 18;
 
 /// Largest number of points a grid may have.
-pub const MAX_POINTS: u128 = 10_000_000;
+pub const MAX_POINTS: u128 = 1_000_000;
 
 /// Largest number of points per dimension of a Gauss-Legendre tensor grid.
 pub const GL_MAX_POINTS: usize = 127;
@@ -162,6 +162,13 @@ impl SparseGrid {
                         max: GP_MAX_LEVEL,
                     });
                 }
+                let n = Self::count(dim, level, rule);
+                if n > MAX_POINTS {
+                    return Err(UqError::TooManyPoints {
+                        points: n,
+                        limit: MAX_POINTS,
+                    });
+                }
                 Ok(smolyak_gp(dim, level))
             }
             Rule::GaussLegendre => {
@@ -173,7 +180,7 @@ impl SparseGrid {
                         max: GL_MAX_POINTS,
                     });
                 }
-                let n = (level as u128).checked_pow(dim as u32).unwrap_or(u128::MAX);
+                let n = Self::count(dim, level, rule);
                 if n > MAX_POINTS {
                     return Err(UqError::TooManyPoints {
                         points: n,
@@ -183,6 +190,50 @@ impl SparseGrid {
                 Ok(tensor_gl(dim, level))
             }
         }
+    }
+
+    /// Number of points of a grid, without building it (saturates at `u128::MAX`).
+    ///
+    /// ```text
+    /// Gauss-Patterson: #{ keys : sum_j (k_j - 1) <= level - 1 },  with 1 node new at 1D level 1
+    ///                  and 2^(k-1) new at 1D level k >= 2 (dynamic programming over dimensions)
+    /// Gauss-Legendre:  level^dim
+    /// ```
+    pub fn count(dim: usize, level: usize, rule: Rule) -> u128 {
+        match rule {
+            Rule::GaussLegendre => (level as u128).checked_pow(dim as u32).unwrap_or(u128::MAX),
+            Rule::GaussPatterson => {
+                if level == 0 {
+                    return 0;
+                }
+                let budget = level - 1;
+                // ways[b]: number of key prefixes using exactly b of the budget
+                let mut ways = vec![0u128; budget + 1];
+                ways[0] = 1;
+                for _ in 0..dim {
+                    let mut next = vec![0u128; budget + 1];
+                    for (b, &w) in ways.iter().enumerate() {
+                        for extra in 0..=budget - b {
+                            let new_nodes = if extra == 0 { 1 } else { 1u128 << extra };
+                            next[b + extra] =
+                                next[b + extra].saturating_add(w.saturating_mul(new_nodes));
+                        }
+                    }
+                    ways = next;
+                }
+                ways.iter().fold(0u128, |a, &w| a.saturating_add(w))
+            }
+        }
+    }
+
+    /// Map from key to position, for a study matching computed points to this grid.
+    pub fn key_index(&self) -> HashMap<PointKey, usize> {
+        self.keys
+            .iter()
+            .cloned()
+            .enumerate()
+            .map(|(i, k)| (k, i))
+            .collect()
     }
 
     /// Number of dimensions.
