@@ -41,7 +41,9 @@
 //! why the table is computed in high precision.) Only the 127 nodes of the largest rule are
 //! stored: node `j` of the rule of level `i` is node `(j + 1) 2^(7 - i) - 1` of the 127-point
 //! rule, so nesting is exact bit for bit. `tests/uq_quadrature.rs` proves exactness to the
-//! degrees above (relative error ~1e-13) and failure one degree beyond.
+//! degrees above (Legendre moments and monomials, relative error 1e-13; observed <= 1.3e-15)
+//! and failure one degree beyond. For the 127-point rule the degree-192 error is only 1.6e-21
+//! (110-digit value), invisible in f64, so its failure is shown at degree 204 (1.6e-9).
 //!
 //! References: T. N. L. Patterson, "The optimum addition of points to quadrature formulae",
 //! Math. Comp. 22 (1968) 847-856; A. S. Kronrod, "Nodes and weights of quadrature formulas"
