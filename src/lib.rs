@@ -16,6 +16,7 @@
 #![forbid(unsafe_code)]
 #![deny(clippy::unwrap_used)]
 
+pub mod analysis;
 pub mod cli;
 pub mod inflow;
 pub mod network;
