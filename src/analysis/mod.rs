@@ -9,7 +9,9 @@
 pub mod qoi;
 pub mod wave_separation;
 
-pub use qoi::{network_quantities, point_quantities, ArteryQuantities, Quantities};
+pub use qoi::{
+    network_quantities, point_quantities, ArteryQuantities, Quantities, AF_REFERENCE_ID,
+};
 pub use wave_separation::{separate, Separation};
 
 /// Time average of `v` over `[t_0, t_n]` by the trapezoid rule; the plain mean when the time
