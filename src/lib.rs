@@ -21,6 +21,7 @@
 // zipped slices read worse than the formula they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod cli;
 pub mod inflow;
 pub mod network;
