@@ -28,5 +28,5 @@ pub mod network;
 pub mod preset;
 pub mod solver;
 pub mod units;
-pub mod validation;
 pub mod uq;
+pub mod validation;

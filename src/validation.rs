@@ -90,7 +90,10 @@ pub struct CaseReport {
 
 /// The built-in cases that have reference data.
 pub fn cases() -> Vec<&'static str> {
-    let mut v: Vec<&'static str> = preset::BENCHMARK_REFERENCES.iter().map(|r| r.case).collect();
+    let mut v: Vec<&'static str> = preset::BENCHMARK_REFERENCES
+        .iter()
+        .map(|r| r.case)
+        .collect();
     v.dedup();
     v
 }
@@ -180,15 +183,17 @@ pub fn validate_scenario(case: &str, scenario: &Scenario) -> Result<CaseReport, 
     for (r, &pi) in refs.iter().zip(&probe_of) {
         let rc = parse_reference(r)?;
         let s = &sim.probes[pi];
-        let radius: Vec<f64> = s.a.iter().map(|a| (a / std::f64::consts::PI).sqrt()).collect();
+        let radius: Vec<f64> =
+            s.a.iter()
+                .map(|a| (a / std::f64::consts::PI).sqrt())
+                .collect();
         let r_ref = match r.dr {
             DrReference::CycleMinimum => radius.iter().cloned().fold(f64::INFINITY, f64::min),
             DrReference::ReferenceRadius => s.wall.sqrt_a0 / std::f64::consts::PI.sqrt(),
         };
         let dr: Vec<f64> = radius.iter().map(|x| x - r_ref).collect();
         let at = |v: &[f64]| -> Vec<f64> {
-            rc.t
-                .iter()
+            rc.t.iter()
                 .map(|&t| interp_periodic(&sim.t, v, period, t + r.time_shift_s))
                 .collect()
         };

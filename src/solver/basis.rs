@@ -94,14 +94,23 @@ mod tests {
                 };
                 assert!((q - exact).abs() < 1e-14, "n={n} k={k}: {q} vs {exact}");
             }
-            // One degree higher is not integrated exactly (x^{2n} has a positive error).
+            // One degree higher is not integrated exactly: the Gauss error on x^{2n} is
+            // 2^{2n+1} (n!)^4 / ((2n+1) ((2n)!)^2) (Abramowitz & Stegun 25.4.30).
             let k = 2 * n;
             let q: f64 = x
                 .iter()
                 .zip(&w)
                 .map(|(xi, wi)| wi * xi.powi(k as i32))
                 .sum();
-            assert!((q - 2.0 / (k as f64 + 1.0)).abs() > 1e-6);
+            let nf = n as f64;
+            let ln_err = (2.0 * nf + 1.0) * 2f64.ln() + 4.0 * libm::lgamma(nf + 1.0)
+                - (2.0 * nf + 1.0).ln()
+                - 2.0 * libm::lgamma(2.0 * nf + 1.0);
+            let err = (2.0 / (k as f64 + 1.0) - q).abs();
+            assert!(
+                (err / ln_err.exp() - 1.0).abs() < 1e-3,
+                "n={n}: error {err:e}"
+            );
         }
     }
 

@@ -18,37 +18,40 @@ use super::tube_law::Wall;
 
 const NEWTON_MAX: usize = 50;
 
-/// Damped scalar Newton for a root in A > 0. Returns `(A, |residual|)` or `None`.
+/// Damped scalar Newton for a root in A > 0. Returns `(A, |residual|)`, or the last
+/// residual when it fails.
 #[inline]
-fn newton_area(mut a: f64, scale: f64, f: impl Fn(f64) -> (f64, f64)) -> Option<(f64, f64)> {
+fn newton_area(mut a: f64, scale: f64, f: impl Fn(f64) -> (f64, f64)) -> Result<(f64, f64), f64> {
+    let mut last = f64::INFINITY;
     for _ in 0..NEWTON_MAX {
         let (r, dr) = f(a);
         if !(r.is_finite() && dr.is_finite()) || dr == 0.0 {
-            return None;
+            return Err(if r.is_finite() { r.abs() } else { last });
         }
+        last = r.abs();
         let mut step = r / dr;
         // Keep the area positive: halve the step until it is.
         while a - step <= 0.0 {
             step *= 0.5;
             if step.abs() < 1e-30 {
-                return None;
+                return Err(last);
             }
         }
         a -= step;
         if step.abs() <= 1e-13 * a {
             let (r, _) = f(a);
             if r.abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE) || step.abs() <= 1e-15 * a {
-                return Some((a, r.abs()));
+                return Ok((a, r.abs()));
             }
         }
     }
-    None
+    Err(last)
 }
 
 /// Prescribed-flow inlet. `a_tr, u_tr`: interior trace at x = 0; `q`: inflow [m^3/s].
-/// Returns `(A*, u*)`, or `None` when Newton fails.
+/// Returns `(A*, u*)`, or the last Newton residual [m^3/s] when there is no solution.
 #[inline]
-pub fn inlet(wall: &Wall, a_tr: f64, u_tr: f64, q: f64) -> Option<(f64, f64)> {
+pub fn inlet(wall: &Wall, a_tr: f64, u_tr: f64, q: f64) -> Result<(f64, f64), f64> {
     let w2 = u_tr - 4.0 * wall.wave_speed(a_tr);
     let k = wall.k;
     let scale = q.abs().max(a_tr * wall.c0() * 1e-3);
@@ -56,13 +59,13 @@ pub fn inlet(wall: &Wall, a_tr: f64, u_tr: f64, q: f64) -> Option<(f64, f64)> {
         let c = k * a.sqrt().sqrt();
         (a * (w2 + 4.0 * c) - q, w2 + 5.0 * c)
     })?;
-    Some((a, w2 + 4.0 * wall.wave_speed(a)))
+    Ok((a, w2 + 4.0 * wall.wave_speed(a)))
 }
 
 /// RCR windkessel outlet. `a_tr, u_tr`: interior trace at x = L; `p_c`: capacitor pressure.
-/// Returns `(A*, u*)`.
+/// Returns `(A*, u*)`, or the last Newton residual [m^3/s] when Newton fails.
 #[inline]
-pub fn windkessel(wall: &Wall, a_tr: f64, u_tr: f64, r1: f64, p_c: f64) -> Option<(f64, f64)> {
+pub fn windkessel(wall: &Wall, a_tr: f64, u_tr: f64, r1: f64, p_c: f64) -> Result<(f64, f64), f64> {
     let w1 = u_tr + 4.0 * wall.wave_speed(a_tr);
     let k = wall.k;
     let inv_r1 = 1.0 / r1;
@@ -76,7 +79,7 @@ pub fn windkessel(wall: &Wall, a_tr: f64, u_tr: f64, r1: f64, p_c: f64) -> Optio
             w1 - 5.0 * c - wall.beta * 0.5 / sa * inv_r1,
         )
     })?;
-    Some((a, w1 - 4.0 * wall.wave_speed(a)))
+    Ok((a, w1 - 4.0 * wall.wave_speed(a)))
 }
 
 /// Linear reflection outlet with coefficient `rt` (0 = non-reflecting for small waves).

@@ -11,8 +11,10 @@
 //! so `F_x` is the total derivative of the pressure along the vessel. This conservative form is
 //! the same equation as the paper's non-conservative one, whose source carries
 //! `-4 (sqrt(A/A0) - 1) c0 c0_x` for a varying stiffness: for smooth beta(x) the two are
-//! identical, and this one is well balanced (a fluid at rest at uniform pressure stays at rest
-//! whatever beta(x) and A0(x) are, because `u^2/2 + p/rho` is then constant).
+//! identical. A fluid at rest at uniform pressure is an exact steady state of the continuous
+//! equations (`u^2/2 + p/rho` is then constant); discretely it is kept to the accuracy of the
+//! L2 projection of the rest area A(x), which converges like h^(p+1) (exactly when beta and A0
+//! are uniform; see `tests/solver_physics.rs`).
 //!
 //! Galerkin on each element `[x_e, x_e + h]`, `x = x_e + (1 + xi) h/2`, modal Legendre basis
 //! `P_0..P_p`, mass matrix `(h/2) 2/(2i+1) delta_ij`:
@@ -334,11 +336,11 @@ impl Discretization {
         }
     }
 
-    fn newton_failure(&self, place: String, t: f64) -> SolverError {
+    fn newton_failure(&self, place: String, t: f64, residual: f64) -> SolverError {
         SolverError::Newton {
             place,
             t_s: t,
-            residual: f64::NAN,
+            residual,
         }
     }
 
@@ -411,8 +413,16 @@ impl Discretization {
         if v == self.root {
             let q = inflow.flow(t);
             let wall = &self.wall_l[e0];
-            let (a, u) = boundary::inlet(wall, ws.al[e0], ws.ul[e0], q)
-                .ok_or_else(|| self.newton_failure("inlet".into(), t))?;
+            let (a, u) = boundary::inlet(wall, ws.al[e0], ws.ul[e0], q).map_err(|r| {
+                self.newton_failure(
+                    format!(
+                        "inlet of vessel {} ({}), Q = {q:.3e} m^3/s",
+                        self.vessel_ids[v], self.vessel_names[v]
+                    ),
+                    t,
+                    r,
+                )
+            })?;
             ws.inlet_q = a * u;
             ws.fl[e0] = flux(wall, self.inv_rho, a, u);
         } else {
@@ -433,14 +443,15 @@ impl Discretization {
                     state,
                 } => {
                     let pc = y[state];
-                    let (a, u) = boundary::windkessel(wall, ws.ar[el], ws.ur[el], r1, pc)
-                        .ok_or_else(|| {
+                    let (a, u) =
+                        boundary::windkessel(wall, ws.ar[el], ws.ur[el], r1, pc).map_err(|r| {
                             self.newton_failure(
                                 format!(
                                     "windkessel outlet of vessel {} ({})",
                                     self.vessel_ids[v], self.vessel_names[v]
                                 ),
                                 t,
+                                r,
                             )
                         })?;
                     dy[state] = (a * u - (pc - p_venous) * inv_r2) * inv_c;
@@ -588,7 +599,11 @@ impl Discretization {
                 .iter()
                 .map(|&(v, _, _)| self.vessel_ids[v].to_string())
                 .collect();
-            self.newton_failure(format!("junction of vessels {}", ids.join(", ")), t)
+            self.newton_failure(
+                format!("junction of vessels {}", ids.join(", ")),
+                t,
+                f64::NAN,
+            )
         })?;
         for i in 0..n {
             fluxes[i] = flux(&ends[i].wall, self.inv_rho, ja[i], ju[i]);

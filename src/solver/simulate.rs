@@ -238,11 +238,19 @@ fn shift_pressure(disc: &Discretization, net: &Network, y: &mut [f64], delta: f6
 }
 
 /// Stability limit of AB2 for upwind DG of order p, as the largest `lambda dt / h`
-/// (lambda = |u| + c): `0.45 / (2p + 1)`. Measured on the 55-artery network at p = 3 (a
-/// Courant number 10 % above it already shows a slow cycle-to-cycle drift); the `1/(2p+1)`
-/// scaling is the classical one of RK-DG (Cockburn & Shu, J. Sci. Comput. 16:173, 2001).
+/// (lambda = |u| + c): 0.4 times the SSP-RK3 limit of Cockburn & Shu (J. Sci. Comput.
+/// 16:173, 2001, Table 2.2). The factor was measured with small pulses in an inviscid vessel
+/// (`tests/solver_physics.rs`: AB2 noise starts to grow at about 0.42 of the RK3 limit for
+/// p = 3..6); the default `cfl = 0.9` keeps a margin below it.
 fn stability_limit(order: usize) -> f64 {
-    0.45 / (2.0 * order as f64 + 1.0)
+    const RK3: [f64; 9] = [
+        1.256, 0.409, 0.209, 0.130, 0.089, 0.066, 0.051, 0.040, 0.033,
+    ];
+    let rk3 = RK3
+        .get(order)
+        .copied()
+        .unwrap_or(2.1 / ((order + 1) as f64).powi(2));
+    0.4 * rk3
 }
 
 /// Runs the network to its periodic state. See [`simulate_with`] for cancellation.

@@ -38,11 +38,16 @@ impl Wall {
         self.p_ext + self.beta * (a.sqrt() - self.sqrt_a0)
     }
 
-    /// Area [m^2] at pressure `p` (inverse tube law).
+    /// Area [m^2] at pressure `p` (inverse tube law); NaN below the collapse pressure
+    /// `p_ext - beta sqrt(A0)`, where no area exists.
     #[inline]
     pub fn area(&self, p: f64) -> f64 {
         let s = (p - self.p_ext) / self.beta + self.sqrt_a0;
-        s * s
+        if s > 0.0 {
+            s * s
+        } else {
+            f64::NAN
+        }
     }
 
     /// Wave speed [m/s] at area `a`.
