@@ -18,7 +18,7 @@ pub enum InflowError {
         allowed: String,
     },
     #[error(
-        "no phase angle phi in (0, pi/2] gives q_max = {q_max_ml_s} ml/s with q_mean = {q_mean_ml_s} ml/s \
+        "no phase angle phi in (0, pi/2] gives q_max = {q_max_ml_s:.3} ml/s with q_mean = {q_mean_ml_s:.3} ml/s \
          (n = {n}): the ratio q_max/q_mean must be at least {min_ratio:.4} (it is {ratio:.4})"
     )]
     NoPhase {

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod run_cmd;
 pub mod uq_cmd;
 
 /// A command-line failure: the message to print and the process exit code.
@@ -57,6 +58,10 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// One deterministic run to the periodic state: per-artery mean pressure, PP, AD, RM, AF.
+    Run(run_cmd::RunArgs),
+    /// Compare the benchmark presets with the reference data of Boileau et al. (2015).
+    Validate(run_cmd::ValidateArgs),
     /// Sparse-grid (or tensor) design: points and weights, one row per point.
     Design(uq_cmd::DesignArgs),
     /// Polynomial-chaos analysis of model outputs on a design: moments, Sobol' indices,
@@ -67,6 +72,8 @@ pub enum Command {
 /// Runs the parsed command line.
 pub fn dispatch(cli: Cli) -> Result<(), CliError> {
     match cli.command {
+        Some(Command::Run(a)) => run_cmd::run(&a),
+        Some(Command::Validate(a)) => run_cmd::validate(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),
         Some(Command::Analyze(a)) => uq_cmd::analyze(&a),
         None => Err(CliError::input("no command given; see `pulsescope --help`")),

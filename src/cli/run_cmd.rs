@@ -1,0 +1,416 @@
+//! `pulsescope run` and `pulsescope validate`.
+
+use super::{CliError, Format};
+use crate::analysis::qoi::{network_quantities, ArteryQuantities};
+use crate::inflow::{Inflow, Stevens};
+use crate::preset::{self, Scenario};
+use crate::solver::{simulate, InitialState, Simulation};
+use crate::units::{m3s_to_mls, mls_to_m3s, pa_to_mmhg};
+use crate::validation;
+use clap::Args;
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Runs one deterministic simulation to its periodic state and prints every artery's
+/// quantities: cycle-mean pressure, pulse pressure PP, area distensibility AD, reflection
+/// magnitude RM (Parker-Jones wave separation, P_b/P_f) and the PP amplification AF relative to
+/// artery 5 (right common carotid), all at the artery's midpoint over the last cycle.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Preset: a built-in name (network55, boileau-aortic-bifurcation, ...) or a TOML file.
+    #[arg(long, default_value = "network55")]
+    pub preset: String,
+    /// Cardiac period T [s] (Stevens inflow presets only).
+    #[arg(long)]
+    pub period_s: Option<f64>,
+    /// Mean cardiac output [ml/s] (Stevens inflow presets only).
+    #[arg(long)]
+    pub q_mean_ml_s: Option<f64>,
+    /// Peak inflow [ml/s] (Stevens inflow presets only).
+    #[arg(long)]
+    pub q_max_ml_s: Option<f64>,
+    /// Polynomial order p of the DG basis (1..=8).
+    #[arg(long)]
+    pub order: Option<usize>,
+    /// Mesh resolution in elements per metre (at least one element per vessel).
+    #[arg(long)]
+    pub elements_per_m: Option<f64>,
+    /// Initial state.
+    #[arg(long, value_enum)]
+    pub init: Option<InitArg>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+    /// Write the last-cycle midpoint waveforms of every artery to this CSV file.
+    #[arg(long)]
+    pub waveforms: Option<PathBuf>,
+}
+
+/// Initial state of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum InitArg {
+    /// Every vessel at the windkessel pressure R_T mean(Q) + p_v (Brault et al.).
+    Windkessel,
+    /// Every vessel at the two-element windkessel's end-diastolic pressure.
+    Diastolic,
+    /// A = A0, u = 0.
+    Plain,
+}
+
+/// Applies the command-line overrides to a scenario, checking every value.
+pub fn apply_overrides(sc: &mut Scenario, a: &RunArgs) -> Result<(), CliError> {
+    let positive = |name: &str, v: f64, what: &str| -> Result<f64, CliError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(CliError::input(format!("--{name} {v}: must be {what}")))
+        }
+    };
+    if a.period_s.is_some() || a.q_mean_ml_s.is_some() || a.q_max_ml_s.is_some() {
+        let Inflow::Stevens(st) = &sc.inflow else {
+            return Err(CliError::input(format!(
+                "--period-s, --q-mean-ml-s and --q-max-ml-s apply to Stevens inflows; preset `{}` has another inflow",
+                sc.name
+            )));
+        };
+        let t = match a.period_s {
+            Some(v) => positive("period-s", v, "a positive period in seconds")?,
+            None => st.period_s,
+        };
+        let qm = match a.q_mean_ml_s {
+            Some(v) => mls_to_m3s(positive("q-mean-ml-s", v, "a positive flow in ml/s")?),
+            None => st.q_mean,
+        };
+        let qx = match a.q_max_ml_s {
+            Some(v) => mls_to_m3s(positive("q-max-ml-s", v, "a positive flow in ml/s")?),
+            None => st.q_max,
+        };
+        let new = Stevens::new(t, qm, qx, st.n)
+            .map_err(|e| CliError::input(format!("inflow (T, Qmean, Qmax): {e}")))?;
+        sc.inflow = Inflow::Stevens(new);
+    }
+    if let Some(p) = a.order {
+        if !(1..=8).contains(&p) {
+            return Err(CliError::input(format!(
+                "--order {p}: the polynomial order must be from 1 to 8"
+            )));
+        }
+        sc.solver.order = p;
+        // Keep the default 3/2 over-integration for the new order.
+        sc.solver.quadrature_points = None;
+    }
+    if let Some(e) = a.elements_per_m {
+        sc.solver.elements_per_m = positive(
+            "elements-per-m",
+            e,
+            "a positive number of elements per metre",
+        )?;
+    }
+    if let Some(i) = a.init {
+        sc.solver.init = match i {
+            InitArg::Windkessel => InitialState::Windkessel,
+            InitArg::Diastolic => InitialState::Diastolic,
+            InitArg::Plain => InitialState::Plain,
+        };
+    }
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct RunRow {
+    id: u32,
+    name: String,
+    group: String,
+    p_mean_mmhg: f64,
+    p_sys_mmhg: f64,
+    p_dia_mmhg: f64,
+    pp_mmhg: f64,
+    ad_percent: f64,
+    rm: f64,
+    af_pp: Option<f64>,
+    q_mean_ml_s: f64,
+}
+
+fn row(q: &ArteryQuantities) -> RunRow {
+    let m = &q.midpoint;
+    RunRow {
+        id: q.id,
+        name: q.name.clone(),
+        group: q.group.clone(),
+        p_mean_mmhg: pa_to_mmhg(m.p_mean),
+        p_sys_mmhg: pa_to_mmhg(m.p_sys),
+        p_dia_mmhg: pa_to_mmhg(m.p_dia),
+        pp_mmhg: pa_to_mmhg(m.pp),
+        ad_percent: 100.0 * m.ad,
+        rm: m.rm,
+        af_pp: q.af_pp,
+        q_mean_ml_s: m3s_to_mls(m.q_mean),
+    }
+}
+
+#[derive(Serialize)]
+struct RunSummary<'a> {
+    preset: &'a str,
+    cycles: usize,
+    converged: bool,
+    periodic_error: f64,
+    periodic_tolerance: f64,
+    elements: usize,
+    unknowns: usize,
+    steps_last_cycle: usize,
+    wall_time_s: f64,
+    arteries: Vec<RunRow>,
+}
+
+/// `pulsescope run`.
+pub fn run(a: &RunArgs) -> Result<(), CliError> {
+    let mut sc = preset::resolve(&a.preset).map_err(|e| CliError::input(e.to_string()))?;
+    apply_overrides(&mut sc, a)?;
+    let t0 = std::time::Instant::now();
+    let sim = simulate(&sc.network, &sc.inflow, &sc.solver)
+        .map_err(|e| CliError::failed(format!("run failed: {e}")))?;
+    let wall = t0.elapsed().as_secs_f64();
+    let rows: Vec<RunRow> = network_quantities(&sim, &sc.network)
+        .iter()
+        .map(row)
+        .collect();
+    if let Some(path) = &a.waveforms {
+        write_waveforms(path, &sc, &sim)?;
+    }
+    let summary = RunSummary {
+        preset: &sc.name,
+        cycles: sim.cycles,
+        converged: sim.converged,
+        periodic_error: sim.periodic_error,
+        periodic_tolerance: sc.solver.periodic_tolerance,
+        elements: sim.elements,
+        unknowns: sim.unknowns,
+        steps_last_cycle: sim.steps_last_cycle,
+        wall_time_s: wall,
+        arteries: rows,
+    };
+    let out = std::io::stdout();
+    let mut w = out.lock();
+    let res = match a.format {
+        Format::Json => serde_json::to_writer_pretty(&mut w, &summary)
+            .map_err(|e| e.to_string())
+            .and_then(|_| writeln!(w).map_err(|e| e.to_string())),
+        Format::Csv => {
+            let mut c = csv::Writer::from_writer(&mut w);
+            summary
+                .arteries
+                .iter()
+                .try_for_each(|r| c.serialize(r))
+                .and_then(|_| c.flush().map_err(csv::Error::from))
+                .map_err(|e| e.to_string())
+        }
+        Format::Table => print_table(&mut w, &summary).map_err(|e| e.to_string()),
+    };
+    res.map_err(|e| CliError::failed(format!("writing the output: {e}")))?;
+    if !sim.converged {
+        eprintln!(
+            "warning: not periodic after {} cycles (change {:.2e} > tolerance {:.0e}); results are from the last cycle",
+            sim.cycles, sim.periodic_error, sc.solver.periodic_tolerance
+        );
+    }
+    Ok(())
+}
+
+fn print_table(w: &mut impl Write, s: &RunSummary) -> std::io::Result<()> {
+    writeln!(
+        w,
+        "{}: {} cycles, {} (cycle-to-cycle change {:.1e}, tolerance {:.0e}); {} elements, {} unknowns, {} steps per cycle; {:.2} s",
+        s.preset,
+        s.cycles,
+        if s.converged { "periodic" } else { "NOT periodic" },
+        s.periodic_error,
+        s.periodic_tolerance,
+        s.elements,
+        s.unknowns,
+        s.steps_last_cycle,
+        s.wall_time_s
+    )?;
+    writeln!(
+        w,
+        "{:>3}  {:<22} {:<17} {:>8} {:>7} {:>7} {:>6} {:>6}",
+        "id", "artery", "group", "p mmHg", "PP mmHg", "AD %", "RM", "AF"
+    )?;
+    for r in &s.arteries {
+        let af = r
+            .af_pp
+            .map(|v| format!("{v:6.3}"))
+            .unwrap_or_else(|| "     -".into());
+        writeln!(
+            w,
+            "{:>3}  {:<22} {:<17} {:>8.1} {:>7.2} {:>7.2} {:>6.3} {}",
+            r.id,
+            truncate(&r.name, 22),
+            truncate(&r.group, 17),
+            r.p_mean_mmhg,
+            r.pp_mmhg,
+            r.ad_percent,
+            r.rm,
+            af
+        )?;
+    }
+    Ok(())
+}
+
+fn truncate(s: &str, n: usize) -> String {
+    s.chars().take(n).collect()
+}
+
+/// Long-format CSV: one row per artery and sample of the last cycle.
+fn write_waveforms(path: &PathBuf, sc: &Scenario, sim: &Simulation) -> Result<(), CliError> {
+    let err = |e: &dyn std::fmt::Display| {
+        CliError::failed(format!("--waveforms {}: {e}", path.display()))
+    };
+    let mut c = csv::Writer::from_path(path).map_err(|e| err(&e))?;
+    c.write_record([
+        "artery_id",
+        "t_s",
+        "p_pa",
+        "q_m3_per_s",
+        "a_m2",
+        "u_m_per_s",
+    ])
+    .map_err(|e| err(&e))?;
+    for s in &sim.midpoints {
+        let id = sc.network.vessels[s.vessel].id.to_string();
+        for k in 0..sim.t.len() {
+            c.write_record([
+                id.clone(),
+                format!("{:.6e}", sim.t[k]),
+                format!("{:.6e}", s.p[k]),
+                format!("{:.6e}", s.a[k] * s.u[k]),
+                format!("{:.6e}", s.a[k]),
+                format!("{:.6e}", s.u[k]),
+            ])
+            .map_err(|e| err(&e))?;
+        }
+    }
+    c.flush().map_err(|e| err(&e))
+}
+
+/// Runs each benchmark preset and compares it with the reference data of Boileau et al.
+/// (2015): per location and variable, the mean and maximum relative errors over the cycle
+/// against the 3D and the 1D finite-volume results. Exits with status 1 when any error is
+/// above its threshold (see the thresholds printed with each row).
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    /// A case name, or `all`.
+    #[arg(long, default_value = "all")]
+    pub case: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+}
+
+/// `pulsescope validate`.
+pub fn validate(a: &ValidateArgs) -> Result<(), CliError> {
+    let cases = validation::cases();
+    let chosen: Vec<&str> = if a.case == "all" {
+        cases.clone()
+    } else if cases.contains(&a.case.as_str()) {
+        vec![a.case.as_str()]
+    } else {
+        return Err(CliError::input(format!(
+            "--case {}: unknown; allowed: all, {}",
+            a.case,
+            cases.join(", ")
+        )));
+    };
+    let mut reports = Vec::new();
+    for case in chosen {
+        let r = validation::validate_case(case).map_err(CliError::failed)?;
+        reports.push(r);
+    }
+    let all: Vec<&validation::LocationReport> =
+        reports.iter().flat_map(|r| r.locations.iter()).collect();
+    let out = std::io::stdout();
+    let mut w = out.lock();
+    let res: Result<(), String> = match a.format {
+        Format::Json => serde_json::to_writer_pretty(&mut w, &all)
+            .map_err(|e| e.to_string())
+            .and_then(|_| writeln!(w).map_err(|e| e.to_string())),
+        Format::Csv => {
+            (|| -> Result<(), String> {
+                writeln!(w, "case,location,source,variable,mean_rel,max_rel,mean_threshold,max_threshold,pass")
+                .map_err(|e| e.to_string())?;
+                for l in &all {
+                    for (var, n, t) in variables(l) {
+                        writeln!(
+                            w,
+                            "{},{},{},{var},{:.6e},{:.6e},{},{},{}",
+                            l.case,
+                            l.location,
+                            l.source,
+                            n.mean_rel,
+                            n.max_rel,
+                            t.0,
+                            t.1,
+                            n.mean_rel <= t.0 && n.max_rel <= t.1
+                        )
+                        .map_err(|e| e.to_string())?;
+                    }
+                }
+                Ok(())
+            })()
+        }
+        Format::Table => (|| -> std::io::Result<()> {
+            for r in &reports {
+                writeln!(
+                    w,
+                    "{}: {} cycles{}",
+                    r.case,
+                    r.cycles,
+                    if r.converged { "" } else { " (NOT periodic)" }
+                )?;
+                writeln!(
+                    w,
+                    "  {:<15} {:<5} {:<14} {:>9} {:>9}   {:>15}  result",
+                    "location", "ref", "variable", "mean err", "max err", "thresholds"
+                )?;
+                for l in &r.locations {
+                    for (var, n, t) in variables(l) {
+                        let ok = n.mean_rel <= t.0 && n.max_rel <= t.1;
+                        writeln!(
+                            w,
+                            "  {:<15} {:<5} {:<14} {:>8.3}% {:>8.3}%   {:>6.1}% / {:>4.1}%  {}",
+                            l.location,
+                            l.source,
+                            var,
+                            100.0 * n.mean_rel,
+                            100.0 * n.max_rel,
+                            100.0 * t.0,
+                            100.0 * t.1,
+                            if ok { "ok" } else { "FAIL" }
+                        )?;
+                    }
+                }
+            }
+            Ok(())
+        })()
+        .map_err(|e| e.to_string()),
+    };
+    res.map_err(|e| CliError::failed(format!("writing the output: {e}")))?;
+    let failed = all.iter().filter(|l| !l.passes()).count();
+    if failed > 0 {
+        return Err(CliError::failed(format!(
+            "{failed} of {} reference comparisons exceed their thresholds",
+            all.len()
+        )));
+    }
+    Ok(())
+}
+
+fn variables(
+    l: &validation::LocationReport,
+) -> [(&'static str, &validation::Norms, (f64, f64)); 3] {
+    [
+        ("pressure", &l.pressure, l.thresholds.pressure),
+        ("flow", &l.flow, l.thresholds.flow),
+        ("radius change", &l.radius, l.thresholds.radius),
+    ]
+}
