@@ -3,6 +3,8 @@
 use clap::{Parser, Subcommand};
 
 pub mod run_cmd;
+pub mod study_cmd;
+pub mod tui_cmd;
 pub mod uq_cmd;
 
 /// A command-line failure: the message to print and the process exit code.
@@ -62,6 +64,14 @@ pub enum Command {
     Run(run_cmd::RunArgs),
     /// Compare the benchmark presets with the reference data of Boileau et al. (2015).
     Validate(run_cmd::ValidateArgs),
+    /// Run (or resume) a study: a case's sparse grid of runs, level by level, on a thread pool.
+    Study(study_cmd::StudyArgs),
+    /// Statistics of a study directory: per artery and group mean, std, Sobol' indices.
+    Report(study_cmd::ReportArgs),
+    /// The terminal workbench (also what `pulsescope` with no command opens).
+    Tui(tui_cmd::TuiArgs),
+    /// Sweep one or two parameters of the deterministic model.
+    Scan(tui_cmd::ScanArgs),
     /// Sparse-grid (or tensor) design: points and weights, one row per point.
     Design(uq_cmd::DesignArgs),
     /// Polynomial-chaos analysis of model outputs on a design: moments, Sobol' indices,
@@ -74,8 +84,12 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Some(Command::Run(a)) => run_cmd::run(&a),
         Some(Command::Validate(a)) => run_cmd::validate(&a),
+        Some(Command::Study(a)) => study_cmd::study(&a),
+        Some(Command::Report(a)) => study_cmd::report(&a),
+        Some(Command::Tui(a)) => tui_cmd::tui(&a),
+        Some(Command::Scan(a)) => tui_cmd::scan(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),
         Some(Command::Analyze(a)) => uq_cmd::analyze(&a),
-        None => Err(CliError::input("no command given; see `pulsescope --help`")),
+        None => tui_cmd::tui(&tui_cmd::TuiArgs::default()),
     }
 }
