@@ -37,8 +37,12 @@ use super::SolverConfig;
 use crate::inflow::Inflow;
 use crate::network::{End, Network, Outlet, Start};
 
-/// Basis values, weighted derivatives and weighted values at the quadrature points.
-type RefOps<const NM: usize, const NQ: usize> = ([[f64; NM]; NQ], [[f64; NM]; NQ], [[f64; NM]; NQ]);
+/// A row-major `NQ x NM` reference operator as a fixed-size array view.
+#[inline(always)]
+fn fixed<const NM: usize, const NQ: usize>(v: &[f64]) -> &[[f64; NM]; NQ] {
+    let (rows, _) = v.as_chunks::<NM>();
+    rows.try_into().expect("NQ x NM operator")
+}
 
 /// An outlet as the discretisation sees it.
 #[derive(Clone, Debug)]
@@ -639,9 +643,9 @@ impl Discretization {
         dy: &mut [f64],
         ws: &Workspace,
     ) -> Result<(), SolverError> {
-        let bq: &[[f64; NM]; NQ] = &self.op::<NM, NQ>().0;
-        let dq: &[[f64; NM]; NQ] = &self.op::<NM, NQ>().1;
-        let bw: &[[f64; NM]; NQ] = &self.op::<NM, NQ>().2;
+        let bq = fixed::<NM, NQ>(&self.bq);
+        let dq = fixed::<NM, NQ>(&self.dq_w);
+        let bw = fixed::<NM, NQ>(&self.bq_w);
         let inv_rho = self.inv_rho;
         let fric = self.friction * inv_rho;
         for el in e0..e1 {
@@ -687,23 +691,6 @@ impl Discretization {
             }
         }
         Ok(())
-    }
-
-    /// The reference operators as fixed-size arrays (built on the fly; the compiler keeps
-    /// them in registers or on the stack).
-    #[inline(always)]
-    fn op<const NM: usize, const NQ: usize>(&self) -> RefOps<NM, NQ> {
-        let mut bq = [[0.0; NM]; NQ];
-        let mut dq = [[0.0; NM]; NQ];
-        let mut bw = [[0.0; NM]; NQ];
-        for k in 0..NQ {
-            for i in 0..NM {
-                bq[k][i] = self.bq[k * NM + i];
-                dq[k][i] = self.dq_w[k * NM + i];
-                bw[k][i] = self.bq_w[k * NM + i];
-            }
-        }
-        (bq, dq, bw)
     }
 
     /// The error for a non-positive area at some quadrature point of element `el`.
