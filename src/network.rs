@@ -296,47 +296,113 @@ impl Network {
     /// `None` if an outlet has no steady resistance (a reflection outlet) or the circuit is
     /// singular. The initial windkessel pressure is `p_w = R_T * mean(Q_inlet) + p_venous`.
     pub fn total_resistance(&self) -> Option<f64> {
-        let nj = self.junctions.len();
-        let no = self.outlets.len();
-        // Node 0: inlet; 1..=nj: junctions; nj+1..: the far end of each outlet's vessel.
+        if self.outlets.iter().any(|(_, o)| o.resistance().is_none()) {
+            return None;
+        }
+        let r = self.mean_flow(1.0).ok()?.total_resistance;
+        (r.is_finite() && r > 0.0).then_some(r)
+    }
+}
+
+/// Steady (mean-flow) solution of the resistive network.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeanFlow {
+    /// Pressure at the network inlet [Pa] (the paper's p_w).
+    pub inlet_pressure: f64,
+    /// `(p_w - p_v) / Q` with the first outlet's venous pressure: the network's total
+    /// resistance R_T [Pa s/m^3] when all venous pressures are equal.
+    pub total_resistance: f64,
+    /// Mean flow through each outlet [m^3/s], in the order of [`Network::outlets`].
+    pub outlet_flow: Vec<f64>,
+    /// Pressure at each junction [Pa].
+    pub junction_pressure: Vec<f64>,
+}
+
+/// Resistance of outlet `k` and the pressure it drains to: `R1 + R2` and the venous pressure
+/// of a windkessel; `Z0 (1 + Rt)/(1 - Rt)` and p_ext of a reflection outlet (linear theory;
+/// infinite, an open end, for Rt = 1).
+fn outlet_resistance(net: &Network, k: usize) -> (f64, f64) {
+    let (v, o) = &net.outlets[k];
+    match o {
+        Outlet::Windkessel {
+            r1, r2, p_venous, ..
+        } => (r1 + r2, *p_venous),
+        Outlet::Reflection { rt } => {
+            let ves = &net.vessels[*v];
+            let z0 = ves.impedance_at(ves.length_m, net.blood.rho);
+            (z0 * (1.0 + rt) / (1.0 - rt), ves.p_ext_pa)
+        }
+    }
+}
+
+impl Network {
+    /// Solves the steady (mean-flow) problem for an inflow of mean `q_mean` [m^3/s] by nodal
+    /// analysis: node pressures from `G p = b` with every vessel a Poiseuille resistance
+    /// ([`Vessel::friction_resistance`]) and every outlet a resistance to its drain pressure.
+    pub fn mean_flow(&self, q_mean: f64) -> Result<MeanFlow, String> {
+        let net = self;
+        let nj = net.junctions.len();
+        let no = net.outlets.len();
         let n = 1 + nj + no;
-        let node_of_start = |s: Start| match s {
+        let node_start = |s: Start| match s {
             Start::Inlet => 0,
             Start::Junction(j) => 1 + j,
         };
-        let node_of_end = |e: End| match e {
+        let node_end = |e: End| match e {
             End::Junction(j) => 1 + j,
             End::Outlet(k) => 1 + nj + k,
         };
-        let mut terminal = vec![0.0; no];
-        for (k, (_, o)) in self.outlets.iter().enumerate() {
-            terminal[k] = o.resistance()?;
-        }
-        // A zero segment resistance (inviscid blood) is floored to a negligible value so the
-        // conductance stays finite.
-        let floor = 1e-12
-            * terminal
-                .iter()
-                .copied()
-                .fold(f64::INFINITY, f64::min)
-                .min(1.0);
+        // A floor on resistances keeps an inviscid network (R_f = 0) solvable: vessels then
+        // connect their nodes almost perfectly.
+        let r_out_min = (0..no)
+            .map(|k| outlet_resistance(net, k).0)
+            .filter(|r| r.is_finite() && *r > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let floor = if r_out_min.is_finite() {
+            1e-9 * r_out_min
+        } else {
+            1.0
+        };
         let mut g = nalgebra::DMatrix::<f64>::zeros(n, n);
-        for v in &self.vessels {
-            let (a, b) = (node_of_start(v.start), node_of_end(v.end));
-            let cond = 1.0 / v.friction_resistance(&self.blood).max(floor);
-            g[(a, a)] += cond;
-            g[(b, b)] += cond;
-            g[(a, b)] -= cond;
-            g[(b, a)] -= cond;
-        }
-        for (k, r) in terminal.iter().enumerate() {
-            let i = 1 + nj + k;
+        let mut b = nalgebra::DVector::<f64>::zeros(n);
+        b[0] = q_mean;
+        for ves in &net.vessels {
+            let r = ves.friction_resistance(&net.blood).max(floor);
+            let (i, j) = (node_start(ves.start), node_end(ves.end));
             g[(i, i)] += 1.0 / r;
+            g[(j, j)] += 1.0 / r;
+            g[(i, j)] -= 1.0 / r;
+            g[(j, i)] -= 1.0 / r;
         }
-        let mut rhs = nalgebra::DVector::<f64>::zeros(n);
-        rhs[0] = 1.0;
-        let p = g.lu().solve(&rhs)?;
-        let r = p[0];
-        (r.is_finite() && r > 0.0).then_some(r)
+        let mut r_out = Vec::with_capacity(no);
+        for k in 0..no {
+            let (r, p) = outlet_resistance(net, k);
+            let i = 1 + nj + k;
+            if r.is_finite() && r > 0.0 {
+                g[(i, i)] += 1.0 / r;
+                b[i] += p / r;
+            }
+            r_out.push((r, p));
+        }
+        let p = g.lu().solve(&b).ok_or_else(|| {
+            "the mean-flow problem is singular: no outlet drains the network".to_string()
+        })?;
+        let outlet_flow = (0..no)
+            .map(|k| {
+                let (r, pv) = r_out[k];
+                if r.is_finite() && r > 0.0 {
+                    (p[1 + nj + k] - pv) / r
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let pv0 = r_out.first().map(|x| x.1).unwrap_or(0.0);
+        Ok(MeanFlow {
+            inlet_pressure: p[0],
+            total_resistance: (p[0] - pv0) / q_mean,
+            outlet_flow,
+            junction_pressure: (0..nj).map(|j| p[1 + j]).collect(),
+        })
     }
 }
