@@ -428,7 +428,7 @@ fn smolyak_gp(dim: usize, level: usize) -> SparseGrid {
     for_each_index(dim, 1, level, level.max(dim), q_max, &mut |is| {
         let s: usize = is.iter().sum();
         let q = q_max - s;
-        let c = binomial(dim - 1, q) as f64 * if q % 2 == 0 { 1.0 } else { -1.0 };
+        let c = binomial(dim - 1, q) as f64 * if q.is_multiple_of(2) { 1.0 } else { -1.0 };
         let ws: Vec<&[f64]> = is
             .iter()
             .map(|&i| gp_weights(i).expect("1D levels are within 1..=7"))
