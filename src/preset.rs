@@ -235,6 +235,12 @@ pub fn load_builtin(name: &str) -> Result<Scenario, PresetError> {
 pub fn resolve(name_or_path: &str) -> Result<Scenario, PresetError> {
     if builtin(name_or_path).is_some() {
         load_builtin(name_or_path)
+    } else if !Path::new(name_or_path).exists() && !name_or_path.contains(['/', '.']) {
+        // Neither a built-in nor a file: say which names exist.
+        Err(PresetError::UnknownBuiltin {
+            name: name_or_path.to_string(),
+            known: BUILTIN.join(", "),
+        })
     } else {
         load(Path::new(name_or_path))
     }

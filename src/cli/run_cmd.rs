@@ -22,19 +22,19 @@ pub struct RunArgs {
     #[arg(long, default_value = "network55")]
     pub preset: String,
     /// Cardiac period T [s] (Stevens inflow presets only).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub period_s: Option<f64>,
     /// Mean cardiac output [ml/s] (Stevens inflow presets only).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub q_mean_ml_s: Option<f64>,
     /// Peak inflow [ml/s] (Stevens inflow presets only).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub q_max_ml_s: Option<f64>,
     /// Polynomial order p of the DG basis (1..=8).
     #[arg(long)]
     pub order: Option<usize>,
     /// Mesh resolution in elements per metre (at least one element per vessel).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub elements_per_m: Option<f64>,
     /// Initial state.
     #[arg(long, value_enum)]

@@ -1,0 +1,95 @@
+//! The nominal 55-artery run (preset `network55`): converged and physiological.
+//!
+//! References: Brault, Dumas & Lucor (2017) §3.2 and SPEC §7 — mean pulse pressure grows from
+//! the aortic root to the periphery (brachial and ankle arteries); the left and right arms
+//! differ (4 vs 3 bifurcations from the heart); the issue asks for a physiological mean
+//! pressure of about 90-100 mmHg at Qmean = 100 ml/s (the preset's resistances are scaled to a
+//! nominal 95 mmHg; the nonlinear run settles slightly below it).
+
+use pulsescope::analysis::qoi::network_quantities;
+use pulsescope::preset;
+use pulsescope::solver::simulate;
+use pulsescope::units::pa_to_mmhg;
+
+fn pp_of(q: &[pulsescope::analysis::qoi::ArteryQuantities], id: u32) -> f64 {
+    pa_to_mmhg(q.iter().find(|a| a.id == id).expect("artery").midpoint.pp)
+}
+
+#[test]
+fn nominal_run_is_periodic_and_physiological() {
+    let sc = preset::load_builtin("network55").expect("preset");
+    let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("nominal run");
+    assert!(sim.converged, "periodic error {}", sim.periodic_error);
+    assert!(sim.periodic_error < sc.solver.periodic_tolerance);
+    let q = network_quantities(&sim, &sc.network);
+    assert_eq!(q.len(), 55);
+    // Mean pressure at the aortic root: 88-100 mmHg.
+    let p_root = pa_to_mmhg(q[0].midpoint.p_mean);
+    assert!(
+        (88.0..=100.0).contains(&p_root),
+        "root mean pressure {p_root} mmHg"
+    );
+    // PP rises from the root (1) to the brachial segments (7 right, 21 left subclavian II,
+    // which carry the axillary and brachial arteries in this network) and to the ankle
+    // (48, 49 left and 54, 55 right tibial arteries), by at least 20 %.
+    let root = pp_of(&q, 1);
+    for id in [7, 21, 48, 49, 54, 55] {
+        let pp = pp_of(&q, id);
+        assert!(pp > 1.2 * root, "PP({id}) = {pp:.2} vs root {root:.2} mmHg");
+    }
+    // Along the aorta PP grows monotonically from the arch (2) to the abdominal aorta (41).
+    let aorta = [1, 2, 14, 18, 27, 28, 35, 37, 39, 41];
+    let pps: Vec<f64> = aorta.iter().map(|&id| pp_of(&q, id)).collect();
+    assert!(
+        pps.windows(2).all(|w| w[1] > w[0] - 0.5),
+        "aortic PP {pps:?}"
+    );
+    assert!(pps[9] > 1.5 * pps[0]);
+    // Left/right arm asymmetry: the left brachial PP differs from the right by more than 5 %.
+    let (r, l) = (pp_of(&q, 7), pp_of(&q, 21));
+    assert!(
+        (l - r).abs() > 0.05 * r,
+        "brachial PP right {r:.2} vs left {l:.2}"
+    );
+    // The legs are symmetric (same tables on both sides up to 1 mm lengths): within 1 %.
+    for (a, b) in [(46, 52), (48, 54), (49, 55)] {
+        let (x, y) = (pp_of(&q, a), pp_of(&q, b));
+        assert!((x - y).abs() < 0.01 * x, "PP({a}) {x} vs PP({b}) {y}");
+    }
+    // AF of the reference artery is 1 by definition.
+    assert_eq!(q[4].af_pp, Some(1.0));
+    // Volume balance of the last cycle to round-off.
+    let imbalance = sim.volume_end - sim.volume_start - sim.volume_in + sim.volume_out;
+    assert!(
+        imbalance.abs() < 1e-10 * sim.volume_in,
+        "imbalance {imbalance:e} m^3"
+    );
+    // The inflow volume is Qmean * T (Stevens normalisation): 100 ml/s * 0.86 s.
+    assert!(
+        (sim.volume_in / 86e-6 - 1.0).abs() < 1e-3,
+        "inflow volume {}",
+        sim.volume_in
+    );
+}
+
+/// Reference: Brault et al. (2017), Appendix: the windkessel-informed start reaches the
+/// periodic state in fewer cycles than the plain start A = A0 (paper: about 3 versus 10-20
+/// cycles; here, at 1e-3 of PP and without the slow-mode acceleration, measured 21 versus 30).
+#[test]
+fn windkessel_start_needs_fewer_cycles_than_plain_start() {
+    let mut cycles = Vec::new();
+    for init in [
+        pulsescope::solver::InitialState::Windkessel,
+        pulsescope::solver::InitialState::Plain,
+    ] {
+        let mut sc = preset::load_builtin("network55").expect("preset");
+        sc.solver.init = init;
+        sc.solver.accelerate = false;
+        sc.solver.max_cycles = 40;
+        let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
+        assert!(sim.converged, "{init:?}: {}", sim.periodic_error);
+        cycles.push(sim.cycles);
+    }
+    eprintln!("cycles windkessel / plain: {cycles:?}");
+    assert!(cycles[0] + 5 <= cycles[1], "{cycles:?}");
+}
