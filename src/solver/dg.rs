@@ -135,6 +135,21 @@ pub struct Workspace {
     pub(crate) outlet_q: Vec<f64>,
     /// Upwind inlet state.
     pub(crate) inlet_q: f64,
+    /// Scratch for the junction solves.
+    junction_ends: Vec<junction::End>,
+}
+
+impl Workspace {
+    /// The trace `(A, u)` of element `el` at xi = -1 (`side < 0`) or +1, as the last
+    /// [`Discretization::vessel_rhs`] of its vessel computed it.
+    #[inline]
+    pub fn trace(&self, el: usize, side: f64) -> (f64, f64) {
+        if side > 0.0 {
+            (self.ar[el], self.ur[el])
+        } else {
+            (self.al[el], self.ul[el])
+        }
+    }
 }
 
 impl Discretization {
@@ -320,6 +335,15 @@ impl Discretization {
             lambda: vec![0.0; n],
             outlet_q: vec![0.0; self.outlets.len()],
             inlet_q: 0.0,
+            junction_ends: vec![
+                junction::End {
+                    wall: Wall::new(1.0, 1.0, 0.0, 1.0),
+                    sign: 1.0,
+                    a: 0.0,
+                    u: 0.0,
+                };
+                MAX_JUNCTION_VESSELS
+            ],
         }
     }
 
@@ -329,6 +353,7 @@ impl Discretization {
         2 * self.nm * el
     }
 
+    #[cold]
     fn non_physical(&self, el: usize, xi: f64, t: f64, what: String) -> SolverError {
         let v = self.vessel_of[el];
         SolverError::NonPhysical {
@@ -520,17 +545,22 @@ impl Discretization {
 
     #[inline]
     fn check_trace(&self, el: usize, xi: f64, a: f64, u: f64, t: f64) -> Result<(), SolverError> {
-        if !(a > 0.0 && a.is_finite() && u.is_finite()) {
-            return Err(self.non_physical(
-                el,
-                xi,
-                t,
-                format!("area {a:.4e} m^2, velocity {u:.4e} m/s"),
-            ));
+        // One comparison chain; NaN fails every comparison.
+        if a > 0.0 && a < f64::INFINITY && u.abs() < f64::INFINITY {
+            Ok(())
+        } else {
+            Err(self.trace_error(el, xi, a, u, t))
         }
-        Ok(())
     }
 
+    #[cold]
+    #[inline(never)]
+    fn trace_error(&self, el: usize, xi: f64, a: f64, u: f64, t: f64) -> SolverError {
+        self.non_physical(el, xi, t, format!("area {a:.4e} m^2, velocity {u:.4e} m/s"))
+    }
+
+    #[cold]
+    #[inline(never)]
     fn supercritical(&self, el: usize, xi: f64, t: f64, u: f64, c: f64) -> SolverError {
         let v = self.vessel_of[el];
         SolverError::Supercritical {
@@ -571,15 +601,11 @@ impl Discretization {
         guess: &mut [f64],
         fluxes: &mut [(f64, f64)],
         t: f64,
+        ws: &mut Workspace,
     ) -> Result<(), SolverError> {
         let spec = &self.junctions[j];
         let n = spec.ends.len();
-        let mut ends = [junction::End {
-            wall: self.wall_l[0],
-            sign: 1.0,
-            a: 0.0,
-            u: 0.0,
-        }; MAX_JUNCTION_VESSELS];
+        let ends = &mut ws.junction_ends[..n];
         for (i, &(_, el, sign)) in spec.ends.iter().enumerate() {
             let (a, u) = states[i];
             let xi = if sign > 0.0 { 1.0 } else { -1.0 };
@@ -597,7 +623,7 @@ impl Discretization {
         }
         let mut ju = [0.0; MAX_JUNCTION_VESSELS];
         let ja = guess;
-        junction::solve(&ends[..n], self.rho, &mut ja[..n], &mut ju[..n]).ok_or_else(|| {
+        junction::solve(ends, self.rho, &mut ja[..n], &mut ju[..n]).ok_or_else(|| {
             let ids: Vec<String> = spec
                 .ends
                 .iter()

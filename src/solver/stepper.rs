@@ -51,10 +51,9 @@ pub(crate) struct Stepper {
     /// its junction traces are predicted as `y + tau * rate`.
     rate: Vec<f64>,
     t_start: Vec<f64>,
-    /// Whether the vessel's state in `y` is at the current time.
-    synced: Vec<bool>,
-    /// Accumulated junction increments J_v.
-    inc: Vec<f64>,
+    /// Accumulated time-weighted junction fluxes of each junction end over the current step
+    /// of its vessel, lifted onto the modes when that step ends (J_v).
+    acc: Vec<Vec<(f64, f64)>>,
     // Junction history.
     jf_cur: Vec<Vec<(f64, f64)>>,
     jf_prev: Vec<Vec<(f64, f64)>>,
@@ -152,9 +151,12 @@ impl Stepper {
             have_prev: vec![false; nv],
             dt_prev: vec![0.0; nv],
             rate: vec![0.0; n],
-            t_start: vec![0.0; nv],
-            synced: vec![true; nv],
-            inc: vec![0.0; n],
+            t_start: vec![f64::NAN; nv],
+            acc: disc
+                .junctions
+                .iter()
+                .map(|j| vec![(0.0, 0.0); j.ends.len()])
+                .collect(),
             jf_cur: disc
                 .junctions
                 .iter()
@@ -199,41 +201,7 @@ impl Stepper {
     ) -> Result<(), SolverError> {
         for m in 0..self.macro_len {
             let t = t0 + m as f64 * delta;
-            // (a) Junctions due now.
-            for &j in &self.due_j[m] {
-                let sj = self.j_stride[j];
-                let spec = &disc.junctions[j];
-                for (i, &(v, el, sign)) in spec.ends.iter().enumerate() {
-                    let side = if sign > 0.0 { 1.0 } else { -1.0 };
-                    let tau = if self.synced[v] {
-                        0.0
-                    } else {
-                        t - self.t_start[v]
-                    };
-                    self.states[i] = disc.end_state(el, side, y, &self.rate, tau);
-                }
-                let n = spec.ends.len();
-                let guess = &mut self.j_guess[j];
-                if !self.j_have_prev[j] {
-                    for i in 0..n {
-                        guess[i] = self.states[i].0;
-                    }
-                }
-                disc.junction_fluxes(j, &self.states[..n], guess, &mut self.fluxes[..n], t)?;
-                let dtj = sj as f64 * delta;
-                let (c1, c0) = ab2_weights(self.j_have_prev[j], dtj, self.j_dt_prev[j]);
-                for (i, &(_, el, sign)) in spec.ends.iter().enumerate() {
-                    let f = self.fluxes[i];
-                    let fp = self.jf_prev[j][i];
-                    let fw = (c1 * f.0 + c0 * fp.0, c1 * f.1 + c0 * fp.1);
-                    disc.lift(el, sign, fw, dtj, &mut self.inc);
-                    self.jf_prev[j][i] = f;
-                    self.jf_cur[j][i] = f;
-                }
-                self.j_have_prev[j] = true;
-                self.j_dt_prev[j] = dtj;
-            }
-            // (b) Vessels starting a step now.
+            // (b) Vessels starting a step now (their local operator needs no junction data).
             for &v in &self.start_v[m] {
                 let sv = self.stride[v];
                 disc.vessel_rhs(v, t, inflow, y, &mut self.f_cur, ws)?;
@@ -260,7 +228,42 @@ impl Stepper {
                     self.qout_prev[k] = q;
                 }
                 self.t_start[v] = t;
-                self.synced[v] = false;
+            }
+            // (a) Junctions due now, with every vessel's trace at this time.
+            for &j in &self.due_j[m] {
+                let sj = self.j_stride[j];
+                let spec = &disc.junctions[j];
+                for (i, &(v, el, sign)) in spec.ends.iter().enumerate() {
+                    let side = if sign > 0.0 { 1.0 } else { -1.0 };
+                    // A vessel that started its step now has its traces from (b); a slower
+                    // one is predicted linearly from its current step.
+                    self.states[i] = if self.t_start[v] == t {
+                        ws.trace(el, side)
+                    } else {
+                        disc.end_state(el, side, y, &self.rate, t - self.t_start[v])
+                    };
+                }
+                let n = spec.ends.len();
+                let guess = &mut self.j_guess[j];
+                if !self.j_have_prev[j] {
+                    for i in 0..n {
+                        guess[i] = self.states[i].0;
+                    }
+                }
+                disc.junction_fluxes(j, &self.states[..n], guess, &mut self.fluxes[..n], t, ws)?;
+                let dtj = sj as f64 * delta;
+                let (c1, c0) = ab2_weights(self.j_have_prev[j], dtj, self.j_dt_prev[j]);
+                for i in 0..n {
+                    let f = self.fluxes[i];
+                    let fp = self.jf_prev[j][i];
+                    let acc = &mut self.acc[j][i];
+                    acc.0 += dtj * (c1 * f.0 + c0 * fp.0);
+                    acc.1 += dtj * (c1 * f.1 + c0 * fp.1);
+                    self.jf_prev[j][i] = f;
+                    self.jf_cur[j][i] = f;
+                }
+                self.j_have_prev[j] = true;
+                self.j_dt_prev[j] = dtj;
             }
             // The prediction rates also carry the junction fluxes at the step start.
             for &v in &self.start_v[m] {
@@ -277,12 +280,15 @@ impl Stepper {
                 let dtv = sv as f64 * delta;
                 let (c1, c0) = ab2_weights(self.have_prev[v], dtv, self.dt_prev[v]);
                 let (r0, r1) = self.range[v];
-                let (y_v, inc_v) = (&mut y[r0..r1], &mut self.inc[r0..r1]);
+                let y_v = &mut y[r0..r1];
                 let (fc, fp) = (&self.f_cur[r0..r1], &mut self.f_prev[r0..r1]);
                 for i in 0..r1 - r0 {
-                    y_v[i] += dtv * (c1 * fc[i] + c0 * fp[i]) + inc_v[i];
-                    inc_v[i] = 0.0;
+                    y_v[i] += dtv * (c1 * fc[i] + c0 * fp[i]);
                     fp[i] = fc[i];
+                }
+                for &(j, i, el, sign) in &self.ends_of[v] {
+                    let acc = std::mem::take(&mut self.acc[j][i]);
+                    disc.lift(el, sign, acc, 1.0, y);
                 }
                 if let Some(s) = self.wk_state[v] {
                     y[s] += dtv * (c1 * self.f_cur[s] + c0 * self.f_prev[s]);
@@ -290,7 +296,6 @@ impl Stepper {
                 }
                 self.have_prev[v] = true;
                 self.dt_prev[v] = dtv;
-                self.synced[v] = true;
             }
         }
         Ok(())
