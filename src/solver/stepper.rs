@@ -284,8 +284,8 @@ impl Stepper {
                 let (fc, fp) = (&self.f_cur[r0..r1], &mut self.f_prev[r0..r1]);
                 for i in 0..r1 - r0 {
                     y_v[i] += dtv * (c1 * fc[i] + c0 * fp[i]);
-                    fp[i] = fc[i];
                 }
+                fp.copy_from_slice(fc);
                 for &(j, i, el, sign) in &self.ends_of[v] {
                     let acc = std::mem::take(&mut self.acc[j][i]);
                     disc.lift(el, sign, acc, 1.0, y);
