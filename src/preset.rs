@@ -581,6 +581,7 @@ struct RawSolver {
     samples_per_cycle: Option<usize>,
     lts_levels: Option<usize>,
     accelerate: Option<bool>,
+    adapt_order: Option<bool>,
     probes: Option<Vec<RawProbe>>,
 }
 
@@ -1113,6 +1114,9 @@ impl Validator<'_> {
         }
         if let Some(a) = r.accelerate {
             c.accelerate = a;
+        }
+        if let Some(a) = r.adapt_order {
+            c.adapt_order = a;
         }
         if let Some(s) = r.samples_per_cycle {
             if s < 2 {

@@ -39,6 +39,10 @@ pub struct RunArgs {
     /// Initial state.
     #[arg(long, value_enum)]
     pub init: Option<InitArg>,
+    /// The same polynomial order in every vessel (by default vessels shorter than one target
+    /// element run at the lowest order that keeps the target resolution h/p).
+    #[arg(long)]
+    pub uniform_order: bool,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
@@ -106,6 +110,9 @@ pub fn apply_overrides(sc: &mut Scenario, a: &RunArgs) -> Result<(), CliError> {
             e,
             "a positive number of elements per metre",
         )?;
+    }
+    if a.uniform_order {
+        sc.solver.adapt_order = false;
     }
     if let Some(i) = a.init {
         sc.solver.init = match i {
@@ -207,7 +214,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         }
         Format::Table => print_table(&mut w, &summary).map_err(|e| e.to_string()),
     };
-    res.map_err(|e| CliError::failed(format!("writing the output: {e}")))?;
+    output_result(res)?;
     if !sim.converged {
         eprintln!(
             "warning: not periodic after {} cycles (change {:.2e} > tolerance {:.0e}); results are from the last cycle",
@@ -215,6 +222,16 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// A closed pipe (`pulsescope run | head`) is not an error; anything else is.
+fn output_result(res: Result<(), String>) -> Result<(), CliError> {
+    match res {
+        Err(e) if !e.contains("Broken pipe") => {
+            Err(CliError::failed(format!("writing the output: {e}")))
+        }
+        _ => Ok(()),
+    }
 }
 
 fn print_table(w: &mut impl Write, s: &RunSummary) -> std::io::Result<()> {
@@ -394,7 +411,7 @@ pub fn validate(a: &ValidateArgs) -> Result<(), CliError> {
         })()
         .map_err(|e| e.to_string()),
     };
-    res.map_err(|e| CliError::failed(format!("writing the output: {e}")))?;
+    output_result(res)?;
     let failed = all.iter().filter(|l| !l.passes()).count();
     if failed > 0 {
         return Err(CliError::failed(format!(

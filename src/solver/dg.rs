@@ -73,33 +73,80 @@ pub(crate) struct JunctionSpec {
     pub ends: Vec<(usize, usize, f64)>,
 }
 
+/// Basis values, weighted derivatives and weighted values of the modal basis at the Gauss
+/// points of the reference element, row-major `[k * nm + i]`.
+#[derive(Clone, Debug)]
+pub(crate) struct RefOp {
+    pub nm: usize,
+    pub nq: usize,
+    /// Quadrature nodes and weights on [-1, 1].
+    pub xi: Vec<f64>,
+    pub wq: Vec<f64>,
+    pub bq: Vec<f64>,
+    dq_w: Vec<f64>,
+    bq_w: Vec<f64>,
+}
+
+impl RefOp {
+    fn new(nm: usize, nq: usize) -> Self {
+        let (xi, wq) = gauss_legendre(nq);
+        let mut bq = vec![0.0; nq * nm];
+        let mut dq_w = vec![0.0; nq * nm];
+        let mut bq_w = vec![0.0; nq * nm];
+        let mut v = vec![0.0; nm];
+        let mut d = vec![0.0; nm];
+        for k in 0..nq {
+            legendre_all(xi[k], &mut v, &mut d);
+            for i in 0..nm {
+                bq[k * nm + i] = v[i];
+                dq_w[k * nm + i] = d[i] * wq[k];
+                bq_w[k * nm + i] = v[i] * wq[k];
+            }
+        }
+        RefOp {
+            nm,
+            nq,
+            xi,
+            wq,
+            bq,
+            dq_w,
+            bq_w,
+        }
+    }
+}
+
+/// The default number of Gauss points for `nm` modes: the 3/2 over-integration rule.
+fn default_nq(nm: usize) -> usize {
+    (3 * nm).div_ceil(2)
+}
+
 /// Mesh, operators and boundary data of one network. Immutable during a run.
 #[derive(Clone, Debug)]
 pub struct Discretization {
-    /// Number of modes per element, p + 1.
-    pub nm: usize,
-    /// Quadrature points per element.
-    pub nq: usize,
+    /// The configured polynomial order p (the highest order of any vessel).
+    pub order: usize,
     pub n_el: usize,
-    /// Length of the state vector: 2 nm n_el coefficients plus one capacitor pressure per
-    /// windkessel.
+    /// Length of the state vector: `2 (p_v + 1)` coefficients per element plus one capacitor
+    /// pressure per windkessel.
     pub n_state: usize,
     rho: f64,
     inv_rho: f64,
     friction: f64,
-    // Reference element, row-major [k * nm + i].
-    pub(crate) bq: Vec<f64>,
-    dq_w: Vec<f64>,
-    bq_w: Vec<f64>,
-    /// (2i+1)/2, the inverse reference mass matrix.
-    inv_mass: Vec<f64>,
-    /// Quadrature nodes on [-1, 1].
-    pub(crate) xi: Vec<f64>,
+    /// Reference-element operators, one per order in use.
+    pub(crate) ops: Vec<RefOp>,
+    // Per vessel: number of modes, quadrature points, operator index.
+    pub(crate) nm_v: Vec<usize>,
+    pub(crate) nq_v: Vec<usize>,
+    pub(crate) op_v: Vec<usize>,
+    /// Offset of each element's coefficients in the state (n_el + 1 entries).
+    pub(crate) el_off: Vec<usize>,
+    /// Offset of each element's quadrature walls in `wall_q` (n_el + 1 entries).
+    pub(crate) q_off: Vec<usize>,
     // Per element.
     pub(crate) h: Vec<f64>,
     pub(crate) x_left: Vec<f64>,
     pub(crate) vessel_of: Vec<usize>,
-    /// Walls at quadrature points [el * nq + k].
+    /// Walls at quadrature points [q_off[el] + k].
     pub(crate) wall_q: Vec<Wall>,
     /// Walls at the element ends.
     pub(crate) wall_l: Vec<Wall>,
@@ -168,31 +215,27 @@ impl Discretization {
             )));
         }
         let nm = cfg.order + 1;
-        let nq = cfg.quadrature_points.unwrap_or((3 * nm).div_ceil(2)).max(1);
+        let nq = cfg.quadrature_points.unwrap_or(default_nq(nm)).max(1);
         if !Self::supported(cfg.order, nq) {
             return Err(SolverError::Setup(format!(
                 "quadrature_points = {nq} is not supported at order {}: allowed {}, {} or {}",
                 cfg.order,
                 nm,
-                (3 * nm).div_ceil(2),
+                default_nq(nm),
                 2 * nm
             )));
         }
-        let (xi, wq) = gauss_legendre(nq);
-        let mut bq = vec![0.0; nq * nm];
-        let mut dq_w = vec![0.0; nq * nm];
-        let mut bq_w = vec![0.0; nq * nm];
-        let mut v = vec![0.0; nm];
-        let mut d = vec![0.0; nm];
-        for k in 0..nq {
-            legendre_all(xi[k], &mut v, &mut d);
-            for i in 0..nm {
-                bq[k * nm + i] = v[i];
-                dq_w[k * nm + i] = d[i] * wq[k];
-                bq_w[k * nm + i] = v[i] * wq[k];
+        let mut ops: Vec<RefOp> = Vec::new();
+        let op_index = |ops: &mut Vec<RefOp>, nm: usize, nq: usize| -> usize {
+            if let Some(i) = ops.iter().position(|o| o.nm == nm && o.nq == nq) {
+                return i;
             }
-        }
-        let inv_mass = (0..nm).map(|i| (2.0 * i as f64 + 1.0) / 2.0).collect();
+            ops.push(RefOp::new(nm, nq));
+            ops.len() - 1
+        };
+        let mut nm_v = Vec::new();
+        let mut nq_v = Vec::new();
+        let mut op_v = Vec::new();
         let rho = net.blood.rho;
         let mut h = Vec::new();
         let mut x_left = Vec::new();
@@ -202,9 +245,29 @@ impl Discretization {
         let mut wall_r = Vec::new();
         let mut first_el = Vec::new();
         let mut n_el_v = Vec::new();
+        let mut el_off = vec![0];
+        let mut q_off = vec![0];
+        let h_target = 1.0 / cfg.elements_per_m;
         for (vi, ves) in net.vessels.iter().enumerate() {
             let ne = ((ves.length_m * cfg.elements_per_m).round() as usize).max(1);
             let he = ves.length_m / ne as f64;
+            // Order reduction for vessels shorter than one target element: the lowest order
+            // whose resolution h/p is at least that of the target mesh (h_target / p).
+            let pv = if cfg.adapt_order {
+                ((cfg.order as f64 * he / h_target - 1e-9).ceil() as usize).clamp(1, cfg.order)
+            } else {
+                cfg.order
+            };
+            let (nmv, nqv) = if pv == cfg.order {
+                (nm, nq)
+            } else {
+                (pv + 1, default_nq(pv + 1))
+            };
+            let oi = op_index(&mut ops, nmv, nqv);
+            nm_v.push(nmv);
+            nq_v.push(nqv);
+            op_v.push(oi);
+            let xi = ops[oi].xi.clone();
             first_el.push(h.len());
             n_el_v.push(ne);
             let wall_at =
@@ -219,6 +282,8 @@ impl Discretization {
                 }
                 wall_l.push(wall_at(x0));
                 wall_r.push(wall_at(x0 + he));
+                el_off.push(el_off[el_off.len() - 1] + 2 * nmv);
+                q_off.push(wall_q.len());
             }
         }
         let n_el = h.len();
@@ -240,7 +305,7 @@ impl Discretization {
             junctions.push(JunctionSpec { ends });
         }
         let mut outlets = Vec::new();
-        let mut n_state = 2 * nm * n_el;
+        let mut n_state = el_off[n_el];
         for (v, o) in &net.outlets {
             let element = first_el[*v] + n_el_v[*v] - 1;
             let kind = match o {
@@ -289,18 +354,18 @@ impl Discretization {
             }
         }
         Ok(Discretization {
-            nm,
-            nq,
+            order: cfg.order,
             n_el,
             n_state,
             rho,
             inv_rho: 1.0 / rho,
             friction: net.blood.friction_coefficient(),
-            bq,
-            dq_w,
-            bq_w,
-            inv_mass,
-            xi,
+            ops,
+            nm_v,
+            nq_v,
+            op_v,
+            el_off,
+            q_off,
             h,
             x_left,
             vessel_of,
@@ -350,7 +415,13 @@ impl Discretization {
     /// Offset of element `el`'s area coefficients; the velocity ones follow at `+ nm`.
     #[inline]
     pub fn offset(&self, el: usize) -> usize {
-        2 * self.nm * el
+        self.el_off[el]
+    }
+
+    /// Number of modes of element `el`.
+    #[inline]
+    pub fn nm_of(&self, el: usize) -> usize {
+        self.nm_v[self.vessel_of[el]]
     }
 
     #[cold]
@@ -391,10 +462,10 @@ impl Discretization {
         // loops unroll.
         macro_rules! dispatch {
             ($(($m:literal: $($q:literal),*)),*) => {
-                match (self.nm, self.nq) {
+                match (self.nm_v[v], self.nq_v[v]) {
                     $($(($m, $q) => self.vessel_rhs_impl::<$m, $q>(v, t, inflow, y, dy, ws),)*)*
-                    _ => Err(SolverError::Setup(format!(
-                        "order {} with {} quadrature points is not supported", self.nm - 1, self.nq
+                    (nm, nq) => Err(SolverError::Setup(format!(
+                        "order {} with {} quadrature points is not supported", nm - 1, nq
                     ))),
                 }
             };
@@ -494,7 +565,7 @@ impl Discretization {
             ws.fr[el] = flux(wall, self.inv_rho, a, u);
         }
         // 5. Volume terms and assembly.
-        self.volume_fixed::<NM, NQ>(e0, e1, t, y, dy, ws)
+        self.volume_fixed::<NM, NQ>(v, e0, e1, t, y, dy, ws)
     }
 
     /// Traces of element `el` at both ends, their wave speeds, and the checks.
@@ -579,7 +650,7 @@ impl Discretization {
     #[inline]
     pub fn end_state(&self, el: usize, side: f64, y: &[f64], r: &[f64], tau: f64) -> (f64, f64) {
         let o = self.offset(el);
-        let nm = self.nm;
+        let nm = self.nm_of(el);
         let (mut a, mut u) = (0.0, 0.0);
         let mut s = 1.0;
         for i in 0..nm {
@@ -646,7 +717,7 @@ impl Discretization {
     #[inline]
     pub fn lift(&self, el: usize, side: f64, f: (f64, f64), scale: f64, dy: &mut [f64]) {
         let o = self.offset(el);
-        let nm = self.nm;
+        let nm = self.nm_of(el);
         let base = scale / self.h[el];
         let mut s = 1.0;
         for i in 0..nm {
@@ -660,8 +731,10 @@ impl Discretization {
 
     /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn volume_fixed<const NM: usize, const NQ: usize>(
         &self,
+        v: usize,
         e0: usize,
         e1: usize,
         t: f64,
@@ -669,18 +742,18 @@ impl Discretization {
         dy: &mut [f64],
         ws: &Workspace,
     ) -> Result<(), SolverError> {
-        let bq = fixed::<NM, NQ>(&self.bq);
-        let dq = fixed::<NM, NQ>(&self.dq_w);
-        let bw = fixed::<NM, NQ>(&self.bq_w);
+        let op = &self.ops[self.op_v[v]];
+        let bq = fixed::<NM, NQ>(&op.bq);
+        let dq = fixed::<NM, NQ>(&op.dq_w);
+        let bw = fixed::<NM, NQ>(&op.bq_w);
         let inv_rho = self.inv_rho;
         let fric = self.friction * inv_rho;
         for el in e0..e1 {
             let o = self.offset(el);
             let a: &[f64; NM] = y[o..o + NM].try_into().expect("NM coefficients");
             let u: &[f64; NM] = y[o + NM..o + 2 * NM].try_into().expect("NM coefficients");
-            let walls: &[Wall; NQ] = self.wall_q[el * NQ..(el + 1) * NQ]
-                .try_into()
-                .expect("NQ walls");
+            let q0 = self.q_off[el];
+            let walls: &[Wall; NQ] = self.wall_q[q0..q0 + NQ].try_into().expect("NQ walls");
             let mut fa = [0.0; NQ];
             let mut fu = [0.0; NQ];
             let mut su = [0.0; NQ];
@@ -721,12 +794,13 @@ impl Discretization {
 
     /// The error for a non-positive area at some quadrature point of element `el`.
     fn volume_error(&self, el: usize, t: f64, y: &[f64]) -> SolverError {
-        let nm = self.nm;
+        let op = &self.ops[self.op_v[self.vessel_of[el]]];
+        let nm = op.nm;
         let o = self.offset(el);
-        for k in 0..self.nq {
-            let aq: f64 = (0..nm).map(|i| y[o + i] * self.bq[k * nm + i]).sum();
+        for k in 0..op.nq {
+            let aq: f64 = (0..nm).map(|i| y[o + i] * op.bq[k * nm + i]).sum();
             if !(aq > 0.0) {
-                return self.non_physical(el, self.xi[k], t, format!("area {aq:.4e} m^2"));
+                return self.non_physical(el, op.xi[k], t, format!("area {aq:.4e} m^2"));
             }
         }
         self.non_physical(el, 0.0, t, "area is not a number".into())
@@ -735,8 +809,8 @@ impl Discretization {
     /// L2 projection of `f(x) -> (A, u)` onto the modes of every element of vessel `v`
     /// (`x` is the axial coordinate in the vessel).
     pub fn project(&self, v: usize, y: &mut [f64], f: impl Fn(f64) -> (f64, f64)) {
-        let nm = self.nm;
-        let (xi, wq) = gauss_legendre(self.nq.max(nm + 2));
+        let nm = self.nm_v[v];
+        let (xi, wq) = gauss_legendre(self.nq_v[v].max(nm + 2));
         let mut vals = vec![0.0; nm];
         let mut ders = vec![0.0; nm];
         let e0 = self.first_el[v];
@@ -747,7 +821,7 @@ impl Discretization {
                 let (a, u) = f(self.x_left[el] + 0.5 * (1.0 + x) * self.h[el]);
                 legendre_all(x, &mut vals, &mut ders);
                 for i in 0..nm {
-                    let c = self.inv_mass[i] * wq[k] * vals[i];
+                    let c = (2.0 * i as f64 + 1.0) / 2.0 * wq[k] * vals[i];
                     y[o + i] += c * a;
                     y[o + nm + i] += c * u;
                 }
@@ -758,7 +832,7 @@ impl Discretization {
     /// Area and velocity of element `el` at the reference coordinate `xi`.
     pub fn eval(&self, y: &[f64], el: usize, basis: &[f64]) -> (f64, f64) {
         let o = self.offset(el);
-        let nm = self.nm;
+        let nm = self.nm_of(el);
         let (mut a, mut u) = (0.0, 0.0);
         for i in 0..nm {
             a += y[o + i] * basis[i];

@@ -39,6 +39,13 @@ pub struct SolverConfig {
     /// Gauss-Legendre points per element; `None` = the 3/2 over-integration rule,
     /// `ceil(3 (p + 1) / 2)`.
     pub quadrature_points: Option<usize>,
+    /// Order reduction for vessels shorter than one target element (`1/elements_per_m`):
+    /// such a vessel gets the lowest order `p_v = ceil(p h / h_target)` whose resolution `h/p_v`
+    /// is still at least the target mesh's `h_target/p`. The 1-cm segments of the 55-artery
+    /// network then run at p = 1, which lifts the CFL limit of the whole network; set false
+    /// for the same order everywhere.
+    #[serde(default = "default_true")]
+    pub adapt_order: bool,
     /// Courant number relative to the DG stability limit of the integrator.
     pub cfl: f64,
     pub init: InitialState,
@@ -75,6 +82,7 @@ impl Default for SolverConfig {
             order: 3,
             elements_per_m: 13.0,
             quadrature_points: None,
+            adapt_order: true,
             cfl: 0.9,
             init: InitialState::Windkessel,
             lts_levels: 3,

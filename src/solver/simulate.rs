@@ -149,8 +149,8 @@ fn make_probe(disc: &Discretization, net: &Network, v: usize, fraction: f64) -> 
     let ves = &net.vessels[v];
     let x = fraction.clamp(0.0, 1.0) * ves.length_m;
     let (el, xi) = disc.locate(v, x);
-    let mut basis = vec![0.0; disc.nm];
-    let mut d = vec![0.0; disc.nm];
+    let mut basis = vec![0.0; disc.nm_of(el)];
+    let mut d = vec![0.0; disc.nm_of(el)];
     legendre_all(xi, &mut basis, &mut d);
     let wall = Wall::new(
         ves.stiffness.beta_at(x),
@@ -191,13 +191,13 @@ fn stored_volume(disc: &Discretization, y: &[f64]) -> f64 {
 
 /// Compliance of the current state, `sum int 2 sqrt(A) / beta dx + sum C_k` [m^3/Pa].
 fn state_compliance(disc: &Discretization, net: &Network, y: &[f64]) -> f64 {
-    let nm = disc.nm;
-    let (xi, wq) = super::basis::gauss_legendre(disc.nq);
-    let mut b = vec![0.0; nm];
-    let mut db = vec![0.0; nm];
     let mut c = 0.0;
     for el in 0..disc.n_el {
         let v = disc.vessel_of[el];
+        let op = &disc.ops[disc.op_v[v]];
+        let (xi, wq) = (&op.xi, &op.wq);
+        let mut b = vec![0.0; op.nm];
+        let mut db = vec![0.0; op.nm];
         let ves = &net.vessels[v];
         for (k, &x) in xi.iter().enumerate() {
             legendre_all(x, &mut b, &mut db);
@@ -216,12 +216,12 @@ fn state_compliance(disc: &Discretization, net: &Network, y: &[f64]) -> f64 {
 
 /// Moves the whole state by a uniform pressure offset `delta` [Pa].
 fn shift_pressure(disc: &Discretization, net: &Network, y: &mut [f64], delta: f64) {
-    let nm = disc.nm;
     let old = y.to_vec();
     for (v, ves) in net.vessels.iter().enumerate() {
         let rho = net.blood.rho;
         disc.project(v, y, |x| {
             let (el, xi) = disc.locate(v, x);
+            let nm = disc.nm_of(el);
             let mut b = vec![0.0; nm];
             let mut db = vec![0.0; nm];
             legendre_all(xi, &mut b, &mut db);
@@ -235,22 +235,6 @@ fn shift_pressure(disc: &Discretization, net: &Network, y: &mut [f64], delta: f6
             y[state] += delta;
         }
     }
-}
-
-/// Stability limit of AB2 for upwind DG of order p, as the largest `lambda dt / h`
-/// (lambda = |u| + c): 0.4 times the SSP-RK3 limit of Cockburn & Shu (J. Sci. Comput.
-/// 16:173, 2001, Table 2.2). The factor was measured with small pulses in an inviscid vessel
-/// (`tests/solver_physics.rs`: AB2 noise starts to grow at about 0.42 of the RK3 limit for
-/// p = 3..6); the default `cfl = 0.9` keeps a margin below it.
-fn stability_limit(order: usize) -> f64 {
-    const RK3: [f64; 9] = [
-        1.256, 0.409, 0.209, 0.130, 0.089, 0.066, 0.051, 0.040, 0.033,
-    ];
-    let rk3 = RK3
-        .get(order)
-        .copied()
-        .unwrap_or(2.1 / ((order + 1) as f64).powi(2));
-    0.4 * rk3
 }
 
 /// Runs the network to its periodic state. See [`simulate_with`] for cancellation.
@@ -362,7 +346,6 @@ pub fn simulate_with(
         disc.vessel_rhs(v, 0.0, inflow, &y, &mut scratch, &mut ws)?;
     }
     let mut stepper = Stepper::new(&disc, &ws, cfg.lts_levels);
-    let limit = stability_limit(cfg.order) * cfg.cfl;
 
     let mut t = 0.0;
     let mut times = vec![0.0];
@@ -383,7 +366,7 @@ pub fn simulate_with(
         let t_start = t;
         steps_cycle = 0;
         while t < t_end - 1e-9 * period {
-            let dt_cfl = stepper.fine_dt(&disc, &ws, limit) * stepper.macro_len as f64;
+            let dt_cfl = stepper.fine_dt(&disc, &ws, cfg.cfl) * stepper.macro_len as f64;
             if !(dt_cfl.is_finite() && dt_cfl > 0.0) {
                 return Err(SolverError::Setup(format!(
                     "time step {dt_cfl} s is not positive"

@@ -179,13 +179,13 @@ impl Stepper {
         }
     }
 
-    /// The largest fine step the current state allows, for a stability limit `limit`
-    /// (largest `lambda dt / h`).
-    pub fn fine_dt(&self, disc: &Discretization, ws: &Workspace, limit: f64) -> f64 {
+    /// The largest fine step the current state allows at Courant number `cfl` (relative to
+    /// each vessel's stability limit).
+    pub fn fine_dt(&self, disc: &Discretization, ws: &Workspace, cfl: f64) -> f64 {
         (0..self.stride.len())
             .map(|v| vessel_dt(disc, ws, v) / self.stride[v] as f64)
             .fold(f64::INFINITY, f64::min)
-            * limit
+            * cfl
     }
 
     /// One macro step of `macro_len` fine steps of size `delta` from time `t0`; at its end
@@ -212,7 +212,7 @@ impl Stepper {
                     // Vessels that do not step every fine step are predicted at junctions.
                     for &(_, _, el, _) in &self.ends_of[v] {
                         let o = disc.offset(el);
-                        for i in o..o + 2 * disc.nm {
+                        for i in o..o + 2 * disc.nm_of(el) {
                             self.rate[i] = c1 * self.f_cur[i] + c0 * self.f_prev[i];
                         }
                     }
@@ -302,6 +302,22 @@ impl Stepper {
     }
 }
 
+/// Stability limit of AB2 for upwind DG of order p, as the largest `lambda dt / h`
+/// (lambda = |u| + c): 0.4 times the SSP-RK3 limit of Cockburn & Shu (J. Sci. Comput.
+/// 16:173, 2001, Table 2.2). The factor was measured with small pulses in an inviscid vessel
+/// (`tests/solver_physics.rs`: AB2 noise starts to grow at about 0.42 of the RK3 limit for
+/// p = 3..6); the default `cfl = 0.9` keeps a margin below it.
+pub fn stability_limit(order: usize) -> f64 {
+    const RK3: [f64; 9] = [
+        1.256, 0.409, 0.209, 0.130, 0.089, 0.066, 0.051, 0.040, 0.033,
+    ];
+    let rk3 = RK3
+        .get(order)
+        .copied()
+        .unwrap_or(2.1 / ((order + 1) as f64).powi(2));
+    0.4 * rk3
+}
+
 /// AB2 weights `(1 + w/2, -w/2)` with `w = dt / dt_prev`; forward Euler without history.
 #[inline]
 fn ab2_weights(have_prev: bool, dt: f64, dt_prev: f64) -> (f64, f64) {
@@ -313,10 +329,12 @@ fn ab2_weights(have_prev: bool, dt: f64, dt_prev: f64) -> (f64, f64) {
     }
 }
 
-/// The stable time scale `min h / (|u| + c)` of vessel `v`'s elements.
+/// The largest stable AB2 step of vessel `v` at Courant number 1:
+/// `limit(p_v) min h / (|u| + c)` over its elements.
 fn vessel_dt(disc: &Discretization, ws: &Workspace, v: usize) -> f64 {
     let e0 = disc.first_el[v];
-    (e0..e0 + disc.n_el_v[v])
+    let t = (e0..e0 + disc.n_el_v[v])
         .map(|el| disc.element_length(el) / ws.lambda[el])
-        .fold(f64::INFINITY, f64::min)
+        .fold(f64::INFINITY, f64::min);
+    stability_limit(disc.nm_v[v] - 1) * t
 }
