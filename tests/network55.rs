@@ -93,3 +93,26 @@ fn windkessel_start_needs_fewer_cycles_than_plain_start() {
     eprintln!("cycles windkessel / plain: {cycles:?}");
     assert!(cycles[0] + 5 <= cycles[1], "{cycles:?}");
 }
+
+/// The order reduction for short vessels (`adapt_order`, default) keeps the answers of the
+/// uniform-order discretisation: every artery's PP and mean pressure within 0.5 %, RM within
+/// 0.02 (measured: PP within 0.1 %), for a fine step three times larger.
+#[test]
+fn order_reduction_keeps_the_uniform_order_answers() {
+    let mut runs = Vec::new();
+    for adapt in [true, false] {
+        let mut sc = preset::load_builtin("network55").expect("preset");
+        sc.solver.adapt_order = adapt;
+        let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
+        runs.push((sim.steps_last_cycle, network_quantities(&sim, &sc.network)));
+    }
+    let (steps_a, qa) = &runs[0];
+    let (steps_u, qu) = &runs[1];
+    assert!(3 * steps_a < steps_u + steps_u / 2, "steps {steps_a} vs {steps_u}");
+    for (a, u) in qa.iter().zip(qu) {
+        let (ma, mu) = (&a.midpoint, &u.midpoint);
+        assert!((ma.pp / mu.pp - 1.0).abs() < 5e-3, "{}: PP {} vs {}", a.id, ma.pp, mu.pp);
+        assert!((ma.p_mean / mu.p_mean - 1.0).abs() < 5e-3, "{}", a.id);
+        assert!((ma.rm - mu.rm).abs() < 0.02, "{}: RM {} vs {}", a.id, ma.rm, mu.rm);
+    }
+}
