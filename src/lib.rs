@@ -27,6 +27,7 @@ pub mod inflow;
 pub mod network;
 pub mod preset;
 pub mod solver;
+pub mod tui;
 pub mod units;
 pub mod uq;
 pub mod validation;

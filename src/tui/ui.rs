@@ -1,0 +1,480 @@
+//! Drawing: a pure function of `&App` ([`draw`]), one region per widget.
+//!
+//! ```text
+//! ┌ tabs: 1 inflow  2 proximal  3 proximal-distal ─────────────── pulsescope ┐  1 row
+//! ┌ Arteries · PP mmHg ────┐┌ R. Radial #8 · right upper limb ────────────────┐
+//! │ ▾ aorta             10 ││ legend: nominal, mean ± std (n), scan, previous │
+//! │    1 Ascending…  37±4  ││ p   braille waveform over one cycle             │  waveforms
+//! │ ▸ head & shoulders  11 ││ Q   (band = mean ± std as cell background)      │  ~55 %
+//! │ ...                    ││ A                                               │
+//! │                        │└─────────────────────────────────────────────────┘
+//! │   artery tree          │┌ Sobol' PP · level 4 (545 runs) · Δ vs level 3 ──┐
+//! │   (scrolls with the    ││ T      ████████▌░░        0.71 0.74 +0.01       │  Sobol' bars
+//! │    cursor)             ││ S_ij Σ0.03 T×Qmax 0.02 ...                      │  (scan mode:
+//! └────────────────────────┘└─────────────────────────────────────────────────┘   parameters)
+//!  inflow · L3/5 · 212/351 runs · ✗ 2 failed · 41.3/s · ETA 0:03    keys ... q quit  1 row
+//! ```
+//!
+//! Below [`MIN_WIDTH`] x [`MIN_HEIGHT`] only a message that says so is drawn.
+
+use super::app::{App, CaseState, Mode};
+use super::data::Quantity;
+use super::scan::{ScanParam, StiffnessTarget};
+use super::theme::Theme;
+use super::widgets::artery_tree::ArteryTree;
+use super::widgets::sobol::SobolChart;
+use super::widgets::status::StatusBar;
+use super::widgets::truncate;
+use super::widgets::waveform::{Curve, Waveform};
+use crate::units::{m3s_to_mls, pa_to_mmhg};
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Alignment, Constraint, Layout, Rect};
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, BorderType, Borders, Clear, Paragraph, Widget, Wrap};
+use ratatui::Frame;
+
+pub const MIN_WIDTH: u16 = 80;
+pub const MIN_HEIGHT: u16 = 24;
+
+/// Draws the whole screen.
+pub fn draw(frame: &mut Frame, app: &App) {
+    render(app, frame.area(), frame.buffer_mut());
+}
+
+/// Renders the whole screen into a buffer area (what [`draw`] does, usable without a
+/// terminal).
+pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        too_small(app, area, buf);
+        return;
+    }
+    let [tabs, body, status] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(0),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    render_tabs(app, tabs, buf);
+    let left_w = (area.width * 2 / 5).clamp(34, 48);
+    let [left, right] =
+        Layout::horizontal([Constraint::Length(left_w), Constraint::Min(0)]).areas(body);
+    render_tree(app, left, buf);
+    let wave_h = (body.height * 11 / 20).max(10);
+    let [top, bottom] =
+        Layout::vertical([Constraint::Length(wave_h), Constraint::Min(0)]).areas(right);
+    render_waves(app, top, buf);
+    match app.mode {
+        Mode::Study => render_sobol(app, bottom, buf),
+        Mode::Scan => render_scan(app, bottom, buf),
+    }
+    StatusBar { app }.render(status, buf);
+    if app.help {
+        render_help(app, area, buf);
+    }
+}
+
+fn block(theme: Theme, title: Line<'static>) -> Block<'static> {
+    Block::default()
+        .borders(Borders::ALL)
+        .border_type(BorderType::Rounded)
+        .border_style(theme.border())
+        .title(title)
+}
+
+fn too_small(app: &App, area: Rect, buf: &mut Buffer) {
+    let msg = vec![
+        Line::styled("pulsescope", app.theme.title()),
+        Line::raw(format!(
+            "The terminal is {}×{}: the workbench needs at least {MIN_WIDTH}×{MIN_HEIGHT}.",
+            area.width, area.height
+        )),
+        Line::raw("Enlarge the window, or press q to quit."),
+    ];
+    let h = (msg.len() as u16 + 2).min(area.height);
+    let y = area.y + area.height.saturating_sub(h) / 2;
+    Paragraph::new(msg)
+        .alignment(Alignment::Center)
+        .wrap(Wrap { trim: true })
+        .render(Rect::new(area.x, y, area.width, h), buf);
+}
+
+fn render_tabs(app: &App, area: Rect, buf: &mut Buffer) {
+    let t = app.theme;
+    let mut spans = vec![Span::raw(" ")];
+    for (i, c) in app.cases.iter().enumerate() {
+        let mark = match c.state {
+            CaseState::Running => "▶",
+            CaseState::Finished => "✓",
+            CaseState::Paused => "❚❚",
+            CaseState::Watching => "◉",
+            CaseState::Error(_) => "✗",
+            CaseState::Waiting => "·",
+        };
+        let text = format!(" {} {} {mark} ", i + 1, c.name);
+        if i == app.case {
+            spans.push(Span::styled(text, t.tab_active()));
+        } else {
+            spans.push(Span::styled(text, t.dim()));
+        }
+        spans.push(Span::raw(" "));
+    }
+    buf.set_line(area.x, area.y, &Line::from(spans), area.width);
+    let name = " pulsescope ";
+    let x = area.x + area.width.saturating_sub(name.len() as u16);
+    buf.set_string(x, area.y, name, t.title());
+}
+
+fn render_tree(app: &App, area: Rect, buf: &mut Buffer) {
+    let q = app.quantity;
+    let unit = if q.unit().is_empty() {
+        String::new()
+    } else {
+        format!(" {}", q.unit())
+    };
+    let title = Line::from(vec![
+        Span::styled(" Arteries ", app.theme.title()),
+        Span::styled(
+            format!("· {}{unit} · {} ", q.label(), app.figure_source()),
+            app.theme.dim(),
+        ),
+    ]);
+    let b = block(app.theme, title).border_style(app.theme.border_focus());
+    let inner = b.inner(area);
+    b.render(area, buf);
+    ArteryTree { app }.render(inner, buf);
+}
+
+/// Display conversion of the three waveforms: pressure mmHg, flow ml/s, area cm².
+const SERIES: [(&str, &str); 3] = [("p", "mmHg"), ("Q", "ml/s"), ("A", "cm²")];
+
+fn to_display(k: usize, v: f64) -> f64 {
+    match k {
+        0 => pa_to_mmhg(v),
+        1 => m3s_to_mls(v),
+        _ => v * 1e4,
+    }
+}
+
+fn conv(k: usize, d: &[f64]) -> Vec<f64> {
+    d.iter().map(|&v| to_display(k, v)).collect()
+}
+
+fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
+    let t = app.theme;
+    let v = app.selected_artery();
+    let title = match v.and_then(|v| app.arteries.get(v)) {
+        Some(a) => Line::from(vec![
+            Span::styled(format!(" {} ", a.name), t.title()),
+            Span::styled(
+                format!(
+                    "#{} · {} ",
+                    a.id,
+                    app.groups.get(a.group).map_or("", |s| s.as_str())
+                ),
+                t.dim(),
+            ),
+        ]),
+        None => Line::styled(" Waveforms ", t.title()),
+    };
+    let b = block(t, title);
+    let inner = b.inner(area);
+    b.render(area, buf);
+    let Some(v) = v else { return };
+    if inner.height < 4 {
+        return;
+    }
+    // Legend.
+    let c = app.visible();
+    let mut legend = vec![Span::styled(
+        "━ nominal ",
+        Style::default().fg(t.line(Theme::NOMINAL)),
+    )];
+    let waves = c.waves.get(v).filter(|w| w[0].n() > 0);
+    match app.mode {
+        Mode::Study => {
+            if let Some(w) = waves {
+                legend.push(Span::styled(
+                    "━ mean ",
+                    Style::default().fg(t.line(Theme::MEAN)),
+                ));
+                let band = match t.band() {
+                    Some(bg) => Span::styled("  ", Style::default().bg(bg)),
+                    None => Span::raw("░░"),
+                };
+                legend.push(band);
+                legend.push(Span::raw(format!(" ±std, n={} ", w[0].n())));
+            } else if c.done > 0 {
+                legend.push(Span::styled("(no waveforms in this study)", t.dim()));
+            }
+        }
+        Mode::Scan => {
+            legend.push(Span::styled(
+                "━ scan ",
+                Style::default().fg(t.line(Theme::SCAN)),
+            ));
+            if app.scan.previous.is_some() {
+                legend.push(Span::styled(
+                    "━ previous ",
+                    Style::default().fg(t.line(Theme::PREVIOUS)),
+                ));
+            }
+        }
+    }
+    let units = SERIES
+        .iter()
+        .map(|(n, u)| format!("{n} {u}"))
+        .collect::<Vec<_>>()
+        .join(" · ");
+    let lw: usize = legend.iter().map(|s| s.width()).sum();
+    buf.set_line(inner.x, inner.y, &Line::from(legend), inner.width);
+    if lw + units.chars().count() + 1 < inner.width as usize {
+        let x = inner.x + inner.width - units.chars().count() as u16;
+        buf.set_string(x, inner.y, &units, t.dim());
+    }
+    let plots = Rect::new(inner.x, inner.y + 1, inner.width, inner.height - 1);
+    let each = plots.height / 3;
+    for k in 0..3 {
+        let extra = if k == 2 { plots.height - 3 * each } else { 0 };
+        let r = Rect::new(
+            plots.x,
+            plots.y + k as u16 * each,
+            plots.width,
+            each + extra,
+        );
+        let mut curves = Vec::new();
+        let mut band = None;
+        let series = |w: &crate::tui::data::Waveforms| conv(k, w.series()[k]);
+        match app.mode {
+            Mode::Study => {
+                if let Some(n) = app.nominal_waves(v) {
+                    curves.push(Curve {
+                        data: series(n),
+                        color: Theme::NOMINAL,
+                    });
+                }
+                if let Some(w) = waves {
+                    let m = w[k].mean();
+                    let s = w[k].std();
+                    let lo: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m - s).collect();
+                    let hi: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m + s).collect();
+                    band = Some((conv(k, &lo), conv(k, &hi)));
+                    curves.push(Curve {
+                        data: conv(k, &m),
+                        color: Theme::MEAN,
+                    });
+                }
+            }
+            Mode::Scan => {
+                if let Some(w) = app.scan.previous.as_ref().and_then(|r| r.waveforms.get(v)) {
+                    curves.push(Curve {
+                        data: series(w),
+                        color: Theme::PREVIOUS,
+                    });
+                }
+                if let Some(n) = app.nominal_waves(v) {
+                    curves.push(Curve {
+                        data: series(n),
+                        color: Theme::NOMINAL,
+                    });
+                }
+                if let Some(w) = app.scan.current.as_ref().and_then(|r| r.waveforms.get(v)) {
+                    curves.push(Curve {
+                        data: series(w),
+                        color: Theme::SCAN,
+                    });
+                }
+            }
+        }
+        Waveform {
+            label: SERIES[k].0,
+            curves,
+            band,
+            theme: t,
+        }
+        .render(r, buf);
+    }
+}
+
+fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
+    let t = app.theme;
+    let q = app.quantity;
+    let c = app.visible();
+    let (last, prev) = c.last_levels();
+    let mut title = vec![Span::styled(format!(" Sobol' {} ", q.label()), t.title())];
+    if let Some(l) = last {
+        title.push(Span::styled(
+            format!("· level {} ({} runs) ", l.level, l.runs),
+            t.dim(),
+        ));
+        if let Some(p) = prev {
+            title.push(Span::styled(format!("· Δ vs level {} ", p.level), t.dim()));
+        }
+    }
+    let b = block(t, Line::from(title));
+    let inner = b.inner(area);
+    b.render(area, buf);
+    let v = app.selected_artery();
+    let stats = last.zip(v).and_then(|(l, v)| l.arteries.get(v));
+    let Some(s) = stats else {
+        let msg = if c.total() > 0 {
+            format!(
+                "The indices appear when the first level is done ({}/{} runs).",
+                c.done,
+                c.level_runs.first().copied().unwrap_or(0).max(1)
+            )
+        } else {
+            "The indices appear when the first level is done.".into()
+        };
+        Paragraph::new(msg)
+            .style(t.dim())
+            .wrap(Wrap { trim: true })
+            .render(inner, buf);
+        return;
+    };
+    let k = q.index();
+    let header = format!(
+        "{:<7}{:<w$}{:>5} {:>4} {:>5}",
+        "input",
+        "first order █ total ░",
+        "S1",
+        "ST",
+        "ΔS1",
+        w = (inner.width as usize).saturating_sub(7 + 17)
+    );
+    buf.set_stringn(
+        inner.x,
+        inner.y,
+        truncate(&header, inner.width as usize),
+        inner.width as usize,
+        t.dim(),
+    );
+    let previous = prev
+        .zip(v)
+        .and_then(|(p, v)| p.arteries.get(v))
+        .map(|a| &a.sobol[k]);
+    let chart = Rect::new(
+        inner.x,
+        inner.y + 1,
+        inner.width,
+        inner.height.saturating_sub(1),
+    );
+    SobolChart {
+        inputs: &c.inputs,
+        sobol: &s.sobol[k],
+        previous,
+        theme: t,
+    }
+    .render(chart, buf);
+}
+
+fn render_scan(app: &App, area: Rect, buf: &mut Buffer) {
+    let t = app.theme;
+    let s = &app.scan;
+    let b = block(t, Line::styled(" Scan · deterministic model ", t.title()));
+    let inner = b.inner(area);
+    b.render(area, buf);
+    let mut lines = Vec::new();
+    for p in ScanParam::ALL {
+        let val = s.params.get(p);
+        let nominal = s.nominal_params.get(p);
+        let text = match p {
+            ScanParam::Period => format!("{val:.2} s"),
+            ScanParam::QMean | ScanParam::QMax => format!("{val:.0} ml/s"),
+            ScanParam::Stiffness => {
+                let target = match s.params.target {
+                    StiffnessTarget::Aorta => "aorta".to_string(),
+                    StiffnessTarget::Artery(v) => {
+                        app.arteries.get(v).map_or("?".into(), |a| a.name.clone())
+                    }
+                };
+                format!("×{val:.2} {target}")
+            }
+        };
+        let nom = match p {
+            ScanParam::Period => format!("{nominal:.2}"),
+            ScanParam::Stiffness => format!("{nominal:.2}"),
+            _ => format!("{nominal:.0}"),
+        };
+        let sel = p == s.selected;
+        let style = if sel { t.selected() } else { t.text() };
+        lines.push(Line::from(vec![
+            Span::styled(if sel { "▸ " } else { "  " }, style),
+            Span::styled(format!("{:<6}{:<20}", p.label(), text), style),
+            Span::styled(format!(" nominal {nom}"), t.dim()),
+        ]));
+    }
+    if let Some(e) = &s.error {
+        lines.push(Line::styled(format!("✗ {e}"), t.bad()));
+    }
+    if let Some(v) = app.selected_artery() {
+        let cur = s.current.as_ref().and_then(|r| r.values(v));
+        let prev = s.previous.as_ref().and_then(|r| r.values(v));
+        let nom = app.nominal.as_ref().and_then(|r| r.values(v));
+        for q in Quantity::ALL {
+            let k = q.index();
+            let f = |x: Option<[f64; 3]>| x.map_or("–".to_string(), |x| q.format(x[k]));
+            let style = if q == app.quantity {
+                t.title()
+            } else {
+                t.text()
+            };
+            lines.push(Line::from(vec![
+                Span::styled(format!("  {:<3}", q.label()), style),
+                Span::styled(format!("{:>7} {:<5}", f(cur), q.unit()), t.value(0.6)),
+                Span::styled(format!(" previous {:>6}", f(prev)), t.dim()),
+                Span::styled(format!("  nominal {:>6}", f(nom)), t.dim()),
+            ]));
+        }
+    }
+    Paragraph::new(lines).render(inner, buf);
+}
+
+/// The help text: key, what it does.
+pub const HELP: &[(&str, &str)] = &[
+    ("Tab 1 2 3", "inflow / proximal / proximal-distal case"),
+    ("↑↓ j k", "move in the artery tree (PgUp PgDn Home End)"),
+    ("⏎ h l ←→", "fold / unfold the group"),
+    (
+        "p a r",
+        "quantity: pulse pressure, distensibility, reflection",
+    ),
+    ("space", "pause or resume the visible study"),
+    ("s", "scan mode: re-run the model with nudged parameters"),
+    ("  ←→ h l", "  pick T, Qmean, Qmax or the stiffness factor"),
+    ("  + -", "  nudge it (the run re-starts at once)"),
+    ("  g", "  stiffness of the aorta / of the selected artery"),
+    ("  0", "  back to the nominal parameters"),
+    ("?", "this help (any key closes it)"),
+    ("q Ctrl-C", "quit (studies keep what they have)"),
+];
+
+fn render_help(app: &App, area: Rect, buf: &mut Buffer) {
+    let t = app.theme;
+    let w = 66.min(area.width - 4);
+    let h = (HELP.len() as u16 + 4).min(area.height - 2);
+    let r = Rect::new(
+        area.x + (area.width - w) / 2,
+        area.y + (area.height - h) / 2,
+        w,
+        h,
+    );
+    Clear.render(r, buf);
+    let b = block(t, Line::styled(" Keys ", t.title())).border_style(t.border_focus());
+    let inner = b.inner(r);
+    b.render(r, buf);
+    let mut lines: Vec<Line> = HELP
+        .iter()
+        .map(|(k, d)| {
+            Line::from(vec![
+                Span::styled(format!("{k:<11}"), t.key()),
+                Span::raw(*d),
+            ])
+        })
+        .collect();
+    lines.push(Line::styled(
+        "Hidden cases pause; their runs stay in studies/<case>.",
+        t.dim(),
+    ));
+    Paragraph::new(lines).render(inner, buf);
+}

@@ -1,0 +1,36 @@
+//! The workbench's widgets: each renders into a buffer area from borrowed data and nothing
+//! else, so each is tested on a [`ratatui::buffer::Buffer`].
+
+pub mod artery_tree;
+pub mod sobol;
+pub mod status;
+pub mod waveform;
+
+/// Truncates `s` to `w` characters, ending with `…` when cut.
+pub fn truncate(s: &str, w: usize) -> String {
+    let n = s.chars().count();
+    if n <= w {
+        return s.to_string();
+    }
+    if w == 0 {
+        return String::new();
+    }
+    let mut out: String = s.chars().take(w - 1).collect();
+    out.push('…');
+    out
+}
+
+/// A left-aligned partial block of `eighths` (1..=8) eighths of a cell.
+pub fn left_block(eighths: usize) -> &'static str {
+    match eighths {
+        0 => " ",
+        1 => "▏",
+        2 => "▎",
+        3 => "▍",
+        4 => "▌",
+        5 => "▋",
+        6 => "▊",
+        7 => "▉",
+        _ => "█",
+    }
+}

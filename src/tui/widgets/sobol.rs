@@ -1,0 +1,131 @@
+//! Sobol' indices of one quantity at one artery as horizontal bars: per input the first-order
+//! index (solid) and the total index (the lighter part beyond it), the two values and the
+//! change of the first-order index since the previous level; then the largest second-order
+//! interactions.
+//!
+//! ```text
+//! input  S1 ████████▌░░      0.71 0.74 +0.02
+//! Qmax   ███▏                0.22 0.24 -0.01
+//! pairs  T×Qmax 0.02  T×Qmean 0.00
+//! ```
+
+use super::{left_block, truncate};
+use crate::tui::data::Sobol;
+use crate::tui::theme::Theme;
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::widgets::Widget;
+
+pub struct SobolChart<'a> {
+    pub inputs: &'a [String],
+    pub sobol: &'a Sobol,
+    /// The previous level's indices, for the change column.
+    pub previous: Option<&'a Sobol>,
+    pub theme: Theme,
+}
+
+/// Width of the numbers at the right: " 0.71 0.74 +0.02".
+const NUM_W: usize = 17;
+const NAME_W: usize = 7;
+
+/// The cells of a bar of `width` cells for first-order `s1` and total `st` (both clamped to
+/// [0, 1]): per cell the eighths of first order and of total it holds.
+pub fn bar_cells(s1: f64, st: f64, width: usize) -> Vec<(usize, usize)> {
+    let clamp = |x: f64| {
+        if x.is_finite() {
+            x.clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    };
+    let f = (clamp(s1) * width as f64 * 8.0).round() as usize;
+    let t = ((clamp(st.max(s1)) * width as f64 * 8.0).round() as usize).max(f);
+    (0..width)
+        .map(|k| {
+            let a = f.saturating_sub(8 * k).min(8);
+            let b = t.saturating_sub(8 * k).min(8);
+            (a, b)
+        })
+        .collect()
+}
+
+impl Widget for SobolChart<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let theme = self.theme;
+        let w = area.width as usize;
+        if w < NAME_W + NUM_W + 4 || area.height == 0 {
+            return;
+        }
+        let bar_w = w - NAME_W - NUM_W;
+        let n = self.inputs.len().min(self.sobol.first.len());
+        let mut y = area.y;
+        let bottom = area.y + area.height;
+        for i in 0..n {
+            if y >= bottom {
+                return;
+            }
+            let s1 = self.sobol.first[i];
+            let st = self.sobol.total.get(i).copied().unwrap_or(s1);
+            buf.set_stringn(
+                area.x,
+                y,
+                truncate(&self.inputs[i], NAME_W - 1),
+                NAME_W - 1,
+                theme.text(),
+            );
+            for (k, (a, b)) in bar_cells(s1, st, bar_w).into_iter().enumerate() {
+                let x = area.x + (NAME_W + k) as u16;
+                let cell = &mut buf[(x, y)];
+                if a > 0 {
+                    cell.set_symbol(left_block(a)).set_style(theme.bar_first());
+                    if a < 8 && b == 8 {
+                        if let Some(bg) = theme.bar_total().fg {
+                            cell.set_bg(bg);
+                        }
+                    }
+                } else if b > 0 {
+                    let sym = if theme.color { left_block(b) } else { "░" };
+                    cell.set_symbol(sym).set_style(theme.bar_total());
+                }
+            }
+            let delta = self.previous.and_then(|p| p.first.get(i)).map(|p| s1 - p);
+            let nx = area.x + (NAME_W + bar_w) as u16;
+            let nums = format!(" {s1:>4.2} {st:>4.2}");
+            buf.set_string(nx, y, &nums, theme.text());
+            let (dtext, dstyle) = match delta {
+                Some(d) if d.abs() < 0.005 => (format!(" {:>+5.2}", 0.0), theme.good()),
+                Some(d) if d.abs() < 0.05 => (format!(" {d:>+5.2}"), theme.warn()),
+                Some(d) => (format!(" {d:>+5.2}"), theme.bad()),
+                None => ("      ".to_string(), theme.dim()),
+            };
+            buf.set_string(nx + nums.chars().count() as u16, y, &dtext, dstyle);
+            y += 1;
+        }
+        if y >= bottom {
+            return;
+        }
+        // Second order: the largest interactions that fit.
+        let mut pairs: Vec<&((usize, usize), f64)> = self.sobol.second.iter().collect();
+        pairs.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let sum: f64 = self.sobol.second.iter().map(|p| p.1).sum();
+        let head = format!("S_ij Σ{sum:.2} ");
+        buf.set_stringn(area.x, y, &head, w, theme.dim());
+        let mut x = head.chars().count();
+        for ((i, j), s) in pairs {
+            let (Some(a), Some(b)) = (self.inputs.get(*i), self.inputs.get(*j)) else {
+                continue;
+            };
+            let item = format!("{a}×{b} {s:.2}  ");
+            let len = item.chars().count();
+            if x + len > w {
+                if y + 1 >= bottom {
+                    break;
+                }
+                y += 1;
+                x = NAME_W;
+            }
+            buf.set_string(area.x + x as u16, y, &item, theme.text());
+            x += len;
+        }
+    }
+}
