@@ -475,9 +475,11 @@ impl App {
     }
 
     fn study(&mut self, id: StudyId, msg: StudyMsg) {
-        let Some(c) = self.cases.iter_mut().find(|c| c.id == Some(id)) else {
+        let Some(slot) = self.cases.iter().position(|c| c.id == Some(id)) else {
             return; // a run that is no longer followed
         };
+        let visible = slot == self.case;
+        let c = &mut self.cases[slot];
         match msg {
             StudyMsg::Planned {
                 case: _,
@@ -488,7 +490,7 @@ impl App {
                 c.inputs = inputs;
                 c.level_runs = level_runs;
                 if c.state != CaseState::Watching {
-                    c.state = if c.user_paused {
+                    c.state = if c.user_paused || !visible {
                         CaseState::Paused
                     } else {
                         CaseState::Running
@@ -702,7 +704,12 @@ impl App {
         if !self.live {
             return fx;
         }
-        if self.cases[from].state == CaseState::Running {
+        if matches!(
+            self.cases[from].state,
+            CaseState::Running | CaseState::Waiting
+        ) && self.cases[from].id.is_some()
+            && !self.cases[from].user_paused
+        {
             fx.push(Effect::PauseStudy { case: from });
             self.cases[from].state = CaseState::Paused;
         }
@@ -715,7 +722,11 @@ impl App {
                 fx.push(Effect::RunStudy { case: to, id });
             }
             Some(_) if c.state == CaseState::Paused && !c.user_paused => {
-                c.state = CaseState::Running;
+                c.state = if c.level_runs.is_empty() {
+                    CaseState::Waiting
+                } else {
+                    CaseState::Running
+                };
                 c.rate.reset();
                 fx.push(Effect::ResumeStudy { case: to });
             }

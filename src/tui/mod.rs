@@ -14,6 +14,8 @@ pub mod app;
 pub mod data;
 pub mod engine;
 pub mod export;
+#[doc(hidden)]
+pub mod fixture;
 pub mod scan;
 pub mod theme;
 pub mod ui;

@@ -114,6 +114,18 @@ impl ScanParams {
         }
     }
 
+    /// The network55 preset's values (T 0.86 s, Qmean 100 ml/s, Qmax 650 ml/s), for
+    /// fixtures that do not load a preset.
+    pub fn default_for_tests() -> ScanParams {
+        ScanParams {
+            period_s: 0.86,
+            q_mean_ml_s: 100.0,
+            q_max_ml_s: 650.0,
+            stiffness: 1.0,
+            target: StiffnessTarget::Aorta,
+        }
+    }
+
     pub fn get(&self, p: ScanParam) -> f64 {
         match p {
             ScanParam::Period => self.period_s,
