@@ -1,0 +1,172 @@
+//! Widgets rendered into buffers and compared with the expected lines.
+
+use pulsescope::tui::data::Sobol;
+use pulsescope::tui::export::to_svg;
+use pulsescope::tui::fixture;
+use pulsescope::tui::theme::Theme;
+use pulsescope::tui::widgets::artery_tree::{scroll_offset, ArteryTree};
+use pulsescope::tui::widgets::sobol::{bar_cells, SobolChart};
+use pulsescope::tui::widgets::status::{format_duration, StatusBar};
+use pulsescope::tui::widgets::waveform::{Curve, Waveform};
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::widgets::Widget;
+use std::time::Duration;
+
+fn lines(buf: &Buffer) -> Vec<String> {
+    let a = buf.area;
+    (0..a.height)
+        .map(|y| (0..a.width).map(|x| buf[(x, y)].symbol()).collect::<String>())
+        .collect()
+}
+
+#[test]
+fn sobol_bars_in_eighths() {
+    // 0.5 of 4 cells = 16 eighths (two full cells); total 0.75 = 24 eighths.
+    assert_eq!(bar_cells(0.5, 0.75, 4), vec![(8, 8), (8, 8), (0, 8), (0, 0)]);
+    // 0.3 of 2 cells = 4.8 -> 5 eighths.
+    assert_eq!(bar_cells(0.3, 0.3, 2), vec![(5, 5), (0, 0)]);
+    // Out-of-range indices (PCE noise) are clamped, NaN is empty.
+    assert_eq!(bar_cells(-0.1, 1.2, 2), vec![(0, 8), (0, 8)]);
+    assert_eq!(bar_cells(f64::NAN, f64::NAN, 1), vec![(0, 0)]);
+}
+
+#[test]
+fn sobol_chart_lines() {
+    let inputs: Vec<String> = ["T", "Qmean", "Qmax"].map(String::from).to_vec();
+    let s = Sobol {
+        first: vec![0.5, 0.0, 0.25],
+        second: vec![((0, 2), 0.03), ((0, 1), 0.01), ((1, 2), 0.0)],
+        total: vec![0.75, 0.0, 0.25],
+    };
+    let prev = Sobol {
+        first: vec![0.45, 0.0, 0.25],
+        ..s.clone()
+    };
+    let mut buf = Buffer::empty(Rect::new(0, 0, 32, 4));
+    SobolChart {
+        inputs: &inputs,
+        sobol: &s,
+        previous: Some(&prev),
+        theme: Theme::plain(),
+    }
+    .render(buf.area, &mut buf);
+    // 32 - 7 (names) - 17 (numbers) = 8 bar cells.
+    let expected = Buffer::with_lines([
+        "T      ████░░   0.50 0.75 +0.05 ",
+        "Qmean           0.00 0.00 +0.00 ",
+        "Qmax   ██       0.25 0.25 +0.00 ",
+        "S_ij Σ0.04 T×Qmax 0.03          ",
+    ]);
+    assert_eq!(lines(&buf), lines(&expected));
+}
+
+#[test]
+fn waveform_draws_label_range_and_band() {
+    let data: Vec<f64> = (0..20).map(|i| 80.0 + i as f64).collect();
+    let lo: Vec<f64> = data.iter().map(|v| v - 2.0).collect();
+    let hi: Vec<f64> = data.iter().map(|v| v + 2.0).collect();
+    let mut buf = Buffer::empty(Rect::new(0, 0, 20, 3));
+    Waveform {
+        label: "p",
+        curves: vec![Curve {
+            data,
+            color: Color::White,
+        }],
+        band: Some((lo, hi)),
+        theme: Theme::default(),
+    }
+    .render(buf.area, &mut buf);
+    let l = lines(&buf);
+    // Range: 78..101 padded by 5 % of 23 = 1.15: 76.85 (printed 76.8) to 102.15.
+    let head = |s: &str| s.chars().take(6).collect::<String>();
+    assert_eq!(head(&l[0]), "  102┊");
+    assert_eq!(head(&l[1]), "p    ┊");
+    assert_eq!(head(&l[2]), " 76.8┊");
+    // A rising line: braille in the bottom-left and top-right corners of the plot.
+    let plot = |x: u16, y: u16| buf[(6 + x, y)].symbol().to_string();
+    assert_ne!(plot(0, 2), " ");
+    assert_ne!(plot(13, 0), " ");
+    // The band colours the cells around the line (background), not the corners away from it.
+    let band = Theme::default().band().expect("colour theme has a band colour");
+    assert_eq!(buf[(6, 2)].bg, band);
+    assert_ne!(buf[(6, 0)].bg, band);
+}
+
+#[test]
+fn waveform_without_data_says_so() {
+    let mut buf = Buffer::empty(Rect::new(0, 0, 24, 2));
+    Waveform {
+        label: "Q",
+        curves: vec![],
+        band: None,
+        theme: Theme::plain(),
+    }
+    .render(buf.area, &mut buf);
+    assert_eq!(lines(&buf)[0], "Q     no data yet       ");
+}
+
+#[test]
+fn tree_rows_with_figures_and_selection() {
+    let mut app = fixture::app(Theme::plain());
+    let mut buf = Buffer::empty(Rect::new(0, 0, 36, 4));
+    ArteryTree { app: &app }.render(buf.area, &mut buf);
+    let expected = Buffer::with_lines([
+        "▾ aorta                           10",
+        "   1 Ascending Aorta            33.4",
+        "   2 Aortic Arch I              34.0",
+        "  14 Aortic Arch II             40.7",
+    ]);
+    assert_eq!(lines(&buf), lines(&expected));
+    // The cursor row (1) is reversed in the plain theme.
+    assert!(buf[(0, 1)]
+        .modifier
+        .contains(ratatui::style::Modifier::REVERSED));
+    // With a level done, rows show mean ± std.
+    fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1], 1, &[]);
+    let mut buf = Buffer::empty(Rect::new(0, 0, 36, 2));
+    ArteryTree { app: &app }.render(buf.area, &mut buf);
+    assert_eq!(lines(&buf)[1], "   1 Ascending Aorta        33.4±4.0");
+}
+
+#[test]
+fn tree_scrolls_to_keep_the_cursor_visible() {
+    assert_eq!(scroll_offset(10, 9, 20), 0);
+    assert_eq!(scroll_offset(62, 0, 20), 0);
+    assert_eq!(scroll_offset(62, 30, 20), 20);
+    assert_eq!(scroll_offset(62, 61, 20), 42);
+}
+
+#[test]
+fn status_bar_line() {
+    let mut app = fixture::app(Theme::plain());
+    app.start();
+    fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31], 9, &[4]);
+    let mut buf = Buffer::empty(Rect::new(0, 0, 80, 1));
+    StatusBar { app: &app }.render(buf.area, &mut buf);
+    // The keys that fit, most important at the right end ("⏎ fold" does not fit).
+    assert_eq!(
+        lines(&buf)[0],
+        " inflow L3/3 · 8/31 runs · ✗ 1 failed · ▶ running        Tab case ? help q quit "
+    );
+    assert_eq!(format_duration(Duration::from_secs(75)), "1:15");
+    assert_eq!(format_duration(Duration::from_secs(3725)), "1:02:05");
+}
+
+#[test]
+fn svg_export_draws_blocks_as_rects_and_escapes_text() {
+    let mut buf = Buffer::empty(Rect::new(0, 0, 4, 1));
+    buf.set_string(0, 0, "<█▌", Style::default().fg(Color::Rgb(255, 0, 0)));
+    buf[(3, 0)].set_symbol("⣿").set_bg(Color::Rgb(0, 0, 255));
+    let svg = to_svg(&buf);
+    assert!(svg.starts_with("<svg"));
+    assert!(svg.contains(">&lt;</text>"));
+    // Full block: one rect of the full cell in the foreground colour; half block: half width.
+    assert!(svg.contains(r##"<rect x="9.00" y="0.00" width="9.00" height="19.00" fill="#ff0000""##));
+    assert!(svg.contains(r##"<rect x="18.00" y="0.00" width="4.50" height="19.00" fill="#ff0000""##));
+    // Braille ⣿: eight dots, on a blue cell.
+    assert_eq!(svg.matches("<circle").count(), 8);
+    assert!(svg.contains(r##"fill="#0000ff"/>"##));
+    assert!(!svg.contains("█"));
+}
