@@ -27,6 +27,7 @@ pub mod inflow;
 pub mod network;
 pub mod preset;
 pub mod solver;
+pub mod study;
 pub mod units;
 pub mod uq;
 pub mod validation;

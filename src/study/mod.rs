@@ -1,0 +1,34 @@
+//! Studies: a case's sparse grid of runs, level by level, on a thread pool, streamed to a
+//! resumable store (SPEC §3-§5; Brault, Dumas & Lucor 2017, §4).
+//!
+//! ```text
+//! case (presets/cases/*.toml) --resolve--> Case
+//! Study::new(case, level)          grid, id, statistics layout
+//! runner::run(study, store, ...)   levels 1..=L: run the new points on a rayon pool, append
+//!                                  each finished sample to the store, then project the level
+//!                                  (StudyEvent::LevelCompleted with its statistics)
+//! store::Store::open(dir)          manifest + append-only samples*.jsonl; resume
+//! ```
+//!
+//! - [`case`]: case presets (inputs, grid, order, kept quantities, the aortic c0 field).
+//! - [`sample`]: a grid point -> a scenario; a run -> a [`record::SampleRecord`].
+//! - [`runner`]: the pool, the cancel flag, events; results identical for any thread count.
+//! - [`event`]: [`event::StudyEvent`] and what it carries.
+//! - [`store`]: the study directory.
+//! - [`stats`]: per-artery and per-group statistics, level by level.
+//!
+//! Nothing here draws: the CLI and the workbench are two consumers of the events.
+
+pub mod case;
+pub mod event;
+pub mod record;
+pub mod sample;
+pub mod stats;
+
+pub use case::{Case, CaseError, Input, Parameter};
+pub use event::{FailedPoint, Outcome, Plan, Progress, StudyEvent, StudyId, Summary};
+pub use record::{SampleOutcome, SampleOutput, SampleRecord, Waveforms};
+pub use stats::{
+    ArteryInfo, ArteryStatistics, GroupStatistics, LevelStatistics, LevelStatus, Qoi,
+    QoiStatistics, StudyStatistics,
+};

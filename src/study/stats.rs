@@ -1,0 +1,412 @@
+//! Per-artery and per-group statistics of a study, level by level.
+//!
+//! Each finished sample gives one output vector: for every kept quantity of interest q (in the
+//! case's order) its value at every artery's midpoint, then the group averages:
+//!
+//! ```text
+//! y = [ q_1(artery_1..artery_N), ..., q_K(artery_1..artery_N),
+//!       q_1(group_1..group_G),   ..., q_K(group_1..group_G) ]
+//! group value  q(g) = (1/|g|) sum_{a in g} q(a)          (per sample, then projected)
+//! ```
+//!
+//! At level l the first `n_l` samples (the level-l grid is a prefix of the target grid) are
+//! projected on the orthonormal Legendre basis of total order `P_l`: the case's order, or the
+//! largest order the level-l grid resolves (discrete Gram matrix = identity to 1e-10) if that
+//! is lower, so that low levels still give honest (lower-order) estimates. Mean, std, Sobol'
+//! first/second/total indices and input correlations follow from the coefficients
+//! ([`crate::uq::sobol`]). The level-to-level change is [`StatisticsDiff`] between the previous
+//! complete level and this one.
+//!
+//! A group's statistics are those of the group-averaged quantity (so its Sobol' indices are
+//! proper indices of one output); `artery_std_mean` is the plain average of the arteries' own
+//! standard deviations, the other reading of "std averaged over a group".
+
+use super::event::{FailedPoint, StudyId};
+use crate::network::{Network, Start};
+use crate::units::PA_PER_MMHG;
+use crate::uq::pce::{Projector, GRAM_TOLERANCE};
+use crate::uq::{Basis, OutputStatistics, Pce, Rule, SparseGrid, StatisticsDiff, UqError};
+use serde::{Deserialize, Serialize};
+
+/// A quantity of interest per artery (SPEC §5), at the midpoint over the last cycle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Qoi {
+    /// Cycle-mean pressure [Pa].
+    PMean,
+    /// Pulse pressure P_sys - P_dia [Pa].
+    Pp,
+    /// Area distensibility (A_sys - A_dia) / A_dia.
+    Ad,
+    /// Reflection magnitude P_b / P_f (Parker & Jones wave separation).
+    Rm,
+    /// Pulse-pressure amplification PP / PP(artery 5, right common carotid).
+    Af,
+}
+
+impl Qoi {
+    /// Every quantity, in the default order.
+    pub const ALL: [Qoi; 5] = [Qoi::PMean, Qoi::Pp, Qoi::Ad, Qoi::Rm, Qoi::Af];
+
+    /// The name used in presets, reports and the store.
+    pub fn name(self) -> &'static str {
+        match self {
+            Qoi::PMean => "p_mean",
+            Qoi::Pp => "pp",
+            Qoi::Ad => "ad",
+            Qoi::Rm => "rm",
+            Qoi::Af => "af",
+        }
+    }
+
+    /// Parses a name of [`Qoi::name`].
+    pub fn from_name(s: &str) -> Option<Qoi> {
+        Qoi::ALL.into_iter().find(|q| q.name() == s)
+    }
+
+    /// SI unit of the stored values.
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Qoi::PMean | Qoi::Pp => "Pa",
+            _ => "1",
+        }
+    }
+
+    /// Unit shown in reports, and the factor from SI to it (pressures in mmHg).
+    pub fn report_unit(self) -> (&'static str, f64) {
+        match self {
+            Qoi::PMean | Qoi::Pp => ("mmHg", 1.0 / PA_PER_MMHG),
+            _ => ("1", 1.0),
+        }
+    }
+}
+
+/// Where an artery sits in the tree, for plots along arterial paths.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArteryInfo {
+    /// Index in the network's vessels.
+    pub vessel: usize,
+    /// User id (1..55 in network55).
+    pub id: u32,
+    pub name: String,
+    pub group: String,
+    /// Distance along the tree from the aortic root (inlet) to the artery's midpoint [m]:
+    /// the lengths of every ancestor plus half its own.
+    pub path_distance_m: f64,
+    /// Bifurcation generation: number of junctions between the root and the artery.
+    pub generation: usize,
+}
+
+/// Path distance and generation of every artery (network order). A vessel fed by a junction
+/// with several incoming vessels follows the first one.
+pub fn artery_info(net: &Network) -> Vec<ArteryInfo> {
+    let n = net.vessels.len();
+    let mut start_dist = vec![0.0; n];
+    let mut generation = vec![0usize; n];
+    // Topological order: parents come first.
+    for (i, v) in net.vessels.iter().enumerate() {
+        if let Start::Junction(j) = v.start {
+            if let Some(&p) = net.junctions.get(j).and_then(|jn| jn.incoming.first()) {
+                start_dist[i] = start_dist[p] + net.vessels[p].length_m;
+                generation[i] = generation[p] + 1;
+            }
+        }
+    }
+    net.vessels
+        .iter()
+        .enumerate()
+        .map(|(i, v)| ArteryInfo {
+            vessel: i,
+            id: v.id,
+            name: v.name.clone(),
+            group: net
+                .groups
+                .get(v.group)
+                .map(|g| g.name.clone())
+                .unwrap_or_default(),
+            path_distance_m: start_dist[i] + 0.5 * v.length_m,
+            generation: generation[i],
+        })
+        .collect()
+}
+
+/// Statistics of one quantity at one artery or group (SI units of [`Qoi::si_unit`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct QoiStatistics {
+    pub qoi: Qoi,
+    /// Mean, variance, std, Sobol' first / second / total, correlations with the inputs.
+    #[serde(flatten)]
+    pub stats: OutputStatistics,
+    /// Change against the previous complete level (`None` at the first one).
+    pub change: Option<StatisticsDiff>,
+}
+
+/// Statistics of one artery.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ArteryStatistics {
+    #[serde(flatten)]
+    pub info: ArteryInfo,
+    /// One entry per kept quantity, in the case's order.
+    pub quantities: Vec<QoiStatistics>,
+}
+
+/// Statistics of one group's averaged quantities.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GroupStatistics {
+    pub name: String,
+    /// User ids of the member arteries.
+    pub arteries: Vec<u32>,
+    pub quantities: Vec<QoiStatistics>,
+    /// Per quantity (case order): the average of the member arteries' standard deviations.
+    pub artery_std_mean: Vec<f64>,
+}
+
+/// The statistics of a study at one (complete) level.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LevelStatistics {
+    pub study: StudyId,
+    /// Level of the grid these statistics use.
+    pub level: usize,
+    /// Grid points (= samples) used.
+    pub points: usize,
+    /// Total order of the polynomial chaos used at this level (the case's order unless the
+    /// grid cannot resolve it).
+    pub order: usize,
+    /// Input names, the order of Sobol' and correlation vectors.
+    pub inputs: Vec<String>,
+    /// Level the change is measured against (the previous complete level).
+    pub change_from_level: Option<usize>,
+    pub arteries: Vec<ArteryStatistics>,
+    pub groups: Vec<GroupStatistics>,
+}
+
+/// Completion of one level of the grid.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LevelStatus {
+    pub level: usize,
+    /// Points of the level-l grid (cumulative).
+    pub points: usize,
+    /// Of those, finished without failure.
+    pub ok: usize,
+    /// Of those, failed.
+    pub failed: usize,
+    /// Every point finished without failure.
+    pub complete: bool,
+    /// PCE order this level's grid resolves (capped by the case's).
+    pub order: usize,
+}
+
+/// Everything a report shows: per-level completion and the statistics of the last complete
+/// level (with its change from the previous complete level).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StudyStatistics {
+    pub study: StudyId,
+    pub target_level: usize,
+    pub levels: Vec<LevelStatus>,
+    /// Every point of the target grid finished (ok or failed).
+    pub finished: bool,
+    pub failures: Vec<FailedPoint>,
+    /// Statistics of the last complete level, if any.
+    pub statistics: Option<LevelStatistics>,
+}
+
+/// What the statistics are computed from: the layout of the output vectors and the grid.
+#[derive(Clone, Debug)]
+pub struct StatsContext {
+    pub study: StudyId,
+    pub inputs: Vec<String>,
+    pub quantities: Vec<Qoi>,
+    pub arteries: Vec<ArteryInfo>,
+    /// Group names and member vessel indices (groups without members are left out).
+    pub groups: Vec<(String, Vec<usize>)>,
+    /// Case PCE order.
+    pub order: usize,
+    /// The target grid.
+    pub grid: SparseGrid,
+}
+
+/// A level's projection.
+#[derive(Clone, Debug)]
+pub struct LevelFit {
+    pub level: usize,
+    pub order: usize,
+    pub points: usize,
+    pub pce: Pce,
+}
+
+impl StatsContext {
+    /// Builds the context; groups from the network's report groups.
+    pub fn new(
+        study: StudyId,
+        inputs: Vec<String>,
+        quantities: Vec<Qoi>,
+        net: &Network,
+        order: usize,
+        grid: SparseGrid,
+    ) -> Self {
+        let groups = net
+            .groups
+            .iter()
+            .enumerate()
+            .map(|(g, grp)| {
+                let members: Vec<usize> = net
+                    .vessels
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| v.group == g)
+                    .map(|(i, _)| i)
+                    .collect();
+                (grp.name.clone(), members)
+            })
+            .filter(|(_, m)| !m.is_empty())
+            .collect();
+        StatsContext {
+            study,
+            inputs,
+            quantities,
+            arteries: artery_info(net),
+            groups,
+            order,
+            grid,
+        }
+    }
+
+    /// Length of an output vector.
+    pub fn n_outputs(&self) -> usize {
+        self.quantities.len() * (self.arteries.len() + self.groups.len())
+    }
+
+    /// Output column of quantity `q` (case index) at artery `a` (vessel index).
+    pub fn artery_column(&self, q: usize, a: usize) -> usize {
+        q * self.arteries.len() + a
+    }
+
+    /// Output column of quantity `q` (case index) for group `g`.
+    pub fn group_column(&self, q: usize, g: usize) -> usize {
+        self.quantities.len() * self.arteries.len() + q * self.groups.len() + g
+    }
+
+    /// The output vector of one sample from its per-quantity artery values
+    /// (`values[q][a]`, case order, network order).
+    pub fn output_vector(&self, values: &[Vec<f64>]) -> Vec<f64> {
+        let mut y = Vec::with_capacity(self.n_outputs());
+        for v in values {
+            y.extend_from_slice(v);
+        }
+        for v in values {
+            for (_, members) in &self.groups {
+                let s: f64 = members.iter().map(|&i| v[i]).sum();
+                y.push(s / members.len() as f64);
+            }
+        }
+        y
+    }
+
+    /// Cumulative grid size at level l (1..=target).
+    pub fn points_at(&self, level: usize) -> usize {
+        self.grid.new_at_level(level).end
+    }
+
+    /// The largest total order `<= self.order` that the level-l grid resolves, and its
+    /// projector.
+    pub fn projector(&self, level: usize) -> Result<(usize, Projector), UqError> {
+        let g = SparseGrid::new(self.grid.dim(), level, Rule::GaussPatterson)?;
+        let mut last_err = None;
+        for p in (0..=self.order).rev() {
+            let pr = Projector::for_grid(Basis::total_degree(self.grid.dim(), p)?, &g)?;
+            if pr.gram_deviation() <= GRAM_TOLERANCE {
+                return Ok((p, pr));
+            }
+            last_err = Some(pr.ensure_resolved());
+        }
+        match last_err {
+            Some(Err(e)) => Err(e),
+            _ => Err(UqError::Invalid {
+                what: "grid",
+                value: format!("level {level}"),
+                allowed: "a grid that resolves at least order 0",
+            }),
+        }
+    }
+
+    /// Projects the first `points_at(level)` rows (`rows[k]` = output vector of point k).
+    pub fn fit(&self, level: usize, rows: &[&[f64]]) -> Result<LevelFit, UqError> {
+        let n = self.points_at(level);
+        let (order, pr) = self.projector(level)?;
+        if rows.len() < n {
+            return Err(UqError::Shape {
+                what: "finished samples of the level",
+                expected: n,
+                found: rows.len(),
+            });
+        }
+        let m = self.n_outputs();
+        let mat = faer::Mat::<f64>::from_fn(n, m, |k, j| rows[k][j]);
+        let pce = pr.project(mat.as_ref())?;
+        Ok(LevelFit {
+            level,
+            order,
+            points: n,
+            pce,
+        })
+    }
+
+    /// Statistics of a fit, with the change from the previous complete level's statistics.
+    pub fn level_statistics(
+        &self,
+        fit: &LevelFit,
+        previous: Option<(usize, &[OutputStatistics])>,
+    ) -> (LevelStatistics, Vec<OutputStatistics>) {
+        let all = fit.pce.statistics();
+        let entry = |col: usize, q: usize| QoiStatistics {
+            qoi: self.quantities[q],
+            stats: all[col].clone(),
+            change: previous.map(|(_, prev)| StatisticsDiff::between(&prev[col], &all[col])),
+        };
+        let arteries = self
+            .arteries
+            .iter()
+            .enumerate()
+            .map(|(a, info)| ArteryStatistics {
+                info: info.clone(),
+                quantities: (0..self.quantities.len())
+                    .map(|q| entry(self.artery_column(q, a), q))
+                    .collect(),
+            })
+            .collect();
+        let groups = self
+            .groups
+            .iter()
+            .enumerate()
+            .map(|(g, (name, members))| GroupStatistics {
+                name: name.clone(),
+                arteries: members.iter().map(|&i| self.arteries[i].id).collect(),
+                quantities: (0..self.quantities.len())
+                    .map(|q| entry(self.group_column(q, g), q))
+                    .collect(),
+                artery_std_mean: (0..self.quantities.len())
+                    .map(|q| {
+                        members
+                            .iter()
+                            .map(|&i| all[self.artery_column(q, i)].std)
+                            .sum::<f64>()
+                            / members.len() as f64
+                    })
+                    .collect(),
+            })
+            .collect();
+        (
+            LevelStatistics {
+                study: self.study,
+                level: fit.level,
+                points: fit.points,
+                order: fit.order,
+                inputs: self.inputs.clone(),
+                change_from_level: previous.map(|(l, _)| l),
+                arteries,
+                groups,
+            },
+            all,
+        )
+    }
+}
