@@ -115,7 +115,7 @@ pub fn level(n: usize, d: usize, level: usize, runs: usize) -> LevelStats {
     let arteries = (0..n)
         .map(|v| {
             let x = v as f64 / n.max(1) as f64;
-            let shift = 0.02 / level as f64;
+            let shift = 0.1 / level as f64;
             let mut first = vec![0.0; d];
             if d >= 3 {
                 first[0] = 0.65 - 0.4 * x + shift;
