@@ -160,7 +160,7 @@ pub fn to_svg(buf: &Buffer) -> String {
                 for (cx, cy) in dots {
                     let _ = writeln!(
                         s,
-                        r#"<circle cx="{:.2}" cy="{:.2}" r="1.2" fill="{fg}"/>"#,
+                        r#"<circle cx="{:.2}" cy="{:.2}" r="1.5" fill="{fg}"/>"#,
                         px + (cx as f64 + 0.5) * CELL_W / 2.0,
                         py + (cy as f64 + 0.5) * CELL_H / 4.0
                     );

@@ -101,7 +101,7 @@ fn max_min(x: &[f64]) -> (f64, f64) {
 
 /// Sample `index` of a study over `n` arteries (amplitude varies with the sample).
 pub fn sample(n: usize, index: usize, with_waves: bool) -> SampleResult {
-    let amp = 0.8 + 0.4 * unit(index as u64);
+    let amp = 0.9 + 0.3 * unit(index as u64);
     let r = scan_result(n, ScanParams::default_for_tests(), amp);
     SampleResult {
         values: (0..n).map(|v| r.values(v).unwrap_or([0.0; 3])).collect(),
