@@ -86,7 +86,13 @@ fn main() -> std::io::Result<()> {
     // 1. The inflow study at level 4 of 5, the right radial artery selected.
     let mut app = fixture::app(theme);
     app.start();
-    study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31, 111, 351], 140);
+    study(
+        &mut app,
+        0,
+        &["T", "Qmean", "Qmax"],
+        &[1, 7, 31, 111, 351],
+        140,
+    );
     for _ in 0..24 {
         key(&mut app, KeyCode::Down);
     }

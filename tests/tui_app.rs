@@ -117,7 +117,9 @@ fn running_statistics_match_a_direct_computation() {
     app.start();
     fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31], 20, &[]);
     let n = app.arteries.len();
-    let xs: Vec<f64> = (0..20).map(|i| fixture::sample(n, i, false).values[0][0]).collect();
+    let xs: Vec<f64> = (0..20)
+        .map(|i| fixture::sample(n, i, false).values[0][0])
+        .collect();
     let mean = xs.iter().sum::<f64>() / 20.0;
     let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 19.0;
     let r = app.cases[0].running[0][0];
@@ -190,7 +192,13 @@ fn scan_supersedes_and_drops_stale_results() {
     let fx = ch(&mut app, '+');
     let p1 = app.scan.params;
     assert!((p1.period_s - 0.88).abs() < 1e-12);
-    assert_eq!(fx, vec![Effect::StartScan { generation: 1, params: p1 }]);
+    assert_eq!(
+        fx,
+        vec![Effect::StartScan {
+            generation: 1,
+            params: p1
+        }]
+    );
     ch(&mut app, 'l');
     assert_eq!(app.scan.selected, ScanParam::QMean);
     let fx = ch(&mut app, '-');
@@ -216,7 +224,10 @@ fn scan_supersedes_and_drops_stale_results() {
     ch(&mut app, '0');
     assert_eq!(app.scan.params, app.scan.nominal_params);
     // An invalid point is reported, not a panic.
-    app.update(Event::Scan(app.scan.generation, Err("no phase reaches Qmax".into())));
+    app.update(Event::Scan(
+        app.scan.generation,
+        Err("no phase reaches Qmax".into()),
+    ));
     assert_eq!(app.scan.error.as_deref(), Some("no phase reaches Qmax"));
     key(&mut app, KeyCode::Esc);
     assert_eq!(app.mode, Mode::Study);
@@ -226,7 +237,14 @@ fn scan_supersedes_and_drops_stale_results() {
 fn rate_and_eta_come_from_the_ticks() {
     let mut app = fixture::app(Theme::plain());
     app.start();
-    let id = fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31, 111], 0, &[]);
+    let id = fixture::load_study(
+        &mut app,
+        0,
+        &["T", "Qmean", "Qmax"],
+        &[1, 7, 31, 111],
+        0,
+        &[],
+    );
     let t0 = Instant::now();
     let n = app.arteries.len();
     app.update(Event::Tick(t0));

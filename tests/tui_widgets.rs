@@ -17,14 +17,21 @@ use std::time::Duration;
 fn lines(buf: &Buffer) -> Vec<String> {
     let a = buf.area;
     (0..a.height)
-        .map(|y| (0..a.width).map(|x| buf[(x, y)].symbol()).collect::<String>())
+        .map(|y| {
+            (0..a.width)
+                .map(|x| buf[(x, y)].symbol())
+                .collect::<String>()
+        })
         .collect()
 }
 
 #[test]
 fn sobol_bars_in_eighths() {
     // 0.5 of 4 cells = 16 eighths (two full cells); total 0.75 = 24 eighths.
-    assert_eq!(bar_cells(0.5, 0.75, 4), vec![(8, 8), (8, 8), (0, 8), (0, 0)]);
+    assert_eq!(
+        bar_cells(0.5, 0.75, 4),
+        vec![(8, 8), (8, 8), (0, 8), (0, 0)]
+    );
     // 0.3 of 2 cells = 4.8 -> 5 eighths.
     assert_eq!(bar_cells(0.3, 0.3, 2), vec![(5, 5), (0, 0)]);
     // Out-of-range indices (PCE noise) are clamped, NaN is empty.
@@ -89,7 +96,9 @@ fn waveform_draws_label_range_and_band() {
     assert_ne!(plot(0, 2), " ");
     assert_ne!(plot(13, 0), " ");
     // The band colours the cells around the line (background), not the corners away from it.
-    let band = Theme::default().band().expect("colour theme has a band colour");
+    let band = Theme::default()
+        .band()
+        .expect("colour theme has a band colour");
     assert_eq!(buf[(6, 2)].bg, band);
     assert_ne!(buf[(6, 0)].bg, band);
 }
@@ -164,7 +173,9 @@ fn svg_export_draws_blocks_as_rects_and_escapes_text() {
     assert!(svg.contains(">&lt;</text>"));
     // Full block: one rect of the full cell in the foreground colour; half block: half width.
     assert!(svg.contains(r##"<rect x="9.00" y="0.00" width="9.00" height="19.00" fill="#ff0000""##));
-    assert!(svg.contains(r##"<rect x="18.00" y="0.00" width="4.50" height="19.00" fill="#ff0000""##));
+    assert!(
+        svg.contains(r##"<rect x="18.00" y="0.00" width="4.50" height="19.00" fill="#ff0000""##)
+    );
     // Braille ⣿: eight dots, on a blue cell.
     assert_eq!(svg.matches("<circle").count(), 8);
     assert!(svg.contains(r##"fill="#0000ff"/>"##));

@@ -7,10 +7,10 @@
 
 use super::app::{Effect, Event};
 use super::data::{ArteryStats, LevelStats, SampleResult, Sobol, StudyMsg, Waveforms};
-use crate::study::{LevelStatistics, Qoi, SampleRecord, StudyEvent};
 use super::scan::ScanJobs;
 use super::Engine;
 use crate::preset::Scenario;
+use crate::study::{LevelStatistics, Qoi, SampleRecord, StudyEvent};
 use std::sync::mpsc::Sender;
 use std::sync::Arc;
 

@@ -94,9 +94,10 @@ pub fn scan_result(n: usize, params: ScanParams, amp: f64) -> ScanResult {
 }
 
 fn max_min(x: &[f64]) -> (f64, f64) {
-    x.iter().fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), &v| {
-        (a.max(v), b.min(v))
-    })
+    x.iter()
+        .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), &v| {
+            (a.max(v), b.min(v))
+        })
 }
 
 /// Sample `index` of a study over `n` arteries (amplitude varies with the sample).
