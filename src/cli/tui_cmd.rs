@@ -13,7 +13,9 @@ pub struct TuiArgs {}
 pub struct ScanArgs {}
 
 pub fn tui(_a: &TuiArgs) -> Result<(), CliError> {
-    Err(CliError::failed("the workbench is not built yet; see `pulsescope --help`"))
+    Err(CliError::failed(
+        "the workbench is not built yet; see `pulsescope --help`",
+    ))
 }
 
 pub fn scan(_a: &ScanArgs) -> Result<(), CliError> {

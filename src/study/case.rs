@@ -228,6 +228,8 @@ pub struct Case {
     pub field: Option<C0Field>,
     /// Exponent n of the Stevens inflow (from the network preset; 13 otherwise).
     pub stevens_n: u32,
+    /// Directory a relative `network` path was resolved against.
+    pub base_dir: Option<String>,
 }
 
 impl Case {
@@ -837,6 +839,12 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<&Path>) -> Result<Case, 
         waveform_samples,
         field,
         stevens_n,
+        base_dir: base_dir.map(|d| {
+            std::fs::canonicalize(d)
+                .unwrap_or_else(|_| d.to_path_buf())
+                .display()
+                .to_string()
+        }),
     })
 }
 

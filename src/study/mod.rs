@@ -22,13 +22,17 @@
 pub mod case;
 pub mod event;
 pub mod record;
+pub mod runner;
 pub mod sample;
 pub mod stats;
+pub mod store;
 
 pub use case::{Case, CaseError, Input, Parameter};
 pub use event::{FailedPoint, Outcome, Plan, Progress, StudyEvent, StudyId, Summary};
 pub use record::{SampleOutcome, SampleOutput, SampleRecord, Waveforms};
+pub use runner::{run, Study, StudyError};
 pub use stats::{
     ArteryInfo, ArteryStatistics, GroupStatistics, LevelStatistics, LevelStatus, Qoi,
     QoiStatistics, StudyStatistics,
 };
+pub use store::{Manifest, SampleSink, Store, StoreError};

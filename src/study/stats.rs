@@ -410,3 +410,75 @@ impl StatsContext {
         )
     }
 }
+
+/// What is known of one grid point.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PointResult {
+    /// Not run yet.
+    Missing,
+    /// The output vector ([`StatsContext::output_vector`]).
+    Ok(Vec<f64>),
+    Failed(FailedPoint),
+}
+
+/// Level completion, the failures, and the statistics of the last complete level (with the
+/// change from the complete level before it). `points[k]` is point k of the target grid.
+pub fn study_statistics(
+    ctx: &StatsContext,
+    points: &[PointResult],
+) -> Result<StudyStatistics, UqError> {
+    let target = ctx.grid.level();
+    let mut levels = Vec::new();
+    let mut prev: Option<(usize, Vec<OutputStatistics>)> = None;
+    let mut best = None;
+    for l in 1..=target {
+        let n = ctx.points_at(l);
+        let slice = &points[..n.min(points.len())];
+        let ok = slice
+            .iter()
+            .filter(|p| matches!(p, PointResult::Ok(_)))
+            .count();
+        let failed = slice
+            .iter()
+            .filter(|p| matches!(p, PointResult::Failed(_)))
+            .count();
+        let complete = ok == n;
+        let (order, _) = ctx.projector(l)?;
+        levels.push(LevelStatus {
+            level: l,
+            points: n,
+            ok,
+            failed,
+            complete,
+            order,
+        });
+        if complete {
+            let rows: Vec<&[f64]> = slice
+                .iter()
+                .filter_map(|p| match p {
+                    PointResult::Ok(v) => Some(v.as_slice()),
+                    _ => None,
+                })
+                .collect();
+            let fit = ctx.fit(l, &rows)?;
+            let (st, all) = ctx.level_statistics(&fit, prev.as_ref().map(|(l, v)| (*l, &v[..])));
+            prev = Some((l, all));
+            best = Some(st);
+        }
+    }
+    let failures = points
+        .iter()
+        .filter_map(|p| match p {
+            PointResult::Failed(f) => Some(f.clone()),
+            _ => None,
+        })
+        .collect();
+    Ok(StudyStatistics {
+        study: ctx.study,
+        target_level: target,
+        finished: points.iter().all(|p| !matches!(p, PointResult::Missing)),
+        levels,
+        failures,
+        statistics: best,
+    })
+}

@@ -1,0 +1,382 @@
+//! The study directory: a manifest and append-only sample records.
+//!
+//! ```text
+//! DIR/manifest.json        format, program version, case name/origin/text/hash, dim, rule,
+//!                          level (the highest requested), points at that level, input names
+//! DIR/samples.jsonl        one JSON line per finished sample (ok or failed, see record.rs),
+//! DIR/samples-<shard>.jsonl  written with one write and flushed as each sample ends;
+//!                          a reader takes every samples*.jsonl file (sorted by name)
+//! ```
+//!
+//! Durability: a line is written with a single `write` call right after its run, so killing
+//! the process loses no finished sample (the OS keeps what was written). A torn last line
+//! (a kill during the write: no trailing newline) is discarded on reading, and cut off when the
+//! file is opened for appending; an unparsable complete line is reported as corruption
+//! (file and line). No lock is taken: do not run two studies on one directory at once.
+//!
+//! A directory made from a different case text (hash) is refused with both names and hashes.
+
+use super::case::Case;
+use super::record::{QoiValues, SampleRecord};
+use serde::{Deserialize, Serialize};
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Store format version.
+pub const FORMAT: u32 = 1;
+
+/// Why a store cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StoreError {
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    #[error(
+        "{dir} holds a study of case `{stored_name}` (preset hash {stored_hash}), not of the case \
+         `{name}` given now (hash {hash}, from {origin}): the case preset text differs. Use another \
+         --out directory, or delete {dir} to start over"
+    )]
+    DifferentCase {
+        dir: String,
+        stored_name: String,
+        stored_hash: String,
+        name: String,
+        hash: String,
+        origin: String,
+    },
+    #[error(
+        "{path}:{line}: corrupt sample record (not the last line, so not a torn write): {message}"
+    )]
+    Corrupt {
+        path: String,
+        line: usize,
+        message: String,
+    },
+    #[error("{dir} is not a study directory (no manifest.json): run `pulsescope study --out {dir}` first")]
+    NotAStudy { dir: String },
+    #[error(
+        "{path}: store format {found} is not supported (this program reads format {expected})"
+    )]
+    Format {
+        path: String,
+        found: u32,
+        expected: u32,
+    },
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> StoreError {
+    StoreError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// `DIR/manifest.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub format: u32,
+    pub program: String,
+    pub program_version: String,
+    pub case_name: String,
+    pub case_origin: String,
+    /// FNV-1a 64 of the case text, 16 hex digits.
+    pub case_hash: String,
+    pub case_text: String,
+    pub dim: usize,
+    pub rule: String,
+    /// Highest level requested so far (the report's target).
+    pub level: usize,
+    /// Points of the grid at `level`.
+    pub points: usize,
+    pub inputs: Vec<String>,
+    /// Directory a relative `network` path of the case is resolved against (the case file's
+    /// directory when it was created), if any.
+    #[serde(default)]
+    pub case_dir: Option<String>,
+}
+
+impl Manifest {
+    /// The manifest of a case at a level.
+    pub fn new(case: &Case, level: usize, points: usize) -> Self {
+        Manifest {
+            format: FORMAT,
+            program: "pulsescope".into(),
+            program_version: env!("CARGO_PKG_VERSION").into(),
+            case_name: case.name.clone(),
+            case_origin: case.origin.clone(),
+            case_hash: format!("{:016x}", case.hash),
+            case_text: case.text.clone(),
+            dim: case.dim(),
+            rule: "gauss-patterson".into(),
+            level,
+            points,
+            inputs: case.input_names(),
+            case_dir: case.base_dir.clone(),
+        }
+    }
+}
+
+/// A record as read back for statistics: everything but the waveforms (which are skipped
+/// without decoding, so reading a large store is fast).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct StoredSample {
+    pub index: usize,
+    pub key: String,
+    pub level: usize,
+    pub xi: Vec<f64>,
+    pub inputs: Vec<f64>,
+    pub status: String,
+    #[serde(default)]
+    pub reason: Option<String>,
+    #[serde(default)]
+    pub converged: Option<bool>,
+    #[serde(default)]
+    pub cycles: Option<usize>,
+    #[serde(default)]
+    pub quantities: Option<Vec<QoiValues>>,
+}
+
+impl StoredSample {
+    /// Whether the sample ran to the end.
+    pub fn is_ok(&self) -> bool {
+        self.status == "ok"
+    }
+}
+
+/// What reading the records found.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ReadReport {
+    /// Record files read.
+    pub files: Vec<PathBuf>,
+    /// Torn last lines discarded (one per file at most).
+    pub torn: usize,
+    /// Bytes on disk of the record files.
+    pub bytes: u64,
+}
+
+/// Lines of a record file: complete lines, and the byte length up to the last newline.
+fn split_complete(bytes: &[u8]) -> (Vec<&[u8]>, usize, bool) {
+    let end = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let lines = bytes[..end]
+        .split(|&b| b == b'\n')
+        .filter(|l| !l.is_empty())
+        .collect();
+    (lines, end, end < bytes.len())
+}
+
+/// The record files of a directory, sorted by name.
+pub fn record_files(dir: &Path) -> Result<Vec<PathBuf>, StoreError> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| io_err(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("samples") && n.ends_with(".jsonl"))
+        })
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Reads the manifest of a study directory.
+pub fn read_manifest(dir: &Path) -> Result<Manifest, StoreError> {
+    let path = dir.join("manifest.json");
+    if !path.exists() {
+        return Err(StoreError::NotAStudy {
+            dir: dir.display().to_string(),
+        });
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| io_err(&path, e))?;
+    let m: Manifest = serde_json::from_str(&text).map_err(|e| io_err(&path, e))?;
+    if m.format != FORMAT {
+        return Err(StoreError::Format {
+            path: path.display().to_string(),
+            found: m.format,
+            expected: FORMAT,
+        });
+    }
+    Ok(m)
+}
+
+fn write_manifest(dir: &Path, m: &Manifest) -> Result<(), StoreError> {
+    let path = dir.join("manifest.json");
+    let tmp = dir.join("manifest.json.tmp");
+    let text = serde_json::to_string_pretty(m).map_err(|e| io_err(&path, e))?;
+    std::fs::write(&tmp, text + "\n").map_err(|e| io_err(&tmp, e))?;
+    std::fs::rename(&tmp, &path).map_err(|e| io_err(&path, e))
+}
+
+/// Reads every record of a directory with a line parser `parse`; a torn last line of a file
+/// is skipped. Later records of a key replace earlier ones.
+fn read_with<T>(
+    dir: &Path,
+    parse: impl Fn(&[u8]) -> Result<T, String>,
+) -> Result<(Vec<T>, ReadReport), StoreError> {
+    let mut out = Vec::new();
+    let mut rep = ReadReport::default();
+    for f in record_files(dir)? {
+        let bytes = std::fs::read(&f).map_err(|e| io_err(&f, e))?;
+        rep.bytes += bytes.len() as u64;
+        let (lines, _, torn) = split_complete(&bytes);
+        let n = lines.len();
+        for (i, line) in lines.into_iter().enumerate() {
+            match parse(line) {
+                Ok(r) => out.push(r),
+                // A complete but unparsable last line can only be a torn write followed by
+                // nothing else; treat it as torn.
+                Err(_) if i + 1 == n => rep.torn += 1,
+                Err(message) => {
+                    return Err(StoreError::Corrupt {
+                        path: f.display().to_string(),
+                        line: i + 1,
+                        message,
+                    })
+                }
+            }
+        }
+        if torn {
+            rep.torn += 1;
+        }
+        rep.files.push(f);
+    }
+    Ok((out, rep))
+}
+
+/// Reads the records of a study directory without waveforms (for statistics).
+pub fn read_samples(dir: &Path) -> Result<(Vec<StoredSample>, ReadReport), StoreError> {
+    read_with(dir, |l| {
+        serde_json::from_slice::<StoredSample>(l).map_err(|e| e.to_string())
+    })
+}
+
+/// Reads the full records (with waveforms) of a study directory.
+pub fn read_records(dir: &Path) -> Result<(Vec<SampleRecord>, ReadReport), StoreError> {
+    read_with(dir, |l| {
+        serde_json::from_slice::<SampleRecord>(l).map_err(|e| e.to_string())
+    })
+}
+
+/// Somewhere finished samples go (the store, or memory for an in-process study).
+pub trait SampleSink {
+    /// Records one finished sample; an error stops the study.
+    fn record(&mut self, rec: &SampleRecord) -> Result<(), String>;
+}
+
+/// A sink that keeps nothing.
+pub struct NullSink;
+
+impl SampleSink for NullSink {
+    fn record(&mut self, _rec: &SampleRecord) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// An open study directory, appending to its record file.
+pub struct Store {
+    dir: PathBuf,
+    manifest: Manifest,
+    path: PathBuf,
+    file: File,
+}
+
+impl Store {
+    /// Opens `dir` for `case` at `level` (creating it if needed) and appends to
+    /// `samples.jsonl`, or `samples-<shard>.jsonl` with a shard name. Refuses a directory made
+    /// from another case text. Raises the manifest's level if `level` is higher. Returns the
+    /// store and the records already there.
+    pub fn open(
+        dir: &Path,
+        case: &Case,
+        level: usize,
+        points: usize,
+        shard: Option<&str>,
+    ) -> Result<(Store, Vec<StoredSample>, ReadReport), StoreError> {
+        std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+        let mut manifest = match read_manifest(dir) {
+            Ok(m) => {
+                let hash = format!("{:016x}", case.hash);
+                if m.case_hash != hash || m.case_text != case.text {
+                    return Err(StoreError::DifferentCase {
+                        dir: dir.display().to_string(),
+                        stored_name: m.case_name,
+                        stored_hash: m.case_hash,
+                        name: case.name.clone(),
+                        hash,
+                        origin: case.origin.clone(),
+                    });
+                }
+                m
+            }
+            Err(StoreError::NotAStudy { .. }) => {
+                let m = Manifest::new(case, level, points);
+                write_manifest(dir, &m)?;
+                m
+            }
+            Err(e) => return Err(e),
+        };
+        if level > manifest.level {
+            manifest.level = level;
+            manifest.points = points;
+            write_manifest(dir, &manifest)?;
+        }
+        let name = match shard {
+            Some(s) => format!("samples-{s}.jsonl"),
+            None => "samples.jsonl".into(),
+        };
+        let path = dir.join(name);
+        let (samples, rep) = read_samples(dir)?;
+        // Cut off a torn last line of our own file before appending to it.
+        if let Ok(bytes) = std::fs::read(&path) {
+            let (_, end, torn) = split_complete(&bytes);
+            if torn {
+                let f = OpenOptions::new()
+                    .write(true)
+                    .open(&path)
+                    .map_err(|e| io_err(&path, e))?;
+                f.set_len(end as u64).map_err(|e| io_err(&path, e))?;
+            }
+        }
+        let file = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .map_err(|e| io_err(&path, e))?;
+        Ok((
+            Store {
+                dir: dir.to_path_buf(),
+                manifest,
+                path,
+                file,
+            },
+            samples,
+            rep,
+        ))
+    }
+
+    /// The directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The manifest.
+    pub fn manifest(&self) -> &Manifest {
+        &self.manifest
+    }
+
+    /// Appends one record as a JSON line (one write, then flush).
+    pub fn append(&mut self, rec: &SampleRecord) -> Result<(), StoreError> {
+        let mut line = serde_json::to_string(rec).map_err(|e| io_err(&self.path, e))?;
+        line.push('\n');
+        self.file
+            .write_all(line.as_bytes())
+            .and_then(|_| self.file.flush())
+            .map_err(|e| io_err(&self.path, e))
+    }
+}
+
+impl SampleSink for Store {
+    fn record(&mut self, rec: &SampleRecord) -> Result<(), String> {
+        self.append(rec).map_err(|e| e.to_string())
+    }
+}
