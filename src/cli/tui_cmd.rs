@@ -12,7 +12,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 /// The terminal workbench: the artery tree, waveforms, Sobol' indices and live studies.
-#[derive(Args, Debug, Default)]
+#[derive(Args, Debug)]
 pub struct TuiArgs {
     /// Follow a study directory that another process fills (read only; no runs here).
     #[arg(long, value_name = "DIR")]
@@ -20,6 +20,24 @@ pub struct TuiArgs {
     /// Where the cases' study directories are (`<DIR>/<case>`).
     #[arg(long, value_name = "DIR", default_value = "studies")]
     pub studies: PathBuf,
+    /// Worker threads of the visible study (default: available cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Target level of every case (default: each case's own; for quick checks and tests).
+    #[arg(long, hide = true)]
+    pub level: Option<usize>,
+}
+
+impl Default for TuiArgs {
+    /// What `pulsescope` alone opens: the default cases in `studies/<case>`.
+    fn default() -> Self {
+        TuiArgs {
+            watch: None,
+            studies: PathBuf::from("studies"),
+            threads: None,
+            level: None,
+        }
+    }
 }
 
 /// Sweeps one parameter (or a grid of two) of the deterministic model on the thread pool and
