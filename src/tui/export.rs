@@ -50,9 +50,11 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Rectangles (fractions of the cell: x, y, w, h, opacity) that draw a block element, or None
-/// for other glyphs.
-fn block_rects(ch: char) -> Option<Vec<(f64, f64, f64, f64, f64)>> {
+/// A rectangle in fractions of the cell: x, y, width, height, and its opacity.
+type CellRect = (f64, f64, f64, f64, f64);
+
+/// Rectangles that draw a block element, or None for other glyphs.
+fn block_rects(ch: char) -> Option<Vec<CellRect>> {
     let c = ch as u32;
     Some(match c {
         // Lower blocks ▁..█

@@ -339,10 +339,8 @@ impl ScanJobs {
                     Err(e) => done(gen, Err(e.to_string())),
                 }
             });
-        if let Err(e) = spawned {
-            // No thread: report it as the job's failure (the closure is gone with the thread
-            // builder, so nothing else can be told).
-            eprintln!("scan: cannot start a thread: {e}");
-        }
+        // Without a thread there is no result: the scan pane keeps showing "running" and the
+        // next key press tries again (printing would garble the screen).
+        drop(spawned);
     }
 }

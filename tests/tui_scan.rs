@@ -1,0 +1,69 @@
+//! `pulsescope scan`: argument errors name the value and what is allowed; a small sweep prints
+//! one row per value and artery.
+
+use std::process::Command;
+
+fn scan(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_pulsescope"))
+        .arg("scan")
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn bad_parameters_are_named() {
+    let cases: [(&[&str], &str); 7] = [
+        (&["--param", "heart=1"], "unknown parameter `heart`; allowed: period-s, q-mean-ml-s, q-max-ml-s, stiffness"),
+        (&["--param", "period-s"], "expected NAME=LO:HI:N"),
+        (&["--param", "period-s=0.6:1.1"], "a range is LO:HI:N (three fields), got 2 fields"),
+        (&["--param", "period-s=0.6:x:3"], "`x` is not a number"),
+        (&["--param", "period-s=0.6:1.1:0"], "the count 0 must be from 1 to 10000"),
+        (&["--param", "period-s=-1"], "must be positive"),
+        (&["--param", "period-s=1", "--param", "period-s=2"], "given twice"),
+    ];
+    for (args, msg) in cases {
+        let (code, _, err) = scan(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(msg), "{args:?}: {err}");
+    }
+    let (code, _, err) = scan(&["--param", "stiffness=1.2", "--stiffness-of", "99"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--stiffness-of 99: preset `network55` has no artery with that id"), "{err}");
+    // A Stevens triple without a phase is refused before anything runs.
+    let (code, _, err) = scan(&["--param", "q-max-ml-s=101"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("q-max-ml-s=101"), "{err}");
+}
+
+#[test]
+fn a_two_value_sweep_as_csv() {
+    let (code, out, err) = scan(&[
+        "--param",
+        "period-s=0.8,1.0",
+        "--artery",
+        "1,8",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        rows[0],
+        "period_s,id,name,group,p_mean_mmhg,pp_mmhg,ad_percent,rm,af_pp"
+    );
+    assert_eq!(rows.len(), 5, "{out}");
+    assert!(rows[1].starts_with("0.8,1,Ascending Aorta,aorta,"));
+    assert!(rows[4].starts_with("1,8,R. Radial,right upper limb,"));
+    // Physics check (Brault et al. 2017, §4.2: upper-aorta PP falls with heart rate, i.e.
+    // rises with T): PP at the ascending aorta is larger at T = 1.0 s than at 0.8 s.
+    let pp = |r: &str| -> f64 {
+        r.split(',').nth(5).and_then(|v| v.parse().ok()).expect("a PP value")
+    };
+    assert!(pp(rows[3]) > pp(rows[1]), "{out}");
+}
