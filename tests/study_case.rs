@@ -33,7 +33,10 @@ fn inflow_ranges_are_table_1() {
     let t = &c.inputs[0];
     assert_eq!(t.parameter, Parameter::Period);
     let (a, b) = t.distribution.support();
-    assert!((a - 0.688).abs() < 1e-12 && (b - 1.032).abs() < 1e-12, "[{a}, {b}]");
+    assert!(
+        (a - 0.688).abs() < 1e-12 && (b - 1.032).abs() < 1e-12,
+        "[{a}, {b}]"
+    );
     assert!((t.distribution.std() - 0.2 * 0.86 / 3f64.sqrt()).abs() < 1e-12);
 }
 
@@ -86,7 +89,11 @@ fn kl_field_is_continuous_and_positive() {
     };
     for k in 0..f.vessels.len() - 1 {
         let (a, b) = (c0_end(k, true), c0_end(k + 1, false));
-        assert!((a - b).abs() < 1e-9 * a, "jump between aortic segments {k} and {}: {a} vs {b}", k + 1);
+        assert!(
+            (a - b).abs() < 1e-9 * a,
+            "jump between aortic segments {k} and {}: {a} vs {b}",
+            k + 1
+        );
         assert!(a > 0.0);
     }
     let nominal = scenario_at(&c, &[0.86, 100.0, 650.0, 0.0, 0.0, 0.0]).expect("scenario");
@@ -101,8 +108,13 @@ fn a_field_that_allows_nonpositive_c0_is_rejected() {
     let text = case::builtin("proximal-distal")
         .expect("case")
         .replace("sigma_start_percent = 15.0", "sigma_start_percent = 90.0");
-    let e = case::parse(&text, "wide.toml", None).expect_err("rejected").to_string();
-    assert!(e.contains("wide.toml") && e.contains("field.sigma_start_percent") && e.contains("c0 > 0"), "{e}");
+    let e = case::parse(&text, "wide.toml", None)
+        .expect_err("rejected")
+        .to_string();
+    assert!(
+        e.contains("wide.toml") && e.contains("field.sigma_start_percent") && e.contains("c0 > 0"),
+        "{e}"
+    );
 }
 
 /// Case errors name file, field, value and what is allowed.
@@ -110,14 +122,35 @@ fn a_field_that_allows_nonpositive_c0_is_rejected() {
 fn case_errors_are_precise() {
     let base = case::builtin("inflow").expect("case");
     let cases = [
-        (base.replace("half_width_percent = 20.0", "half_width_percent = -3.0"), "input[0].half_width_percent", "-3"),
-        (base.replace("level = 5\n", "level = 9\n"), "grid.level", "9"),
-        (base.replace("\"af\"]", "\"xx\"]"), "output.quantities[4]", "\"xx\""),
-        (base.replace("mean = 650.0", "mean = 90.0"), "input (q_mean_ml_s, q_max_ml_s)", "Stevens"),
+        (
+            base.replace("half_width_percent = 20.0", "half_width_percent = -3.0"),
+            "input[0].half_width_percent",
+            "-3",
+        ),
+        (
+            base.replace("level = 5\n", "level = 9\n"),
+            "grid.level",
+            "9",
+        ),
+        (
+            base.replace("\"af\"]", "\"xx\"]"),
+            "output.quantities[4]",
+            "\"xx\"",
+        ),
+        (
+            base.replace("mean = 650.0", "mean = 90.0"),
+            "input (q_mean_ml_s, q_max_ml_s)",
+            "Stevens",
+        ),
     ];
     for (text, field, value) in cases {
-        let e = case::parse(&text, "c.toml", None).expect_err("rejected").to_string();
-        assert!(e.contains("c.toml") && e.contains(field) && e.contains(value), "{e}");
+        let e = case::parse(&text, "c.toml", None)
+            .expect_err("rejected")
+            .to_string();
+        assert!(
+            e.contains("c.toml") && e.contains(field) && e.contains(value),
+            "{e}"
+        );
     }
 }
 

@@ -144,16 +144,38 @@ fn statistics_do_not_depend_on_the_thread_count() {
     assert_eq!(r1["statistics"]["order"], 1);
     assert!(r1["status"].as_str().unwrap_or("").starts_with("finished"));
 
-    let csv = run(&["report", &d1.display().to_string(), "--format", "csv", "--qoi", "pp"]);
+    let csv = run(&[
+        "report",
+        &d1.display().to_string(),
+        "--format",
+        "csv",
+        "--qoi",
+        "pp",
+    ]);
     assert!(csv.status.success(), "{}", text(&csv.stderr));
     let body = text(&csv.stdout);
     let header = body.lines().next().unwrap_or("");
-    for col in ["path_distance_m", "generation", "S_T", "S_T_Qmax", "ST_Qmax", "rho_T", "change_mean"] {
-        assert!(header.split(',').any(|c| c == col), "missing column {col}: {header}");
+    for col in [
+        "path_distance_m",
+        "generation",
+        "S_T",
+        "S_T_Qmax",
+        "ST_Qmax",
+        "rho_T",
+        "change_mean",
+    ] {
+        assert!(
+            header.split(',').any(|c| c == col),
+            "missing column {col}: {header}"
+        );
     }
     assert_eq!(body.lines().count(), 1 + 55, "one row per artery");
     let grp = run(&["report", &d1.display().to_string(), "--by", "group"]);
-    assert!(text(&grp.stdout).contains("left lower limb"), "{}", text(&grp.stdout));
+    assert!(
+        text(&grp.stdout).contains("left lower limb"),
+        "{}",
+        text(&grp.stdout)
+    );
 }
 
 /// kill -9 in the middle of a study, a torn last record, resume: every sample is in the store
@@ -167,7 +189,16 @@ fn kill_resume_equals_an_uninterrupted_run() {
     let (killed, clean) = (tmp("killed"), tmp("clean"));
     let records = killed.join("samples.jsonl");
     let mut child = bin()
-        .args(["study", "--case", &case, "--out", &killed.display().to_string(), "--threads", "2", "--quiet"])
+        .args([
+            "study",
+            "--case",
+            &case,
+            "--out",
+            &killed.display().to_string(),
+            "--threads",
+            "2",
+            "--quiet",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -179,7 +210,7 @@ fn kill_resume_equals_an_uninterrupted_run() {
     child.kill().expect("kill -9"); // SIGKILL on Unix
     let _ = child.wait();
     let before = lines(&records);
-    assert!(before >= 5 && before < 31, "killed after {before} records");
+    assert!((5..31).contains(&before), "killed after {before} records");
     // A torn record, as a kill during a write leaves it.
     let mut bytes = std::fs::read(&records).expect("records");
     bytes.extend_from_slice(br#"{"index":7,"key":"63-"#);
@@ -193,7 +224,11 @@ fn kill_resume_equals_an_uninterrupted_run() {
     let resumed = study(&case, &killed, 2);
     let err = text(&resumed.stderr);
     assert!(err.contains("resuming") && err.contains("torn"), "{err}");
-    assert_eq!(lines(&records), 31, "every sample exactly once after the resume");
+    assert_eq!(
+        lines(&records),
+        31,
+        "every sample exactly once after the resume"
+    );
     study(&case, &clean, 1);
     let (a, b) = (report_json(&killed), report_json(&clean));
     assert_eq!(
@@ -208,14 +243,23 @@ fn kill_resume_equals_an_uninterrupted_run() {
         .and_then(|r| r.iter().find(|r| r["id"] == 1 && r["qoi"] == "pp"))
         .expect("row of artery 1")
         .clone();
-    let (mean, std) = (row["mean"].as_f64().unwrap_or(0.0), row["std"].as_f64().unwrap_or(0.0));
+    let (mean, std) = (
+        row["mean"].as_f64().unwrap_or(0.0),
+        row["std"].as_f64().unwrap_or(0.0),
+    );
     let (dm, ds) = (
         row["change_mean"].as_f64().unwrap_or(f64::NAN),
         row["change_std"].as_f64().unwrap_or(f64::NAN),
     );
     assert!(mean > 5.0 && std > 0.1, "PP mean {mean} std {std} mmHg");
-    assert!(dm < 1e-2 * mean, "level 4 -> 5 change of the mean {dm} vs mean {mean}");
-    assert!(ds < 5e-2 * std, "level 4 -> 5 change of the std {ds} vs std {std}");
+    assert!(
+        dm < 1e-3 * mean,
+        "level 4 -> 5 change of the mean {dm} vs mean {mean}"
+    );
+    assert!(
+        ds < 1e-2 * std,
+        "level 4 -> 5 change of the std {ds} vs std {std}"
+    );
 
     // The same statistics straight from `uq`, from the stored samples (artery 1 = vessel 0).
     let grid = SparseGrid::new(1, 5, Rule::GaussPatterson).expect("grid");
@@ -223,7 +267,10 @@ fn kill_resume_equals_an_uninterrupted_run() {
     let mut pp = vec![f64::NAN; grid.len()];
     for line in std::fs::read_to_string(&records).expect("records").lines() {
         let v: serde_json::Value = serde_json::from_str(line).expect("record");
-        let k = keys.iter().position(|k| v["key"] == k.as_str()).expect("key in grid");
+        let k = keys
+            .iter()
+            .position(|k| v["key"] == k.as_str())
+            .expect("key in grid");
         let q = v["quantities"].as_array().expect("quantities");
         let p = q.iter().find(|q| q["qoi"] == "pp").expect("pp");
         pp[k] = p["values"][0].as_f64().expect("value") / pulsescope::units::PA_PER_MMHG;
@@ -233,8 +280,16 @@ fn kill_resume_equals_an_uninterrupted_run() {
         .project(faer::MatRef::from_column_major_slice(&pp, pp.len(), 1))
         .expect("pce")
         .statistics();
-    assert!((st[0].mean - mean).abs() <= 1e-12 * mean, "{} vs {mean}", st[0].mean);
-    assert!((st[0].std - std).abs() <= 1e-10 * std, "{} vs {std}", st[0].std);
+    assert!(
+        (st[0].mean - mean).abs() <= 1e-12 * mean,
+        "{} vs {mean}",
+        st[0].mean
+    );
+    assert!(
+        (st[0].std - std).abs() <= 1e-10 * std,
+        "{} vs {std}",
+        st[0].std
+    );
 }
 
 /// A directory made from another case is refused, naming both; a level above the case's
@@ -248,18 +303,41 @@ fn bad_input_is_refused_clearly() {
     let o = run(&["study", "--case", &b, "--out", &dir.display().to_string()]);
     assert_eq!(o.status.code(), Some(2));
     let e = text(&o.stderr);
-    assert!(e.contains("case-a") && e.contains("case-b") && e.contains("differs"), "{e}");
+    assert!(
+        e.contains("case-a") && e.contains("case-b") && e.contains("differs"),
+        "{e}"
+    );
 
-    let o = run(&["study", "--case", &a, "--level", "4", "--out", &dir.display().to_string()]);
+    let o = run(&[
+        "study",
+        "--case",
+        &a,
+        "--level",
+        "4",
+        "--out",
+        &dir.display().to_string(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let e = text(&o.stderr);
-    assert!(e.contains("--level") && e.contains("from 1 to 3") && e.contains(" 4 "), "{e}");
+    assert!(
+        e.contains("--level") && e.contains("from 1 to 3") && e.contains(" 4 "),
+        "{e}"
+    );
 
-    let bad = write_case("bad.toml", &inflow3("bad", 1).replace("\"q_max_ml_s\"", "\"qmax\""));
+    let bad = write_case(
+        "bad.toml",
+        &inflow3("bad", 1).replace("\"q_max_ml_s\"", "\"qmax\""),
+    );
     let o = run(&["study", "--case", &bad]);
     assert_eq!(o.status.code(), Some(2));
     let e = text(&o.stderr);
-    assert!(e.contains("bad.toml") && e.contains("input[2].parameter") && e.contains("\"qmax\"") && e.contains("q_max_ml_s"), "{e}");
+    assert!(
+        e.contains("bad.toml")
+            && e.contains("input[2].parameter")
+            && e.contains("\"qmax\"")
+            && e.contains("q_max_ml_s"),
+        "{e}"
+    );
 
     let o = run(&["report", &tmp("nothing-here").display().to_string()]);
     assert_eq!(o.status.code(), Some(2));

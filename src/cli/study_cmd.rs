@@ -134,7 +134,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     let (mut store, stored, rep) =
         Store::open(&dir, &study.case, study.level, study.grid.len(), None).map_err(
             |e| match e {
-                StoreError::DifferentCase { .. } => CliError::input(e.to_string()),
+                StoreError::DifferentCase(_) => CliError::input(e.to_string()),
                 _ => CliError::failed(e.to_string()),
             },
         )?;

@@ -969,7 +969,7 @@ fn field(v: &V<'_>, f: RawField, net: &Network, applied: bool) -> Res<C0Field> {
         (p0, "field.sigma_start_percent"),
         (p1, "field.sigma_end_percent"),
     ] {
-        if !(x.is_finite() && x >= 0.0 && x < 100.0) {
+        if !(0.0..100.0).contains(&x) {
             return Err(v.invalid(name, num(x), "a percentage in [0, 100)"));
         }
     }

@@ -32,18 +32,12 @@ pub enum StoreError {
     #[error("{path}: {message}")]
     Io { path: String, message: String },
     #[error(
-        "{dir} holds a study of case `{stored_name}` (preset hash {stored_hash}), not of the case \
-         `{name}` given now (hash {hash}, from {origin}): the case preset text differs. Use another \
-         --out directory, or delete {dir} to start over"
+        "{} holds a study of case `{}` (preset hash {}), not of the case `{}` given now (hash {}, \
+         from {}): the case preset text differs. Use another --out directory, or delete {} to \
+         start over",
+        .0.dir, .0.stored_name, .0.stored_hash, .0.name, .0.hash, .0.origin, .0.dir
     )]
-    DifferentCase {
-        dir: String,
-        stored_name: String,
-        stored_hash: String,
-        name: String,
-        hash: String,
-        origin: String,
-    },
+    DifferentCase(Box<CaseMismatch>),
     #[error(
         "{path}:{line}: corrupt sample record (not the last line, so not a torn write): {message}"
     )]
@@ -62,6 +56,17 @@ pub enum StoreError {
         found: u32,
         expected: u32,
     },
+}
+
+/// The two cases of a refused directory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseMismatch {
+    pub dir: String,
+    pub stored_name: String,
+    pub stored_hash: String,
+    pub name: String,
+    pub hash: String,
+    pub origin: String,
 }
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> StoreError {
@@ -297,14 +302,14 @@ impl Store {
             Ok(m) => {
                 let hash = format!("{:016x}", case.hash);
                 if m.case_hash != hash || m.case_text != case.text {
-                    return Err(StoreError::DifferentCase {
+                    return Err(StoreError::DifferentCase(Box::new(CaseMismatch {
                         dir: dir.display().to_string(),
                         stored_name: m.case_name,
                         stored_hash: m.case_hash,
                         name: case.name.clone(),
                         hash,
                         origin: case.origin.clone(),
-                    });
+                    })));
                 }
                 m
             }
