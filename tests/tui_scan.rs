@@ -19,13 +19,25 @@ fn scan(args: &[&str]) -> (i32, String, String) {
 #[test]
 fn bad_parameters_are_named() {
     let cases: [(&[&str], &str); 7] = [
-        (&["--param", "heart=1"], "unknown parameter `heart`; allowed: period-s, q-mean-ml-s, q-max-ml-s, stiffness"),
+        (
+            &["--param", "heart=1"],
+            "unknown parameter `heart`; allowed: period-s, q-mean-ml-s, q-max-ml-s, stiffness",
+        ),
         (&["--param", "period-s"], "expected NAME=LO:HI:N"),
-        (&["--param", "period-s=0.6:1.1"], "a range is LO:HI:N (three fields), got 2 fields"),
+        (
+            &["--param", "period-s=0.6:1.1"],
+            "a range is LO:HI:N (three fields), got 2 fields",
+        ),
         (&["--param", "period-s=0.6:x:3"], "`x` is not a number"),
-        (&["--param", "period-s=0.6:1.1:0"], "the count 0 must be from 1 to 10000"),
+        (
+            &["--param", "period-s=0.6:1.1:0"],
+            "the count 0 must be from 1 to 10000",
+        ),
         (&["--param", "period-s=-1"], "must be positive"),
-        (&["--param", "period-s=1", "--param", "period-s=2"], "given twice"),
+        (
+            &["--param", "period-s=1", "--param", "period-s=2"],
+            "given twice",
+        ),
     ];
     for (args, msg) in cases {
         let (code, _, err) = scan(args);
@@ -34,7 +46,10 @@ fn bad_parameters_are_named() {
     }
     let (code, _, err) = scan(&["--param", "stiffness=1.2", "--stiffness-of", "99"]);
     assert_eq!(code, 2);
-    assert!(err.contains("--stiffness-of 99: preset `network55` has no artery with that id"), "{err}");
+    assert!(
+        err.contains("--stiffness-of 99: preset `network55` has no artery with that id"),
+        "{err}"
+    );
     // A Stevens triple without a phase is refused before anything runs.
     let (code, _, err) = scan(&["--param", "q-max-ml-s=101"]);
     assert_eq!(code, 2);
@@ -63,7 +78,10 @@ fn a_two_value_sweep_as_csv() {
     // Physics check (Brault et al. 2017, §4.2: upper-aorta PP falls with heart rate, i.e.
     // rises with T): PP at the ascending aorta is larger at T = 1.0 s than at 0.8 s.
     let pp = |r: &str| -> f64 {
-        r.split(',').nth(5).and_then(|v| v.parse().ok()).expect("a PP value")
+        r.split(',')
+            .nth(5)
+            .and_then(|v| v.parse().ok())
+            .expect("a PP value")
     };
     assert!(pp(rows[3]) > pp(rows[1]), "{out}");
 }
