@@ -108,11 +108,26 @@ fn order_reduction_keeps_the_uniform_order_answers() {
     }
     let (steps_a, qa) = &runs[0];
     let (steps_u, qu) = &runs[1];
-    assert!(3 * steps_a < steps_u + steps_u / 2, "steps {steps_a} vs {steps_u}");
+    assert!(
+        3 * steps_a < steps_u + steps_u / 2,
+        "steps {steps_a} vs {steps_u}"
+    );
     for (a, u) in qa.iter().zip(qu) {
         let (ma, mu) = (&a.midpoint, &u.midpoint);
-        assert!((ma.pp / mu.pp - 1.0).abs() < 5e-3, "{}: PP {} vs {}", a.id, ma.pp, mu.pp);
+        assert!(
+            (ma.pp / mu.pp - 1.0).abs() < 5e-3,
+            "{}: PP {} vs {}",
+            a.id,
+            ma.pp,
+            mu.pp
+        );
         assert!((ma.p_mean / mu.p_mean - 1.0).abs() < 5e-3, "{}", a.id);
-        assert!((ma.rm - mu.rm).abs() < 0.02, "{}: RM {} vs {}", a.id, ma.rm, mu.rm);
+        assert!(
+            (ma.rm - mu.rm).abs() < 0.02,
+            "{}: RM {} vs {}",
+            a.id,
+            ma.rm,
+            mu.rm
+        );
     }
 }

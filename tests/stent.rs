@@ -25,11 +25,10 @@ fn peaks(with_stent: bool) -> Vec<(f64, f64)> {
     sim.probes
         .iter()
         .map(|s| {
-            let (k, p) = s
-                .p
-                .iter()
-                .enumerate()
-                .fold((0, f64::MIN), |b, (k, &p)| if p > b.1 { (k, p) } else { b });
+            let (k, p) =
+                s.p.iter()
+                    .enumerate()
+                    .fold((0, f64::MIN), |b, (k, &p)| if p > b.1 { (k, p) } else { b });
             (p, sim.t[k])
         })
         .collect()
