@@ -182,6 +182,22 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     drop(tx);
     let _ = progress.join();
     let (summary, points) = result.map_err(study_error)?;
+    // One line per invocation: the wall-time history of the directory.
+    let run_line = serde_json::json!({
+        "program_version": env!("CARGO_PKG_VERSION"),
+        "level": study.level,
+        "threads": threads,
+        "outcome": summary.outcome,
+        "ran": summary.ran,
+        "resumed": summary.resumed,
+        "failed": summary.failed,
+        "wall_s": summary.wall_s,
+    });
+    let _ = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(dir.join("runs.jsonl"))
+        .and_then(|mut f| writeln!(f, "{run_line}"));
     let st = study.statistics(&points).map_err(study_error)?;
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
