@@ -207,7 +207,7 @@ from the stores of `pulsescope study --case inflow|proximal|proximal-distal --th
 Statistics are polynomial-chaos (Legendre, total order 3) projections on nested Gauss-Patterson sparse grids; \
 PP in mmHg at the midpoint of each artery over the last computed cycle; Sobol' indices S (first order) and ST (total) in the input order given.\n");
     let _ = writeln!(w, "## The studies\n");
-    let _ = writeln!(w, "| case | inputs | level | runs | order | failed | at cycle cap | mean cycles | store | CPU time of the runs | wall time (2 threads) | change of aortic-root PP mean / std from the previous level |");
+    let _ = writeln!(w, "| case | inputs | level | runs | order | failed | at cycle cap | mean cycles | store | sum of the runs' own times | wall time (2 threads) | change of aortic-root PP mean / std from the previous level |");
     let _ = writeln!(w, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for l in &studies {
         let s = l.st.statistics.as_ref().expect("stats");
@@ -241,6 +241,9 @@ PP in mmHg at the midpoint of each artery over the last computed cycle; Sobol' i
             ch
         );
     }
+    let _ = writeln!(w, "\nWall times are those measured (`--wall`, or DIR/runs.jsonl); they depend on what else the machine runs. \
+The runs' own times are the sums of each sample's solver time as recorded in the store (with 2 threads, about twice the wall time). \
+The last column is the level-to-level convergence indicator of SPEC §4 (difference between the last two complete levels).");
     if let Some(f) = pd.study.case.field.as_ref() {
         let _ = writeln!(w, "\nKL field of the proximal-distal case: aorta {:?}, l = {:.3} m, Cl = l/3 = {:.3} m, Gaussian kernel, \
 {} modes keeping **{:.2} %** of the field's variance; mu_c0 piecewise linear through the nominal segment c0 \
