@@ -264,6 +264,14 @@ pub struct Network {
 }
 
 impl Network {
+    /// Name of the report group of vessel `v` (empty if the group does not exist).
+    pub fn group_name(&self, v: VesselIdx) -> String {
+        self.groups
+            .get(self.vessels[v].group)
+            .map(|g| g.name.clone())
+            .unwrap_or_default()
+    }
+
     /// The index of the vessel with user id `id`.
     pub fn index_of(&self, id: u32) -> Option<VesselIdx> {
         self.vessels.iter().position(|v| v.id == id)

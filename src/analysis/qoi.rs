@@ -113,11 +113,7 @@ pub fn network_quantities(sim: &Simulation, net: &Network) -> Vec<ArteryQuantiti
             vessel: i,
             id: v.id,
             name: v.name.clone(),
-            group: net
-                .groups
-                .get(v.group)
-                .map(|g| g.name.clone())
-                .unwrap_or_default(),
+            group: net.group_name(i),
             af_pp: pp_ref.map(|r| q.pp / r),
             midpoint: q,
         })

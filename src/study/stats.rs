@@ -119,11 +119,7 @@ pub fn artery_info(net: &Network) -> Vec<ArteryInfo> {
             vessel: i,
             id: v.id,
             name: v.name.clone(),
-            group: net
-                .groups
-                .get(v.group)
-                .map(|g| g.name.clone())
-                .unwrap_or_default(),
+            group: net.group_name(i),
             path_distance_m: start_dist[i] + 0.5 * v.length_m,
             generation: generation[i],
         })
