@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 pub mod run_cmd;
+pub mod slurm_cmd;
 pub mod study_cmd;
 pub mod tui_cmd;
 pub mod uq_cmd;
@@ -66,6 +67,8 @@ pub enum Command {
     Validate(run_cmd::ValidateArgs),
     /// Run (or resume) a study: a case's sparse grid of runs, level by level, on a thread pool.
     Study(study_cmd::StudyArgs),
+    /// Run a study as a Slurm job array (one shard per task); again: only unfinished shards.
+    Slurm(slurm_cmd::SlurmArgs),
     /// Statistics of a study directory: per artery and group mean, std, Sobol' indices.
     Report(study_cmd::ReportArgs),
     /// The terminal workbench (also what `pulsescope` with no command opens).
@@ -85,6 +88,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Run(a)) => run_cmd::run(&a),
         Some(Command::Validate(a)) => run_cmd::validate(&a),
         Some(Command::Study(a)) => study_cmd::study(&a),
+        Some(Command::Slurm(a)) => slurm_cmd::slurm(&a),
         Some(Command::Report(a)) => study_cmd::report(&a),
         Some(Command::Tui(a)) => tui_cmd::tui(&a),
         Some(Command::Scan(a)) => tui_cmd::scan(&a),

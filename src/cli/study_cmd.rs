@@ -14,7 +14,7 @@ use crate::study::case;
 use crate::study::event::Outcome;
 use crate::study::stats::{QoiStatistics, StudyStatistics};
 use crate::study::store::{self, Store, StoreError};
-use crate::study::{Qoi, Study, StudyError, StudyEvent};
+use crate::study::{Qoi, Shard, Study, StudyError, StudyEvent};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
@@ -45,6 +45,11 @@ pub struct StudyArgs {
     /// No progress line.
     #[arg(long)]
     pub quiet: bool,
+    /// Run only shard K of N (0 <= K < N): the grid points with index % N == K, at every
+    /// level, appended to DIR/samples-K-of-N.jsonl. Shards may run at once (e.g. a Slurm
+    /// array, see `pulsescope slurm`); statistics need all of them: `pulsescope report DIR`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
 }
 
 /// Grouping of report rows.
@@ -124,6 +129,11 @@ fn study_error(e: StudyError) -> CliError {
 }
 
 pub fn study(a: &StudyArgs) -> Result<(), CliError> {
+    let shard = a
+        .shard
+        .as_deref()
+        .map(|s| Shard::parse(s).map_err(|e| CliError::input(format!("--shard: {e}"))))
+        .transpose()?;
     let case = case::resolve(&a.case).map_err(|e| CliError::input(e.to_string()))?;
     let study = Study::new(case, a.level).map_err(study_error)?;
     let dir = a
@@ -132,7 +142,14 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| PathBuf::from("studies").join(&study.case.name));
     let threads = a.threads.unwrap_or_else(threads_default).max(1);
     let (mut store, stored, rep) =
-        Store::open(&dir, &study.case, study.level, study.grid.len(), None).map_err(
+        Store::open(
+        &dir,
+        &study.case,
+        study.level,
+        study.grid.len(),
+        shard.map(|s| s.file_tag()).as_deref(),
+    )
+    .map_err(
             |e| match e {
                 StoreError::DifferentCase(_) => CliError::input(e.to_string()),
                 _ => CliError::failed(e.to_string()),
@@ -141,15 +158,23 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     let prior = study.points_from_store(&stored).map_err(study_error)?;
     let already = prior
         .iter()
-        .filter(|p| !matches!(p, crate::study::stats::PointResult::Missing))
+        .enumerate()
+        .filter(|(k, p)| {
+            shard.is_none_or(|s| s.owns(*k))
+                && !matches!(p, crate::study::stats::PointResult::Missing)
+        })
         .count();
     eprintln!(
-        "study `{}` (id {}) level {}: {} points in {} dimensions, {} threads; writing to {}",
+        "study `{}` (id {}) level {}: {} points in {} dimensions{}, {} threads; writing to {}",
         study.case.name,
         study.id,
         study.level,
         study.grid.len(),
         study.case.dim(),
+        shard.map_or(String::new(), |s| format!(
+            ", shard {s} ({} points)",
+            crate::study::slurm::shard_points(study.grid.len(), s)
+        )),
         threads,
         dir.display()
     );
@@ -178,7 +203,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     let quiet = a.quiet;
     let progress = std::thread::spawn(move || progress_loop(rx, quiet));
     let cancel = AtomicBool::new(false);
-    let result = crate::study::run(&study, prior, &mut store, threads, &tx, &cancel);
+    let result = crate::study::run_shard(&study, prior, &mut store, threads, &tx, &cancel, shard);
     drop(tx);
     let _ = progress.join();
     let (summary, points) = result.map_err(study_error)?;
@@ -186,6 +211,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     let run_line = serde_json::json!({
         "program_version": env!("CARGO_PKG_VERSION"),
         "level": study.level,
+        "shard": shard.map(|s| s.to_string()),
         "threads": threads,
         "outcome": summary.outcome,
         "ran": summary.ran,
@@ -202,8 +228,9 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
-        "study `{}` in {}: {:?}; ran {} samples in {} ({} resumed), {} failed, {} of {} points",
+        "study `{}`{} in {}: {:?}; ran {} samples in {} ({} resumed), {} failed, {} of {} points",
         study.case.name,
+        shard.map_or(String::new(), |s| format!(" shard {s}")),
         dir.display(),
         summary.outcome,
         summary.ran,
@@ -441,6 +468,8 @@ struct SampleCounts {
     failed: usize,
     not_converged: usize,
     torn_discarded: usize,
+    /// Records of a point already read from another line or shard file (counted once).
+    duplicates_skipped: usize,
     store_bytes: u64,
 }
 
@@ -537,6 +566,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
         failed: stored.iter().filter(|s| !s.is_ok()).count(),
         not_converged: stored.iter().filter(|s| s.converged == Some(false)).count(),
         torn_discarded: rep.torn,
+        duplicates_skipped: rep.duplicates,
         store_bytes: rep.bytes,
     };
     let field = study.case.field.as_ref().map(|f| FieldInfo {

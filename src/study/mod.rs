@@ -24,13 +24,14 @@ pub mod event;
 pub mod record;
 pub mod runner;
 pub mod sample;
+pub mod slurm;
 pub mod stats;
 pub mod store;
 
 pub use case::{Case, CaseError, Input, Parameter};
 pub use event::{FailedPoint, Outcome, Plan, Progress, StudyEvent, StudyId, Summary};
 pub use record::{SampleOutcome, SampleOutput, SampleRecord, Waveforms};
-pub use runner::{run, Study, StudyError};
+pub use runner::{run, run_shard, Shard, Study, StudyError};
 pub use stats::{
     ArteryInfo, ArteryStatistics, GroupStatistics, LevelStatistics, LevelStatus, Qoi,
     QoiStatistics, StudyStatistics,

@@ -176,6 +176,61 @@ impl Study {
     }
 }
 
+/// Shard `index` of `count` of a study: the points whose grid index k has
+/// `k % count == index`, so every shard has work at every level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    /// Shard `index` of `count`; errors name the value and what is allowed.
+    pub fn new(index: usize, count: usize) -> Result<Shard, String> {
+        if count == 0 {
+            return Err(format!(
+                "shard {index}/{count}: the shard count N must be at least 1"
+            ));
+        }
+        if index >= count {
+            return Err(format!(
+                "shard {index}/{count}: the shard index K must be in 0..={} (K < N)",
+                count - 1
+            ));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// Parses `K/N` (e.g. `3/4`).
+    pub fn parse(s: &str) -> Result<Shard, String> {
+        let bad = || {
+            format!(
+                "shard `{s}`: expected K/N with whole numbers 0 <= K < N (e.g. 0/4 .. 3/4)"
+            )
+        };
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
+        Shard::new(k, n)
+    }
+
+    /// Whether grid point `k` belongs to this shard.
+    pub fn owns(&self, k: usize) -> bool {
+        k % self.count == self.index
+    }
+
+    /// The record file name part, `K-of-N` (`samples-K-of-N.jsonl`).
+    pub fn file_tag(&self) -> String {
+        format!("{}-of-{}", self.index, self.count)
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
 /// Runs `study` from the point results already known (`prior`, e.g. from the store), sending
 /// each new record to `sink` and events to `events`, on a pool of `threads` threads.
 /// Returns the summary and the point results at the end.
@@ -187,6 +242,23 @@ pub fn run(
     events: &Sender<StudyEvent>,
     cancel: &AtomicBool,
 ) -> Result<(Summary, Vec<PointResult>), StudyError> {
+    run_shard(study, prior, sink, threads, events, cancel, None)
+}
+
+/// [`run`] restricted to one shard's points (`None`: every point). Points already known
+/// (from any shard's records) are not run again. A level's statistics (`LevelCompleted`) are
+/// sent only when every point of the level is known, whichever shard ran it; the summary's
+/// counts and outcome are the shard's.
+pub fn run_shard(
+    study: &Study,
+    prior: Vec<PointResult>,
+    sink: &mut dyn SampleSink,
+    threads: usize,
+    events: &Sender<StudyEvent>,
+    cancel: &AtomicBool,
+    shard: Option<Shard>,
+) -> Result<(Summary, Vec<PointResult>), StudyError> {
+    let mine = |k: usize| shard.is_none_or(|s| s.owns(k));
     let start = Instant::now();
     let threads = threads.max(1);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -194,16 +266,14 @@ pub fn run(
         .thread_name(|i| format!("study-{i}"))
         .build()
         .map_err(|e| StudyError::Pool(e.to_string()))?;
-    let total = study.grid.len();
     let mut points = prior;
-    points.resize(total, PointResult::Missing);
-    let resumed = points
-        .iter()
-        .filter(|p| !matches!(p, PointResult::Missing))
+    points.resize(study.grid.len(), PointResult::Missing);
+    let total = (0..points.len()).filter(|&k| mine(k)).count();
+    let resumed = (0..points.len())
+        .filter(|&k| mine(k) && !matches!(points[k], PointResult::Missing))
         .count();
-    let resumed_failed = points
-        .iter()
-        .filter(|p| matches!(p, PointResult::Failed(_)))
+    let resumed_failed = (0..points.len())
+        .filter(|&k| mine(k) && matches!(points[k], PointResult::Failed(_)))
         .count();
     let send = |e: StudyEvent| {
         let _ = events.send(e);
@@ -233,7 +303,7 @@ pub fn run(
         let todo: Vec<usize> = study
             .grid
             .new_at_level(level)
-            .filter(|&k| matches!(points[k], PointResult::Missing))
+            .filter(|&k| mine(k) && matches!(points[k], PointResult::Missing))
             .collect();
         if !todo.is_empty() && !stop() {
             let (tx, rx) = mpsc::channel::<SampleRecord>();
@@ -301,11 +371,14 @@ pub fn run(
             return Err(StudyError::Sink(e));
         }
         let n = study.ctx.points_at(level);
+        if (0..n).any(|k| mine(k) && matches!(points[k], PointResult::Missing)) {
+            break; // cancelled part-way through this level
+        }
         if points[..n]
             .iter()
             .any(|p| matches!(p, PointResult::Missing))
         {
-            break; // cancelled part-way through this level
+            continue; // other shards' points of this level are not in yet
         }
         // Project the levels up to this one (cheap next to the runs).
         let st = study.statistics(&points)?;
@@ -320,7 +393,8 @@ pub fn run(
             statistics: st.statistics.map(Box::new),
         });
     }
-    let outcome = if points.iter().any(|p| matches!(p, PointResult::Missing)) {
+    let outcome = if (0..points.len()).any(|k| mine(k) && matches!(points[k], PointResult::Missing))
+    {
         Outcome::Cancelled
     } else if failed > 0 {
         Outcome::CompleteWithFailures

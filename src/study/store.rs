@@ -157,6 +157,9 @@ pub struct ReadReport {
     pub torn: usize,
     /// Bytes on disk of the record files.
     pub bytes: u64,
+    /// Records of a key already read (from an earlier file or line) and skipped: the first
+    /// record of a key counts.
+    pub duplicates: usize,
 }
 
 /// Lines of a record file: complete lines, and the byte length up to the last newline.
@@ -206,20 +209,24 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, StoreError> {
 
 fn write_manifest(dir: &Path, m: &Manifest) -> Result<(), StoreError> {
     let path = dir.join("manifest.json");
-    let tmp = dir.join("manifest.json.tmp");
+    // A name of our own: shards starting at once may each write the (same) manifest.
+    let tmp = dir.join(format!("manifest.json.tmp.{}", std::process::id()));
     let text = serde_json::to_string_pretty(m).map_err(|e| io_err(&path, e))?;
     std::fs::write(&tmp, text + "\n").map_err(|e| io_err(&tmp, e))?;
     std::fs::rename(&tmp, &path).map_err(|e| io_err(&path, e))
 }
 
 /// Reads every record of a directory with a line parser `parse`; a torn last line of a file
-/// is skipped. Later records of a key replace earlier ones.
+/// is skipped. The merge is idempotent: a key seen again (in the same or another shard's
+/// file, files in name order) is skipped, so the first record of a key counts.
 fn read_with<T>(
     dir: &Path,
     parse: impl Fn(&[u8]) -> Result<T, String>,
+    key: impl Fn(&T) -> &str,
 ) -> Result<(Vec<T>, ReadReport), StoreError> {
     let mut out = Vec::new();
     let mut rep = ReadReport::default();
+    let mut seen = std::collections::HashSet::new();
     for f in record_files(dir)? {
         let bytes = std::fs::read(&f).map_err(|e| io_err(&f, e))?;
         rep.bytes += bytes.len() as u64;
@@ -227,7 +234,13 @@ fn read_with<T>(
         let n = lines.len();
         for (i, line) in lines.into_iter().enumerate() {
             match parse(line) {
-                Ok(r) => out.push(r),
+                Ok(r) => {
+                    if seen.insert(key(&r).to_string()) {
+                        out.push(r);
+                    } else {
+                        rep.duplicates += 1;
+                    }
+                }
                 // A complete but unparsable last line can only be a torn write followed by
                 // nothing else; treat it as torn.
                 Err(_) if i + 1 == n => rep.torn += 1,
@@ -250,16 +263,62 @@ fn read_with<T>(
 
 /// Reads the records of a study directory without waveforms (for statistics).
 pub fn read_samples(dir: &Path) -> Result<(Vec<StoredSample>, ReadReport), StoreError> {
-    read_with(dir, |l| {
-        serde_json::from_slice::<StoredSample>(l).map_err(|e| e.to_string())
-    })
+    read_with(
+        dir,
+        |l| serde_json::from_slice::<StoredSample>(l).map_err(|e| e.to_string()),
+        |r| &r.key,
+    )
 }
 
 /// Reads the full records (with waveforms) of a study directory.
 pub fn read_records(dir: &Path) -> Result<(Vec<SampleRecord>, ReadReport), StoreError> {
-    read_with(dir, |l| {
-        serde_json::from_slice::<SampleRecord>(l).map_err(|e| e.to_string())
-    })
+    read_with(
+        dir,
+        |l| serde_json::from_slice::<SampleRecord>(l).map_err(|e| e.to_string()),
+        |r| &r.key,
+    )
+}
+
+
+/// Creates the study directory and its manifest for `case` at `level` if needed (what
+/// [`Store::open`] does before opening a record file; a cluster submission does it once before
+/// its shards start). Refuses a directory made from another case text; raises the manifest's
+/// level if `level` is higher. Returns the manifest.
+pub fn init(
+    dir: &Path,
+    case: &Case,
+    level: usize,
+    points: usize,
+) -> Result<Manifest, StoreError> {
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    let mut manifest = match read_manifest(dir) {
+        Ok(m) => {
+        let hash = format!("{:016x}", case.hash);
+        if m.case_hash != hash || m.case_text != case.text {
+            return Err(StoreError::DifferentCase(Box::new(CaseMismatch {
+            dir: dir.display().to_string(),
+            stored_name: m.case_name,
+            stored_hash: m.case_hash,
+            name: case.name.clone(),
+            hash,
+            origin: case.origin.clone(),
+            })));
+        }
+        m
+        }
+        Err(StoreError::NotAStudy { .. }) => {
+        let m = Manifest::new(case, level, points);
+        write_manifest(dir, &m)?;
+        m
+        }
+        Err(e) => return Err(e),
+    };
+    if level > manifest.level {
+        manifest.level = level;
+        manifest.points = points;
+        write_manifest(dir, &manifest)?;
+    }
+    Ok(manifest)
 }
 
 /// Somewhere finished samples go (the store, or memory for an in-process study).
@@ -297,34 +356,7 @@ impl Store {
         points: usize,
         shard: Option<&str>,
     ) -> Result<(Store, Vec<StoredSample>, ReadReport), StoreError> {
-        std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-        let mut manifest = match read_manifest(dir) {
-            Ok(m) => {
-                let hash = format!("{:016x}", case.hash);
-                if m.case_hash != hash || m.case_text != case.text {
-                    return Err(StoreError::DifferentCase(Box::new(CaseMismatch {
-                        dir: dir.display().to_string(),
-                        stored_name: m.case_name,
-                        stored_hash: m.case_hash,
-                        name: case.name.clone(),
-                        hash,
-                        origin: case.origin.clone(),
-                    })));
-                }
-                m
-            }
-            Err(StoreError::NotAStudy { .. }) => {
-                let m = Manifest::new(case, level, points);
-                write_manifest(dir, &m)?;
-                m
-            }
-            Err(e) => return Err(e),
-        };
-        if level > manifest.level {
-            manifest.level = level;
-            manifest.points = points;
-            write_manifest(dir, &manifest)?;
-        }
+        let manifest = init(dir, case, level, points)?;
         let name = match shard {
             Some(s) => format!("samples-{s}.jsonl"),
             None => "samples.jsonl".into(),

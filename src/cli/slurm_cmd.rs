@@ -1,0 +1,181 @@
+//! `pulsescope slurm`: a study as a Slurm job array, one shard per task.
+//!
+//! ```text
+//! pulsescope slurm --case inflow --level 5 --out /scratch/inflow --shards 16 \
+//!     [--partition P] [--time 02:00:00] [--cpus-per-task 4] [--sbatch-opt=--mem=2G]... [--dry-run]
+//! ```
+//!
+//! Creates the study directory (manifest), writes `DIR/slurm-array.sh` and submits it with
+//! `sbatch --parsable`, printing the job id. The same command again submits only the shards
+//! whose points are not all recorded yet; with none left it says so and submits nothing.
+
+use super::CliError;
+use crate::study::case;
+use crate::study::slurm::{self, ArrayJob};
+use crate::study::store::{self, StoreError};
+use crate::study::Study;
+use clap::Args;
+use std::path::{Path, PathBuf};
+
+/// Runs a study as a Slurm job array: task K runs `pulsescope study --shard K/N` into the
+/// shared study directory. Submitting again runs only the shards that did not finish.
+#[derive(Args, Debug)]
+pub struct SlurmArgs {
+    /// Case: inflow | proximal | proximal-distal | FILE.
+    #[arg(long)]
+    pub case: String,
+    /// Target level (default: the case's grid.level).
+    #[arg(long)]
+    pub level: Option<usize>,
+    /// Study directory, shared by the tasks (default: studies/<case name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Number of shards N = array tasks (task ids 0..N).
+    #[arg(long)]
+    pub shards: usize,
+    /// sbatch --partition.
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// sbatch --time (e.g. 02:00:00).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// sbatch --cpus-per-task; each task uses that many threads.
+    #[arg(long)]
+    pub cpus_per_task: Option<usize>,
+    /// sbatch --job-name (default: pulsescope-<case name>).
+    #[arg(long)]
+    pub job_name: Option<String>,
+    /// A further sbatch option, one #SBATCH line each (repeatable: --sbatch-opt=--mem=2G).
+    #[arg(long = "sbatch-opt", value_name = "OPT", allow_hyphen_values = true)]
+    pub sbatch_opt: Vec<String>,
+    /// Print the script; write and submit nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+}
+
+fn absolute(p: &Path) -> Result<PathBuf, CliError> {
+    std::path::absolute(p).map_err(|e| CliError::failed(format!("{}: {e}", p.display())))
+}
+
+pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
+    if a.shards == 0 {
+        return Err(CliError::input(
+            "--shards 0: the number of shards (array tasks) must be at least 1",
+        ));
+    }
+    let case = case::resolve(&a.case).map_err(|e| CliError::input(e.to_string()))?;
+    let study = Study::new(case, a.level).map_err(|e| CliError::input(e.to_string()))?;
+    // The tasks get an absolute case path (a file) or the built-in name.
+    let case_arg = if Path::new(&a.case).is_file() {
+        absolute(Path::new(&a.case))?.display().to_string()
+    } else {
+        a.case.clone()
+    };
+    let dir = absolute(
+        &a.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("studies").join(&study.case.name)),
+    )?;
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::failed(format!("the path of this executable: {e}")))?;
+    // What is finished already (nothing, for a new directory).
+    let stored = if dir.join("manifest.json").is_file() {
+        if !a.dry_run {
+            // Refuses another case's directory before anything is submitted.
+            store::init(&dir, &study.case, study.level, study.grid.len())
+                .map_err(store_error)?;
+        }
+        store::read_samples(&dir).map_err(store_error)?.0
+    } else {
+        Vec::new()
+    };
+    let points = study
+        .points_from_store(&stored)
+        .map_err(|e| CliError::failed(e.to_string()))?;
+    let tasks = slurm::unfinished_shards(&study, &points, a.shards);
+    if tasks.is_empty() {
+        println!(
+            "all {} shards of study `{}` level {} in {} are finished: nothing to submit \
+             (statistics: pulsescope report {})",
+            a.shards,
+            study.case.name,
+            study.level,
+            dir.display(),
+            dir.display()
+        );
+        return Ok(());
+    }
+    let job = ArrayJob {
+        exe,
+        case: case_arg,
+        level: study.level,
+        dir: dir.clone(),
+        shards: a.shards,
+        tasks: tasks.clone(),
+        job_name: a
+            .job_name
+            .clone()
+            .unwrap_or_else(|| format!("pulsescope-{}", study.case.name)),
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        cpus_per_task: a.cpus_per_task,
+        extra: a.sbatch_opt.clone(),
+    };
+    let text = slurm::script(&job);
+    if a.dry_run {
+        print!("{text}");
+        return Ok(());
+    }
+    store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
+    let script = dir.join("slurm-array.sh");
+    std::fs::write(&script, &text)
+        .map_err(|e| CliError::failed(format!("{}: {e}", script.display())))?;
+    let out = std::process::Command::new("sbatch")
+        .arg("--parsable")
+        .arg(&script)
+        .output()
+        .map_err(|e| {
+            CliError::failed(format!(
+                "cannot run sbatch ({e}): is this a Slurm login node? The script is {}",
+                script.display()
+            ))
+        })?;
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    if !out.status.success() {
+        return Err(CliError::failed(format!(
+            "sbatch {} failed ({}): {}{}",
+            script.display(),
+            out.status,
+            String::from_utf8_lossy(&out.stderr).trim(),
+            stdout.trim()
+        )));
+    }
+    let id = slurm::parse_job_id(&stdout).ok_or_else(|| {
+        CliError::failed(format!(
+            "sbatch gave no job id: {}",
+            (stdout.to_string() + &String::from_utf8_lossy(&out.stderr)).trim()
+        ))
+    })?;
+    eprintln!(
+        "submitted {} of {} shards (--array={}) of study `{}` level {} into {}",
+        tasks.len(),
+        a.shards,
+        slurm::array_spec(&tasks),
+        study.case.name,
+        study.level,
+        dir.display()
+    );
+    eprintln!(
+        "follow it: squeue -j {id}; pulsescope report {d}; pulsescope tui --watch {d}",
+        d = dir.display()
+    );
+    println!("{id}");
+    Ok(())
+}
+
+fn store_error(e: StoreError) -> CliError {
+    match e {
+        StoreError::DifferentCase(_) => CliError::input(e.to_string()),
+        _ => CliError::failed(e.to_string()),
+    }
+}

@@ -1,0 +1,212 @@
+//! A study as a Slurm job array: the sbatch script, the array of unfinished shards, and the
+//! job id of a submission. Pure functions; `pulsescope slurm` (src/cli/slurm_cmd.rs) writes
+//! and submits the script.
+//!
+//! Task `K` of an `N`-task array runs `pulsescope study ... --shard K/N` into the shared study
+//! directory; shard K owns the grid points with `k % N == K` and appends to its own record
+//! file, `DIR/samples-K-of-N.jsonl`. A shard is finished when every point it owns has a record
+//! (in any file), so a resubmission's `--array` lists only the unfinished task ids.
+
+use super::runner::{Shard, Study};
+use super::stats::PointResult;
+use std::path::PathBuf;
+
+/// What goes into the sbatch script.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArrayJob {
+    /// Absolute path of the pulsescope executable the tasks run.
+    pub exe: PathBuf,
+    /// The case as the tasks pass it to `--case`: a built-in name or an absolute file path.
+    pub case: String,
+    pub level: usize,
+    /// Absolute study directory.
+    pub dir: PathBuf,
+    /// Shard count N (the array's task ids are 0..N).
+    pub shards: usize,
+    /// Task ids to run (a subset of 0..N; all on a first submission).
+    pub tasks: Vec<usize>,
+    pub job_name: String,
+    pub partition: Option<String>,
+    pub time: Option<String>,
+    pub cpus_per_task: Option<usize>,
+    /// Further sbatch options, one `#SBATCH` line each (e.g. `--mem=2G`, `--account=x`).
+    pub extra: Vec<String>,
+}
+
+/// `--array` value of task ids: runs of consecutive ids as ranges (`0-3`, `1,3`, `0-2,5`).
+pub fn array_spec(tasks: &[usize]) -> String {
+    let mut t = tasks.to_vec();
+    t.sort_unstable();
+    t.dedup();
+    let mut parts = Vec::new();
+    let mut i = 0;
+    while i < t.len() {
+        let mut j = i;
+        while j + 1 < t.len() && t[j + 1] == t[j] + 1 {
+            j += 1;
+        }
+        parts.push(if j == i {
+            t[i].to_string()
+        } else {
+            format!("{}-{}", t[i], t[j])
+        });
+        i = j + 1;
+    }
+    parts.join(",")
+}
+
+/// A word quoted for the shell (single quotes unless plainly safe).
+pub fn shell_quote(s: &str) -> String {
+    let safe = !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c));
+    if safe {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', r"'\''"))
+    }
+}
+
+/// The sbatch script of an array job.
+pub fn script(job: &ArrayJob) -> String {
+    let dir = job.dir.display().to_string();
+    let mut s = String::from("#!/bin/bash\n");
+    s.push_str(&format!("#SBATCH --job-name={}\n", job.job_name));
+    s.push_str(&format!("#SBATCH --array={}\n", array_spec(&job.tasks)));
+    s.push_str(&format!("#SBATCH --output={dir}/slurm-%A_%a.out\n"));
+    if let Some(p) = &job.partition {
+        s.push_str(&format!("#SBATCH --partition={p}\n"));
+    }
+    if let Some(t) = &job.time {
+        s.push_str(&format!("#SBATCH --time={t}\n"));
+    }
+    if let Some(c) = job.cpus_per_task {
+        s.push_str(&format!("#SBATCH --cpus-per-task={c}\n"));
+    }
+    for o in &job.extra {
+        s.push_str(&format!("#SBATCH {o}\n"));
+    }
+    s.push_str(&format!(
+        "# pulsescope study `{}` level {}: shard ${{SLURM_ARRAY_TASK_ID}} of {} per task.\n\
+         # Resubmit with the same `pulsescope slurm` command: only unfinished shards run.\n",
+        job.case, job.level, job.shards
+    ));
+    s.push_str("set -eu\n");
+    s.push_str(&format!(
+        "exec {} study --case {} --level {} --out {} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\" \
+         --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" --quiet\n",
+        shell_quote(&job.exe.display().to_string()),
+        shell_quote(&job.case),
+        job.level,
+        shell_quote(&dir),
+        job.shards
+    ));
+    s
+}
+
+/// The job id in sbatch's answer: `Submitted batch job 123`, or `123` / `123;cluster` with
+/// `--parsable`.
+pub fn parse_job_id(stdout: &str) -> Option<u64> {
+    for line in stdout.lines() {
+        let line = line.trim();
+        if let Some(rest) = line.strip_prefix("Submitted batch job ") {
+            if let Ok(id) = rest.split_whitespace().next().unwrap_or("").parse() {
+                return Some(id);
+            }
+        }
+        if let Ok(id) = line.split(';').next().unwrap_or("").parse() {
+            return Some(id);
+        }
+    }
+    None
+}
+
+/// Shards of `count` that own a point without a result yet (finished: every point it owns
+/// has a record, ok or failed).
+pub fn unfinished_shards(study: &Study, points: &[PointResult], count: usize) -> Vec<usize> {
+    let mut open = vec![false; count];
+    for k in 0..study.grid.len() {
+        if matches!(points.get(k), None | Some(PointResult::Missing)) {
+            open[k % count] = true;
+        }
+    }
+    (0..count).filter(|&i| open[i]).collect()
+}
+
+/// Points of a grid of `len` points owned by `shard`.
+pub fn shard_points(len: usize, shard: Shard) -> usize {
+    (0..len).filter(|&k| shard.owns(k)).count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn job() -> ArrayJob {
+        ArrayJob {
+            exe: PathBuf::from("/opt/pulse scope/bin/pulsescope"),
+            case: "/home/u/cases/inflow.toml".into(),
+            level: 4,
+            dir: PathBuf::from("/scratch/u/inflow"),
+            shards: 8,
+            tasks: (0..8).collect(),
+            job_name: "pulsescope-inflow".into(),
+            partition: Some("short".into()),
+            time: Some("02:00:00".into()),
+            cpus_per_task: Some(4),
+            extra: vec!["--mem=2G".into(), "--account=uq".into()],
+        }
+    }
+
+    #[test]
+    fn the_script_has_the_array_options_and_the_shard_command() {
+        let s = script(&job());
+        let expected = "#!/bin/bash
+#SBATCH --job-name=pulsescope-inflow
+#SBATCH --array=0-7
+#SBATCH --output=/scratch/u/inflow/slurm-%A_%a.out
+#SBATCH --partition=short
+#SBATCH --time=02:00:00
+#SBATCH --cpus-per-task=4
+#SBATCH --mem=2G
+#SBATCH --account=uq
+# pulsescope study `/home/u/cases/inflow.toml` level 4: shard ${SLURM_ARRAY_TASK_ID} of 8 per task.
+# Resubmit with the same `pulsescope slurm` command: only unfinished shards run.
+set -eu
+exec '/opt/pulse scope/bin/pulsescope' study --case /home/u/cases/inflow.toml --level 4 --out /scratch/u/inflow --shard \"${SLURM_ARRAY_TASK_ID}/8\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" --quiet
+";
+        assert_eq!(s, expected);
+        let mut j = job();
+        j.tasks = vec![1, 3];
+        j.partition = None;
+        j.time = None;
+        j.cpus_per_task = None;
+        j.extra.clear();
+        let s = script(&j);
+        assert!(s.contains("#SBATCH --array=1,3\n"), "{s}");
+        assert!(!s.contains("--partition") && !s.contains("--time="), "{s}");
+    }
+
+    #[test]
+    fn array_specs_compress_runs() {
+        assert_eq!(array_spec(&[0, 1, 2, 3]), "0-3");
+        assert_eq!(array_spec(&[3, 1]), "1,3");
+        assert_eq!(array_spec(&[0, 1, 2, 5, 7, 8]), "0-2,5,7-8");
+        assert_eq!(array_spec(&[4]), "4");
+    }
+
+    #[test]
+    fn job_ids_are_parsed() {
+        assert_eq!(parse_job_id("Submitted batch job 4711\n"), Some(4711));
+        assert_eq!(parse_job_id("12\n"), Some(12));
+        assert_eq!(parse_job_id("12;cluster\n"), Some(12));
+        assert_eq!(parse_job_id("sbatch: error: oops\n"), None);
+    }
+
+    #[test]
+    fn quoting() {
+        assert_eq!(shell_quote("/a/b-c_d.toml"), "/a/b-c_d.toml");
+        assert_eq!(shell_quote("a b"), "'a b'");
+        assert_eq!(shell_quote("it's"), r"'it'\''s'");
+    }
+}
