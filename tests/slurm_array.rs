@@ -54,24 +54,42 @@ fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
 
-/// Waits for a child with a deadline; kills it when the deadline passes.
+/// Waits for a child with a deadline (its output read on the side, so a full pipe cannot
+/// block it); kills it when the deadline passes.
 fn wait_output(mut child: Child, limit: Duration, what: &str) -> Output {
+    use std::io::Read;
+    let drain = |r: Option<Box<dyn Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut buf = Vec::new();
+            if let Some(mut r) = r {
+                let _ = r.read_to_end(&mut buf);
+            }
+            buf
+        })
+    };
+    let out = drain(child.stdout.take().map(|r| Box::new(r) as Box<dyn Read + Send>));
+    let err = drain(child.stderr.take().map(|r| Box::new(r) as Box<dyn Read + Send>));
     let t0 = Instant::now();
-    loop {
+    let status = loop {
         match child.try_wait() {
-            Ok(Some(_)) => return child.wait_with_output().expect("output"),
+            Ok(Some(s)) => break s,
             Ok(None) if t0.elapsed() > limit => {
                 let _ = child.kill();
-                let o = child.wait_with_output().expect("output");
+                let _ = child.wait();
                 panic!(
                     "{what}: no answer within {limit:?}\n{}\n{}",
-                    text(&o.stdout),
-                    text(&o.stderr)
+                    text(&out.join().unwrap_or_default()),
+                    text(&err.join().unwrap_or_default())
                 );
             }
-            Ok(None) => std::thread::sleep(Duration::from_millis(50)),
+            Ok(None) => std::thread::sleep(Duration::from_millis(20)),
             Err(e) => panic!("{what}: {e}"),
         }
+    };
+    Output {
+        status,
+        stdout: out.join().unwrap_or_default(),
+        stderr: err.join().unwrap_or_default(),
     }
 }
 
@@ -193,8 +211,12 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
         );
         return;
     }
-    let uid = Command::new("id").arg("-u").output().map(|o| text(&o.stdout));
-    if uid.as_deref().map(str::trim) != Ok("0") {
+    let uid = Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| text(&o.stdout).trim().to_string())
+        .unwrap_or_default();
+    if uid != "0" {
         println!("SKIPPED: starting slurmctld/slurmd needs root");
         return;
     }
