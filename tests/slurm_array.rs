@@ -67,8 +67,18 @@ fn wait_output(mut child: Child, limit: Duration, what: &str) -> Output {
             buf
         })
     };
-    let out = drain(child.stdout.take().map(|r| Box::new(r) as Box<dyn Read + Send>));
-    let err = drain(child.stderr.take().map(|r| Box::new(r) as Box<dyn Read + Send>));
+    let out = drain(
+        child
+            .stdout
+            .take()
+            .map(|r| Box::new(r) as Box<dyn Read + Send>),
+    );
+    let err = drain(
+        child
+            .stderr
+            .take()
+            .map(|r| Box::new(r) as Box<dyn Read + Send>),
+    );
     let t0 = Instant::now();
     let status = loop {
         match child.try_wait() {
@@ -165,7 +175,10 @@ impl Drop for Cluster {
                 let body = std::fs::read_to_string(self.dir.join(log)).unwrap_or_default();
                 eprintln!("===== {log} =====\n{body}");
             }
-            for e in std::fs::read_dir(self.dir.join("study")).into_iter().flatten() {
+            for e in std::fs::read_dir(self.dir.join("study"))
+                .into_iter()
+                .flatten()
+            {
                 let p = e.expect("entry").path();
                 if p.extension().is_some_and(|x| x == "out") {
                     let body = std::fs::read_to_string(&p).unwrap_or_default();
@@ -200,10 +213,18 @@ fn job_id(o: &Output) -> String {
 
 #[test]
 fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
-    let missing: Vec<&str> = ["sbatch", "squeue", "scancel", "sinfo", "slurmctld", "slurmd", "munged"]
-        .into_iter()
-        .filter(|c| !have(c))
-        .collect();
+    let missing: Vec<&str> = [
+        "sbatch",
+        "squeue",
+        "scancel",
+        "sinfo",
+        "slurmctld",
+        "slurmd",
+        "munged",
+    ]
+    .into_iter()
+    .filter(|c| !have(c))
+    .collect();
     if !missing.is_empty() {
         println!(
             "SKIPPED: no Slurm here ({} not found; CI installs munge slurmctld slurmd slurm-client)",
@@ -245,13 +266,20 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
             }
         }
     }
-    let _ = std::fs::write(root.join("setup.log"), format!("{out}\n{}", text(&o.stderr)));
+    let _ = std::fs::write(
+        root.join("setup.log"),
+        format!("{out}\n{}", text(&o.stderr)),
+    );
     assert!(
         o.status.success() && out.contains("READY"),
         "setup failed: {out}\n{}",
         text(&o.stderr)
     );
-    eprintln!("slurm up in {:.1} s: {:?}", t0.elapsed().as_secs_f64(), cluster.pids);
+    eprintln!(
+        "slurm up in {:.1} s: {:?}",
+        t0.elapsed().as_secs_f64(),
+        cluster.pids
+    );
 
     let case = root.join("inflow3.toml");
     std::fs::write(&case, CASE).expect("case");
@@ -259,8 +287,17 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
     let dir = root.join("study");
     let dir_s = dir.display().to_string();
     let submit = [
-        "slurm", "--case", &case, "--out", &dir_s, "--shards", "4", "--partition", "debug",
-        "--time", "00:10:00",
+        "slurm",
+        "--case",
+        &case,
+        "--out",
+        &dir_s,
+        "--shards",
+        "4",
+        "--partition",
+        "debug",
+        "--time",
+        "00:10:00",
     ];
     let first = job_id(&cluster.pulsescope(&submit));
     let script = std::fs::read_to_string(dir.join("slurm-array.sh")).expect("script");
@@ -285,7 +322,10 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
 
     // The statistics are not complete yet (unless task 1 had just finished).
     let (_, partial) = report_stats(&dir, &cluster);
-    let unfinished = !partial["status"].as_str().unwrap_or("").starts_with("finished");
+    let unfinished = !partial["status"]
+        .as_str()
+        .unwrap_or("")
+        .starts_with("finished");
 
     let o = cluster.pulsescope(&submit);
     if unfinished {
@@ -298,10 +338,18 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
         cluster.wait_job(&second, Duration::from_secs(300));
     } else {
         eprintln!("task 1 finished before it was cancelled; nothing was resubmitted");
-        assert!(text(&o.stdout).contains("nothing to submit"), "{}", text(&o.stdout));
+        assert!(
+            text(&o.stdout).contains("nothing to submit"),
+            "{}",
+            text(&o.stdout)
+        );
     }
     let o = cluster.pulsescope(&submit);
-    assert!(text(&o.stdout).contains("nothing to submit"), "{}", text(&o.stdout));
+    assert!(
+        text(&o.stdout).contains("nothing to submit"),
+        "{}",
+        text(&o.stdout)
+    );
 
     // The same study on this machine, unsharded.
     let local = root.join("local");
@@ -323,6 +371,9 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
         mv["status"]
     );
     assert_eq!(mv["samples"]["records"], lv["samples"]["records"]);
-    assert_eq!(merged, single, "merged cluster statistics differ from a local run's");
+    assert_eq!(
+        merged, single,
+        "merged cluster statistics differ from a local run's"
+    );
     eprintln!("slurm test done in {:.1} s", t0.elapsed().as_secs_f64());
 }

@@ -110,7 +110,11 @@ fn bad_shards_are_refused_naming_the_value() {
     }
     let o = run(&["slurm", "--case", "inflow", "--shards", "0", "--dry-run"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
-    assert!(text(&o.stderr).contains("--shards 0"), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("--shards 0"),
+        "{}",
+        text(&o.stderr)
+    );
 }
 
 /// Two shards run one after the other into one directory give the statistics of one
@@ -159,11 +163,18 @@ fn shards_merge_into_the_unsharded_statistics() {
     assert!(!sharded.exists(), "a dry run writes nothing");
 
     let o = study(&case, &sharded, Some("0/2"));
-    assert!(text(&o.stderr).contains("shard 0/2 (4 points)"), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("shard 0/2 (4 points)"),
+        "{}",
+        text(&o.stderr)
+    );
     assert_eq!(lines(&sharded.join("samples-0-of-2.jsonl")), 4);
     let partial = report_json(&sharded);
     assert!(
-        partial["status"].as_str().unwrap_or("").contains("NOT FINISHED"),
+        partial["status"]
+            .as_str()
+            .unwrap_or("")
+            .contains("NOT FINISHED"),
         "{}",
         partial["status"]
     );
@@ -201,14 +212,22 @@ fn shards_merge_into_the_unsharded_statistics() {
     bytes.extend_from_slice(&first.as_bytes()[..first.len() / 2]);
     std::fs::write(&path1, bytes).expect("write");
     let c = report_json(&sharded);
-    assert_eq!(stats(&c), stats(&b), "a duplicate or torn record changed the statistics");
+    assert_eq!(
+        stats(&c),
+        stats(&b),
+        "a duplicate or torn record changed the statistics"
+    );
     assert_eq!(c["samples"]["records"], 7);
     assert_eq!(c["samples"]["duplicates_skipped"], 1);
     assert_eq!(c["samples"]["torn_discarded"], 1);
 
     // Everything is in: a shard runs nothing (and cuts its torn line), slurm submits nothing.
     let o = study(&case, &sharded, Some("1/2"));
-    assert!(text(&o.stdout).contains("ran 0 samples"), "{}", text(&o.stdout));
+    assert!(
+        text(&o.stdout).contains("ran 0 samples"),
+        "{}",
+        text(&o.stdout)
+    );
     assert_eq!(lines(&path1), 4);
     assert_eq!(report_json(&sharded)["samples"]["torn_discarded"], 0);
     let o = run(&[

@@ -82,8 +82,7 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
     let stored = if dir.join("manifest.json").is_file() {
         if !a.dry_run {
             // Refuses another case's directory before anything is submitted.
-            store::init(&dir, &study.case, study.level, study.grid.len())
-                .map_err(store_error)?;
+            store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
         }
         store::read_samples(&dir).map_err(store_error)?.0
     } else {

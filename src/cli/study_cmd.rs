@@ -141,20 +141,17 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("studies").join(&study.case.name));
     let threads = a.threads.unwrap_or_else(threads_default).max(1);
-    let (mut store, stored, rep) =
-        Store::open(
+    let (mut store, stored, rep) = Store::open(
         &dir,
         &study.case,
         study.level,
         study.grid.len(),
         shard.map(|s| s.file_tag()).as_deref(),
     )
-    .map_err(
-            |e| match e {
-                StoreError::DifferentCase(_) => CliError::input(e.to_string()),
-                _ => CliError::failed(e.to_string()),
-            },
-        )?;
+    .map_err(|e| match e {
+        StoreError::DifferentCase(_) => CliError::input(e.to_string()),
+        _ => CliError::failed(e.to_string()),
+    })?;
     let prior = study.points_from_store(&stored).map_err(study_error)?;
     let already = prior
         .iter()

@@ -203,11 +203,8 @@ impl Shard {
 
     /// Parses `K/N` (e.g. `3/4`).
     pub fn parse(s: &str) -> Result<Shard, String> {
-        let bad = || {
-            format!(
-                "shard `{s}`: expected K/N with whole numbers 0 <= K < N (e.g. 0/4 .. 3/4)"
-            )
-        };
+        let bad =
+            || format!("shard `{s}`: expected K/N with whole numbers 0 <= K < N (e.g. 0/4 .. 3/4)");
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let k: usize = k.trim().parse().map_err(|_| bad())?;
         let n: usize = n.trim().parse().map_err(|_| bad())?;

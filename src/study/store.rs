@@ -279,37 +279,31 @@ pub fn read_records(dir: &Path) -> Result<(Vec<SampleRecord>, ReadReport), Store
     )
 }
 
-
 /// Creates the study directory and its manifest for `case` at `level` if needed (what
 /// [`Store::open`] does before opening a record file; a cluster submission does it once before
 /// its shards start). Refuses a directory made from another case text; raises the manifest's
 /// level if `level` is higher. Returns the manifest.
-pub fn init(
-    dir: &Path,
-    case: &Case,
-    level: usize,
-    points: usize,
-) -> Result<Manifest, StoreError> {
+pub fn init(dir: &Path, case: &Case, level: usize, points: usize) -> Result<Manifest, StoreError> {
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
     let mut manifest = match read_manifest(dir) {
         Ok(m) => {
-        let hash = format!("{:016x}", case.hash);
-        if m.case_hash != hash || m.case_text != case.text {
-            return Err(StoreError::DifferentCase(Box::new(CaseMismatch {
-            dir: dir.display().to_string(),
-            stored_name: m.case_name,
-            stored_hash: m.case_hash,
-            name: case.name.clone(),
-            hash,
-            origin: case.origin.clone(),
-            })));
-        }
-        m
+            let hash = format!("{:016x}", case.hash);
+            if m.case_hash != hash || m.case_text != case.text {
+                return Err(StoreError::DifferentCase(Box::new(CaseMismatch {
+                    dir: dir.display().to_string(),
+                    stored_name: m.case_name,
+                    stored_hash: m.case_hash,
+                    name: case.name.clone(),
+                    hash,
+                    origin: case.origin.clone(),
+                })));
+            }
+            m
         }
         Err(StoreError::NotAStudy { .. }) => {
-        let m = Manifest::new(case, level, points);
-        write_manifest(dir, &m)?;
-        m
+            let m = Manifest::new(case, level, points);
+            write_manifest(dir, &m)?;
+            m
         }
         Err(e) => return Err(e),
     };
