@@ -164,10 +164,45 @@ impl Cluster {
 
 impl Drop for Cluster {
     fn drop(&mut self) {
-        for (name, pid) in self.pids.iter().rev() {
+        // The pid files too, should setup have failed before it printed the pids.
+        for (name, file) in [
+            ("munged", "munge/munged.pid"),
+            ("slurmctld", "slurmctld.pid"),
+            ("slurmd", "slurmd.pid"),
+        ] {
+            let pid = std::fs::read_to_string(self.dir.join(file))
+                .ok()
+                .and_then(|s| s.trim().parse::<u32>().ok());
+            if let Some(pid) = pid {
+                if !self.pids.iter().any(|(_, p)| *p == pid) {
+                    self.pids.push((name.into(), pid));
+                }
+            }
+        }
+        self.pids.sort_by_key(|(n, _)| n == "munged");
+        for (name, pid) in self.pids.iter() {
             if *pid > 0 {
                 let _ = Command::new("kill").arg(pid.to_string()).status();
-                eprintln!("stopped {name} (pid {pid})");
+                eprintln!("stopping {name} (pid {pid})");
+            }
+        }
+        // Wait (at most 15 s) until they are gone (or zombies), then SIGKILL what is left.
+        let alive = |pid: u32| {
+            std::fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|s| {
+                s.rsplit_once(") ")
+                    .is_some_and(|(_, rest)| !rest.starts_with('Z'))
+            })
+        };
+        let t0 = Instant::now();
+        while self.pids.iter().any(|(_, p)| *p > 0 && alive(*p))
+            && t0.elapsed() < Duration::from_secs(15)
+        {
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        for (name, pid) in &self.pids {
+            if *pid > 0 && alive(*pid) {
+                eprintln!("{name} (pid {pid}) ignored SIGTERM for 15 s: SIGKILL");
+                let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
             }
         }
         if std::thread::panicking() {
@@ -244,6 +279,10 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
     let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("slurm_array");
     let _ = std::fs::remove_dir_all(&root);
     std::fs::create_dir_all(&root).expect("temp dir");
+    let mut cluster = Cluster {
+        dir: root.clone(),
+        pids: Vec::new(),
+    };
     let t0 = Instant::now();
     let setup = Command::new("bash")
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/slurm/setup.sh"))
@@ -255,10 +294,6 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
         .expect("setup.sh");
     let o = wait_output(setup, Duration::from_secs(90), "tests/slurm/setup.sh");
     let out = text(&o.stdout);
-    let mut cluster = Cluster {
-        dir: root.clone(),
-        pids: Vec::new(),
-    };
     if let Some(line) = out.lines().find(|l| l.starts_with("PIDS ")) {
         for kv in line.split_whitespace().skip(1) {
             if let Some((k, v)) = kv.split_once('=') {
