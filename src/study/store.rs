@@ -12,7 +12,9 @@
 //! the process loses no finished sample (the OS keeps what was written). A torn last line
 //! (a kill during the write: no trailing newline) is discarded on reading, and cut off when the
 //! file is opened for appending; an unparsable complete line is reported as corruption
-//! (file and line). No lock is taken: do not run two studies on one directory at once.
+//! (file and line). No lock is taken: do not run two unsharded studies (or two copies of one
+//! shard) on one directory at once; distinct shards (`study --shard K/N`, each its own file) may.
+//! Merging is idempotent: the first record of a key counts, later ones are skipped.
 //!
 //! A directory made from a different case text (hash) is refused with both names and hashes.
 
