@@ -10,36 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const CASE: &str = r#"name = "inflow3-slurm"
-network = "network55"
-[grid]
-level = 3
-max_level = 3
-[pce]
-order = 3
-[output]
-quantities = ["pp", "rm", "af"]
-waveform_samples = 16
-[[input]]
-name = "T"
-parameter = "period_s"
-mean = 0.86
-half_width_percent = 20.0
-[[input]]
-name = "Qmean"
-parameter = "q_mean_ml_s"
-mean = 100.0
-half_width_percent = 10.0
-[[input]]
-name = "Qmax"
-parameter = "q_max_ml_s"
-mean = 650.0
-half_width_percent = 10.0
-[solver]
-elements_per_m = 5.0
-periodic_tolerance = 1e-2
-max_cycles = 8
-"#;
+mod common;
+
+fn case_text() -> String {
+    common::small_inflow_case("inflow3-slurm", 3, 3, 3, r#""pp", "rm", "af""#, 16)
+}
 
 fn have(cmd: &str) -> bool {
     Command::new("sh")
@@ -317,7 +292,7 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
     );
 
     let case = root.join("inflow3.toml");
-    std::fs::write(&case, CASE).expect("case");
+    std::fs::write(&case, case_text()).expect("case");
     let case = case.display().to_string();
     let dir = root.join("study");
     let dir_s = dir.display().to_string();

@@ -14,35 +14,10 @@ periodic_tolerance = 1e-2
 max_cycles = 8
 ";
 
+mod common;
+
 fn inflow3(name: &str, level: usize) -> String {
-    format!(
-        r#"name = "{name}"
-network = "network55"
-[grid]
-level = {level}
-max_level = 3
-[pce]
-order = 3
-[output]
-quantities = ["pp", "rm", "af"]
-waveform_samples = 16
-[[input]]
-name = "T"
-parameter = "period_s"
-mean = 0.86
-half_width_percent = 20.0
-[[input]]
-name = "Qmean"
-parameter = "q_mean_ml_s"
-mean = 100.0
-half_width_percent = 10.0
-[[input]]
-name = "Qmax"
-parameter = "q_max_ml_s"
-mean = 650.0
-half_width_percent = 10.0
-{SOLVER}"#
-    )
+    common::small_inflow_case(name, level, 3, 3, r#""pp", "rm", "af""#, 16)
 }
 
 /// A one-input case (heart period only), Gauss-Patterson level 5: 31 points.

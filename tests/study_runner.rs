@@ -1,6 +1,8 @@
 //! The runner in process: events, failed samples and what the statistics fall back to,
 //! cancellation.
 
+mod common;
+
 use pulsescope::study::case;
 use pulsescope::study::stats::PointResult;
 use pulsescope::study::store::NullSink;
@@ -10,36 +12,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Arc};
 
 fn small_case(qmax: Option<(f64, f64)>) -> case::Case {
-    let text = r#"name = "small"
-network = "network55"
-[grid]
-level = 2
-[pce]
-order = 1
-[output]
-quantities = ["pp"]
-waveform_samples = 8
-[[input]]
-name = "T"
-parameter = "period_s"
-mean = 0.86
-half_width_percent = 20.0
-[[input]]
-name = "Qmean"
-parameter = "q_mean_ml_s"
-mean = 100.0
-half_width_percent = 10.0
-[[input]]
-name = "Qmax"
-parameter = "q_max_ml_s"
-mean = 650.0
-half_width_percent = 10.0
-[solver]
-elements_per_m = 5.0
-periodic_tolerance = 1e-2
-max_cycles = 8
-"#;
-    let mut c = case::parse(text, "small.toml", None).expect("case");
+    let text = common::small_inflow_case("small", 2, 2, 1, r#""pp""#, 8);
+    let mut c = case::parse(&text, "small.toml", None).expect("case");
     if let Some((a, b)) = qmax {
         // Bypasses the loader's check on purpose: some points then have no Stevens phase.
         c.inputs[2].distribution = Distribution::uniform(a, b).expect("uniform");

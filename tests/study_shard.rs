@@ -4,39 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+
 fn inflow3(level: usize) -> String {
-    format!(
-        r#"name = "inflow3-shard"
-network = "network55"
-[grid]
-level = {level}
-max_level = 3
-[pce]
-order = 3
-[output]
-quantities = ["pp", "rm", "af"]
-waveform_samples = 16
-[[input]]
-name = "T"
-parameter = "period_s"
-mean = 0.86
-half_width_percent = 20.0
-[[input]]
-name = "Qmean"
-parameter = "q_mean_ml_s"
-mean = 100.0
-half_width_percent = 10.0
-[[input]]
-name = "Qmax"
-parameter = "q_max_ml_s"
-mean = 650.0
-half_width_percent = 10.0
-[solver]
-elements_per_m = 5.0
-periodic_tolerance = 1e-2
-max_cycles = 8
-"#
-    )
+    common::small_inflow_case("inflow3-shard", level, 3, 3, r#""pp", "rm", "af""#, 16)
 }
 
 fn tmp(name: &str) -> PathBuf {

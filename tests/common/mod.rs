@@ -365,3 +365,47 @@ pub fn trough_in(t: &[f64], v: &[f64], lo: f64, hi: f64) -> (f64, f64) {
     let (tp, vp) = peak_in(t, &neg, lo, hi);
     (tp, -vp)
 }
+
+/// A small inflow-only case preset (the paper's three inflow inputs, Table 1 ranges) on a
+/// coarse mesh (5 elements/m, periodic tolerance 1e-2, at most 8 cycles), for study tests.
+pub fn small_inflow_case(
+    name: &str,
+    level: usize,
+    max_level: usize,
+    order: usize,
+    quantities: &str,
+    waveform_samples: usize,
+) -> String {
+    format!(
+        r#"name = "{name}"
+network = "network55"
+[grid]
+level = {level}
+max_level = {max_level}
+[pce]
+order = {order}
+[output]
+quantities = [{quantities}]
+waveform_samples = {waveform_samples}
+[[input]]
+name = "T"
+parameter = "period_s"
+mean = 0.86
+half_width_percent = 20.0
+[[input]]
+name = "Qmean"
+parameter = "q_mean_ml_s"
+mean = 100.0
+half_width_percent = 10.0
+[[input]]
+name = "Qmax"
+parameter = "q_max_ml_s"
+mean = 650.0
+half_width_percent = 10.0
+[solver]
+elements_per_m = 5.0
+periodic_tolerance = 1e-2
+max_cycles = 8
+"#
+    )
+}
