@@ -9,11 +9,10 @@
 //! `sbatch --parsable`, printing the job id. The same command again submits only the shards
 //! whose points are not all recorded yet; with none left it says so and submits nothing.
 
+use super::study_cmd::StudyTarget;
 use super::CliError;
-use crate::study::case;
 use crate::study::slurm::{self, ArrayJob};
 use crate::study::store::{self, StoreError};
-use crate::study::Study;
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -21,15 +20,9 @@ use std::path::{Path, PathBuf};
 /// shared study directory. Submitting again runs only the shards that did not finish.
 #[derive(Args, Debug)]
 pub struct SlurmArgs {
-    /// Case: inflow | proximal | proximal-distal | FILE.
-    #[arg(long)]
-    pub case: String,
-    /// Target level (default: the case's grid.level).
-    #[arg(long)]
-    pub level: Option<usize>,
-    /// Study directory, shared by the tasks (default: studies/<case name>).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The study; its directory is shared by the tasks.
+    #[command(flatten)]
+    pub target: StudyTarget,
     /// Number of shards N = array tasks (task ids 0..N).
     #[arg(long)]
     pub shards: usize,
@@ -63,19 +56,15 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
             "--shards 0: the number of shards (array tasks) must be at least 1",
         ));
     }
-    let case = case::resolve(&a.case).map_err(|e| CliError::input(e.to_string()))?;
-    let study = Study::new(case, a.level).map_err(|e| CliError::input(e.to_string()))?;
+    let (study, dir) = a.target.resolve()?;
+    let dir = absolute(&dir)?;
     // The tasks get an absolute case path (a file) or the built-in name.
-    let case_arg = if Path::new(&a.case).is_file() {
-        absolute(Path::new(&a.case))?.display().to_string()
+    let case = &a.target.case;
+    let case_arg = if Path::new(case).is_file() {
+        absolute(Path::new(case))?.display().to_string()
     } else {
-        a.case.clone()
+        case.clone()
     };
-    let dir = absolute(
-        &a.out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("studies").join(&study.case.name)),
-    )?;
     let exe = std::env::current_exe()
         .map_err(|e| CliError::failed(format!("the path of this executable: {e}")))?;
     // What is finished already (nothing, for a new directory).

@@ -30,15 +30,8 @@ use std::time::Instant;
 /// loses nothing and the same command resumes it.
 #[derive(Args, Debug)]
 pub struct StudyArgs {
-    /// Case: inflow | proximal | proximal-distal | FILE.
-    #[arg(long)]
-    pub case: String,
-    /// Target level (default: the case's grid.level; at most its grid.max_level).
-    #[arg(long)]
-    pub level: Option<usize>,
-    /// Study directory (default: studies/<case name>).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub target: StudyTarget,
     /// Worker threads (default: available cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -50,6 +43,33 @@ pub struct StudyArgs {
     /// array, see `pulsescope slurm`); statistics need all of them: `pulsescope report DIR`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
+}
+
+/// Which study: its case, target level and directory (shared by `study` and `slurm`).
+#[derive(Args, Debug)]
+pub struct StudyTarget {
+    /// Case: inflow | proximal | proximal-distal | FILE.
+    #[arg(long)]
+    pub case: String,
+    /// Target level (default: the case's grid.level; at most its grid.max_level).
+    #[arg(long)]
+    pub level: Option<usize>,
+    /// Study directory (default: studies/<case name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+impl StudyTarget {
+    /// Loads the case, plans the study and names its directory.
+    pub fn resolve(&self) -> Result<(Study, PathBuf), CliError> {
+        let case = case::resolve(&self.case).map_err(|e| CliError::input(e.to_string()))?;
+        let study = Study::new(case, self.level).map_err(study_error)?;
+        let dir = self
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("studies").join(&study.case.name));
+        Ok((study, dir))
+    }
 }
 
 /// Grouping of report rows.
@@ -134,12 +154,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .as_deref()
         .map(|s| Shard::parse(s).map_err(|e| CliError::input(format!("--shard: {e}"))))
         .transpose()?;
-    let case = case::resolve(&a.case).map_err(|e| CliError::input(e.to_string()))?;
-    let study = Study::new(case, a.level).map_err(study_error)?;
-    let dir = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("studies").join(&study.case.name));
+    let (study, dir) = a.target.resolve()?;
     let threads = a.threads.unwrap_or_else(threads_default).max(1);
     let (mut store, stored, rep) = Store::open(
         &dir,

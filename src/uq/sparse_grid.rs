@@ -152,44 +152,29 @@ impl SparseGrid {
         if dim == 0 || dim > MAX_DIM {
             return Err(UqError::Dimension { dim, max: MAX_DIM });
         }
-        match rule {
-            Rule::GaussPatterson => {
-                if level == 0 || level > GP_MAX_LEVEL {
-                    return Err(UqError::Level {
-                        level,
-                        rule: rule.name(),
-                        min: 1,
-                        max: GP_MAX_LEVEL,
-                    });
-                }
-                let n = Self::count(dim, level, rule);
-                if n > MAX_POINTS {
-                    return Err(UqError::TooManyPoints {
-                        points: n,
-                        limit: MAX_POINTS,
-                    });
-                }
-                Ok(smolyak_gp(dim, level))
-            }
-            Rule::GaussLegendre => {
-                if level == 0 || level > GL_MAX_POINTS {
-                    return Err(UqError::Level {
-                        level,
-                        rule: rule.name(),
-                        min: 1,
-                        max: GL_MAX_POINTS,
-                    });
-                }
-                let n = Self::count(dim, level, rule);
-                if n > MAX_POINTS {
-                    return Err(UqError::TooManyPoints {
-                        points: n,
-                        limit: MAX_POINTS,
-                    });
-                }
-                Ok(tensor_gl(dim, level))
-            }
+        let max = match rule {
+            Rule::GaussPatterson => GP_MAX_LEVEL,
+            Rule::GaussLegendre => GL_MAX_POINTS,
+        };
+        if level == 0 || level > max {
+            return Err(UqError::Level {
+                level,
+                rule: rule.name(),
+                min: 1,
+                max,
+            });
         }
+        let n = Self::count(dim, level, rule);
+        if n > MAX_POINTS {
+            return Err(UqError::TooManyPoints {
+                points: n,
+                limit: MAX_POINTS,
+            });
+        }
+        Ok(match rule {
+            Rule::GaussPatterson => smolyak_gp(dim, level),
+            Rule::GaussLegendre => tensor_gl(dim, level),
+        })
     }
 
     /// Number of points of a grid, without building it (saturates at `u128::MAX`).
