@@ -1,561 +1,680 @@
-//! Writes `docs/paper_comparison.md`: the full-size studies of the three cases against the
-//! findings of Brault, Dumas & Lucor (2017) listed in SPEC §7.
+//! Writes `docs/paper_comparison.md`: every finding of Brault, Dumas & Lucor (2017) — SPEC §7
+//! and the reflection-magnitude, correlation and case-comparison paragraphs of the paper's §4 —
+//! with a numeric criterion and a verdict, for the full-size studies of the default network and,
+//! as a variant table, for the level-4 studies of the modelling variants that could explain the
+//! findings that are not reproduced.
 //!
 //! ```text
-//! pulsescope study --case inflow --threads 2            # studies/inflow
-//! pulsescope study --case proximal --threads 2          # studies/proximal
-//! pulsescope study --case proximal-distal --threads 2   # studies/proximal-distal
-//! cargo run --release --example paper_comparison -- studies > docs/paper_comparison.md
+//! pulsescope study --case inflow --threads 2                      # studies/inflow       (351)
+//! pulsescope study --case proximal --threads 2                    # studies/proximal     (769)
+//! pulsescope study --case proximal-distal --level 5 --threads 2   # studies/proximal-distal (2561)
+//! tools/variant_studies.sh variants                                # the level-4 variant stores
+//! cargo run --release --example paper_comparison -- studies --variants variants \
+//!     > docs/paper_comparison.md
 //! ```
 //!
-//! Optional: `--wall inflow=95.1,proximal=210,proximal-distal=150` adds measured wall times
-//! [s] to the performance table (otherwise they are read from DIR/runs.jsonl when present).
+//! The proximal-distal store holds level 5; its level-4 statistics (545 runs, the paper's) are
+//! computed from the same store (the grids are nested). A variant directory holds one store per
+//! variant and case, named `<variant>-<case>` with case `inflow`, `prox`, `pd`, `pd-s10`
+//! (sigma 10 % constant) or `pd-s10to5` (10 % -> 5 %).
 
+use pulsescope::analysis::wave_separation::separate;
 use pulsescope::study::case;
 use pulsescope::study::stats::{LevelFit, PointResult, StudyStatistics};
-use pulsescope::study::store;
+use pulsescope::study::store::{self, StoredSample};
 use pulsescope::study::{Qoi, Study};
 use pulsescope::units::PA_PER_MMHG;
-use std::collections::HashMap;
+use pulsescope::uq::sobol::OutputStatistics;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+type Res<T> = Result<T, Box<dyn std::error::Error>>;
+
+/// One study store, read at one level.
 struct Loaded {
+    dir: PathBuf,
     study: Study,
     st: StudyStatistics,
-    fit: Option<LevelFit>,
+    fit: LevelFit,
+    stored: Vec<StoredSample>,
     bytes: u64,
     cpu_s: f64,
-    records: usize,
-    not_converged: usize,
     cycles_mean: f64,
-    /// Sum of the wall times in DIR/runs.jsonl (every `study` invocation), if any.
+    not_converged: usize,
     wall_s: Option<f64>,
 }
 
-fn load(dir: &Path) -> Result<Loaded, String> {
-    let m = store::read_manifest(dir).map_err(|e| e.to_string())?;
-    let c = case::parse(
-        &m.case_text,
-        &m.case_origin,
-        m.case_dir.as_deref().map(Path::new),
-    )
-    .map_err(|e| e.to_string())?;
-    let study = Study::new(c, Some(m.level)).map_err(|e| e.to_string())?;
-    let (stored, rep) = store::read_samples(dir).map_err(|e| e.to_string())?;
-    let points = study
-        .points_from_store(&stored)
-        .map_err(|e| e.to_string())?;
-    let st = study.statistics(&points).map_err(|e| e.to_string())?;
-    let fit = match st.statistics.as_ref() {
-        Some(s) => {
-            let rows: Vec<&[f64]> = points[..s.points]
-                .iter()
-                .filter_map(|p| match p {
-                    PointResult::Ok(v) => Some(v.as_slice()),
-                    _ => None,
-                })
-                .collect();
-            Some(study.ctx.fit(s.level, &rows).map_err(|e| e.to_string())?)
-        }
-        None => None,
-    };
-    // CPU seconds of the runs, from the full records.
-    let (full, _) = store::read_records(dir).map_err(|e| e.to_string())?;
-    let cpu_s = full
+fn load(dir: &Path, level: Option<usize>) -> Res<Loaded> {
+    let (stored, rep) = store::read_samples(dir)?;
+    load_with(dir, level, stored, rep.bytes)
+}
+
+fn load_with(dir: &Path, level: Option<usize>, stored: Vec<StoredSample>, bytes: u64) -> Res<Loaded> {
+    let m = store::read_manifest(dir)?;
+    let c = case::parse(&m.case_text, &m.case_origin, m.case_dir.as_deref().map(Path::new))?;
+    let study = Study::new(c, Some(level.unwrap_or(m.level)))?;
+    let points = study.points_from_store(&stored)?;
+    let st = study.statistics(&points)?;
+    let s = st
+        .statistics
+        .as_ref()
+        .ok_or_else(|| format!("{}: no complete level", dir.display()))?;
+    let rows: Vec<&[f64]> = points[..s.points]
         .iter()
-        .filter_map(|r| r.output().map(|o| o.elapsed_s))
-        .sum();
-    let wall_s = std::fs::read_to_string(dir.join("runs.jsonl"))
-        .ok()
-        .map(|t| {
-            t.lines()
-                .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-                .filter_map(|v| v["wall_s"].as_f64())
-                .sum()
-        });
-    let cycles: Vec<usize> = stored.iter().filter_map(|s| s.cycles).collect();
+        .filter_map(|p| match p {
+            PointResult::Ok(v) => Some(v.as_slice()),
+            _ => None,
+        })
+        .collect();
+    let fit = study.ctx.fit(s.level, &rows)?;
+    let used: std::collections::HashSet<&str> =
+        study.grid.key_index().keys().copied().collect();
+    let mine: Vec<&StoredSample> = stored.iter().filter(|s| used.contains(s.key.as_str())).collect();
+    let cycles: Vec<usize> = mine.iter().filter_map(|s| s.cycles).collect();
+    let (full, _) = store::read_records(dir)?;
+    let cpu_s = full.iter().filter_map(|r| r.output().map(|o| o.elapsed_s)).sum();
+    let wall_s = std::fs::read_to_string(dir.join("runs.jsonl")).ok().map(|t| {
+        t.lines()
+            .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+            .filter_map(|v| v["wall_s"].as_f64())
+            .sum()
+    });
     Ok(Loaded {
+        dir: dir.to_path_buf(),
+        not_converged: mine.iter().filter(|s| s.converged == Some(false)).count(),
+        cycles_mean: cycles.iter().sum::<usize>() as f64 / cycles.len().max(1) as f64,
         study,
         st,
         fit,
-        bytes: rep.bytes,
+        stored,
+        bytes,
         cpu_s,
-        records: stored.len(),
-        not_converged: stored.iter().filter(|s| s.converged == Some(false)).count(),
         wall_s,
-        cycles_mean: cycles.iter().sum::<usize>() as f64 / cycles.len().max(1) as f64,
     })
 }
 
 impl Loaded {
+    fn level(&self) -> &pulsescope::study::stats::LevelStatistics {
+        self.st.statistics.as_ref().expect("checked in load")
+    }
     fn q(&self, qoi: Qoi) -> usize {
-        self.study
-            .case
-            .quantities
-            .iter()
-            .position(|&q| q == qoi)
-            .unwrap_or(0)
+        self.study.case.quantities.iter().position(|&q| q == qoi).unwrap_or(0)
     }
     fn vessel(&self, id: u32) -> usize {
         self.study.case.scenario.network.index_of(id).unwrap_or(0)
     }
-    /// (mean, std, first, total) of a quantity at an artery, in report units.
-    fn at(&self, qoi: Qoi, id: u32) -> (f64, f64, Vec<f64>, Vec<f64>) {
-        let s = self.st.statistics.as_ref().expect("statistics");
-        let a = &s.arteries[self.vessel(id)];
-        let e = &a.quantities[self.q(qoi)];
-        let f = qoi.report_unit().1;
-        (
-            e.stats.mean * f,
-            e.stats.std * f,
-            e.stats.first.clone(),
-            e.stats.total.clone(),
-        )
+    fn name(&self, id: u32) -> String {
+        self.study.case.scenario.network.vessels[self.vessel(id)].name.clone()
     }
-    fn group(&self, qoi: Qoi, name: &str) -> (f64, f64, Vec<f64>) {
-        let s = self.st.statistics.as_ref().expect("statistics");
-        let g = s.groups.iter().find(|g| g.name == name).expect("group");
-        let e = &g.quantities[self.q(qoi)];
+    /// Statistics of a quantity at an artery (SI units).
+    fn at(&self, qoi: Qoi, id: u32) -> &OutputStatistics {
+        &self.level().arteries[self.vessel(id)].quantities[self.q(qoi)].stats
+    }
+    /// Mean in report units.
+    fn mean(&self, qoi: Qoi, id: u32) -> f64 {
+        self.at(qoi, id).mean * qoi.report_unit().1
+    }
+    fn std(&self, qoi: Qoi, id: u32) -> f64 {
+        self.at(qoi, id).std * qoi.report_unit().1
+    }
+    /// Group mean (of the group-averaged quantity) and the mean of its arteries' stds, in
+    /// report units.
+    fn group(&self, qoi: Qoi, name: &str) -> (f64, f64) {
+        let g = self.level().groups.iter().find(|g| g.name == name).expect("group");
         let f = qoi.report_unit().1;
-        (e.stats.mean * f, e.stats.std * f, e.stats.first.clone())
+        (g.quantities[self.q(qoi)].stats.mean * f, g.artery_std_mean[self.q(qoi)] * f)
+    }
+    fn group_names(&self) -> Vec<String> {
+        self.level().groups.iter().map(|g| g.name.clone()).collect()
     }
     fn second_sum(&self, qoi: Qoi, id: u32) -> f64 {
-        let s = self.st.statistics.as_ref().expect("statistics");
-        let e = &s.arteries[self.vessel(id)].quantities[self.q(qoi)];
-        let d = e.stats.second.len();
-        let mut t = 0.0;
-        for i in 0..d {
-            for j in i + 1..d {
-                t += e.stats.second[i][j];
-            }
-        }
-        t
+        let e = self.at(qoi, id);
+        let d = e.second.len();
+        (0..d).flat_map(|i| (i + 1..d).map(move |j| (i, j))).map(|(i, j)| e.second[i][j]).sum()
     }
-    /// E[q | T] at reference points ts, in report units.
-    fn cond_t(&self, qoi: Qoi, id: u32, ts: &[f64]) -> Vec<f64> {
-        let fit = self.fit.as_ref().expect("fit");
+    /// E[q | input] at reference points ts, report units.
+    fn cond(&self, qoi: Qoi, id: u32, input: usize, ts: &[f64]) -> Vec<f64> {
         let col = self.study.ctx.artery_column(self.q(qoi), self.vessel(id));
         let f = qoi.report_unit().1;
-        fit.pce
-            .conditional_mean(col, 0, ts)
-            .into_iter()
-            .map(|v| v * f)
-            .collect()
+        self.fit.pce.conditional_mean(col, input, ts).into_iter().map(|v| v * f).collect()
     }
-    fn name(&self, id: u32) -> String {
-        self.study.case.scenario.network.vessels[self.vessel(id)]
-            .name
-            .clone()
+    fn avg<F: Fn(u32) -> f64>(ids: &[u32], f: F) -> f64 {
+        ids.iter().map(|&i| f(i)).sum::<f64>() / ids.len() as f64
     }
-}
-
-fn fmt_v(v: &[f64]) -> String {
-    v.iter()
-        .map(|x| format!("{x:.2}"))
-        .collect::<Vec<_>>()
-        .join(" / ")
-}
-
-fn verdict(ok: bool) -> &'static str {
-    if ok {
-        "**reproduced**"
-    } else {
-        "**not reproduced**"
+    fn avg_first(&self, qoi: Qoi, ids: &[u32], k: usize) -> f64 {
+        Self::avg(ids, |i| self.at(qoi, i).first[k])
+    }
+    fn avg_corr(&self, qoi: Qoi, ids: &[u32], k: usize) -> f64 {
+        Self::avg(ids, |i| self.at(qoi, i).correlation[k])
+    }
+    fn ids(&self) -> Vec<u32> {
+        self.level().arteries.iter().map(|a| a.info.id).collect()
     }
 }
 
-fn main() {
-    let mut args = std::env::args().skip(1);
-    let mut root = PathBuf::from("studies");
-    let mut walls: HashMap<String, f64> = HashMap::new();
-    while let Some(a) = args.next() {
-        if a == "--wall" {
-            for kv in args.next().unwrap_or_default().split(',') {
-                if let Some((k, v)) = kv.split_once('=') {
-                    if let Ok(x) = v.parse() {
-                        walls.insert(k.to_string(), x);
-                    }
+const UPPER: [u32; 3] = [1, 2, 14];
+const LOWER: [u32; 4] = [35, 37, 39, 41];
+const PERIPH: [u32; 5] = [8, 22, 44, 46, 49];
+const LIMBS: [&str; 4] = ["right upper limb", "left upper limb", "left lower limb", "right lower limb"];
+
+/// The cases of one network variant.
+#[derive(Default)]
+struct Cases<'a> {
+    inflow: Option<&'a Loaded>,
+    prox: Option<&'a Loaded>,
+    pd: Option<&'a Loaded>,
+}
+
+/// One finding: what the paper says, our criterion, our value and the verdict (None when the
+/// cases it needs are not there).
+struct Finding {
+    code: &'static str,
+    paper: &'static str,
+    criterion: &'static str,
+    value: String,
+    ok: Option<bool>,
+}
+
+fn f2(v: &[f64]) -> String {
+    v.iter().map(|x| format!("{x:.2}")).collect::<Vec<_>>().join(" / ")
+}
+
+type Check = (String, bool);
+
+fn inflow_findings(i: &Loaded) -> Vec<(&'static str, &'static str, &'static str, Check)> {
+    let mut out: Vec<(&'static str, &'static str, &'static str, Check)> = Vec::new();
+    let pp1 = i.mean(Qoi::Pp, 1);
+    let limb_min = LIMBS.iter().map(|g| i.group(Qoi::Pp, g).0).fold(f64::INFINITY, f64::min);
+    out.push(("PP growth", "mean PP grows from the aortic root to the periphery",
+        "every limb group's mean PP > the aortic root's",
+        (format!("root {pp1:.1}, lowest limb group {limb_min:.1} mmHg"), limb_min > pp1)));
+    let af = 0.5 * (i.mean(Qoi::Af, 7) + i.mean(Qoi::Af, 21)) - 1.0;
+    out.push(("brachial AF", "brachial PP amplification about +35 % (relative to the right carotid)",
+        "mean of AF(7), AF(21) - 1 in [+25, +45] %", (format!("{:+.0} %", 100.0 * af), (0.25..=0.45).contains(&af))));
+    let su: Vec<f64> = (0..3).map(|k| i.avg_first(Qoi::Pp, &UPPER, k)).collect();
+    out.push(("PP Sobol' upper", "upper aorta PP: ~70 % T, < 25 % Qmax, Qmean negligible",
+        "mean S over 1, 2, 14: S_T >= 0.5, S_Qmax <= 0.35, S_Qmean <= 0.10",
+        (f2(&su), su[0] >= 0.5 && su[2] <= 0.35 && su[1] <= 0.10)));
+    let sl: Vec<f64> = (0..3).map(|k| i.avg_first(Qoi::Pp, &LOWER, k)).collect();
+    out.push(("PP Sobol' lower", "lower aorta PP: Qmax dominant (~60 %)",
+        "mean S over 35-41: S_Qmax largest and in [0.4, 0.8]",
+        (f2(&sl), sl[2] > sl[0] && sl[2] > sl[1] && (0.4..=0.8).contains(&sl[2]))));
+    out.push(("PP Sobol' lower, shares", "lower aorta PP: ~60 % Qmax, ~25 % T, ~15 % Qmean",
+        "each of S_T, S_Qmean, S_Qmax within 0.10 of 0.25 / 0.15 / 0.60",
+        (f2(&sl), (sl[0] - 0.25).abs() <= 0.1 && (sl[1] - 0.15).abs() <= 0.1 && (sl[2] - 0.6).abs() <= 0.1)));
+    let aorta = [1u32, 2, 14, 18, 27, 28, 35, 37, 39, 41];
+    let max2 = aorta.iter().map(|&id| i.second_sum(Qoi::Pp, id)).fold(0.0, f64::max);
+    out.push(("PP additive", "aortic PP effects mostly additive",
+        "largest sum of second-order indices along the aorta < 0.10", (format!("{max2:.3}"), max2 < 0.1)));
+    let (_, aorta_sd) = i.group(Qoi::Pp, "aorta");
+    let (_, org_sd) = i.group(Qoi::Pp, "organs");
+    let limb_sd = LIMBS.iter().map(|g| i.group(Qoi::Pp, g).1).fold(f64::INFINITY, f64::min);
+    out.push(("PP std distal", "PP std larger in the limbs, low along the aorta and organs",
+        "every limb group's mean artery std > the aorta's and the organs'",
+        (format!("aorta {aorta_sd:.2}, organs {org_sd:.2}, lowest limb {limb_sd:.2} mmHg"), limb_sd > aorta_sd.max(org_sd))));
+    let (ma, _) = i.group(Qoi::Pp, "aorta");
+    let (mh, _) = i.group(Qoi::Pp, "head & shoulders");
+    out.push(("PP aorta ~ head", "PP statistics similar in the aorta and head & shoulders",
+        "group means within 15 %", (format!("{ma:.1} vs {mh:.1} mmHg"), (ma - mh).abs() <= 0.15 * ma)));
+    let ad: Vec<(String, f64)> = i.group_names().into_iter().map(|g| { let m = i.group(Qoi::Ad, &g).0; (g, m) }).collect();
+    let top = ad.iter().max_by(|a, b| a.1.total_cmp(&b.1)).map(|x| x.0.clone()).unwrap_or_default();
+    out.push(("AD aorta largest", "the aorta is the most compliant group (largest mean AD)",
+        "the aorta group has the largest mean AD", (format!("largest: {top} ({:.1} %)", ad.iter().map(|x| x.1).fold(0.0, f64::max)), top == "aorta")));
+    let (rma, _) = i.group(Qoi::Rm, "aorta");
+    let rml = i.group(Qoi::Rm, "left lower limb").0.max(i.group(Qoi::Rm, "right lower limb").0);
+    out.push(("RM legs < aorta", "RM in the lower limbs lower than in the aorta",
+        "both lower-limb group means < the aorta group's", (format!("aorta {rma:.3}, legs {rml:.3}"), rml < rma)));
+    let n = 41;
+    let ts: Vec<f64> = (0..n).map(|k| -1.0 + 2.0 * k as f64 / (n - 1) as f64).collect();
+    let td = i.study.case.inputs[0].distribution;
+    let hr: Vec<f64> = ts.iter().map(|&t| 60.0 / td.to_physical(t)).collect();
+    let dec = UPPER.iter().all(|&id| i.cond(Qoi::Pp, id, 0, &ts).windows(2).all(|p| p[1] >= p[0] - 1e-9));
+    out.push(("PP vs HR upper", "upper aorta PP decreases with heart rate",
+        "E[PP | T] of 1, 2, 14 monotone in HR over the range", (format!("{:.0}-{:.0} bpm", hr[n - 1], hr[0]), dec)));
+    let minima: Vec<(u32, f64, bool)> = LOWER.iter().map(|&id| {
+        let c = i.cond(Qoi::Pp, id, 0, &ts);
+        let k = (0..n).min_by(|&a, &b| c[a].total_cmp(&c[b])).unwrap_or(0);
+        (id, hr[k], k > 0 && k < n - 1)
+    }).collect();
+    let band = minima.iter().filter(|m| m.2 && (60.0..=75.0).contains(&m.1)).count();
+    out.push(("PP vs HR lower", "lower aorta PP has a minimum near 65-70 bpm",
+        "at least 2 of 35, 37, 39, 41 with an interior minimum of E[PP | HR] in 60-75 bpm",
+        (minima.iter().map(|m| if m.2 { format!("{:.0}", m.1) } else { "edge".into() }).collect::<Vec<_>>().join(", ") + " bpm", band >= 2)));
+    let qrm = i.q(Qoi::Rm);
+    let mut by: Vec<(u32, f64, f64)> = i.level().arteries.iter()
+        .map(|a| (a.info.id, a.quantities[qrm].stats.std, a.info.path_distance_m)).collect();
+    by.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let per = Loaded::avg(&PERIPH, |id| i.at(Qoi::Rm, id).std);
+    let root = i.at(Qoi::Rm, 1).std;
+    out.push(("RM std at root", "RM std largest close to the heart, decreasing toward the periphery",
+        "largest RM std within 0.15 m of the root and the periphery's mean std < the root's",
+        (format!("largest at {} ({:.2} m); root {:.3}, periphery {:.3}", by[0].0, by[0].2, root, per), by[0].2 <= 0.15 && per < root)));
+    let s1 = &i.at(Qoi::Rm, 1).first;
+    let lo_org = [35u32, 37, 39, 41, 26, 29, 30, 31, 32, 33, 34, 36, 38, 40];
+    let (lq, lm) = (i.avg_first(Qoi::Rm, &lo_org, 2), i.avg_first(Qoi::Rm, &lo_org, 1));
+    out.push(("RM Sobol'", "RM: T dominates where the std is large; elsewhere Qmean and Qmax, Qmax slightly ahead in the lower aorta and organs",
+        "S_T(root) >= 0.5 and mean S_Qmax > mean S_Qmean over the lower aorta and organs",
+        (format!("root S_T {:.2}; lower aorta+organs S_Qmean {:.2}, S_Qmax {:.2}", s1[0], lm, lq), s1[0] >= 0.5 && lq > lm)));
+    let c1 = &i.at(Qoi::Rm, 1).correlation;
+    let c41 = &i.at(Qoi::Rm, 41).correlation;
+    out.push(("RM corr T", "strong positive RM-T correlation in the proximal aorta, dropping along it",
+        "rho(RM, T) > 0.5 at 1 and smaller at 41", (format!("{:+.2} -> {:+.2}", c1[0], c41[0]), c1[0] > 0.5 && c41[0] < c1[0])));
+    let (lqm, lqx) = (i.avg_corr(Qoi::Rm, &LOWER, 1), i.avg_corr(Qoi::Rm, &LOWER, 2));
+    out.push(("RM corr signs", "distal aorta: RM correlation positive with Qmax, negative with Qmean",
+        "mean rho over 35-41: rho(RM, Qmax) > 0 and rho(RM, Qmean) < 0",
+        (format!("Qmean {lqm:+.2}, Qmax {lqx:+.2}"), lqx > 0.0 && lqm < 0.0)));
+    let legs = [44u32, 46, 50, 52];
+    let (gqm, gqx) = (i.avg_corr(Qoi::Rm, &legs, 1), i.avg_corr(Qoi::Rm, &legs, 2));
+    out.push(("RM corr legs", "the same correlations further down in the legs",
+        "mean rho over 44, 46, 50, 52: rho(RM, Qmax) > 0, rho(RM, Qmean) < 0",
+        (format!("Qmean {gqm:+.2}, Qmax {gqx:+.2}"), gqx > 0.0 && gqm < 0.0)));
+    let p1 = &i.at(Qoi::Pp, 1).correlation;
+    let p41 = &i.at(Qoi::Pp, 41).correlation;
+    out.push(("PP corr along aorta", "PP-T correlation good in the upper aorta, dropping further down; the opposite for Qmax",
+        "rho(PP, T) > 0.5 at 1 and lower at 41; rho(PP, Qmax) higher at 41 than at 1",
+        (format!("T {:+.2} -> {:+.2}; Qmax {:+.2} -> {:+.2}", p1[0], p41[0], p1[2], p41[2]), p1[0] > 0.5 && p41[0] < p1[0] && p41[2] > p1[2])));
+    let lo_ids: Vec<u32> = i.level().arteries.iter()
+        .filter(|a| a.info.group == "organs" || a.info.group.contains("lower limb")).map(|a| a.info.id).collect();
+    let (ct, cq) = (Loaded::avg(&lo_ids, |id| i.at(Qoi::Pp, id).correlation[0].abs()), Loaded::avg(&lo_ids, |id| i.at(Qoi::Pp, id).correlation[2].abs()));
+    out.push(("PP corr legs, organs", "PP in the lower limbs and organs better correlated with Qmax than with T",
+        "mean |rho(PP, Qmax)| > mean |rho(PP, T)| over organs and lower limbs", (format!("|T| {ct:.2}, |Qmax| {cq:.2}"), cq > ct)));
+    let car = [12u32, 13, 16, 17];
+    let cc: Vec<f64> = car.iter().map(|&id| i.at(Qoi::Pp, id).correlation[0]).collect();
+    out.push(("PP corr carotids", "internal / external carotid PP anticorrelated with T",
+        "rho(PP, T) < 0 at 12, 13, 16, 17", (f2(&cc), cc.iter().all(|&c| c < 0.0))));
+    let gen = |id: u32| i.level().arteries[i.vessel(id)].info.generation;
+    let (m7, m21) = (i.mean(Qoi::Pp, 7), i.mean(Qoi::Pp, 21));
+    out.push(("arm asymmetry", "left/right arm asymmetry (4 vs 3 bifurcations from the heart)",
+        "generations 3 / 4 and PP means differing by > 2 %",
+        (format!("gen {}/{}, PP {m7:.1} / {m21:.1} mmHg", gen(7), gen(21)), gen(7) == 3 && gen(21) == 4 && (m7 - m21).abs() > 0.02 * m7)));
+    out
+}
+
+fn case_findings(i: &Loaded, pd: &Loaded) -> Vec<(&'static str, &'static str, &'static str, Check)> {
+    let mut out: Vec<(&'static str, &'static str, &'static str, Check)> = Vec::new();
+    let groups = i.group_names();
+    let count = |f: &dyn Fn(&str) -> bool| groups.iter().filter(|g| f(g)).count();
+    let n = groups.len();
+    let sd_pp = count(&|g| pd.group(Qoi::Pp, g).1 > i.group(Qoi::Pp, g).1);
+    let sd_ad = count(&|g| pd.group(Qoi::Ad, g).1 > i.group(Qoi::Ad, g).1);
+    out.push(("case 2: PP, AD std up", "PP and AD std noticeably larger in Case 2 (proximal-distal) in every group",
+        "mean artery std of PP and of AD larger than the inflow case's in every group",
+        (format!("PP {sd_pp}/{n}, AD {sd_ad}/{n} groups"), sd_pp == n && sd_ad == n)));
+    let m_pp = count(&|g| pd.group(Qoi::Pp, g).0 > i.group(Qoi::Pp, g).0);
+    let m_ad = count(&|g| pd.group(Qoi::Ad, g).0 > i.group(Qoi::Ad, g).0);
+    out.push(("case 2: PP, AD mean up", "PP and AD means also larger in Case 2",
+        "group means of PP and AD larger than the inflow case's in every group",
+        (format!("PP {m_pp}/{n}, AD {m_ad}/{n} groups"), m_pp == n && m_ad == n)));
+    let rm_sd = count(&|g| pd.group(Qoi::Rm, g).1 > i.group(Qoi::Rm, g).1);
+    let rm_m = count(&|g| pd.group(Qoi::Rm, g).0 < i.group(Qoi::Rm, g).0);
+    out.push(("case 2: RM std up, mean down", "Case 2: larger RM std, lower RM mean than the reference",
+        "in every group: RM mean artery std larger, RM group mean lower",
+        (format!("std up {rm_sd}/{n}, mean down {rm_m}/{n}"), rm_sd == n && rm_m == n)));
+    let att = |k: usize| (Loaded::avg(&LOWER, |id| pd.at(Qoi::Rm, id).correlation[k].abs()), Loaded::avg(&LOWER, |id| i.at(Qoi::Rm, id).correlation[k].abs()));
+    let (a0, a1, a2) = (att(0), att(1), att(2));
+    out.push(("case 2: RM corr attenuated", "with the random aorta, RM correlations keep their pattern but are strongly attenuated",
+        "mean |rho(RM, input)| over 35-41 smaller than the inflow case's for T, Qmean and Qmax",
+        (format!("T {:.2}<-{:.2}, Qmean {:.2}<-{:.2}, Qmax {:.2}<-{:.2}", a0.0, a0.1, a1.0, a1.1, a2.0, a2.1), a0.0 < a0.1 && a1.0 < a1.1 && a2.0 < a2.1)));
+    let ids = i.ids();
+    let flush = |l: &Loaded| Loaded::avg(&ids, |id| l.at(Qoi::Rm, id).first[1] + l.at(Qoi::Rm, id).first[2]);
+    let (fp, fi) = (flush(pd), flush(i));
+    let t_root = pd.at(Qoi::Rm, 1).first[0];
+    let rarm = [7u32, 8, 9, 10, 11];
+    let t_arm = pd.avg_first(Qoi::Rm, &rarm, 0);
+    out.push(("case 2: Q flushed to modes", "RM sensitivity to Qmean and Qmax flushed out to the KL modes; T still dominant in the proximal aorta and right arm",
+        "network mean S_Qmean + S_Qmax of RM at most half the inflow case's; S_T >= 0.5 at 1 and over 7-11",
+        (format!("S_Q {fp:.2} (inflow {fi:.2}); S_T root {t_root:.2}, right arm {t_arm:.2}"), fp <= 0.5 * fi && t_root >= 0.5 && t_arm >= 0.5)));
+    let aorta = [1u32, 2, 14, 18, 27, 28, 35, 37, 39, 41];
+    let (m1p, m1a) = (pd.avg_first(Qoi::Rm, &PERIPH, 3), pd.avg_first(Qoi::Rm, &aorta, 3));
+    out.push(("KL mode 1 periphery", "RM sensitive to mode 1 in the periphery (forearms, legs), very low in the aorta",
+        "mean first-order S_xi1 over 8, 22, 44, 46, 49 >= 0.1 and > the aorta's", (format!("periphery {m1p:.3}, aorta {m1a:.3}"), m1p >= 0.1 && m1p > m1a)));
+    let rest: Vec<u32> = ids.iter().copied().filter(|id| !LOWER.contains(id)).collect();
+    let (m2l, m2r) = (pd.avg_first(Qoi::Rm, &LOWER, 4), pd.avg_first(Qoi::Rm, &rest, 4));
+    out.push(("KL mode 2 lower aorta", "mode 2 has a predominant, local effect along the lower aorta",
+        "mean S_xi2 over 35-41 >= 0.1 and > the mean over all other arteries", (format!("lower aorta {m2l:.3}, elsewhere {m2r:.3}"), m2l >= 0.1 && m2l > m2r)));
+    let m3 = ids.iter().map(|&id| pd.at(Qoi::Rm, id).first[5]).fold(0.0, f64::max);
+    out.push(("KL mode 3 negligible", "RM insensitive to mode 3", "largest S_xi3 over all arteries < 0.05",
+        (format!("{m3:.3}"), m3 < 0.05)));
+    out
+}
+
+fn findings(c: &Cases) -> Vec<Finding> {
+    let mut all = Vec::new();
+    let push = |all: &mut Vec<Finding>, v: Vec<(&'static str, &'static str, &'static str, Check)>| {
+        for (code, paper, criterion, (value, ok)) in v {
+            all.push(Finding { code, paper, criterion, value, ok: Some(ok) });
+        }
+    };
+    if let Some(i) = c.inflow {
+        push(&mut all, inflow_findings(i));
+        if let Some(pd) = c.pd {
+            push(&mut all, case_findings(i, pd));
+        }
+    }
+    all
+}
+
+fn mark(ok: Option<bool>) -> &'static str {
+    match ok {
+        Some(true) => "yes",
+        Some(false) => "**no**",
+        None => "–",
+    }
+}
+
+/// Every finding with its verdict, for one set of cases.
+fn verdict_table(w: &mut String, c: &Cases) {
+    let _ = writeln!(w, "| # | finding (the paper) | criterion | ours | reproduced |\n|---|---|---|---|---|");
+    for (k, f) in findings(c).iter().enumerate() {
+        let _ = writeln!(w, "| {} | **{}**: {} | {} | {} | {} |", k + 1, f.code, f.paper, f.criterion, f.value, mark(f.ok));
+    }
+}
+
+/// The variant table: findings (rows) x variants (columns).
+fn variant_table(w: &mut String, cols: &[(String, Cases)]) {
+    let table: Vec<Vec<Finding>> = cols.iter().map(|(_, c)| findings(c)).collect();
+    let codes: Vec<&'static str> = table.iter().max_by_key(|t| t.len()).map(|t| t.iter().map(|f| f.code).collect()).unwrap_or_default();
+    let _ = write!(w, "| finding |");
+    for (n, _) in cols {
+        let _ = write!(w, " {n} |");
+    }
+    let _ = write!(w, "\n|---|");
+    for _ in cols {
+        let _ = write!(w, "---|");
+    }
+    let _ = writeln!(w);
+    for code in &codes {
+        let _ = write!(w, "| {code} |");
+        for t in &table {
+            match t.iter().find(|f| f.code == *code) {
+                Some(f) => { let _ = write!(w, " {} {} |", if f.ok == Some(true) { "✓" } else { "✗" }, f.value); }
+                None => { let _ = write!(w, " – |"); }
+            }
+        }
+        let _ = writeln!(w);
+    }
+    let _ = write!(w, "| **reproduced** |");
+    for t in &table {
+        let _ = write!(w, " **{} / {}** |", t.iter().filter(|f| f.ok == Some(true)).count(), t.len());
+    }
+    let _ = writeln!(w, "\n");
+}
+
+// ---------------------------------------------------------------------------------------------
+// RM definitions, recomputed from the stored 64-point waveforms (inflow studies)
+// ---------------------------------------------------------------------------------------------
+
+#[derive(Clone, Copy)]
+enum RmDef {
+    /// max - min of the separated waves, c(A(t)) (the solver's, at 64 samples).
+    Amplitude,
+    /// Amplitudes above the value at the pressure foot (the time of minimum pressure).
+    AboveFoot,
+    /// Ratio of the maxima of P_b and P_f, integration constants pbar/2 each.
+    MaxRatio,
+    /// max - min, with the constant wave speed c0 instead of c(A(t)).
+    ConstantC0,
+}
+
+impl RmDef {
+    fn name(self) -> &'static str {
+        match self {
+            RmDef::Amplitude => "max - min, c(A)",
+            RmDef::AboveFoot => "above the foot",
+            RmDef::MaxRatio => "max P_b / max P_f (pbar/2 constants)",
+            RmDef::ConstantC0 => "max - min, c0",
+        }
+    }
+}
+
+/// RM of every artery of one record under `def`.
+fn rm_of(study: &Study, o: &pulsescope::study::record::SampleOutput, def: RmDef) -> Vec<f64> {
+    let net = &study.case.scenario.network;
+    let rho = net.blood.rho;
+    let w = &o.waveforms;
+    let n = w.samples_per_cycle;
+    let t: Vec<f64> = (0..n).map(|k| w.period_s * k as f64 / n as f64).collect();
+    (0..net.vessels.len()).map(|v| {
+        let ves = &net.vessels[v];
+        let x = 0.5 * ves.length_m;
+        let (beta, a0) = (ves.beta_at(x), ves.a0_at(x));
+        let p: Vec<f64> = w.pressure(v).iter().map(|&x| x as f64).collect();
+        let a: Vec<f64> = w.area(v).iter().map(|&x| x as f64).collect();
+        let u: Vec<f64> = w.flow(v).iter().zip(&a).map(|(&q, &a)| q as f64 / a).collect();
+        let c: Vec<f64> = match def {
+            RmDef::ConstantC0 => vec![(beta * a0.sqrt() / (2.0 * rho)).sqrt(); n],
+            _ => a.iter().map(|&a| (beta * a.sqrt() / (2.0 * rho)).sqrt()).collect(),
+        };
+        let s = separate(&t, &p, &u, &c, rho);
+        match def {
+            RmDef::Amplitude | RmDef::ConstantC0 => s.reflection_magnitude(),
+            RmDef::AboveFoot => {
+                let k = (0..n).min_by(|&i, &j| p[i].total_cmp(&p[j])).unwrap_or(0);
+                let fmax = s.forward.iter().copied().fold(f64::MIN, f64::max);
+                let bmax = s.backward.iter().copied().fold(f64::MIN, f64::max);
+                (bmax - s.backward[k]) / (fmax - s.forward[k])
+            }
+            RmDef::MaxRatio => {
+                let fmax = s.forward.iter().copied().fold(f64::MIN, f64::max);
+                let bmax = s.backward.iter().copied().fold(f64::MIN, f64::max);
+                bmax / fmax
+            }
+        }
+    }).collect()
+}
+
+/// The store re-read with RM recomputed under `def`.
+fn with_rm(l: &Loaded, def: RmDef) -> Res<Loaded> {
+    let (full, rep) = store::read_records(&l.dir)?;
+    let by_key: BTreeMap<&str, &pulsescope::study::record::SampleRecord> = full.iter().map(|r| (r.key.as_str(), r)).collect();
+    let mut stored = l.stored.clone();
+    for s in &mut stored {
+        let (Some(r), Some(q)) = (by_key.get(s.key.as_str()), s.quantities.as_mut()) else { continue };
+        let Some(o) = r.output() else { continue };
+        if let Some(v) = q.iter_mut().find(|v| v.qoi == Qoi::Rm) {
+            v.values = rm_of(&l.study, o, def);
+        }
+    }
+    load_with(&l.dir, Some(l.level().level), stored, rep.bytes)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The document
+// ---------------------------------------------------------------------------------------------
+
+fn studies_table(w: &mut String, ls: &[&Loaded]) {
+    let _ = writeln!(w, "| case | network | inputs | level | runs | order | failed | at cycle cap | mean cycles | store | runs' own time | wall (2 threads) |\n|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for l in ls {
+        let s = l.level();
+        let wall = l.wall_s.map_or("not recorded".to_string(), |x| format!("{x:.0} s"));
+        let _ = writeln!(w, "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.1} MB | {:.0} s | {} |",
+            l.study.case.name, l.study.case.scenario.network.name, l.study.case.input_names().join(", "), s.level, s.points, s.order,
+            l.st.failures.len(), l.not_converged, l.cycles_mean, l.bytes as f64 / 1e6, l.cpu_s, wall);
+    }
+}
+
+/// First-order beside total indices along the aorta and at a few peripheral arteries.
+fn indices_table(w: &mut String, l: &Loaded, qoi: Qoi) {
+    let names = l.study.case.input_names().join(", ");
+    let _ = writeln!(w, "| artery | mean ± std | S ({names}) | ST | change of S / ST from the previous level |\n|---|---|---|---|---|");
+    for id in [1u32, 2, 14, 18, 28, 35, 37, 39, 41, 5, 7, 21, 8, 22, 46, 49] {
+        let q = &l.level().arteries[l.vessel(id)].quantities[l.q(qoi)];
+        let ch = q.change.as_ref().map_or("-".into(), |c| format!("{:.3} / {:.3}", c.first, c.total));
+        let _ = writeln!(w, "| {} {} | {:.3} ± {:.3} | {} | {} | {} |", id, l.name(id), l.mean(qoi, id), l.std(qoi, id), f2(&q.stats.first), f2(&q.stats.total), ch);
+    }
+}
+
+/// Each input's share of the variance, averaged over the 55 arteries, and the largest index
+/// change between the last two levels (the convergence criterion: < 0.05).
+fn shares_table(w: &mut String, ls: &[&Loaded]) {
+    let _ = writeln!(w, "| case | quantity | mean first-order share per input | interactions | largest change of any S / ST since the previous level | converged (< 0.05) |\n|---|---|---|---|---|---|");
+    for l in ls {
+        for qoi in [Qoi::Pp, Qoi::Ad, Qoi::Rm] {
+            let arts = &l.level().arteries;
+            let d = l.study.case.inputs.len();
+            let mut share = vec![0.0; d];
+            let mut inter = 0.0;
+            let (mut c1, mut ct) = (0.0f64, 0.0f64);
+            for a in arts {
+                let q = &a.quantities[l.q(qoi)];
+                for k in 0..d {
+                    share[k] += q.stats.first[k] / arts.len() as f64;
+                }
+                inter += (1.0 - q.stats.first.iter().sum::<f64>()) / arts.len() as f64;
+                if let Some(c) = &q.change {
+                    c1 = c1.max(c.first);
+                    ct = ct.max(c.total);
                 }
             }
+            let named: Vec<String> = l.study.case.input_names().iter().zip(&share).map(|(n, s)| format!("{n} {s:.2}")).collect();
+            let conv = if l.level().change_from_level.is_some() { if c1.max(ct) < 0.05 { "yes" } else { "**no**" } } else { "–" };
+            let _ = writeln!(w, "| {} | {} | {} | {:.3} | {:.3} / {:.3} | {} |", l.study.case.name, qoi.name(), named.join(", "), inter, c1, ct, conv);
+        }
+    }
+}
+
+fn groups_table(w: &mut String, ls: &[&Loaded]) {
+    let _ = write!(w, "| group |");
+    for l in ls {
+        let _ = write!(w, " {} PP | AD % | RM |", l.study.case.name);
+    }
+    let _ = write!(w, "\n|---|");
+    for _ in ls {
+        let _ = write!(w, "---|---|---|");
+    }
+    let _ = writeln!(w);
+    for g in ls[0].group_names() {
+        let _ = write!(w, "| {g} |");
+        for l in ls {
+            let (a, b, c) = (l.group(Qoi::Pp, &g), l.group(Qoi::Ad, &g), l.group(Qoi::Rm, &g));
+            let _ = write!(w, " {:.1} ± {:.2} | {:.1} ± {:.2} | {:.3} ± {:.3} |", a.0, a.1, b.0, b.1, c.0, c.1);
+        }
+        let _ = writeln!(w);
+    }
+}
+
+fn field_note(w: &mut String, pd: &Loaded) {
+    if let Some(f) = pd.study.case.field.as_ref() {
+        let _ = writeln!(w, "KL field: aorta {:?}, l = {:.3} m, Cl = {:.3} m, {} modes keeping **{:.2} %** of the variance; \
+mu_c0 continuous, piecewise linear, with every segment's average equal to its nominal c0 ({:.2} m/s at the root, {:.2} m/s at the distal end); \
+sigma_c0 linear from {:.3} to {:.3} m/s.\n",
+            f.arteries, f.length_m, f.corr_length_m, f.modes, 100.0 * f.variance_fraction(), f.mu(0.0), f.mu(f.length_m), f.sigma_start_m_s, f.sigma_end_m_s);
+    }
+}
+
+fn load_variants(dir: &Path) -> BTreeMap<String, Loaded> {
+    let mut out = BTreeMap::new();
+    let Ok(rd) = std::fs::read_dir(dir) else { return out };
+    for e in rd.flatten() {
+        let p = e.path();
+        if !p.join("manifest.json").exists() {
+            continue;
+        }
+        let name = e.file_name().to_string_lossy().to_string();
+        match load(&p, None) {
+            Ok(l) => {
+                out.insert(name, l);
+            }
+            Err(err) => eprintln!("{}: {err}", p.display()),
+        }
+    }
+    out
+}
+
+fn variant_sections(w: &mut String, v: &BTreeMap<String, Loaded>) -> Res<()> {
+    let get = |k: &str| v.get(k);
+    let col = |net: &str, pd: &str| Cases { inflow: get(&format!("{net}-inflow")), prox: get(&format!("{net}-prox")), pd: get(&format!("{net}-{pd}")) };
+    let _ = writeln!(w, "### Network and peripheral compliance\n");
+    let _ = writeln!(w, "`t` = the table's beta (`network55`), `p` = the paper's formula (`network55-paper-beta`); `cX` = peripheral compliance X ml/mmHg \
+(total arterial compliance at the operating pressure: t 3.48 / 3.98 / 4.73, p 1.21 / 1.46 / 1.71 / 2.46 ml/mmHg for the columns in order). Inflow studies at level 4 (111 runs); the case-comparison and KL rows need the proximal-distal study (level 4, 545 runs), run for some columns only.\n");
+    let nets = ["t-c0.25", "t-c0.75", "t-c1.5", "p-c0.25", "p-c0.5", "p-c0.75", "p-c1.5"];
+    let cols: Vec<(String, Cases)> = nets.iter().filter(|n| get(&format!("{n}-inflow")).is_some()).map(|n| (n.to_string(), col(n, "pd"))).collect();
+    variant_table(w, &cols);
+    let _ = writeln!(w, "### Outlets and inflow shape (inflow studies, level 4)\n");
+    let _ = writeln!(w, "`r1op`: R1 = rho c(A)/A matched at the operating pressure (95 mmHg) instead of at A0, R1 + R2 unchanged; \
+`pv10`: venous (outflow) pressure 10 mmHg, resistances rescaled to keep 95 mmHg; `n9`, `n17`: the Stevens exponent n = 9 or 17 (broader or narrower systole) instead of 13.\n");
+    let outs = ["t-c0.25", "t-r1op", "t-pv10", "t-n9", "t-n17", "p-c0.5", "p-r1op", "p-pv10", "p-n9", "p-n17"];
+    let cols: Vec<(String, Cases)> = outs.iter().filter(|n| get(&format!("{n}-inflow")).is_some()).map(|n| (n.to_string(), Cases { inflow: get(&format!("{n}-inflow")), ..Default::default() })).collect();
+    variant_table(w, &cols);
+    let _ = writeln!(w, "### The KL field's sigma profile (proximal-distal, level 4)\n");
+    let _ = writeln!(w, "`pd`: sigma 15 % -> 5 % (default); `pd-s10`: 10 % constant; `pd-s10to5`: 10 % -> 5 %. Only the case-comparison and KL rows change.\n");
+    let mut cols = Vec::new();
+    for net in ["t-c0.25", "p-c0.5"] {
+        for pd in ["pd", "pd-s10", "pd-s10to5"] {
+            if get(&format!("{net}-{pd}")).is_some() {
+                cols.push((format!("{net} {pd}"), col(net, pd)));
+            }
+        }
+    }
+    variant_table(w, &cols);
+    let _ = writeln!(w, "### RM definitions (inflow studies, level 4, RM recomputed from the stored 64-point waveforms)\n");
+    let _ = writeln!(w, "RM = P_b / P_f from the Parker-Jones separation. The stored waveforms have 64 samples a cycle (the solver's RM uses 100), so the first column shows the sampling effect alone.\n");
+    let defs = [RmDef::Amplitude, RmDef::AboveFoot, RmDef::MaxRatio, RmDef::ConstantC0];
+    let rm_codes = ["RM legs < aorta", "RM std at root", "RM Sobol'", "RM corr T", "RM corr signs", "RM corr legs"];
+    let mut recomputed: Vec<(String, Loaded)> = Vec::new();
+    for net in ["t-c0.25", "p-c0.5"] {
+        let Some(l) = get(&format!("{net}-inflow")) else { continue };
+        for d in defs {
+            recomputed.push((format!("{net} {}", d.name()), with_rm(l, d)?));
+        }
+    }
+    let cols: Vec<(String, Cases)> = recomputed.iter().map(|(n, l)| (n.clone(), Cases { inflow: Some(l), ..Default::default() })).collect();
+    let mut sub = String::new();
+    variant_table(&mut sub, &cols);
+    for line in sub.lines() {
+        if line.starts_with("| finding") || line.starts_with("|---") || rm_codes.iter().any(|c| line.starts_with(&format!("| {c} |"))) {
+            let _ = writeln!(w, "{line}");
+        }
+    }
+    let _ = writeln!(w);
+    Ok(())
+}
+
+fn main() -> Res<()> {
+    let mut args = std::env::args().skip(1);
+    let mut root = PathBuf::from("studies");
+    let mut variants: Option<PathBuf> = None;
+    while let Some(a) = args.next() {
+        if a == "--variants" {
+            variants = args.next().map(PathBuf::from);
         } else {
             root = PathBuf::from(a);
         }
     }
-    let names = ["inflow", "proximal", "proximal-distal"];
-    let mut studies = Vec::new();
-    for n in names {
-        match load(&root.join(n)) {
-            Ok(l) if l.st.statistics.is_some() => studies.push(l),
-            Ok(_) => {
-                eprintln!("{}: no complete level yet", root.join(n).display());
-                std::process::exit(1);
-            }
-            Err(e) => {
-                eprintln!("{e}");
-                std::process::exit(1);
-            }
-        }
-    }
-    let (inf, prox, pd) = (&studies[0], &studies[1], &studies[2]);
+    let inf = load(&root.join("inflow"), None)?;
+    let prox = load(&root.join("proximal"), None)?;
+    let pd5 = load(&root.join("proximal-distal"), None)?;
+    let pd4 = load(&root.join("proximal-distal"), Some(4))?;
     let mut o = String::new();
     let w = &mut o;
     let _ = writeln!(w, "# pulsescope against Brault, Dumas & Lucor (2017)\n");
-    let _ = writeln!(w, "GENERATED by `cargo run --release --example paper_comparison -- studies > docs/paper_comparison.md` \
-from the stores of `pulsescope study --case inflow|proximal|proximal-distal --threads 2`. Do not edit by hand.\n");
-    let _ = writeln!(w, "Each finding of SPEC §7 (the paper's qualitative results) with the numbers of our full-size studies. \
-Statistics are polynomial-chaos (Legendre, total order 3) projections on nested Gauss-Patterson sparse grids; \
-PP in mmHg at the midpoint of each artery over the last computed cycle; Sobol' indices S (first order) and ST (total) in the input order given.\n");
-    let _ = writeln!(w, "## The studies\n");
-    let _ = writeln!(w, "| case | inputs | level | runs | order | failed | at cycle cap | mean cycles | store | sum of the runs' own times | wall time (2 threads) | change of aortic-root PP mean / std from the previous level |");
-    let _ = writeln!(w, "|---|---|---|---|---|---|---|---|---|---|---|---|");
-    for l in &studies {
-        let s = l.st.statistics.as_ref().expect("stats");
-        let e = &s.arteries[l.vessel(1)].quantities[l.q(Qoi::Pp)];
-        let ch = e.change.as_ref().map_or("-".into(), |c| {
-            format!(
-                "{:.2e} / {:.2e} mmHg",
-                c.mean / PA_PER_MMHG,
-                c.std / PA_PER_MMHG
-            )
-        });
-        let wall = walls
-            .get(&l.study.case.name)
-            .copied()
-            .or(l.wall_s)
-            .map_or("not recorded".to_string(), |x| format!("{x:.0} s"));
-        let _ = writeln!(
-            w,
-            "| {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.1} MB | {:.0} s | {} | {} |",
-            l.study.case.name,
-            l.study.case.input_names().join(", "),
-            s.level,
-            l.records,
-            s.order,
-            l.st.failures.len(),
-            l.not_converged,
-            l.cycles_mean,
-            l.bytes as f64 / 1e6,
-            l.cpu_s,
-            wall,
-            ch
-        );
+    let _ = writeln!(w, "GENERATED by `cargo run --release --example paper_comparison -- studies --variants variants > docs/paper_comparison.md` \
+(the studies and variants as in `examples/paper_comparison.rs` and `tools/variant_studies.sh`). Do not edit by hand.\n");
+    let _ = writeln!(w, "Statistics are polynomial-chaos (Legendre, total order 3) projections on nested Gauss-Patterson sparse grids; quantities at each artery's midpoint over the last computed cycle; \
+PP in mmHg, AD in %, RM = P_b / P_f (Parker-Jones separation, c(A(t)), amplitudes max - min). S = first-order, ST = total Sobol' index, in the input order given. \
+Group values: the group-averaged quantity's mean ± the mean of its arteries' stds. The verdicts use the numeric criteria stated beside them; they are ours, the paper's statements are qualitative.\n");
+    let _ = writeln!(w, "## The default network's full-size studies\n");
+    studies_table(w, &[&inf, &prox, &pd4, &pd5]);
+    let _ = writeln!(w);
+    field_note(w, &pd5);
+    let _ = writeln!(w, "### Verdicts, finding by finding (inflow 351, proximal-distal level 4: 545 runs)\n");
+    verdict_table(w, &Cases { inflow: Some(&inf), prox: Some(&prox), pd: Some(&pd4) });
+    let _ = writeln!(w, "\n### The same with the proximal-distal case at level 5 (2561 runs)\n");
+    verdict_table(w, &Cases { inflow: Some(&inf), prox: Some(&prox), pd: Some(&pd5) });
+    let _ = writeln!(w, "\n### Each input's share of the variance and convergence between the last two levels\n");
+    shares_table(w, &[&inf, &prox, &pd4, &pd5]);
+    let _ = writeln!(w, "\n### Group statistics of the three cases\n");
+    groups_table(w, &[&inf, &prox, &pd4]);
+    for (title, l, qoi) in [("PP, inflow case", &inf, Qoi::Pp), ("RM, inflow case", &inf, Qoi::Rm), ("PP, proximal case", &prox, Qoi::Pp), ("RM, proximal-distal case (level 5)", &pd5, Qoi::Rm), ("PP, proximal-distal case (level 5)", &pd5, Qoi::Pp)] {
+        let _ = writeln!(w, "\n### First-order and total indices: {title}\n");
+        indices_table(w, l, qoi);
     }
-    let _ = writeln!(w, "\nWall times are those measured (`--wall`, or DIR/runs.jsonl); they depend on what else the machine runs. \
-The runs' own times are the sums of each sample's solver time as recorded in the store (with 2 threads, about twice the wall time). \
-The last column is the level-to-level convergence indicator of SPEC §4 (difference between the last two complete levels).");
-    if let Some(f) = pd.study.case.field.as_ref() {
-        let _ = writeln!(w, "\nKL field of the proximal-distal case: aorta {:?}, l = {:.3} m, Cl = l/3 = {:.3} m, Gaussian kernel, \
-{} modes keeping **{:.2} %** of the field's variance; mu_c0 piecewise linear through the nominal segment c0 \
-({:.2} m/s at the root, {:.2} m/s at the distal end), sigma_c0 linear from {:.3} m/s (15 %) to {:.3} m/s (5 %).",
-            f.arteries, f.length_m, f.corr_length_m, f.modes, 100.0 * f.variance_fraction(),
-            f.mu(0.0), f.mu(f.length_m), f.sigma_start_m_s, f.sigma_end_m_s);
+    if let Some(v) = variants {
+        let _ = writeln!(w, "\n## Variants: which modelling choice explains which finding\n");
+        let vs = load_variants(&v);
+        variant_sections(w, &vs)?;
     }
-    if let Some(i) = prox.study.case.inputs.get(3) {
-        let (a, b) = i.distribution.support();
-        let _ = writeln!(w, "\nProximal case: c0 of segment 1 ~ U({a:.3}, {b:.3}) m/s (mean {:.3}, std {:.3}): the field's mean and pointwise std averaged over segment 1.",
-            i.distribution.mean(), i.distribution.std());
-    }
-
-    // ---- Finding 1
-    let _ = writeln!(w, "\n## 1. Mean PP grows from the aortic root to the periphery; brachial PP amplification about +35 %\n");
-    let _ = writeln!(w, "| artery | path from root [m] | generation | PP mean ± std (inflow) | AF mean ± std (inflow) |");
-    let _ = writeln!(w, "|---|---|---|---|---|");
-    let infos = &inf.st.statistics.as_ref().expect("s").arteries;
-    for id in [1u32, 2, 14, 18, 28, 37, 41, 5, 7, 8, 21, 22, 44, 46, 49] {
-        let a = &infos[inf.vessel(id)].info;
-        let (m, s, _, _) = inf.at(Qoi::Pp, id);
-        let (am, asd, _, _) = inf.at(Qoi::Af, id);
-        let _ = writeln!(
-            w,
-            "| {} {} | {:.3} | {} | {:.2} ± {:.2} | {:.3} ± {:.3} |",
-            id, a.name, a.path_distance_m, a.generation, m, s, am, asd
-        );
-    }
-    let (pp1, _, _, _) = inf.at(Qoi::Pp, 1);
-    let limbs = [
-        "right upper limb",
-        "left upper limb",
-        "left lower limb",
-        "right lower limb",
-    ];
-    let grows = limbs.iter().all(|g| inf.group(Qoi::Pp, g).0 > pp1);
-    let (af7, _, _, _) = inf.at(Qoi::Af, 7);
-    let (af21, _, _, _) = inf.at(Qoi::Af, 21);
-    let af_b = 0.5 * (af7 + af21);
-    let _ = writeln!(
-        w,
-        "\nGroup means of PP: {}.",
-        limbs
-            .iter()
-            .map(|g| format!("{g} {:.2}", inf.group(Qoi::Pp, g).0))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    let _ = writeln!(w, "\nGrowth toward the periphery: {} (every limb group's mean PP above the aortic root's {:.2} mmHg). \
-Brachial amplification (AF = PP / PP of the right carotid, as the paper's Fig. 10): right (7) {:+.0} %, left (21) {:+.0} %, average {:+.0} % against the paper's ~+35 %: {}.",
-        verdict(grows), pp1, 100.0 * (af7 - 1.0), 100.0 * (af21 - 1.0), 100.0 * (af_b - 1.0), verdict((af_b - 1.35).abs() <= 0.10));
-
-    // ---- Finding 2
-    let _ = writeln!(
-        w,
-        "\n## 2. Sobol' indices of PP along the aorta (inflow case)\n"
-    );
-    let _ = writeln!(w, "Paper: upper aorta about 70 % T, under 25 % Qmax, Qmean negligible; lower aorta about 60 % Qmax, 25 % T, 15 % Qmean; effects mostly additive.\n");
-    let _ = writeln!(
-        w,
-        "| artery | S_T / S_Qmean / S_Qmax | sum of 2nd-order indices |"
-    );
-    let _ = writeln!(w, "|---|---|---|");
-    let upper = [1u32, 2, 14];
-    let lower = [35u32, 37, 39, 41];
-    for id in upper.iter().chain(&lower) {
-        let (_, _, f, _) = inf.at(Qoi::Pp, *id);
-        let _ = writeln!(
-            w,
-            "| {} {} | {} | {:.3} |",
-            id,
-            inf.name(*id),
-            fmt_v(&f),
-            inf.second_sum(Qoi::Pp, *id)
-        );
-    }
-    let avg = |ids: &[u32]| {
-        let mut s = vec![0.0; 3];
-        for id in ids {
-            let (_, _, f, _) = inf.at(Qoi::Pp, *id);
-            for k in 0..3 {
-                s[k] += f[k] / ids.len() as f64;
-            }
-        }
-        s
-    };
-    let (su, sl) = (avg(&upper), avg(&lower));
-    let up_ok = su[0] >= 0.5 && su[2] <= 0.35 && su[1] <= 0.1;
-    let lo_ok = sl[2] > sl[0] && sl[2] > sl[1] && (0.4..=0.8).contains(&sl[2]);
-    let max2 = upper
-        .iter()
-        .chain(&lower)
-        .map(|id| inf.second_sum(Qoi::Pp, *id))
-        .fold(0.0, f64::max);
-    let _ = writeln!(w, "\nUpper aorta (1, 2, 14) average S = {}: {}. Lower aorta (35-41) average S = {}: {} (criterion: Qmax dominant, 0.4-0.8). \
-Additivity: largest sum of second-order indices {:.3}: {}.",
-        fmt_v(&su), verdict(up_ok), fmt_v(&sl), verdict(lo_ok), max2, verdict(max2 < 0.1));
-
-    // ---- Finding 3
-    let _ = writeln!(
-        w,
-        "\n## 3. PP against heart rate (conditional mean E[PP | T], inflow case)\n"
-    );
-    let n = 41;
-    let ts: Vec<f64> = (0..n)
-        .map(|k| -1.0 + 2.0 * k as f64 / (n - 1) as f64)
-        .collect();
-    let tdist = inf.study.case.inputs[0].distribution;
-    let hr: Vec<f64> = ts.iter().map(|&t| 60.0 / tdist.to_physical(t)).collect();
-    let _ = writeln!(
-        w,
-        "| HR [bpm] | {} |",
-        [0, 10, 20, 30, 40]
-            .iter()
-            .map(|&k| format!("{:.1}", hr[k]))
-            .collect::<Vec<_>>()
-            .join(" | ")
-    );
-    let _ = writeln!(w, "|---|---|---|---|---|---|");
-    let mut up_dec = true;
-    for id in upper {
-        let c = inf.cond_t(Qoi::Pp, id, &ts);
-        // HR grows as T falls: PP must fall with HR, i.e. rise with T.
-        up_dec &= c.windows(2).all(|p| p[1] >= p[0] - 1e-9);
-        let _ = writeln!(
-            w,
-            "| PP {} {} | {} |",
-            id,
-            inf.name(id),
-            [0, 10, 20, 30, 40]
-                .iter()
-                .map(|&k| format!("{:.2}", c[k]))
-                .collect::<Vec<_>>()
-                .join(" | ")
-        );
-    }
-    let mut minima = Vec::new();
-    for id in lower {
-        let c = inf.cond_t(Qoi::Pp, id, &ts);
-        let k = (0..n).min_by(|&a, &b| c[a].total_cmp(&c[b])).unwrap_or(0);
-        minima.push((id, hr[k], k > 0 && k < n - 1));
-        let _ = writeln!(
-            w,
-            "| PP {} {} | {} |",
-            id,
-            inf.name(id),
-            [0, 10, 20, 30, 40]
-                .iter()
-                .map(|&k| format!("{:.2}", c[k]))
-                .collect::<Vec<_>>()
-                .join(" | ")
-        );
-    }
-    let interior = minima.iter().filter(|m| m.2).count();
-    let in_band = minima
-        .iter()
-        .filter(|m| m.2 && (60.0..=75.0).contains(&m.1))
-        .count();
-    let _ = writeln!(
-        w,
-        "\nUpper aorta PP decreases monotonically with heart rate over {:.0}-{:.0} bpm: {}. \
-Lower aorta minima of E[PP | HR]: {} ({} of {} interior, {} within 60-75 bpm): {}.",
-        hr[n - 1],
-        hr[0],
-        verdict(up_dec),
-        minima
-            .iter()
-            .map(|m| format!("{} at {:.1} bpm", m.0, m.1))
-            .collect::<Vec<_>>()
-            .join(", "),
-        interior,
-        minima.len(),
-        in_band,
-        verdict(in_band * 2 >= minima.len())
-    );
-
-    // ---- Finding 4
-    let _ = writeln!(w, "\n## 4. Reflection magnitude RM: std largest near the root; with the KL field, Sobol' mass moves to the modes\n");
-    let s_inf = inf.st.statistics.as_ref().expect("s");
-    let qrm = inf.q(Qoi::Rm);
-    let mut by_std: Vec<(u32, f64, f64)> = s_inf
-        .arteries
-        .iter()
-        .map(|a| {
-            (
-                a.info.id,
-                a.quantities[qrm].stats.std,
-                a.info.path_distance_m,
-            )
-        })
-        .collect();
-    by_std.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let _ = writeln!(
-        w,
-        "Largest RM std (inflow case): {}.",
-        by_std
-            .iter()
-            .take(5)
-            .map(|(id, s, d)| format!("{} {} ({:.3} at {:.2} m)", id, inf.name(*id), s, d))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    let (_, rm1_std, _, _) = inf.at(Qoi::Rm, 1);
-    let rank1 = by_std.iter().position(|x| x.0 == 1).unwrap_or(99) + 1;
-    let _ = writeln!(
-        w,
-        "\nRM std at the aortic root {:.3}, rank {} of {}: {}.",
-        rm1_std,
-        rank1,
-        by_std.len(),
-        verdict(by_std.iter().take(5).any(|x| x.2 < 0.15))
-    );
-    let _ = writeln!(
-        w,
-        "\nProximal-distal case, total Sobol' indices of RM (T, Qmean, Qmax, xi1, xi2, xi3):\n"
-    );
-    let _ = writeln!(w, "| artery / group | ST (proximal-distal) | ST (inflow) |");
-    let _ = writeln!(w, "|---|---|---|");
-    for id in [1u32, 2, 14, 18, 28, 37, 39, 41, 5, 7, 8, 22, 44, 46, 49] {
-        let (_, _, _, t) = pd.at(Qoi::Rm, id);
-        let (_, _, _, ti) = inf.at(Qoi::Rm, id);
-        let _ = writeln!(
-            w,
-            "| {} {} | {} | {} |",
-            id,
-            pd.name(id),
-            fmt_v(&t),
-            fmt_v(&ti)
-        );
-    }
-    let mean_st = |ids: &[u32], k: usize| {
-        ids.iter().map(|id| pd.at(Qoi::Rm, *id).3[k]).sum::<f64>() / ids.len() as f64
-    };
-    let periph = [8u32, 22, 44, 46, 49];
-    let (m1p, m1a) = (mean_st(&periph, 3), mean_st(&[1, 2, 14, 18], 3));
-    let (m2l, m2p) = (mean_st(&lower, 4), mean_st(&periph, 4));
-    let m3 = pd
-        .st
-        .statistics
-        .as_ref()
-        .expect("s")
-        .arteries
-        .iter()
-        .map(|a| a.quantities[pd.q(Qoi::Rm)].stats.total[5])
-        .fold(0.0, f64::max);
-    let _ = writeln!(w, "\nMode 1 in the periphery (8, 22, 44, 46, 49): mean ST_xi1 {:.3} vs {:.3} in the upper aorta: {}. \
-Mode 2 in the lower aorta (35-41): mean ST_xi2 {:.3} vs {:.3} in the periphery: {}. Mode 3 negligible: largest ST_xi3 over all arteries {:.3}: {}.",
-        m1p, m1a, verdict(m1p > m1a && m1p > 0.1), m2l, m2p, verdict(m2l > m2p && m2l > 0.1), m3, verdict(m3 < 0.05));
-    let _ = writeln!(w, "\nGroup std of PP (mmHg), inflow / proximal / proximal-distal (the paper: aortic uncertainty adds variability):\n");
-    let _ = writeln!(w, "| group | inflow | proximal | proximal-distal |");
-    let _ = writeln!(w, "|---|---|---|---|");
-    for g in &inf.st.statistics.as_ref().expect("s").groups {
-        let _ = writeln!(
-            w,
-            "| {} | {:.2} ± {:.2} | {:.2} ± {:.2} | {:.2} ± {:.2} |",
-            g.name,
-            inf.group(Qoi::Pp, &g.name).0,
-            inf.group(Qoi::Pp, &g.name).1,
-            prox.group(Qoi::Pp, &g.name).0,
-            prox.group(Qoi::Pp, &g.name).1,
-            pd.group(Qoi::Pp, &g.name).0,
-            pd.group(Qoi::Pp, &g.name).1
-        );
-    }
-
-    // ---- Finding 5
-    let _ = writeln!(
-        w,
-        "\n## 5. Left/right arm asymmetry (4 vs 3 bifurcations from the heart)\n"
-    );
-    let gen = |id: u32| infos[inf.vessel(id)].info.generation;
-    let _ = writeln!(w, "| | right | left |\n|---|---|---|");
-    for (r, l) in [(7u32, 21u32), (8, 22), (9, 23)] {
-        let (mr, sr, fr, _) = inf.at(Qoi::Pp, r);
-        let (ml, sl2, fl, _) = inf.at(Qoi::Pp, l);
-        let _ = writeln!(
-            w,
-            "| {} / {}: generation | {} | {} |",
-            inf.name(r),
-            inf.name(l),
-            gen(r),
-            gen(l)
-        );
-        let _ = writeln!(
-            w,
-            "| PP mean ± std | {:.2} ± {:.2} | {:.2} ± {:.2} |",
-            mr, sr, ml, sl2
-        );
-        let _ = writeln!(
-            w,
-            "| S_T / S_Qmean / S_Qmax | {} | {} |",
-            fmt_v(&fr),
-            fmt_v(&fl)
-        );
-    }
-    let (m7, ..) = inf.at(Qoi::Pp, 7);
-    let (m21, ..) = inf.at(Qoi::Pp, 21);
-    let _ = writeln!(w, "\nGenerations 3 (right) vs 4 (left) and different PP statistics ({:.2} vs {:.2} mmHg): {}.", m7, m21, verdict(gen(7) == 3 && gen(21) == 4 && (m7 - m21).abs() > 0.2));
-
-    let _ = writeln!(w, "\n## Modelling choices that differ from the paper\n");
-    let (pp_root, ..) = inf.at(Qoi::Pp, 1);
-    let _ = writeln!(w, "- Network: the `network55` preset (Sherwin et al. 2003 table, beta as printed). Its beta is soft (c0 = 3.41 m/s in the ascending aorta), \
-so the nominal aortic-root PP is low: ~16 mmHg at nominal inflow (mean over the inflow study {:.1} mmHg), against 40-50 mmHg in the paper's figures. \
-Absolute PP values are therefore not comparable; the comparison is about trends, ratios and sensitivities.", pp_root);
-    let _ = writeln!(w, "- Outlets: RCR windkessels derived from the table's reflection coefficients, resistances scaled to a nominal mean pressure of 95 mmHg, 0.25 ml/mmHg peripheral compliance (see presets/network55.toml).");
-    let _ = writeln!(
-        w,
-        "- Inflow: Stevens with the mean-preserving constant (SPEC §2), n = 13."
-    );
-    let _ = writeln!(w, "- KL field: mean through the nominal c0 at segment midpoints, sigma 15 % -> 5 % linearly, Gaussian kernel Cl = l/3, 3 modes (presets/cases/proximal-distal.toml); the paper's exact profiles are not printed.");
-    let _ = writeln!(w, "- Upper aorta = segments 1, 2, 14; lower aorta = 35, 37, 39, 41; periphery = radial/ulnar/tibial arteries 8, 22, 44, 46, 49; brachial = subclavian II (7 right, 21 left) in the 55-artery naming.");
-    let _ = writeln!(w, "- Group statistics are those of the group-averaged quantity (`artery_std_mean` in the JSON report gives the mean of the arteries' stds).");
-    let _ = writeln!(w, "- Verdicts use the stated numeric criteria; they are ours, the paper's statements are qualitative.");
     print!("{o}");
+    Ok(())
 }

@@ -100,85 +100,145 @@ RHO55 = 1021.0
 MU55 = 4.0e-3
 ZETA55 = 9.0
 T55, QMEAN55, QMAX55, N55 = 0.86, 100.0, 650.0, 13
+# Nominal set-up shared by both 55-artery presets.
 TARGET_MMHG = 95.0
-PERIPHERAL_C_ML_PER_MMHG = 0.25
 P_VENOUS_MMHG = 0.0
+# Poisson ratio of the paper's tube law beta = sqrt(pi) h0 E / ((1 - nu^2) A0).
+NU_PAPER = 0.5
+
+# The two built-in 55-artery networks. `beta`: "table" takes the Sherwin table's beta as printed;
+# "paper" builds it from the reference wall data (h_m_ref, E_Pa_ref) with the paper's formula.
+NETWORK55_VARIANTS = {
+    "network55": dict(beta="table", c_periph=0.25, r1="a0", p_venous=P_VENOUS_MMHG, n=N55,
+                      target=TARGET_MMHG),
+    # Peripheral compliance of the physiological network: the 1D part holds 0.98 ml/mmHg at the
+    # operating pressure, so 0.5 ml/mmHg brings the total to about 1.5 ml/mmHg, the middle of the
+    # adult range (see the comment block written into the preset).
+    "network55-paper-beta": dict(beta="paper", c_periph=0.5, r1="a0", p_venous=P_VENOUS_MMHG,
+                                 n=N55, target=TARGET_MMHG),
+}
+PERIPHERAL_C_ML_PER_MMHG = NETWORK55_VARIANTS["network55"]["c_periph"]
 
 
-def gen_network55():
+def paper_beta(h, e, a0):
+    return math.sqrt(math.pi) * h * e / ((1.0 - NU_PAPER ** 2) * a0)
+
+
+def compliance_1d(ids, a0, beta, length, rho, p):
+    """Volume compliance sum L dA/dp of the segments `ids` at transmural pressure p (Pa):
+    with sqrt(A(p)) = sqrt(A0) + p/beta, dA/dp = 2 sqrt(A(p))/beta. At p = 0 this is
+    sum A0 L/(rho c0^2)."""
+    return sum(length[i] * 2.0 * (math.sqrt(a0[i]) + p / beta[i]) / beta[i] for i in ids)
+
+
+def network55_model(v):
+    """Derived numbers of one 55-artery variant `v` (a NETWORK55_VARIANTS entry)."""
     rows = read_csv(os.path.join(DATA, "network55", "arteries.csv"))
     art = {int(r["id"]): r for r in rows}
     assert sorted(art) == list(range(1, 56))
-    group_of = {}
-    for g, ids in GROUPS55:
-        for i in ids:
-            assert i not in group_of
-            group_of[i] = g
-    assert sorted(group_of) == list(range(1, 56))
-
-    children = {}
-    for i, r in art.items():
-        children[i] = [int(k) for k in r["daughter_ids"].split(";") if k]
+    children = {i: [int(k) for k in r["daughter_ids"].split(";") if k] for i, r in art.items()}
     a0 = {i: float(r["A0_m2"]) for i, r in art.items()}
-    beta = {i: float(r["beta_Pa_per_m"]) for i, r in art.items()}
     length = {i: float(r["length_m"]) for i, r in art.items()}
+    h = {i: float(r["h_m_ref"]) for i, r in art.items()}
+    e = {i: float(r["E_Pa_ref"]) for i, r in art.items()}
+    if v["beta"] == "table":
+        beta = {i: float(r["beta_Pa_per_m"]) for i, r in art.items()}
+    else:
+        beta = {i: paper_beta(h[i], e[i], a0[i]) for i in art}
+    ratio = [beta[i] / float(art[i]["beta_Pa_per_m"]) for i in art]
     terminals = [i for i in art if not children[i]]
     assert len(terminals) == 28
     rt = {i: float(art[i]["Rt"]) for i in terminals}
     zt = {i: z0(beta[i], a0[i], RHO55) for i in terminals}
     r_t = {i: zt[i] * (1 + rt[i]) / (1 - rt[i]) for i in terminals}
     r_seg = {i: friction_resistance(MU55, ZETA55, length[i], a0[i]) for i in art}
-
-    raw_parallel = 1.0 / sum(1.0 / r_t[i] for i in terminals)
+    pv = v["p_venous"] * PA_PER_MMHG
 
     def total(s):
         return tree_resistance(1, children, r_seg, {i: s * r_t[i] for i in terminals})
 
     qmean = QMEAN55 * ML
-    target = TARGET_MMHG * PA_PER_MMHG
+    target = v["target"] * PA_PER_MMHG
     lo, hi = 1e-3, 10.0
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        if total(mid) * qmean > target:
+        if total(mid) * qmean + pv > target:
             hi = mid
         else:
             lo = mid
     s_exact = 0.5 * (lo + hi)
     s = float("%.6g" % s_exact)
     r_total = total(s)
-    p_mean = r_total * qmean / PA_PER_MMHG
-    r_total_s1 = total(1.0)
-    r_fric_aorta = sum(r_seg[i] for i in GROUPS55[0][1])
-    c_net = sum(a0[i] * length[i] / (RHO55 * c0(beta[i], a0[i], RHO55) ** 2) for i in art)
-    c_aorta = sum(a0[i] * length[i] / (RHO55 * c0(beta[i], a0[i], RHO55) ** 2) for i in GROUPS55[0][1])
-    c_net_ml = c_net / ML * PA_PER_MMHG
-    c_aorta_ml = c_aorta / ML * PA_PER_MMHG
-    min_r2_ratio = min((s * r_t[i] - zt[i]) / zt[i] for i in terminals)
-    c0_root = c0(beta[1], a0[1], RHO55)
-    to_mmhg_s_ml = 1.0 / PA_PER_MMHG * ML
-
-    nums = dict(
-        raw_parallel=raw_parallel * to_mmhg_s_ml,
-        total_s1=r_total_s1 * to_mmhg_s_ml,
-        p_s1=r_total_s1 * qmean / PA_PER_MMHG,
+    to_ml = 1.0 / ML * PA_PER_MMHG
+    p_op = r_total * qmean + pv
+    ids = list(art)
+    aorta = GROUPS55[0][1]
+    m = dict(
+        art=art, children=children, a0=a0, length=length, beta=beta, h=h, e=e, terminals=terminals,
+        rt=rt, zt=zt, r_t=r_t, r_seg=r_seg, s_exact=s_exact, s=s, r_total=r_total, p_op=p_op,
+        beta_ratio=(min(ratio), max(ratio)),
+    )
+    m["nums"] = dict(
+        raw_parallel=1.0 / sum(1.0 / r_t[i] for i in terminals) / PA_PER_MMHG * ML,
+        total_s1=total(1.0) / PA_PER_MMHG * ML,
+        p_s1=total(1.0) * qmean / PA_PER_MMHG,
         s_exact=s_exact,
         s=s,
         r_total=r_total,
-        r_total_mmhg=r_total * to_mmhg_s_ml,
-        p_mean=p_mean,
-        r_fric_aorta=r_fric_aorta * to_mmhg_s_ml,
-        c_net=c_net,
-        c_net_ml=c_net_ml,
-        c_aorta_ml=c_aorta_ml,
-        c_total_ml=c_net_ml + PERIPHERAL_C_ML_PER_MMHG,
-        min_r2_ratio=min_r2_ratio,
-        c0_root=c0_root,
+        r_total_mmhg=r_total / PA_PER_MMHG * ML,
+        p_mean=p_op / PA_PER_MMHG,
+        r_fric_aorta=sum(r_seg[i] for i in aorta) / PA_PER_MMHG * ML,
+        c_net=compliance_1d(ids, a0, beta, length, RHO55, 0.0),
+        c_net_ml=compliance_1d(ids, a0, beta, length, RHO55, 0.0) * to_ml,
+        c_aorta_ml=compliance_1d(aorta, a0, beta, length, RHO55, 0.0) * to_ml,
+        c_net_op_ml=compliance_1d(ids, a0, beta, length, RHO55, p_op) * to_ml,
+        c_aorta_op_ml=compliance_1d(aorta, a0, beta, length, RHO55, p_op) * to_ml,
+        c_total_ml=compliance_1d(ids, a0, beta, length, RHO55, 0.0) * to_ml + v["c_periph"],
+        c_total_op_ml=compliance_1d(ids, a0, beta, length, RHO55, p_op) * to_ml + v["c_periph"],
+        min_r2_ratio=min((s * r_t[i] - zt[i]) / zt[i] for i in terminals),
+        c0_root=c0(beta[1], a0[1], RHO55),
+        beta_ratio_min=min(ratio),
+        beta_ratio_max=max(ratio),
     )
+    return m
 
+
+def explicit_outlet(m, v, i):
+    """R1, C, R2 of terminal i written out (variant outlets: R1 matched at A0 or at the
+    operating pressure, where the segment's area is A(p) = (sqrt(A0) + p/beta)^2)."""
+    a0, beta = m["a0"][i], m["beta"][i]
+    if v["r1"] == "a0":
+        r1 = m["zt"][i]
+    else:
+        a = (math.sqrt(a0) + m["p_op"] / beta) ** 2
+        c = math.sqrt(beta * math.sqrt(a) / (2.0 * RHO55))
+        r1 = RHO55 * c / a
+    rtot = m["s"] * m["r_t"][i]
+    inv = {k: 1.0 / m["r_t"][k] for k in m["terminals"]}
+    c_k = v["c_periph"] * ML / PA_PER_MMHG * inv[i] / sum(inv.values())
+    return r1, c_k, rtot - r1
+
+
+def gen_network55(name="network55", out_dir=OUT, v=None, explicit=False):
+    v = v or NETWORK55_VARIANTS[name]
+    m = network55_model(v)
+    nums = m["nums"]
+    art, children, a0, beta, length = m["art"], m["children"], m["a0"], m["beta"], m["length"]
+    s, s_exact, r_total, p_mean = m["s"], nums["s_exact"], m["r_total"], nums["p_mean"]
+    c0_root, c_periph = nums["c0_root"], v["c_periph"]
+    group_of = {}
+    for g, ids in GROUPS55:
+        for i in ids:
+            assert i not in group_of
+            group_of[i] = g
+    assert sorted(group_of) == list(range(1, 56))
+    paper = v["beta"] == "paper"
     L = []
     w = L.append
     w("# pulsescope preset: the 55-artery human arterial network (Sherwin et al. 2003), as used by")
     w("# Brault, Dumas & Lucor (2017), doi:10.1002/cnm.2859.")
+    if paper:
+        w("# This is the PHYSIOLOGICAL reading: beta from the paper's own tube-law formula.")
     w("#")
     w("# GENERATED by tools/gen_presets.py from network55/arteries.csv of the project's shared data")
     w("# (itself read from the Sherwin table image in the Nektar++ user guide, cross-checked with the")
@@ -186,20 +246,38 @@ def gen_network55():
     w("# Do not edit by hand: change the generator and re-run it.")
     w("#")
     w("# Units: SI unless the key names its unit (length_m, a0_m2, beta_pa_per_m, q_mean_ml_s, ...).")
-    w("# Tube law: p = p_ext + beta (sqrt(A) - sqrt(A0)); beta exactly as the table gives it (it cannot")
-    w("# be rebuilt from h and E with the textbook formula, see the data README). With rho = 1021 kg/m^3")
-    w("# it gives c0 = %.3f m/s in the ascending aorta." % c0_root)
+    if paper:
+        w("# Tube law: p = p_ext + beta (sqrt(A) - sqrt(A0)) with Brault et al.'s")
+        w("#   beta = sqrt(pi) h0 E / ((1 - nu^2) A0),  nu = 1/2")
+        w("# (the loader computes it from each artery's young_modulus_pa and wall_thickness_m). h0 and E")
+        w("# are the reference wall data of the shared table (columns h_m_ref, E_Pa_ref: the")
+        w("# Stergiopulos-type values of the Wang/Ghigo and pylsewave 55-artery inputs). The Sherwin")
+        w("# table's own beta equals sqrt(pi) h0 E / (2 A0) with the same h0 and E, so this beta is")
+        w("# %.3f-%.3f x the table's (8/3 up to the table's rounding). With rho = 1021 kg/m^3 it gives"
+          % m["beta_ratio"])
+        w("# c0 = %.3f m/s in the ascending aorta (the table's beta: 3.409 m/s)." % c0_root)
+    else:
+        w("# Tube law: p = p_ext + beta (sqrt(A) - sqrt(A0)); beta exactly as the table gives it (it cannot")
+        w("# be rebuilt from h and E with the textbook formula, see the data README). With rho = 1021 kg/m^3")
+        w("# it gives c0 = %.3f m/s in the ascending aorta." % c0_root)
     w("# Names: the corrected left/right labels of the table's name_note column are used:")
     w("#   20 = L. Vertebral, 42 = L. Common Iliac (feeds 44/45), 43 = R. Common Iliac (feeds 50/51),")
     w("#   54 = R. Posterior Tibial (daughter of 52 R. Femoral).")
     w("")
-    w('name = "network55"')
-    w('description = "55 main systemic arteries (Sherwin et al. 2003) with Stevens inflow and '
-      'reflection-matched RCR outlets (Brault et al. 2017)"')
+    w("name = %s" % q(name))
+    if paper:
+        w('description = "55 main systemic arteries (Sherwin et al. 2003), beta from the paper\'s '
+          'formula sqrt(pi) h0 E/((1-nu^2) A0) (physiological stiffness), Stevens inflow, '
+          'reflection-matched RCR outlets (Brault et al. 2017)"')
+    else:
+        w('description = "55 main systemic arteries (Sherwin et al. 2003) with Stevens inflow and '
+          'reflection-matched RCR outlets (Brault et al. 2017)"')
     w("sources = [")
     w('  "Sherwin, Formaggia, Peiro & Franke (2003) IJNMF 43:673 / Sherwin, Franke, Peiro & Parker (2003) J Eng Math 47:217: segment table (length, A0, beta, Rt)",')
     w('  "Nektar++ 55-artery inputs (sasobadovinac/Nektar @ d489e921, solvers/PulseWaveSolver/Tests/Paper4_55Network.xml): rho = 1021 kg/m^3, topology",')
     w('  "Brault, Dumas & Lucor (2017) IJNMBE doi:10.1002/cnm.2859: groups, zeta = 9, Stevens inflow T = 0.86 s, Qmean = 100 ml/s, Qmax = 650 ml/s",')
+    if paper:
+        w('  "Wall thickness h0 and Young modulus E: Wang & Parker (2004) 55-artery inputs via A. Ghigo\'s scripts (jeanneventre/1Dbloodflow @ a3d3754f) = pylsewave data/Arterial_Network_55.txt (giorgosR/pylsewave @ 00582b91)",')
     w("]")
     w("groups = [" + ", ".join(q(g) for g, _ in GROUPS55) + "]")
     w("")
@@ -217,8 +295,70 @@ def gen_network55():
     w("period_s = %s" % f(T55))
     w("q_mean_ml_s = %s" % f(QMEAN55))
     w("q_max_ml_s = %s" % f(QMAX55))
-    w("n = %d" % N55)
+    w("n = %d" % v["n"])
     w("")
+    if not explicit:
+        write_outlet_rule(w, v, m)
+    w("[solver]")
+    w("# Paper defaults: order 3 with about 13 elements per metre (at least one per segment).")
+    w("order = 3")
+    w("elements_per_m = 13.0")
+    w("cfl = 0.9")
+    w('init = "windkessel"')
+    w("# largest cycle-to-cycle pressure change at a monitored point, relative to its pulse pressure")
+    w("periodic_tolerance = 1e-3")
+    w("max_cycles = 20")
+    w("samples_per_cycle = 100")
+    w("")
+    if paper:
+        w("# One table per segment: id, name, group, length_m, a0_m2, the wall's young_modulus_pa and")
+        w("# wall_thickness_m (beta in the comment), topology (parent / daughters) and, for the 28")
+        w("# terminals, the table's reflection coefficient rt.")
+    else:
+        w("# One table per segment: id, name, group, length_m, a0_m2, beta_pa_per_m, topology")
+        w("# (parent / daughters) and, for the 28 terminals, the table's reflection coefficient rt.")
+    for i in range(1, 56):
+        r = art[i]
+        w("")
+        w("[[artery]]")
+        w("id = %d" % i)
+        name_i = NAME_FIX55.get(i, r["name"])
+        if i in NAME_FIX55 and NAME_FIX55[i] != r["name"]:
+            w("# printed in the table as %s" % q(r["name"]))
+        w("name = %s" % q(name_i))
+        w("group = %s" % q(group_of[i]))
+        w("length_m = %s" % f(length[i]))
+        w("a0_m2 = %s" % f(a0[i]))
+        if paper:
+            w("# beta = %.6g Pa/m (table: %s), c0 = %.3f m/s"
+              % (beta[i], f(float(r["beta_Pa_per_m"])), c0(beta[i], a0[i], RHO55)))
+            w("young_modulus_pa = %s" % f(m["e"][i]))
+            w("wall_thickness_m = %s" % f(m["h"][i]))
+        else:
+            w("beta_pa_per_m = %s" % f(beta[i]))
+        if r["parent_id"]:
+            w("parent = %d" % int(r["parent_id"]))
+        if children[i]:
+            w("daughters = [%s]" % ", ".join(str(k) for k in children[i]))
+        elif explicit:
+            r1, ck, r2 = explicit_outlet(m, v, i)
+            w("r1_pa_s_per_m3 = %s" % f(float("%.10g" % r1)))
+            w("c_m3_per_pa = %s" % f(float("%.10g" % ck)))
+            w("r2_pa_s_per_m3 = %s" % f(float("%.10g" % r2)))
+            w("p_venous_pa = %s" % f(v["p_venous"] * PA_PER_MMHG))
+        else:
+            w("rt = %s" % f(m["rt"][i]))
+    os.makedirs(out_dir, exist_ok=True)
+    with open(os.path.join(out_dir, name + ".toml"), "w") as fh:
+        fh.write("\n".join(L) + "\n")
+    return nums
+
+
+def write_outlet_rule(w, v, m):
+    nums = m["nums"]
+    s, s_exact, r_total, p_mean = m["s"], nums["s_exact"], m["r_total"], nums["p_mean"]
+    c0_root, c_periph = nums["c0_root"], v["c_periph"]
+    paper = v["beta"] == "paper"
     w("[outlets]")
     w("# Derivation of the RCR windkessel of every terminal that gives `rt` (applied by the loader):")
     w("#   c0  = sqrt(beta sqrt(A0) / (2 rho)),  Z0 = rho c0 / A0      (terminal segment, at its outlet)")
@@ -232,66 +372,47 @@ def gen_network55():
     w("#   segments' Poiseuille R_f = 2 (zeta+2) pi mu L/A0^2 = %.4f mmHg s/ml -> %.1f mmHg at 100 ml/s"
       % (nums["total_s1"], nums["p_s1"]))
     w("#   resistance_scale for %.0f mmHg (bisection)          = %.9f, rounded to %s"
-      % (TARGET_MMHG, s_exact, repr(s)))
+      % (v["target"], s_exact, repr(s)))
     w("#   total resistance R_total (series/parallel)         = %.6e Pa s/m^3 = %.5f mmHg s/ml"
       % (r_total, nums["r_total_mmhg"]))
     w("#   nominal mean pressure R_total * Qmean + p_venous   = %.3f mmHg" % p_mean)
-    w("#   (the ten aortic segments' R_f sum to %.4f mmHg s/ml)" % (r_fric_aorta * to_mmhg_s_ml))
-    w("#   smallest R2/Z0 over the terminals                  = %.3f" % min_r2_ratio)
+    w("#   (the ten aortic segments' R_f sum to %.4f mmHg s/ml)" % nums["r_fric_aorta"])
+    w("#   smallest R2/Z0 over the terminals                  = %.3f" % nums["min_r2_ratio"])
     w("# Compliance:")
-    w("#   the 1D network's own volume compliance sum(A0 L / (rho c0^2)) = %.4e m^3/Pa = %.3f ml/mmHg"
-      % (c_net, c_net_ml))
-    w("#   (the aorta alone: %.3f ml/mmHg). It is large because the table's beta is soft" % c_aorta_ml)
-    w("#   (c0 = %.2f m/s in the ascending aorta). Adult total arterial compliance is of the order" % c0_root)
-    w("#   of 1-2 ml/mmHg, so the network alone is already at the upper end: we add only a small")
-    w("#   peripheral part, %s ml/mmHg (about %.0f %% of the total %.2f ml/mmHg), instead of the"
-      % (repr(PERIPHERAL_C_ML_PER_MMHG), 100 * PERIPHERAL_C_ML_PER_MMHG / nums["c_total_ml"],
-         nums["c_total_ml"]))
-    w("#   usual 20-30 %% peripheral share. The peripheral RC time R_total*C_periph is about %.2f s."
-      % (nums["r_total_mmhg"] * PERIPHERAL_C_ML_PER_MMHG))
-    w("#   This is a modelling choice; retune this one number after running the solver.")
+    if paper:
+        w("#   the 1D network's own volume compliance sum L dA/dp, dA/dp = 2 sqrt(A(p))/beta,")
+        w("#   sqrt(A(p)) = sqrt(A0) + p/beta:")
+        w("#     at A0 (p = 0)                          %.3f ml/mmHg (aorta %.3f)"
+          % (nums["c_net_ml"], nums["c_aorta_ml"]))
+        w("#     at the operating pressure p = %.0f mmHg  %.3f ml/mmHg (aorta %.3f)"
+          % (p_mean, nums["c_net_op_ml"], nums["c_aorta_op_ml"]))
+        w("#   Adult total arterial compliance is of the order of 1-2 ml/mmHg (about 1.5 ml/mmHg in")
+        w("#   healthy middle-aged adults by the stroke-volume / pulse-pressure and area methods:")
+        w("#   Chemla et al. 1998, Am J Physiol 274:H500; Stergiopulos, Segers & Westerhof 1999, Am J")
+        w("#   Physiol 276:H424). The peripheral compliance %s ml/mmHg brings the total at the operating"
+          % repr(c_periph))
+        w("#   pressure to %.2f ml/mmHg (peripheral share %.0f %%; peripheral RC time R_total*C_periph"
+          % (nums["c_total_op_ml"], 100 * c_periph / nums["c_total_op_ml"]))
+        w("#   about %.2f s)." % (nums["r_total_mmhg"] * c_periph))
+    else:
+        w("#   the 1D network's own volume compliance sum(A0 L / (rho c0^2)) = %.4e m^3/Pa = %.3f ml/mmHg"
+          % (nums["c_net"], nums["c_net_ml"]))
+        w("#   (the aorta alone: %.3f ml/mmHg). It is large because the table's beta is soft" % nums["c_aorta_ml"])
+        w("#   (c0 = %.2f m/s in the ascending aorta). Adult total arterial compliance is of the order" % c0_root)
+        w("#   of 1-2 ml/mmHg, so the network alone is already at the upper end: we add only a small")
+        w("#   peripheral part, %s ml/mmHg (about %.0f %% of the total %.2f ml/mmHg), instead of the"
+          % (repr(c_periph), 100 * c_periph / nums["c_total_ml"], nums["c_total_ml"]))
+        w("#   usual 20-30 %% peripheral share. The peripheral RC time R_total*C_periph is about %.2f s."
+          % (nums["r_total_mmhg"] * c_periph))
+        w("#   This is a modelling choice; retune this one number after running the solver.")
     w("# Venous pressure 0: R_T then carries the whole arterial-to-venous drop, as in the Nektar++")
     w("# inputs (pout = 0) and the Boileau et al. benchmarks (p_out = 0), and the initial windkessel")
     w("# pressure p_w = R_total Qmean + p_v (Brault et al. eq. A_init) equals the target mean pressure.")
     w("resistance_scale = %s" % repr(s))
-    w("peripheral_compliance_ml_per_mmhg = %s" % f(PERIPHERAL_C_ML_PER_MMHG))
-    w("p_venous_mmhg = %s" % f(P_VENOUS_MMHG))
+    w("peripheral_compliance_ml_per_mmhg = %s" % f(c_periph))
+    w("p_venous_mmhg = %s" % f(v["p_venous"]))
     w("")
-    w("[solver]")
-    w("# Paper defaults: order 3 with about 13 elements per metre (at least one per segment).")
-    w("order = 3")
-    w("elements_per_m = 13.0")
-    w("cfl = 0.9")
-    w('init = "windkessel"')
-    w("# largest cycle-to-cycle pressure change at a monitored point, relative to its pulse pressure")
-    w("periodic_tolerance = 1e-3")
-    w("max_cycles = 20")
-    w("samples_per_cycle = 100")
-    w("")
-    w("# One table per segment: id, name, group, length_m, a0_m2, beta_pa_per_m, topology")
-    w("# (parent / daughters) and, for the 28 terminals, the table's reflection coefficient rt.")
-    for i in range(1, 56):
-        r = art[i]
-        w("")
-        w("[[artery]]")
-        w("id = %d" % i)
-        name = NAME_FIX55.get(i, r["name"])
-        if i in NAME_FIX55 and NAME_FIX55[i] != r["name"]:
-            w("# printed in the table as %s" % q(r["name"]))
-        w("name = %s" % q(name))
-        w("group = %s" % q(group_of[i]))
-        w("length_m = %s" % f(length[i]))
-        w("a0_m2 = %s" % f(a0[i]))
-        w("beta_pa_per_m = %s" % f(beta[i]))
-        if r["parent_id"]:
-            w("parent = %d" % int(r["parent_id"]))
-        if children[i]:
-            w("daughters = [%s]" % ", ".join(str(k) for k in children[i]))
-        else:
-            w("rt = %s" % f(rt[i]))
-    with open(os.path.join(OUT, "network55.toml"), "w") as fh:
-        fh.write("\n".join(L) + "\n")
-    return nums
+
 
 
 # ---------------------------------------------------------------------------------------------
@@ -799,6 +920,7 @@ def gen_stent():
 def main():
     os.makedirs(os.path.join(OUT, "benchmarks"), exist_ok=True)
     n55 = gen_network55()
+    n55p = gen_network55("network55-paper-beta")
     gen_bifurcation()
     gen_cca()
     gen_uta()
@@ -806,6 +928,9 @@ def main():
     st = gen_stent()
     print("network55:")
     for k, v in n55.items():
+        print("  %-14s %r" % (k, v))
+    print("network55-paper-beta:")
+    for k, v in n55p.items():
         print("  %-14s %r" % (k, v))
     print("adan56:")
     for k, v in adan.items():
