@@ -1,0 +1,160 @@
+//! Outlet models of the terminal arteries and the `[outlets]` rule.
+
+use super::raw::RawArtery;
+use super::validate::{Res, Validator};
+use super::OutletRule;
+use crate::network::{Blood, Outlet, Vessel, VesselIdx};
+
+pub(super) enum OutletSpec {
+    Derived {
+        rt: f64,
+    },
+    Reflection {
+        rt: f64,
+    },
+    Explicit {
+        r1: f64,
+        c: f64,
+        r2: f64,
+        p_venous: Option<f64>,
+    },
+}
+
+impl Validator<'_> {
+    pub(super) fn outlet_spec(&self, a: &RawArtery, p: &str) -> Res<Option<OutletSpec>> {
+        let fld = |name: &str| format!("{p}.{name}");
+        let explicit = a.r1_pa_s_per_m3.is_some()
+            || a.c_m3_per_pa.is_some()
+            || a.r2_pa_s_per_m3.is_some()
+            || a.p_venous_pa.is_some();
+        let kinds = [
+            ("rt", a.rt.is_some()),
+            ("reflection", a.reflection.is_some()),
+            ("r1_pa_s_per_m3/c_m3_per_pa/r2_pa_s_per_m3", explicit),
+        ];
+        let given: Vec<&str> = kinds.iter().filter(|k| k.1).map(|k| k.0).collect();
+        if given.len() > 1 {
+            return Err(self.invalid(
+                fld(given[0]),
+                given.join(" and "),
+                "one outlet model: rt (derived windkessel), reflection, or r1/c/r2",
+            ));
+        }
+        if let Some(rt) = a.rt {
+            if !(rt.is_finite() && rt > -1.0 && rt < 1.0) {
+                return Err(self.invalid(fld("rt"), rt, "a reflection coefficient in (-1, 1)"));
+            }
+            return Ok(Some(OutletSpec::Derived { rt }));
+        }
+        if let Some(rt) = a.reflection {
+            if !(rt.is_finite() && (-1.0..=1.0).contains(&rt)) {
+                return Err(self.invalid(
+                    fld("reflection"),
+                    rt,
+                    "a reflection coefficient in [-1, 1]",
+                ));
+            }
+            return Ok(Some(OutletSpec::Reflection { rt }));
+        }
+        if explicit {
+            let r1 = self.positive(
+                a.r1_pa_s_per_m3,
+                &fld("r1_pa_s_per_m3"),
+                "a positive resistance in Pa s/m^3",
+            )?;
+            let c = self.positive(
+                a.c_m3_per_pa,
+                &fld("c_m3_per_pa"),
+                "a positive compliance in m^3/Pa",
+            )?;
+            let r2 = self.positive(
+                a.r2_pa_s_per_m3,
+                &fld("r2_pa_s_per_m3"),
+                "a positive resistance in Pa s/m^3",
+            )?;
+            let pv = a
+                .p_venous_pa
+                .map(|v| self.finite(v, &fld("p_venous_pa"), "a finite pressure in Pa"))
+                .transpose()?;
+            return Ok(Some(OutletSpec::Explicit {
+                r1,
+                c,
+                r2,
+                p_venous: pv,
+            }));
+        }
+        Ok(None)
+    }
+
+    /// The outlet conditions of the terminals, applying the `[outlets]` rule to `rt` terminals.
+    pub(super) fn outlets(
+        &self,
+        vessels: &[Vessel],
+        ids: &[u32],
+        terminals: Vec<(VesselIdx, usize, Option<OutletSpec>)>,
+        blood: &Blood,
+        rule: Option<&OutletRule>,
+    ) -> Res<Vec<(VesselIdx, Outlet)>> {
+        // R_T implied by rt, for the compliance shares.
+        let mut inv_rt_sum = 0.0;
+        for (i, _, spec) in &terminals {
+            if let Some(OutletSpec::Derived { rt }) = spec {
+                let v = &vessels[*i];
+                let z0 = v.impedance_at(v.length_m, blood.rho);
+                inv_rt_sum += (1.0 - rt) / (z0 * (1.0 + rt));
+            }
+        }
+        let mut out = Vec::with_capacity(terminals.len());
+        for (i, k, spec) in terminals {
+            let p = format!("artery[id={}]", ids[k]);
+            let outlet = match spec {
+                None => {
+                    return Err(self.missing(
+                        format!("{p}.rt"),
+                        "an outlet model for this terminal artery: rt (with [outlets]), reflection, or r1_pa_s_per_m3 + c_m3_per_pa + r2_pa_s_per_m3",
+                    ))
+                }
+                Some(OutletSpec::Reflection { rt }) => Outlet::Reflection { rt },
+                Some(OutletSpec::Explicit { r1, c, r2, p_venous }) => Outlet::Windkessel {
+                    r1,
+                    c,
+                    r2,
+                    p_venous: p_venous.unwrap_or(rule.map_or(0.0, |r| r.p_venous_pa)),
+                },
+                Some(OutletSpec::Derived { rt }) => {
+                    let rule = rule.ok_or_else(|| {
+                        self.missing(
+                            "outlets",
+                            format!(
+                                "an [outlets] table (resistance_scale, peripheral_compliance_ml_per_mmhg) to derive {p}'s windkessel from rt"
+                            ),
+                        )
+                    })?;
+                    let v = &vessels[i];
+                    let z0 = v.impedance_at(v.length_m, blood.rho);
+                    let r_t = z0 * (1.0 + rt) / (1.0 - rt);
+                    let s = rule.resistance_scale;
+                    let r2 = s * r_t - z0;
+                    if r2.is_nan() || r2 <= 0.0 {
+                        return Err(self.invalid(
+                            format!("{p}.rt"),
+                            rt,
+                            format!(
+                                "R2 = resistance_scale R_T - Z0 = {r2:.4e} Pa s/m^3 must be positive (Z0 = {z0:.4e}, R_T = {r_t:.4e}, resistance_scale = {s}): rt must exceed (1 - s)/(1 + s) = {:.4}",
+                                (1.0 - s) / (1.0 + s)
+                            ),
+                        ));
+                    }
+                    Outlet::Windkessel {
+                        r1: z0,
+                        c: rule.peripheral_compliance_m3_per_pa / r_t / inv_rt_sum,
+                        r2,
+                        p_venous: rule.p_venous_pa,
+                    }
+                }
+            };
+            out.push((i, outlet));
+        }
+        Ok(out)
+    }
+}
