@@ -79,6 +79,23 @@ impl Stevens {
     /// The default exponent n = 13 (Brault et al.).
     pub const DEFAULT_N: u32 = 13;
 
+    /// The same inflow shape (exponent n) with a new period [s], mean and peak [m^3/s]; `None`
+    /// keeps the current value. Returns a clone when nothing changes (no phase to solve).
+    pub fn with_values(
+        &self,
+        period_s: Option<f64>,
+        q_mean: Option<f64>,
+        q_max: Option<f64>,
+    ) -> Result<Self, InflowError> {
+        let t = period_s.unwrap_or(self.period_s);
+        let qm = q_mean.unwrap_or(self.q_mean);
+        let qx = q_max.unwrap_or(self.q_max);
+        if (t, qm, qx) == (self.period_s, self.q_mean, self.q_max) {
+            return Ok(self.clone());
+        }
+        Stevens::new(t, qm, qx, self.n)
+    }
+
     /// Builds the inflow for a period `period_s` [s], mean `q_mean` and peak `q_max` [m^3/s].
     pub fn new(period_s: f64, q_mean: f64, q_max: f64, n: u32) -> Result<Self, InflowError> {
         if !(period_s.is_finite() && period_s > 0.0) {

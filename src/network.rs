@@ -10,6 +10,42 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Why a network edit or the mean-flow problem failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NetworkError {
+    #[error("the mean-flow problem is singular: no outlet drains the network")]
+    SingularMeanFlow,
+    #[error("no vessel at index {index} (the network has {count} vessels)")]
+    NoVessel { index: VesselIdx, count: usize },
+    #[error("c0 of artery {id} = {c0} m/s is not > 0")]
+    NonPositiveC0 { id: u32, c0: f64 },
+    #[error("stiffness factor {factor}: must be a positive number")]
+    NonPositiveFactor { factor: f64 },
+}
+
+// ---------------------------------------------------------------------------------------------
+// The tube-law constructions (Sherwin et al. 2003, §2; Boileau et al. 2015, §2.1)
+// ---------------------------------------------------------------------------------------------
+
+/// Wave speed at rest `c0 = sqrt(beta sqrt(A0) / (2 rho))` [m/s] of the elastic tube law
+/// `p = p_ext + beta (sqrt(A) - sqrt(A0))`; beta [Pa/m], A0 [m^2], rho [kg/m^3].
+pub fn wave_speed_at_rest(beta: f64, a0: f64, rho: f64) -> f64 {
+    (beta * a0.sqrt() / (2.0 * rho)).sqrt()
+}
+
+/// The stiffness that gives the wave speed at rest `c0` [m/s]: `beta = 2 rho c0^2 / sqrt(A0)`
+/// [Pa/m] (the inverse of [`wave_speed_at_rest`]).
+pub fn beta_from_wave_speed(c0: f64, a0: f64, rho: f64) -> f64 {
+    2.0 * rho * c0 * c0 / a0.sqrt()
+}
+
+/// The stiffness of a thin elastic wall: `beta = sqrt(pi) E h / ((1 - nu^2) A0)` [Pa/m] with
+/// Young's modulus E [Pa], wall thickness h [m], Poisson ratio nu and reference area A0 [m^2]
+/// (nu = 1/2 gives the `(4/3) sqrt(pi) E h / A0` of Boileau et al. 2015, eq. 3).
+pub fn beta_from_wall(young_modulus_pa: f64, thickness_m: f64, poisson: f64, a0: f64) -> f64 {
+    std::f64::consts::PI.sqrt() * young_modulus_pa * thickness_m / ((1.0 - poisson * poisson) * a0)
+}
+
 /// Index of a vessel in [`Network::vessels`].
 pub type VesselIdx = usize;
 
@@ -54,6 +90,15 @@ pub enum Stiffness {
 }
 
 impl Stiffness {
+    /// Multiplies beta by `factor` everywhere along the vessel.
+    pub fn scale(&mut self, factor: f64) {
+        match self {
+            Stiffness::Uniform(b) => *b *= factor,
+            Stiffness::Table { beta, .. } => beta.iter_mut().for_each(|b| *b *= factor),
+            Stiffness::Logistic { beta0, .. } => *beta0 *= factor,
+        }
+    }
+
     /// beta at the axial coordinate `x` [m] (0 at the vessel inlet).
     pub fn beta_at(&self, x: f64) -> f64 {
         match self {
@@ -170,7 +215,34 @@ impl Vessel {
 
     /// Wave speed at rest `c0 = sqrt(beta sqrt(A0) / (2 rho))` [m/s] at `x`.
     pub fn c0_at(&self, x: f64, rho: f64) -> f64 {
-        (self.stiffness.beta_at(x) * self.a0_at(x).sqrt() / (2.0 * rho)).sqrt()
+        wave_speed_at_rest(self.stiffness.beta_at(x), self.a0_at(x), rho)
+    }
+
+    /// Sets the stiffness from a wave-speed profile `c0(x)` [m/s] ([`beta_from_wave_speed`]):
+    /// a uniform beta for an untapered vessel (c0 taken at x = 0), else a table every 1 cm
+    /// (both ends included).
+    pub fn set_c0_profile(&mut self, rho: f64, c0: &dyn Fn(f64) -> f64) {
+        if self.a0_in_m2 == self.a0_out_m2 {
+            self.stiffness = Stiffness::Uniform(beta_from_wave_speed(c0(0.0), self.a0_in_m2, rho));
+        } else {
+            let n = ((self.length_m / 0.01).ceil() as usize).max(1);
+            let x_m: Vec<f64> = (0..=n)
+                .map(|j| self.length_m * j as f64 / n as f64)
+                .collect();
+            let c0s: Vec<f64> = x_m.iter().map(|&x| c0(x)).collect();
+            self.set_c0_table(rho, x_m, &c0s);
+        }
+    }
+
+    /// Sets the stiffness to the table through `(x_m[k], c0[k])`: beta [Pa/m] from
+    /// [`beta_from_wave_speed`] at each node, with the vessel's A0 there.
+    pub fn set_c0_table(&mut self, rho: f64, x_m: Vec<f64>, c0: &[f64]) {
+        let beta = x_m
+            .iter()
+            .zip(c0)
+            .map(|(&x, &c)| beta_from_wave_speed(c, self.a0_at(x), rho))
+            .collect();
+        self.stiffness = Stiffness::Table { x_m, beta };
     }
 
     /// Characteristic impedance `Z0 = rho c0 / A0` [Pa s/m^3] at `x`.
@@ -277,6 +349,54 @@ impl Network {
         self.vessels.iter().position(|v| v.id == id)
     }
 
+    /// The vessels of the report group named `name` (ASCII case-insensitive), in network
+    /// order; `None` if there is no such group.
+    pub fn group_vessels(&self, name: &str) -> Option<Vec<VesselIdx>> {
+        let g = self
+            .groups
+            .iter()
+            .position(|g| g.name.eq_ignore_ascii_case(name))?;
+        Some(
+            (0..self.vessels.len())
+                .filter(|&i| self.vessels[i].group == g)
+                .collect(),
+        )
+    }
+
+    fn vessel_mut(&mut self, index: VesselIdx) -> Result<&mut Vessel, NetworkError> {
+        let count = self.vessels.len();
+        self.vessels
+            .get_mut(index)
+            .ok_or(NetworkError::NoVessel { index, count })
+    }
+
+    /// Multiplies beta by `factor` (> 0) along each of `vessels` (see [`Stiffness::scale`]).
+    pub fn scale_beta(&mut self, vessels: &[VesselIdx], factor: f64) -> Result<(), NetworkError> {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(NetworkError::NonPositiveFactor { factor });
+        }
+        if let Some(&index) = vessels.iter().find(|&&v| v >= self.vessels.len()) {
+            let count = self.vessels.len();
+            return Err(NetworkError::NoVessel { index, count });
+        }
+        for &v in vessels {
+            self.vessels[v].stiffness.scale(factor);
+        }
+        Ok(())
+    }
+
+    /// Sets the wave speed at rest of `vessel` to `c0` [m/s] (> 0) all along it
+    /// ([`Vessel::set_c0_profile`]).
+    pub fn set_c0(&mut self, vessel: VesselIdx, c0: f64) -> Result<(), NetworkError> {
+        let rho = self.blood.rho;
+        let v = self.vessel_mut(vessel)?;
+        if !(c0.is_finite() && c0 > 0.0) {
+            return Err(NetworkError::NonPositiveC0 { id: v.id, c0 });
+        }
+        v.set_c0_profile(rho, &|_| c0);
+        Ok(())
+    }
+
     /// The outlet condition at the end of vessel `v`, if it is a terminal vessel.
     pub fn outlet_of(&self, v: VesselIdx) -> Option<&Outlet> {
         match self.vessels.get(v)?.end {
@@ -347,7 +467,7 @@ impl Network {
     /// Solves the steady (mean-flow) problem for an inflow of mean `q_mean` [m^3/s] by nodal
     /// analysis: node pressures from `G p = b` with every vessel a Poiseuille resistance
     /// ([`Vessel::friction_resistance`]) and every outlet a resistance to its drain pressure.
-    pub fn mean_flow(&self, q_mean: f64) -> Result<MeanFlow, String> {
+    pub fn mean_flow(&self, q_mean: f64) -> Result<MeanFlow, NetworkError> {
         let net = self;
         let nj = net.junctions.len();
         let no = net.outlets.len();
@@ -392,9 +512,7 @@ impl Network {
             }
             r_out.push((r, p));
         }
-        let p = g.lu().solve(&b).ok_or_else(|| {
-            "the mean-flow problem is singular: no outlet drains the network".to_string()
-        })?;
+        let p = g.lu().solve(&b).ok_or(NetworkError::SingularMeanFlow)?;
         let outlet_flow = (0..no)
             .map(|k| {
                 let (r, pv) = r_out[k];

@@ -2,8 +2,8 @@
 
 use super::{CliError, Format};
 use crate::analysis::qoi::{network_quantities, ArteryQuantities};
-use crate::inflow::{Inflow, Stevens};
-use crate::preset::{self, Scenario};
+use crate::inflow::InflowError;
+use crate::preset::{self, EditError, Scenario, SolverSettings, StevensEdit};
 use crate::solver::{simulate, InitialState, Simulation};
 use crate::units::{m3s_to_mls, mls_to_m3s, pa_to_mmhg};
 use crate::validation;
@@ -62,66 +62,46 @@ pub enum InitArg {
     Plain,
 }
 
-/// Applies the command-line overrides to a scenario, checking every value.
+/// Applies the command-line overrides to a scenario, checking every value: the inflow through
+/// [`Scenario::set_stevens`], the solver options through [`SolverSettings::apply`] (the rules
+/// preset and case files follow too).
 pub fn apply_overrides(sc: &mut Scenario, a: &RunArgs) -> Result<(), CliError> {
-    let positive = |name: &str, v: f64, what: &str| -> Result<f64, CliError> {
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
-            Err(CliError::input(format!("--{name} {v}: must be {what}")))
-        }
+    let inflow = StevensEdit {
+        period_s: a.period_s,
+        q_mean_m3_s: a.q_mean_ml_s.map(mls_to_m3s),
+        q_max_m3_s: a.q_max_ml_s.map(mls_to_m3s),
     };
-    if a.period_s.is_some() || a.q_mean_ml_s.is_some() || a.q_max_ml_s.is_some() {
-        let Inflow::Stevens(st) = &sc.inflow else {
-            return Err(CliError::input(format!(
-                "--period-s, --q-mean-ml-s and --q-max-ml-s apply to Stevens inflows; preset `{}` has another inflow",
-                sc.name
-            )));
-        };
-        let t = match a.period_s {
-            Some(v) => positive("period-s", v, "a positive period in seconds")?,
-            None => st.period_s,
-        };
-        let qm = match a.q_mean_ml_s {
-            Some(v) => mls_to_m3s(positive("q-mean-ml-s", v, "a positive flow in ml/s")?),
-            None => st.q_mean,
-        };
-        let qx = match a.q_max_ml_s {
-            Some(v) => mls_to_m3s(positive("q-max-ml-s", v, "a positive flow in ml/s")?),
-            None => st.q_max,
-        };
-        let new = Stevens::new(t, qm, qx, st.n)
-            .map_err(|e| CliError::input(format!("inflow (T, Qmean, Qmax): {e}")))?;
-        sc.inflow = Inflow::Stevens(new);
+    if !inflow.is_empty() {
+        sc.set_stevens(inflow).map_err(|e| match e {
+            // Name the option: its name is the inflow field's, and the value is in its unit.
+            EditError::Inflow(InflowError::OutOfRange {
+                field,
+                value,
+                allowed,
+            }) => CliError::input(format!(
+                "--{} {value}: must be {allowed}",
+                field.replace('_', "-")
+            )),
+            EditError::NotStevens { preset } => CliError::input(format!(
+                "--period-s, --q-mean-ml-s and --q-max-ml-s apply to Stevens inflows; preset `{preset}` has another inflow"
+            )),
+            other => CliError::input(other.to_string()),
+        })?;
     }
-    if let Some(p) = a.order {
-        if !(1..=8).contains(&p) {
-            return Err(CliError::input(format!(
-                "--order {p}: the polynomial order must be from 1 to 8"
-            )));
-        }
-        sc.solver.order = p;
-        // Keep the default 3/2 over-integration for the new order.
-        sc.solver.quadrature_points = None;
-    }
-    if let Some(e) = a.elements_per_m {
-        sc.solver.elements_per_m = positive(
-            "elements-per-m",
-            e,
-            "a positive number of elements per metre",
-        )?;
-    }
-    if a.uniform_order {
-        sc.solver.adapt_order = false;
-    }
-    if let Some(i) = a.init {
-        sc.solver.init = match i {
+    let settings = SolverSettings {
+        order: a.order,
+        elements_per_m: a.elements_per_m,
+        init: a.init.map(|i| match i {
             InitArg::Windkessel => InitialState::Windkessel,
             InitArg::Diastolic => InitialState::Diastolic,
             InitArg::Plain => InitialState::Plain,
-        };
-    }
-    Ok(())
+        }),
+        adapt_order: a.uniform_order.then_some(false),
+        ..SolverSettings::default()
+    };
+    settings
+        .apply(&mut sc.solver, &sc.network)
+        .map_err(|e| CliError::input(e.as_option()))
 }
 
 #[derive(Serialize)]

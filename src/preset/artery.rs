@@ -157,7 +157,7 @@ impl Validator<'_> {
                     "E and h only for an untapered vessel (give beta_table for a taper)",
                 ));
             }
-            let beta = std::f64::consts::PI.sqrt() * e * h / ((1.0 - nu * nu) * a0_in);
+            let beta = crate::network::beta_from_wall(e, h, nu, a0_in);
             return Ok(Stiffness::Uniform(beta));
         }
         if let Some(t) = &a.beta_table {

@@ -69,7 +69,7 @@ pub use benchmarks::{
 };
 
 use crate::inflow::{Inflow, InflowError};
-use crate::network::{Network, Outlet};
+use crate::network::{Network, NetworkError, Outlet, VesselIdx};
 use crate::solver::SolverConfig;
 use std::path::Path;
 use validate::Validator;
@@ -105,7 +105,71 @@ pub struct OutletRule {
     pub p_venous_pa: f64,
 }
 
+/// New values for a scenario's Stevens inflow, SI (s, m^3/s); `None` keeps the current value.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StevensEdit {
+    pub period_s: Option<f64>,
+    pub q_mean_m3_s: Option<f64>,
+    pub q_max_m3_s: Option<f64>,
+}
+
+impl StevensEdit {
+    /// Whether the edit changes anything.
+    pub fn is_empty(&self) -> bool {
+        self.period_s.is_none() && self.q_mean_m3_s.is_none() && self.q_max_m3_s.is_none()
+    }
+}
+
+/// Why a scenario edit was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EditError {
+    #[error("T, Qmean and Qmax apply to Stevens inflows; preset `{preset}` has another inflow")]
+    NotStevens { preset: String },
+    /// The new (T, Qmean, Qmax) give no Stevens inflow (a value out of range, or no phase).
+    #[error("inflow (T, Qmean, Qmax): {0}")]
+    Inflow(#[source] InflowError),
+    #[error("preset `{preset}` has no group named `{group}`")]
+    NoGroup { preset: String, group: String },
+    #[error(transparent)]
+    Network(#[from] NetworkError),
+}
+
 impl Scenario {
+    /// Rebuilds the Stevens inflow with new (T, Qmean, Qmax), keeping its exponent n
+    /// ([`crate::inflow::Stevens::with_values`]). The one way every front end edits the inflow.
+    pub fn set_stevens(&mut self, edit: StevensEdit) -> Result<(), EditError> {
+        let Inflow::Stevens(st) = &self.inflow else {
+            return Err(EditError::NotStevens {
+                preset: self.name.clone(),
+            });
+        };
+        let new = st
+            .with_values(edit.period_s, edit.q_mean_m3_s, edit.q_max_m3_s)
+            .map_err(EditError::Inflow)?;
+        self.inflow = Inflow::Stevens(new);
+        Ok(())
+    }
+
+    /// Multiplies beta by `factor` (> 0) along each of `vessels` ([`Network::scale_beta`]).
+    pub fn scale_beta(&mut self, vessels: &[VesselIdx], factor: f64) -> Result<(), EditError> {
+        Ok(self.network.scale_beta(vessels, factor)?)
+    }
+
+    /// The vessels of group `name` (case-insensitive; e.g. `aorta`).
+    pub fn group_vessels(&self, name: &str) -> Result<Vec<VesselIdx>, EditError> {
+        self.network
+            .group_vessels(name)
+            .ok_or_else(|| EditError::NoGroup {
+                preset: self.name.clone(),
+                group: name.to_string(),
+            })
+    }
+
+    /// Sets the wave speed at rest of `vessel` to `c0` [m/s] all along it ([`Network::set_c0`]).
+    pub fn set_c0(&mut self, vessel: VesselIdx, c0: f64) -> Result<(), EditError> {
+        Ok(self.network.set_c0(vessel, c0)?)
+    }
+
     /// The nominal mean pressure [Pa] `R_T * mean(Q_inlet) + p_venous` of the windkessel start
     /// (Brault et al. 2017, eq. A_init). `None` if the network has an outlet without a steady
     /// resistance, or outlets with different venous pressures.

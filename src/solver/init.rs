@@ -20,7 +20,7 @@ use crate::network::Network;
 
 /// Solves the mean-flow problem (see [`Network::mean_flow`]).
 pub fn mean_flow(net: &Network, q_mean: f64) -> Result<MeanFlow, String> {
-    net.mean_flow(q_mean)
+    net.mean_flow(q_mean).map_err(|e| e.to_string())
 }
 
 /// Total compliance of the network at rest: every vessel's plus every windkessel's [m^3/Pa].
