@@ -11,101 +11,83 @@
 //! A point whose inputs give c0 <= 0 or no Stevens phase, or whose run fails, is a failed
 //! sample with the reason; a run that hits the cycle cap is kept (flagged `converged: false`).
 
-use super::case::{Case, Parameter};
+use super::case::{C0Field, Case, Parameter};
 use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, Waveforms};
 use super::stats::Qoi;
 use crate::analysis::network_quantities;
-use crate::inflow::{Inflow, Stevens};
-use crate::network::{Network, Stiffness, VesselIdx};
-use crate::preset::Scenario;
+use crate::inflow::{Inflow, InflowError};
+use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::simulate::{resample, simulate_with};
+use crate::units::mls_to_m3s;
 use std::time::Instant;
 
+/// Why a grid point has no valid scenario (a failed sample; its message is the record's
+/// reason).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SampleError {
+    /// The point's (T, Qmean, Qmax) give no Stevens inflow.
+    #[error("{0}")]
+    Inflow(#[source] InflowError),
+    /// A scenario edit was refused (e.g. c0 <= 0 for an artery).
+    #[error("{0}")]
+    Edit(#[source] EditError),
+    #[error("the c0 field is {c0:.4} m/s (not > 0) in artery {artery} at x = {x_m:.3} m")]
+    FieldNonPositive { c0: f64, artery: u32, x_m: f64 },
+}
+
+impl From<EditError> for SampleError {
+    fn from(e: EditError) -> Self {
+        match e {
+            EditError::Inflow(e) => SampleError::Inflow(e),
+            e => SampleError::Edit(e),
+        }
+    }
+}
+
 /// The scenario of one point: physical inputs `x` (the case's units).
-pub fn scenario_at(case: &Case, x: &[f64]) -> Result<Scenario, String> {
+pub fn scenario_at(case: &Case, x: &[f64]) -> Result<Scenario, SampleError> {
     let mut sc = case.scenario.clone();
-    let base = match &sc.inflow {
-        Inflow::Stevens(s) => Some(s.clone()),
-        _ => None,
-    };
-    let mut inflow = base.as_ref().map(|b| (b.period_s, b.q_mean, b.q_max));
+    let mut inflow = StevensEdit::default();
     let mut kl_xi = vec![0.0; case.field.as_ref().map_or(0, |f| f.modes)];
     for (input, &v) in case.inputs.iter().zip(x) {
         match &input.parameter {
-            Parameter::Period => {
-                if let Some(f) = inflow.as_mut() {
-                    f.0 = v;
-                }
-            }
-            Parameter::QMean => {
-                if let Some(f) = inflow.as_mut() {
-                    f.1 = v * 1e-6;
-                }
-            }
-            Parameter::QMax => {
-                if let Some(f) = inflow.as_mut() {
-                    f.2 = v * 1e-6;
-                }
-            }
-            Parameter::C0 { vessel, id } => {
-                if !(v > 0.0) {
-                    return Err(format!("c0 of artery {id} = {v} m/s is not > 0"));
-                }
-                set_c0(&mut sc.network, *vessel, &|_| v);
-            }
+            Parameter::Period => inflow.period_s = Some(v),
+            Parameter::QMean => inflow.q_mean_m3_s = Some(mls_to_m3s(v)),
+            Parameter::QMax => inflow.q_max_m3_s = Some(mls_to_m3s(v)),
+            Parameter::C0 { vessel, .. } => sc.set_c0(*vessel, v)?,
             Parameter::KlMode { mode } => kl_xi[*mode] = v,
         }
     }
-    if let (Some((t, qm, qx)), Some(b)) = (inflow, base.as_ref()) {
-        if (t, qm, qx) != (b.period_s, b.q_mean, b.q_max) {
-            let s = Stevens::new(t, qm, qx, case.stevens_n).map_err(|e| e.to_string())?;
-            sc.inflow = Inflow::Stevens(s);
-        }
+    // The loader admits inflow inputs only for Stevens inflows.
+    if !inflow.is_empty() && matches!(sc.inflow, Inflow::Stevens(_)) {
+        sc.set_stevens(inflow)?;
     }
     if let Some(f) = case.field.as_ref().filter(|f| f.applied) {
-        let rho = sc.network.blood.rho;
-        for (k, tab) in f.tables.iter().enumerate() {
-            let mut beta = Vec::with_capacity(tab.x_m.len());
-            let v = &sc.network.vessels[tab.vessel];
-            for j in 0..tab.x_m.len() {
-                let fl: f64 = (0..f.modes)
-                    .map(|i| tab.scaled_modes[i][j] * kl_xi[i])
-                    .sum();
-                let c0 = tab.mu[j] + tab.sigma[j] * fl;
-                if !(c0 > 0.0) {
-                    return Err(format!(
-                        "the c0 field is {c0:.4} m/s (not > 0) in artery {} at x = {:.3} m",
-                        f.arteries[k], tab.x_m[j]
-                    ));
-                }
-                beta.push(2.0 * rho * c0 * c0 / v.a0_at(tab.x_m[j]).sqrt());
-            }
-            sc.network.vessels[tab.vessel].stiffness = Stiffness::Table {
-                x_m: tab.x_m.clone(),
-                beta,
-            };
-        }
+        apply_field(&mut sc, f, &kl_xi)?;
     }
     Ok(sc)
 }
 
-/// Sets a vessel's stiffness from a c0 profile `c0(x)` [m/s]: uniform beta for an untapered
-/// vessel, else a 1 cm table.
-fn set_c0(net: &mut Network, vessel: VesselIdx, c0: &dyn Fn(f64) -> f64) {
-    let rho = net.blood.rho;
-    let v = &mut net.vessels[vessel];
-    if v.a0_in_m2 == v.a0_out_m2 {
-        let c = c0(0.0);
-        v.stiffness = Stiffness::Uniform(2.0 * rho * c * c / v.a0_in_m2.sqrt());
-    } else {
-        let n = ((v.length_m / 0.01).ceil() as usize).max(1);
-        let x_m: Vec<f64> = (0..=n).map(|j| v.length_m * j as f64 / n as f64).collect();
-        let beta = x_m
-            .iter()
-            .map(|&x| 2.0 * rho * c0(x).powi(2) / v.a0_at(x).sqrt())
-            .collect();
-        v.stiffness = Stiffness::Table { x_m, beta };
+/// Writes the c0 field at `xi` into the arteries of its path.
+fn apply_field(sc: &mut Scenario, f: &C0Field, xi: &[f64]) -> Result<(), SampleError> {
+    let rho = sc.network.blood.rho;
+    for (k, tab) in f.tables.iter().enumerate() {
+        let mut c0s = Vec::with_capacity(tab.x_m.len());
+        for j in 0..tab.x_m.len() {
+            let fl: f64 = (0..f.modes).map(|i| tab.scaled_modes[i][j] * xi[i]).sum();
+            let c0 = tab.mu[j] + tab.sigma[j] * fl;
+            if !(c0 > 0.0) {
+                return Err(SampleError::FieldNonPositive {
+                    c0,
+                    artery: f.arteries[k],
+                    x_m: tab.x_m[j],
+                });
+            }
+            c0s.push(c0);
+        }
+        sc.network.vessels[tab.vessel].set_c0_table(rho, tab.x_m.clone(), &c0s);
     }
+    Ok(())
 }
 
 /// Runs point `index` of `grid` (reference coordinates `xi`, first level `level`, `key`).
@@ -125,7 +107,9 @@ pub fn run_point(
         .map(|(i, &z)| i.distribution.to_physical(z))
         .collect();
     let outcome = match scenario_at(case, &x) {
-        Err(reason) => SampleOutcome::Failed { reason },
+        Err(e) => SampleOutcome::Failed {
+            reason: e.to_string(),
+        },
         Ok(sc) => {
             let start = Instant::now();
             match simulate_with(&sc.network, &sc.inflow, &sc.solver, cancelled) {

@@ -1,0 +1,278 @@
+//! The `[[input]]` tables: which parameter each input sets and its distribution.
+
+use super::field::C0Field;
+use super::raw::{Closed, ParameterName, RawInput};
+use super::{num, Input, Parameter, Res, V};
+use crate::inflow::Inflow;
+use crate::preset::Scenario;
+use crate::units::mls_to_m3s;
+use crate::uq::Distribution;
+
+/// Every input, in file order; `network` is the network preset's name as written.
+pub(super) fn inputs(
+    v: &V<'_>,
+    raw: Vec<RawInput>,
+    scenario: &Scenario,
+    network: &str,
+    field: Option<&C0Field>,
+) -> Res<Vec<Input>> {
+    if raw.is_empty() {
+        return Err(v.missing("input", "at least one [[input]] table"));
+    }
+    let mut inputs: Vec<Input> = Vec::new();
+    for (i, r) in raw.into_iter().enumerate() {
+        let input = input(v, i, &r, &inputs, scenario, network, field)?;
+        inputs.push(input);
+    }
+    check_modes(v, field, &inputs)?;
+    check_inflow_corner(v, scenario, &inputs)?;
+    Ok(inputs)
+}
+
+/// Input `i`, given the inputs before it.
+fn input(
+    v: &V<'_>,
+    i: usize,
+    r: &RawInput,
+    before: &[Input],
+    scenario: &Scenario,
+    network: &str,
+    field: Option<&C0Field>,
+) -> Res<Input> {
+    let at = |f: &str| format!("input[{i}].{f}");
+    let name = r
+        .name
+        .clone()
+        .ok_or_else(|| v.missing(&at("name"), "a short name (e.g. \"T\")"))?;
+    if before.iter().any(|x| x.name == name) {
+        return Err(v.invalid(
+            &at("name"),
+            format!("\"{name}\""),
+            "a name no other input has",
+        ));
+    }
+    let pname = match &r.parameter {
+        None => return Err(v.missing(&at("parameter"), ParameterName::ALLOWED)),
+        Some(Closed::Unknown(other)) => {
+            return Err(v.invalid(
+                &at("parameter"),
+                format!("\"{other}\""),
+                ParameterName::ALLOWED,
+            ))
+        }
+        Some(Closed::Known(p)) => *p,
+    };
+    let parameter = parameter(v, i, r, pname, before, scenario, field)?;
+    let quoted = format!("\"{}\"", pname.name());
+    if matches!(
+        parameter,
+        Parameter::Period | Parameter::QMean | Parameter::QMax
+    ) {
+        if before.iter().any(|x| x.parameter == parameter) {
+            return Err(v.invalid(&at("parameter"), quoted, "each inflow parameter once"));
+        }
+        if !matches!(scenario.inflow, Inflow::Stevens(_)) {
+            return Err(v.invalid(&at("parameter"), quoted, format!("inflow inputs need a network preset with a Stevens inflow (`{network}` has another kind)")));
+        }
+    }
+    let distribution = input_distribution(v, i, r, &parameter, field)?;
+    let (lo, _) = distribution.support();
+    if !matches!(parameter, Parameter::KlMode { .. }) && !(lo > 0.0) {
+        return Err(v.invalid(
+            &at("min"),
+            num(lo),
+            format!(
+                "a lower bound > 0 ({} must stay positive at every grid point)",
+                pname.name()
+            ),
+        ));
+    }
+    Ok(Input {
+        name,
+        parameter,
+        distribution,
+    })
+}
+
+/// The model parameter of input `i`.
+fn parameter(
+    v: &V<'_>,
+    i: usize,
+    r: &RawInput,
+    name: ParameterName,
+    before: &[Input],
+    scenario: &Scenario,
+    field: Option<&C0Field>,
+) -> Res<Parameter> {
+    let at = |f: &str| format!("input[{i}].{f}");
+    Ok(match name {
+        ParameterName::Period => Parameter::Period,
+        ParameterName::QMean => Parameter::QMean,
+        ParameterName::QMax => Parameter::QMax,
+        ParameterName::C0 => {
+            let id = r
+                .artery
+                .ok_or_else(|| v.missing(&at("artery"), "the id of the artery whose c0 varies"))?;
+            let vessel = scenario.network.index_of(id).ok_or_else(|| {
+                v.invalid(
+                    &at("artery"),
+                    id.to_string(),
+                    format!("an artery id of network `{}`", scenario.network.name),
+                )
+            })?;
+            if field.is_some_and(|f| f.applied && f.arteries.contains(&id)) {
+                return Err(v.invalid(
+                    &at("artery"),
+                    id.to_string(),
+                    "an artery outside the applied [field] path",
+                ));
+            }
+            Parameter::C0 { vessel, id }
+        }
+        ParameterName::KlMode => {
+            let f =
+                field.ok_or_else(|| v.missing("field", "a [field] table for kl_mode inputs"))?;
+            let m = r
+                .mode
+                .ok_or_else(|| v.missing(&at("mode"), "the KL mode number (1-based)"))?;
+            if !(1..=f.modes).contains(&m) {
+                return Err(v.invalid(
+                    &at("mode"),
+                    m.to_string(),
+                    format!("1..={} (field.modes)", f.modes),
+                ));
+            }
+            if before
+                .iter()
+                .any(|x| x.parameter == Parameter::KlMode { mode: m - 1 })
+            {
+                return Err(v.invalid(&at("mode"), m.to_string(), "each mode once"));
+            }
+            Parameter::KlMode { mode: m - 1 }
+        }
+    })
+}
+
+/// The distribution of input `i`: U(-sqrt 3, sqrt 3) for a KL variable, the field's
+/// statistics over the artery for `match_field = true`, else the given one.
+fn input_distribution(
+    v: &V<'_>,
+    i: usize,
+    r: &RawInput,
+    parameter: &Parameter,
+    field: Option<&C0Field>,
+) -> Res<Distribution> {
+    let at = |f: &str| format!("input[{i}].{f}");
+    match parameter {
+        Parameter::KlMode { .. } => {
+            if r.has_distribution() || r.match_field.is_some() {
+                return Err(v.invalid(
+                    &at("mean"),
+                    "a distribution",
+                    "no distribution fields: KL variables are U(-sqrt 3, sqrt 3)",
+                ));
+            }
+            Ok(Distribution::unit_uniform())
+        }
+        Parameter::C0 { id, .. } if r.match_field == Some(true) => {
+            let f = field
+                .ok_or_else(|| v.missing("field", "a [field] table for match_field = true"))?;
+            let k = f.arteries.iter().position(|a| a == id).ok_or_else(|| {
+                v.invalid(
+                    &at("artery"),
+                    id.to_string(),
+                    format!(
+                        "an artery of field.arteries {:?} (match_field = true)",
+                        f.arteries
+                    ),
+                )
+            })?;
+            if r.has_distribution() {
+                return Err(v.invalid(
+                    &at("match_field"),
+                    "true",
+                    "match_field alone, without min/max/mean/std",
+                ));
+            }
+            let (m, s) = f.artery_average(k);
+            Distribution::uniform_mean_std(m, s)
+                .map_err(|e| v.invalid(&at("match_field"), "true", e.to_string()))
+        }
+        _ => distribution(v, r, i),
+    }
+}
+
+/// An applied field needs a kl_mode input for each of its modes.
+fn check_modes(v: &V<'_>, field: Option<&C0Field>, inputs: &[Input]) -> Res<()> {
+    let Some(f) = field.filter(|f| f.applied) else {
+        return Ok(());
+    };
+    for m in 0..f.modes {
+        if !inputs
+            .iter()
+            .any(|x| x.parameter == Parameter::KlMode { mode: m })
+        {
+            return Err(v.missing(
+                "input",
+                &format!(
+                    "a kl_mode input with mode = {} (field.modes = {})",
+                    m + 1,
+                    f.modes
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The worst inflow corner (largest Qmean with smallest Qmax) must admit a Stevens phase.
+fn check_inflow_corner(v: &V<'_>, scenario: &Scenario, inputs: &[Input]) -> Res<()> {
+    let Inflow::Stevens(b) = &scenario.inflow else {
+        return Ok(());
+    };
+    let range = |p: &Parameter, nominal: f64| {
+        inputs
+            .iter()
+            .find(|x| &x.parameter == p)
+            .map_or((nominal, nominal), |x| x.distribution.support())
+    };
+    let (_, qmean_hi) = range(&Parameter::QMean, b.q_mean * 1e6);
+    let (qmax_lo, _) = range(&Parameter::QMax, b.q_max * 1e6);
+    match b.with_values(None, Some(mls_to_m3s(qmean_hi)), Some(mls_to_m3s(qmax_lo))) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(v.invalid(
+            "input (q_mean_ml_s, q_max_ml_s)",
+            format!(
+                "largest Qmean {} ml/s with smallest Qmax {} ml/s",
+                num(qmean_hi),
+                num(qmax_lo)
+            ),
+            format!("ranges for which every grid point has a Stevens phase: {e}"),
+        )),
+    }
+}
+
+pub(super) fn distribution(v: &V<'_>, r: &RawInput, i: usize) -> Res<Distribution> {
+    let at = |f: &str| format!("input[{i}].{f}");
+    let d = match (r.min, r.max, r.mean, r.std, r.half_width_percent) {
+        (Some(a), Some(b), None, None, None) => {
+            if !(a.is_finite() && b.is_finite() && a < b) {
+                return Err(v.invalid(&at("max"), num(b), format!("a finite number > min = {}", num(a))));
+            }
+            Distribution::uniform(a, b)
+        }
+        (None, None, Some(m), Some(s), None) => {
+            v.positive(s, &at("std"))?;
+            Distribution::uniform_mean_std(m, s)
+        }
+        (None, None, Some(m), None, Some(h)) => {
+            let h = v.positive(h, &at("half_width_percent"))?;
+            let half = (m * h / 100.0).abs();
+            Distribution::uniform(m - half, m + half)
+        }
+        _ => {
+            return Err(v.invalid(&at("min"), "an incomplete or over-specified distribution", "exactly one of: min + max, mean + std, mean + half_width_percent (or match_field = true for c0_m_s)"))
+        }
+    };
+    d.map_err(|e| v.invalid(&at("mean"), r.mean.map_or("?".into(), num), e.to_string()))
+}

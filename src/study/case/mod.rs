@@ -1,0 +1,464 @@
+//! Case presets: what a study varies, how, and what it keeps (`presets/cases/*.toml`).
+//!
+//! # File format
+//!
+//! ```text
+//! name, description
+//! network = "network55"          built-in network preset, or a path (relative to the case file)
+//! [grid]   rule = "gauss-patterson", level (default target), max_level (largest --level allowed)
+//! [pce]    order                 total order of the Legendre chaos
+//! [output] quantities = ["p_mean", "pp", "ad", "rm", "af"], waveform_samples (per cycle)
+//! [solver] order, elements_per_m, cfl, periodic_tolerance, max_cycles, samples_per_cycle,
+//!          init, lts_levels, accelerate           (overrides of the network preset's)
+//! [[input]] name, parameter = period_s | q_mean_ml_s | q_max_ml_s | c0_m_s | kl_mode,
+//!           artery (c0_m_s), mode (kl_mode, 1-based),
+//!           distribution: min + max | mean + std | mean + half_width_percent
+//!                         | match_field = true (c0_m_s: mean and std of the [field] over the artery)
+//!           kl_mode inputs are xi_i ~ U(-sqrt 3, sqrt 3) and take no distribution fields.
+//! [field]  (random c0 field along a path of arteries, SPEC §3)
+//!          arteries = [1, 2, 14, ...]            contiguous, each starting where the last ends
+//!          mean = "nominal" | { s_m = [..], c0_m_s = [..] }
+//!          sigma_start_percent, sigma_end_percent   sigma linear in s between these % of the
+//!                                                   local mean at the two ends
+//!          correlation_length_m | correlation_length_fraction (of the path length)
+//!          kernel = "gaussian" | "exponential", modes, nystrom_nodes, table_spacing_m
+//! ```
+//!
+//! Every uniform input is `U(a, b)`; `mean + std` means `mean ± sqrt(3) std`, `mean +
+//! half_width_percent` means `mean (1 ± h/100)`. Inputs become the dimensions of the grid in
+//! file order.
+//!
+//! # The c0 field
+//!
+//! Along the path coordinate s in [0, l] (the listed arteries end to end):
+//!
+//! ```text
+//! c0(s, xi) = mu(s) + sigma(s) sum_{i=1..m} sqrt(lambda_i) r_i(s) xi_i
+//! mu(s)     = "nominal": piecewise linear through (s_mid,k, c0_k) at each artery's midpoint,
+//!             c0_k = sqrt(beta sqrt(A0) / (2 rho)) of the network (constant beyond the end
+//!             midpoints)
+//! sigma(s)  = sigma_0 + (sigma_l - sigma_0) s / l,  sigma_0 = p0/100 mu(0), sigma_l = pl/100 mu(l)
+//! pointwise std of the truncated field  sd(s) = sigma(s) sqrt(sum_i lambda_i r_i(s)^2)
+//! ```
+//!
+//! The field is written into each artery as `beta(x) = 2 rho c0(x)^2 / sqrt(A0(x))`, a table
+//! sampled every `table_spacing_m` (and at both ends, so it is continuous across arteries).
+//! It is applied only if `kl_mode` inputs are present (they must then be modes 1..=m, each
+//! once); a case may define the field only to match a `c0_m_s` input to it
+//! (`match_field = true`: mean = (1/L) int mu ds and std = (1/L) int sd ds over that artery, the
+//! field's statistics averaged over its span, as Brault et al. 2017 do for their "proximal"
+//! case). The case is rejected if some point of the grid could make c0 <= 0: the bound
+//! `mu(s) - sqrt(3) sigma(s) sum_i sqrt(lambda_i) |r_i(s)| > 0` is checked at every table node.
+
+mod field;
+mod inputs;
+mod raw;
+
+pub use field::{C0Field, FieldTable};
+
+use super::stats::Qoi;
+use crate::inflow::{Inflow, Stevens};
+use crate::network::VesselIdx;
+use crate::preset::{self, PresetError, Scenario};
+use crate::uq::{Distribution, SparseGrid};
+use raw::{Closed, GridRule, ParameterName, RawCase, RawGrid, RawOutput};
+use std::path::Path;
+
+/// Errors of case presets have the shape of preset errors: file, field, value, allowed.
+pub type CaseError = PresetError;
+
+/// The built-in cases (embedded in the binary).
+const BUILTIN_CASES: &[(&str, &str)] = &[
+    ("inflow", include_str!("../../../presets/cases/inflow.toml")),
+    (
+        "proximal",
+        include_str!("../../../presets/cases/proximal.toml"),
+    ),
+    (
+        "proximal-distal",
+        include_str!("../../../presets/cases/proximal-distal.toml"),
+    ),
+];
+
+/// Names of the built-in cases.
+pub const BUILTIN: &[&str] = &["inflow", "proximal", "proximal-distal"];
+
+/// The TOML text of a built-in case.
+pub fn builtin(name: &str) -> Option<&'static str> {
+    BUILTIN_CASES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+}
+
+/// The model parameter an input sets.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Parameter {
+    /// Cardiac period T [s] of the Stevens inflow.
+    Period,
+    /// Mean inflow [ml/s].
+    QMean,
+    /// Peak inflow [ml/s].
+    QMax,
+    /// Wave speed at rest c0 [m/s] of one artery, constant along it.
+    C0 { vessel: VesselIdx, id: u32 },
+    /// KL variable xi_mode of the case's field (0-based mode).
+    KlMode { mode: usize },
+}
+
+impl Parameter {
+    /// Unit of the input's values.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            Parameter::Period => "s",
+            Parameter::QMean | Parameter::QMax => "ml/s",
+            Parameter::C0 { .. } => "m/s",
+            Parameter::KlMode { .. } => "1",
+        }
+    }
+}
+
+/// One uncertain input: a dimension of the grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Input {
+    pub name: String,
+    pub parameter: Parameter,
+    /// Its distribution, in the unit of [`Parameter::unit`].
+    pub distribution: Distribution,
+}
+
+/// A validated case.
+#[derive(Clone, Debug)]
+pub struct Case {
+    pub name: String,
+    pub description: String,
+    /// Where the case came from (`builtin:inflow` or the file path).
+    pub origin: String,
+    /// The exact preset text (what the hash and the store's manifest hold).
+    pub text: String,
+    /// FNV-1a 64 hash of `text`.
+    pub hash: u64,
+    /// The network preset as written.
+    pub network: String,
+    /// The base scenario (network preset with the case's solver overrides).
+    pub scenario: Scenario,
+    pub inputs: Vec<Input>,
+    /// Default target level and the largest allowed.
+    pub level: usize,
+    pub max_level: usize,
+    /// PCE total order.
+    pub order: usize,
+    pub quantities: Vec<Qoi>,
+    pub waveform_samples: usize,
+    pub field: Option<C0Field>,
+    /// Exponent n of the Stevens inflow (from the network preset; 13 otherwise).
+    pub stevens_n: u32,
+    /// Directory a relative `network` path was resolved against.
+    pub base_dir: Option<String>,
+}
+
+impl Case {
+    /// Number of inputs (grid dimension).
+    pub fn dim(&self) -> usize {
+        self.inputs.len()
+    }
+
+    /// Input names.
+    pub fn input_names(&self) -> Vec<String> {
+        self.inputs.iter().map(|i| i.name.clone()).collect()
+    }
+
+    /// Checks a requested level against the case: `1..=max_level`.
+    pub fn check_level(&self, level: usize) -> Result<usize, CaseError> {
+        if (1..=self.max_level).contains(&level) {
+            Ok(level)
+        } else {
+            let n = SparseGrid::count(self.dim(), self.max_level, crate::uq::Rule::GaussPatterson);
+            Err(PresetError::Invalid {
+                origin: self.origin.clone(),
+                field: "--level (grid.max_level of the case)".into(),
+                value: level.to_string(),
+                allowed: format!(
+                    "a level from 1 to {} for case `{}` ({} points at level {})",
+                    self.max_level, self.name, n, self.max_level
+                ),
+            })
+        }
+    }
+}
+
+/// FNV-1a 64-bit hash (stable across platforms and versions).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// Loads a built-in case by name, or else a case file.
+pub fn resolve(name_or_path: &str) -> Result<Case, CaseError> {
+    if let Some(text) = builtin(name_or_path) {
+        return parse(text, &format!("builtin:{name_or_path}"), None);
+    }
+    let path = Path::new(name_or_path);
+    let text = std::fs::read_to_string(path).map_err(|e| PresetError::Io {
+        origin: name_or_path.to_string(),
+        message: format!(
+            "{e} (it is neither a built-in case — {} — nor a readable file)",
+            BUILTIN.join(", ")
+        ),
+    })?;
+    parse(&text, name_or_path, path.parent())
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validation
+// ---------------------------------------------------------------------------------------------
+
+pub(super) struct V<'a> {
+    origin: &'a str,
+}
+
+pub(super) type Res<T> = Result<T, CaseError>;
+
+pub(super) fn num(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 || (1e-4..1e7).contains(&a) || !a.is_finite() {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+impl V<'_> {
+    pub(super) fn invalid(
+        &self,
+        field: &str,
+        value: impl Into<String>,
+        allowed: impl Into<String>,
+    ) -> CaseError {
+        PresetError::Invalid {
+            origin: self.origin.to_string(),
+            field: field.to_string(),
+            value: value.into(),
+            allowed: allowed.into(),
+        }
+    }
+
+    pub(super) fn missing(&self, field: &str, expected: &str) -> CaseError {
+        PresetError::Missing {
+            origin: self.origin.to_string(),
+            field: field.to_string(),
+            expected: expected.to_string(),
+        }
+    }
+
+    pub(super) fn positive(&self, x: f64, field: &str) -> Res<f64> {
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(field, num(x), "a finite number > 0"))
+        }
+    }
+}
+
+/// Parses and validates case text. `origin` names it in errors; `base_dir` is where a relative
+/// `network` path is looked up (the case file's directory).
+pub fn parse(text: &str, origin: &str, base_dir: Option<&Path>) -> Result<Case, CaseError> {
+    let raw: RawCase = toml::from_str(text).map_err(|e| syntax_error(origin, text, &e))?;
+    let v = V { origin };
+    let name = raw
+        .name
+        .ok_or_else(|| v.missing("name", "the case's name (a string)"))?;
+    let network = raw.network.unwrap_or_else(|| "network55".to_string());
+    let mut scenario = network_scenario(&v, &network, base_dir)?;
+    let (level, max_level) = grid(&v, raw.grid)?;
+    let order = raw
+        .pce
+        .and_then(|p| p.order)
+        .ok_or_else(|| v.missing("pce.order", "the total order of the polynomial chaos"))?;
+    if order > 10 {
+        return Err(v.invalid("pce.order", order.to_string(), "0..=10"));
+    }
+    let (quantities, waveform_samples) = output(&v, raw.output)?;
+    if let Some(s) = raw.solver {
+        s.apply(&mut scenario.solver, &scenario.network)
+            .map_err(|e| preset::setting_error(origin, "solver.", e))?;
+    }
+    let stevens_n = match &scenario.inflow {
+        Inflow::Stevens(s) => s.n,
+        _ => Stevens::DEFAULT_N,
+    };
+    let applied = raw
+        .input
+        .iter()
+        .any(|i| i.parameter == Some(Closed::Known(ParameterName::KlMode)));
+    let field = raw
+        .field
+        .map(|f| field::field(&v, f, &scenario.network, applied))
+        .transpose()?;
+    let inputs = inputs::inputs(&v, raw.input, &scenario, &network, field.as_ref())?;
+    if SparseGrid::count(inputs.len(), max_level, crate::uq::Rule::GaussPatterson) > 1_000_000 {
+        return Err(v.invalid(
+            "grid.max_level",
+            max_level.to_string(),
+            format!(
+                "a level whose grid has at most 1e6 points in {} dimensions",
+                inputs.len()
+            ),
+        ));
+    }
+    Ok(Case {
+        name,
+        description: raw.description.unwrap_or_default(),
+        origin: origin.to_string(),
+        text: text.to_string(),
+        hash: fnv1a64(text.as_bytes()),
+        network,
+        scenario,
+        inputs,
+        level,
+        max_level,
+        order,
+        quantities,
+        waveform_samples,
+        field,
+        stevens_n,
+        base_dir: base_dir.map(|d| {
+            std::fs::canonicalize(d)
+                .unwrap_or_else(|_| d.to_path_buf())
+                .display()
+                .to_string()
+        }),
+    })
+}
+
+/// The network preset: a built-in name, or a path relative to `base_dir`.
+fn network_scenario(v: &V<'_>, network: &str, base_dir: Option<&Path>) -> Res<Scenario> {
+    if preset::builtin(network).is_some() {
+        return preset::load_builtin(network);
+    }
+    let p = Path::new(network);
+    let full = match base_dir {
+        Some(d) if p.is_relative() => d.join(p),
+        _ => p.to_path_buf(),
+    };
+    if !full.exists() {
+        return Err(v.invalid(
+            "network",
+            format!("\"{network}\""),
+            format!(
+                "a built-in network preset ({}) or an existing preset file (looked for {})",
+                preset::BUILTIN.join(", "),
+                full.display()
+            ),
+        ));
+    }
+    preset::load(&full)
+}
+
+/// `[grid]`: the default level and the largest allowed.
+fn grid(v: &V<'_>, grid: Option<RawGrid>) -> Res<(usize, usize)> {
+    let grid = grid.ok_or_else(|| v.missing("grid", "a [grid] table with level"))?;
+    match &grid.rule {
+        None | Some(Closed::Known(GridRule::GaussPatterson)) => {}
+        Some(Closed::Unknown(r)) => {
+            return Err(v.invalid(
+                "grid.rule",
+                format!("\"{r}\""),
+                "\"gauss-patterson\" (nested levels)",
+            ))
+        }
+    }
+    let level = grid
+        .level
+        .ok_or_else(|| v.missing("grid.level", "the default target level (1..=7)"))?;
+    let max_level = grid.max_level.unwrap_or(level);
+    if !(1..=7).contains(&max_level) {
+        return Err(v.invalid(
+            "grid.max_level",
+            max_level.to_string(),
+            "1..=7 (Gauss-Patterson)",
+        ));
+    }
+    if !(1..=max_level).contains(&level) {
+        return Err(v.invalid(
+            "grid.level",
+            level.to_string(),
+            format!("1..={max_level} (grid.max_level)"),
+        ));
+    }
+    Ok((level, max_level))
+}
+
+/// `[output]`: the quantities (each once) and the waveform samples per cycle.
+fn output(v: &V<'_>, output: Option<RawOutput>) -> Res<(Vec<Qoi>, usize)> {
+    let Some(o) = output else {
+        return Ok((Qoi::ALL.to_vec(), 64));
+    };
+    let q = match o.quantities {
+        None => Qoi::ALL.to_vec(),
+        Some(names) => {
+            let mut qs = Vec::new();
+            for (i, n) in names.into_iter().enumerate() {
+                let field = format!("output.quantities[{i}]");
+                let q = match n {
+                    Closed::Known(q) => q,
+                    Closed::Unknown(n) => {
+                        return Err(v.invalid(
+                            &field,
+                            format!("\"{n}\""),
+                            "one of p_mean, pp, ad, rm, af",
+                        ))
+                    }
+                };
+                if qs.contains(&q) {
+                    return Err(v.invalid(
+                        &field,
+                        format!("\"{}\"", q.name()),
+                        "each quantity once",
+                    ));
+                }
+                qs.push(q);
+            }
+            if qs.is_empty() {
+                return Err(v.invalid(
+                    "output.quantities",
+                    "[]",
+                    "at least one of p_mean, pp, ad, rm, af",
+                ));
+            }
+            qs
+        }
+    };
+    let w = o.waveform_samples.unwrap_or(64);
+    if !(0..=1000).contains(&w) {
+        return Err(v.invalid(
+            "output.waveform_samples",
+            w.to_string(),
+            "0..=1000 phases per cycle",
+        ));
+    }
+    Ok((q, w))
+}
+
+fn syntax_error(origin: &str, text: &str, e: &toml::de::Error) -> CaseError {
+    let (line, column) = match e.span() {
+        Some(span) => {
+            let start = span.start.min(text.len());
+            let before = &text[..start];
+            let line = before.matches('\n').count() + 1;
+            let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+            (line, text[line_start..start].chars().count() + 1)
+        }
+        None => (0, 0),
+    };
+    PresetError::Syntax {
+        origin: origin.to_string(),
+        line,
+        column,
+        message: e.message().trim().to_string(),
+    }
+}

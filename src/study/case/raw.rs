@@ -1,0 +1,165 @@
+//! Raw (serde) types: the case file as written. Closed sets are enums; a value outside the set
+//! is kept as [`Closed::Unknown`] so the validator can name the field, the value and the
+//! allowed values.
+
+use super::super::stats::Qoi;
+use crate::preset::SolverSettings;
+use serde::de::{DeserializeOwned, IntoDeserializer};
+use serde::{Deserialize, Deserializer};
+
+/// A string from a closed set `T`: the parsed member, or the unknown text.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) enum Closed<T> {
+    Known(T),
+    Unknown(String),
+}
+
+impl<'de, T: DeserializeOwned> Deserialize<'de> for Closed<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        let de: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+            s.as_str().into_deserializer();
+        Ok(match T::deserialize(de) {
+            Ok(t) => Closed::Known(t),
+            Err(_) => Closed::Unknown(s),
+        })
+    }
+}
+
+/// `[[input]] parameter`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+pub(super) enum ParameterName {
+    #[serde(rename = "period_s")]
+    Period,
+    #[serde(rename = "q_mean_ml_s")]
+    QMean,
+    #[serde(rename = "q_max_ml_s")]
+    QMax,
+    #[serde(rename = "c0_m_s")]
+    C0,
+    #[serde(rename = "kl_mode")]
+    KlMode,
+}
+
+impl ParameterName {
+    pub(super) const ALLOWED: &'static str =
+        "one of period_s, q_mean_ml_s, q_max_ml_s, c0_m_s, kl_mode";
+
+    /// The name as written in files.
+    pub(super) fn name(self) -> &'static str {
+        match self {
+            ParameterName::Period => "period_s",
+            ParameterName::QMean => "q_mean_ml_s",
+            ParameterName::QMax => "q_max_ml_s",
+            ParameterName::C0 => "c0_m_s",
+            ParameterName::KlMode => "kl_mode",
+        }
+    }
+}
+
+/// `[grid] rule`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+pub(super) enum GridRule {
+    #[serde(rename = "gauss-patterson")]
+    GaussPatterson,
+}
+
+/// `[field] kernel`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum KernelName {
+    Gaussian,
+    Exponential,
+}
+
+/// `[field] mean = "nominal"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum NamedMean {
+    Nominal,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawCase {
+    pub(super) name: Option<String>,
+    pub(super) description: Option<String>,
+    pub(super) network: Option<String>,
+    pub(super) grid: Option<RawGrid>,
+    pub(super) pce: Option<RawPce>,
+    pub(super) output: Option<RawOutput>,
+    /// The same settings, and rules, as a preset's `[solver]` table.
+    pub(super) solver: Option<SolverSettings>,
+    #[serde(default)]
+    pub(super) input: Vec<RawInput>,
+    pub(super) field: Option<RawField>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawGrid {
+    pub(super) rule: Option<Closed<GridRule>>,
+    pub(super) level: Option<usize>,
+    pub(super) max_level: Option<usize>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPce {
+    pub(super) order: Option<usize>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawOutput {
+    pub(super) quantities: Option<Vec<Closed<Qoi>>>,
+    pub(super) waveform_samples: Option<usize>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawInput {
+    pub(super) name: Option<String>,
+    pub(super) parameter: Option<Closed<ParameterName>>,
+    pub(super) artery: Option<u32>,
+    pub(super) mode: Option<usize>,
+    pub(super) min: Option<f64>,
+    pub(super) max: Option<f64>,
+    pub(super) mean: Option<f64>,
+    pub(super) std: Option<f64>,
+    pub(super) half_width_percent: Option<f64>,
+    pub(super) match_field: Option<bool>,
+}
+
+impl RawInput {
+    /// Whether any of min, max, mean, std, half_width_percent is given.
+    pub(super) fn has_distribution(&self) -> bool {
+        self.min.is_some()
+            || self.max.is_some()
+            || self.mean.is_some()
+            || self.std.is_some()
+            || self.half_width_percent.is_some()
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawMean {
+    Named(Closed<NamedMean>),
+    Table { s_m: Vec<f64>, c0_m_s: Vec<f64> },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawField {
+    pub(super) arteries: Option<Vec<u32>>,
+    pub(super) mean: Option<RawMean>,
+    pub(super) sigma_start_percent: Option<f64>,
+    pub(super) sigma_end_percent: Option<f64>,
+    pub(super) correlation_length_m: Option<f64>,
+    pub(super) correlation_length_fraction: Option<f64>,
+    pub(super) kernel: Option<Closed<KernelName>>,
+    pub(super) modes: Option<usize>,
+    pub(super) nystrom_nodes: Option<usize>,
+    pub(super) table_spacing_m: Option<f64>,
+}
