@@ -1,7 +1,7 @@
 //! One `[[artery]]` table: geometry, stiffness, external pressure.
 
 use super::outlets::OutletSpec;
-use super::raw::RawArtery;
+use super::raw::{RawArtery, RawBetaTable, RawLogistic};
 use super::validate::{list, Res, Validator};
 use crate::network::{Blood, End, Start, Stiffness, Vessel};
 
@@ -136,95 +136,115 @@ impl Validator<'_> {
             )?));
         }
         if eh {
-            let e = self.positive(
-                a.young_modulus_pa,
-                &fld("young_modulus_pa"),
-                "a positive Young's modulus in Pa",
-            )?;
-            let h = self.positive(
-                a.wall_thickness_m,
-                &fld("wall_thickness_m"),
-                "a positive wall thickness in m",
-            )?;
-            let nu = a.poisson_ratio.unwrap_or(0.5);
-            if !(0.0..=0.5).contains(&nu) {
-                return Err(self.invalid(fld("poisson_ratio"), nu, "a Poisson ratio in [0, 0.5]"));
-            }
-            if a0_in != a0_out {
-                return Err(self.invalid(
-                    fld("young_modulus_pa"),
-                    e,
-                    "E and h only for an untapered vessel (give beta_table for a taper)",
-                ));
-            }
-            let beta = crate::network::beta_from_wall(e, h, nu, a0_in);
-            return Ok(Stiffness::Uniform(beta));
+            return self.wall_beta(a, p, a0_in, a0_out);
         }
         if let Some(t) = &a.beta_table {
-            let fx = fld("beta_table.x_m");
-            let fb = fld("beta_table.beta_pa_per_m");
-            let x = self.req(t.x_m.clone(), &fx, "the sample positions in m")?;
-            let b = self.req(t.beta_pa_per_m.clone(), &fb, "the beta samples in Pa/m")?;
-            if x.len() < 2 || x.len() != b.len() {
-                return Err(self.invalid(
-                    fb,
-                    format!("{} values", b.len()),
-                    format!(
-                        "at least two samples, one per position ({} positions)",
-                        x.len()
-                    ),
-                ));
-            }
-            if let Some(i) = x
-                .windows(2)
-                .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
-            {
-                return Err(self.invalid(
-                    format!("{fx}[{}]", i + 1),
-                    x[i + 1],
-                    format!("positions increasing strictly (after {})", x[i]),
-                ));
-            }
-            let tol = 1e-9 * length;
-            let (x0, xl) = (x[0], x[x.len() - 1]);
-            if !(x0.abs() <= tol && xl >= length - tol) {
-                return Err(self.invalid(
-                    fx,
-                    list(&[x0, xl]),
-                    format!("samples covering [0, L] = [0, {length}] m"),
-                ));
-            }
-            if let Some(i) = b.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
-                return Err(self.invalid(format!("{fb}[{i}]"), b[i], beta_what));
-            }
-            return Ok(Stiffness::Table { x_m: x, beta: b });
+            return self.beta_table(t, p, length);
         }
         if let Some(l) = &a.beta_logistic {
-            let f = |n: &str| format!("{p}.beta_logistic.{n}");
-            let beta0 = self.positive(l.beta0_pa_per_m, &f("beta0_pa_per_m"), beta_what)?;
-            let factor = self.positive(l.factor, &f("factor"), "a positive stiffening factor")?;
-            let x1 = self.req(
-                l.x1_m,
-                &f("x1_m"),
-                "the start of the stiffened section in m",
-            )?;
-            let x2 = self.req(l.x2_m, &f("x2_m"), "the end of the stiffened section in m")?;
-            if !(x1.is_finite() && x2.is_finite() && 0.0 <= x1 && x1 < x2 && x2 <= length) {
-                return Err(self.invalid(
-                    f("x2_m"),
-                    format!("{x2} (x1_m = {x1})"),
-                    format!("0 <= x1_m < x2_m <= L = {length} m"),
-                ));
-            }
-            let k = self.positive(l.k_per_m, &f("k_per_m"), "a positive steepness in 1/m")?;
-            return Ok(Stiffness::Logistic {
-                beta0,
-                factor,
-                x1_m: x1,
-                x2_m: x2,
-                k_per_m: k,
-            });
+            return self.beta_logistic(l, p, length);
         }
         Err(self.missing(fld("beta_pa_per_m"), expected))
+    }
+
+    /// beta from Young's modulus, wall thickness and Poisson ratio (untapered vessels only).
+    fn wall_beta(&self, a: &RawArtery, p: &str, a0_in: f64, a0_out: f64) -> Res<Stiffness> {
+        let fld = |name: &str| format!("{p}.{name}");
+        let e = self.positive(
+            a.young_modulus_pa,
+            &fld("young_modulus_pa"),
+            "a positive Young's modulus in Pa",
+        )?;
+        let h = self.positive(
+            a.wall_thickness_m,
+            &fld("wall_thickness_m"),
+            "a positive wall thickness in m",
+        )?;
+        let nu = a.poisson_ratio.unwrap_or(0.5);
+        if !(0.0..=0.5).contains(&nu) {
+            return Err(self.invalid(fld("poisson_ratio"), nu, "a Poisson ratio in [0, 0.5]"));
+        }
+        if a0_in != a0_out {
+            return Err(self.invalid(
+                fld("young_modulus_pa"),
+                e,
+                "E and h only for an untapered vessel (give beta_table for a taper)",
+            ));
+        }
+        Ok(Stiffness::Uniform(crate::network::beta_from_wall(
+            e, h, nu, a0_in,
+        )))
+    }
+
+    /// A `beta_table`: positions strictly increasing over [0, L], positive values.
+    fn beta_table(&self, t: &RawBetaTable, p: &str, length: f64) -> Res<Stiffness> {
+        let fld = |name: &str| format!("{p}.{name}");
+        let beta_what = "a positive stiffness beta in Pa/m";
+        let fx = fld("beta_table.x_m");
+        let fb = fld("beta_table.beta_pa_per_m");
+        let x = self.req(t.x_m.clone(), &fx, "the sample positions in m")?;
+        let b = self.req(t.beta_pa_per_m.clone(), &fb, "the beta samples in Pa/m")?;
+        if x.len() < 2 || x.len() != b.len() {
+            return Err(self.invalid(
+                fb,
+                format!("{} values", b.len()),
+                format!(
+                    "at least two samples, one per position ({} positions)",
+                    x.len()
+                ),
+            ));
+        }
+        if let Some(i) = x
+            .windows(2)
+            .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
+            return Err(self.invalid(
+                format!("{fx}[{}]", i + 1),
+                x[i + 1],
+                format!("positions increasing strictly (after {})", x[i]),
+            ));
+        }
+        let tol = 1e-9 * length;
+        let (x0, xl) = (x[0], x[x.len() - 1]);
+        if !(x0.abs() <= tol && xl >= length - tol) {
+            return Err(self.invalid(
+                fx,
+                list(&[x0, xl]),
+                format!("samples covering [0, L] = [0, {length}] m"),
+            ));
+        }
+        if let Some(i) = b.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err(self.invalid(format!("{fb}[{i}]"), b[i], beta_what));
+        }
+        Ok(Stiffness::Table { x_m: x, beta: b })
+    }
+
+    /// A `beta_logistic` stiffened section inside [0, L].
+    fn beta_logistic(&self, l: &RawLogistic, p: &str, length: f64) -> Res<Stiffness> {
+        let beta_what = "a positive stiffness beta in Pa/m";
+        let f = |n: &str| format!("{p}.beta_logistic.{n}");
+        let beta0 = self.positive(l.beta0_pa_per_m, &f("beta0_pa_per_m"), beta_what)?;
+        let factor = self.positive(l.factor, &f("factor"), "a positive stiffening factor")?;
+        let x1 = self.req(
+            l.x1_m,
+            &f("x1_m"),
+            "the start of the stiffened section in m",
+        )?;
+        let x2 = self.req(l.x2_m, &f("x2_m"), "the end of the stiffened section in m")?;
+        if !(x1.is_finite() && x2.is_finite() && 0.0 <= x1 && x1 < x2 && x2 <= length) {
+            return Err(self.invalid(
+                f("x2_m"),
+                format!("{x2} (x1_m = {x1})"),
+                format!("0 <= x1_m < x2_m <= L = {length} m"),
+            ));
+        }
+        let k = self.positive(l.k_per_m, &f("k_per_m"), "a positive steepness in 1/m")?;
+        Ok(Stiffness::Logistic {
+            beta0,
+            factor,
+            x1_m: x1,
+            x2_m: x2,
+            k_per_m: k,
+        })
     }
 }

@@ -20,6 +20,40 @@ pub(super) enum Node {
     Orphan(u32),
 }
 
+/// (vessel index, file index, outlet spec) of each terminal, in topological order.
+pub(super) type Terminals = Vec<(VesselIdx, usize, Option<OutletSpec>)>;
+
+/// The vessels as a graph of nodes, in file order.
+struct Graph {
+    ids: Vec<u32>,
+    starts: Vec<Node>,
+    ends: Vec<Node>,
+    /// Vessels ending / starting at every node.
+    incoming: BTreeMap<Node, Vec<usize>>,
+    outgoing: BTreeMap<Node, Vec<usize>>,
+    /// The inlet node number (node style).
+    inlet_num: Option<u32>,
+}
+
+impl Graph {
+    fn new(ids: Vec<u32>, starts: Vec<Node>, ends: Vec<Node>, inlet_num: Option<u32>) -> Self {
+        let mut incoming: BTreeMap<Node, Vec<usize>> = BTreeMap::new();
+        let mut outgoing: BTreeMap<Node, Vec<usize>> = BTreeMap::new();
+        for k in 0..ids.len() {
+            outgoing.entry(starts[k]).or_default().push(k);
+            incoming.entry(ends[k]).or_default().push(k);
+        }
+        Graph {
+            ids,
+            starts,
+            ends,
+            incoming,
+            outgoing,
+            inlet_num,
+        }
+    }
+}
+
 impl Validator<'_> {
     pub(super) fn network(
         &self,
@@ -33,7 +67,34 @@ impl Validator<'_> {
         if arteries.is_empty() {
             return Err(self.missing("artery", "at least one [[artery]] table"));
         }
-        // Ids, unique.
+        let (ids, pos) = self.ids(&arteries)?;
+        let checked: Vec<Checked> = arteries
+            .iter()
+            .zip(&ids)
+            .map(|(a, &id)| self.artery(a, id, groups, &blood))
+            .collect::<Res<_>>()?;
+        // Start and end nodes per artery (file order).
+        let (starts, ends, inlet_num) = self.nodes(&arteries, &ids, &pos, inlet_node)?;
+        let g = Graph::new(ids, starts, ends, inlet_num);
+        let root = self.root(&g)?;
+        let order = self.order(&g, &arteries)?;
+        self.check_reached(&g, root, &arteries)?;
+        self.check_outlet_nodes(&g)?;
+        let (vessels, junctions, terminals) = self.renumber(&g, &order, checked)?;
+        let outlets = self.outlets(&vessels, &g.ids, terminals, &blood, rule)?;
+        Ok(Network {
+            name: name.to_string(),
+            blood,
+            vessels,
+            junctions,
+            outlets,
+            groups: groups.iter().map(|g| Group { name: g.clone() }).collect(),
+            root: 0,
+        })
+    }
+
+    /// The artery ids in file order, unique, and the file position of each.
+    fn ids(&self, arteries: &[RawArtery]) -> Res<(Vec<u32>, HashMap<u32, usize>)> {
         let mut ids = Vec::with_capacity(arteries.len());
         let mut pos: HashMap<u32, usize> = HashMap::new();
         for (k, a) in arteries.iter().enumerate() {
@@ -56,23 +117,18 @@ impl Validator<'_> {
             pos.insert(id, k);
             ids.push(id);
         }
-        let checked: Vec<Checked> = arteries
-            .iter()
-            .zip(&ids)
-            .map(|(a, &id)| self.artery(a, id, groups, &blood))
-            .collect::<Res<_>>()?;
+        Ok((ids, pos))
+    }
 
-        // Start and end nodes per artery (file order).
-        let (starts, ends, inlet_num) = self.nodes(&arteries, &ids, &pos, inlet_node)?;
-        let n = arteries.len();
-
-        // Vessels in and out of every node.
-        let mut incoming: BTreeMap<Node, Vec<usize>> = BTreeMap::new();
-        let mut outgoing: BTreeMap<Node, Vec<usize>> = BTreeMap::new();
-        for k in 0..n {
-            outgoing.entry(starts[k]).or_default().push(k);
-            incoming.entry(ends[k]).or_default().push(k);
-        }
+    /// The inlet vessel: exactly one vessel starts at the inlet and none ends there.
+    fn root(&self, g: &Graph) -> Res<usize> {
+        let Graph {
+            ids,
+            incoming,
+            outgoing,
+            inlet_num,
+            ..
+        } = g;
         if let Some(v) = incoming.get(&Node::Inlet) {
             let k = v[0];
             return Err(self.topology(
@@ -83,19 +139,17 @@ impl Validator<'_> {
             ));
         }
         let roots = outgoing.get(&Node::Inlet).cloned().unwrap_or_default();
-        let root = match roots.as_slice() {
-            [r] => *r,
-            [] => {
-                return Err(self.topology(
-                    TopologyError::Inlet,
-                    "artery",
-                    "(none)",
-                    "no vessel starts at the inlet",
-                ))
-            }
+        match roots.as_slice() {
+            [r] => Ok(*r),
+            [] => Err(self.topology(
+                TopologyError::Inlet,
+                "artery",
+                "(none)",
+                "no vessel starts at the inlet",
+            )),
             several => {
                 let which: Vec<u32> = several.iter().map(|&k| ids[k]).collect();
-                return Err(self.topology(
+                Err(self.topology(
                     TopologyError::Inlet,
                     format!("artery[id={}].sn", which[1]),
                     inlet_num.map_or_else(|| "inlet".to_string(), |v| v.to_string()),
@@ -104,11 +158,22 @@ impl Validator<'_> {
                         several.len(),
                         list(&which)
                     ),
-                ));
+                ))
             }
-        };
+        }
+    }
 
-        // Kahn's algorithm, ties broken by file order.
+    /// Kahn's algorithm, ties broken by file order; a cycle is an error naming it.
+    fn order(&self, g: &Graph, arteries: &[RawArtery]) -> Res<Vec<usize>> {
+        let Graph {
+            ids,
+            starts,
+            ends,
+            incoming,
+            outgoing,
+            ..
+        } = g;
+        let n = ids.len();
         let succ = |k: usize| outgoing.get(&ends[k]).cloned().unwrap_or_default();
         let mut indeg: Vec<usize> = (0..n)
             .map(|k| incoming.get(&starts[k]).map_or(0, Vec::len))
@@ -128,10 +193,22 @@ impl Validator<'_> {
             }
         }
         if order.len() < n {
-            return Err(self.cycle_error(&ids, &starts, &ends, &incoming, &indeg, &arteries));
+            return Err(self.cycle_error(ids, starts, ends, incoming, &indeg, arteries));
         }
+        Ok(order)
+    }
 
-        // Reachability from the root.
+    /// Every vessel is reached from the root.
+    fn check_reached(&self, g: &Graph, root: usize, arteries: &[RawArtery]) -> Res<()> {
+        let Graph {
+            ids,
+            starts,
+            ends,
+            outgoing,
+            ..
+        } = g;
+        let n = ids.len();
+        let succ = |k: usize| outgoing.get(&ends[k]).cloned().unwrap_or_default();
         let mut reached = vec![false; n];
         let mut stack = vec![root];
         reached[root] = true;
@@ -163,10 +240,14 @@ impl Validator<'_> {
                 ),
             ));
         }
+        Ok(())
+    }
 
-        // Outlet nodes: vessels in, none out; exactly one vessel each.
-        for (node, ins) in &incoming {
-            if !outgoing.contains_key(node) && ins.len() > 1 {
+    /// Outlet nodes (vessels in, none out) take exactly one vessel each.
+    fn check_outlet_nodes(&self, g: &Graph) -> Res<()> {
+        let ids = &g.ids;
+        for (node, ins) in &g.incoming {
+            if !g.outgoing.contains_key(node) && ins.len() > 1 {
                 let which: Vec<u32> = ins.iter().map(|&k| ids[k]).collect();
                 let tn = match node {
                     Node::Num(t) => t.to_string(),
@@ -183,8 +264,25 @@ impl Validator<'_> {
                 ));
             }
         }
+        Ok(())
+    }
 
-        // Renumber in topological order; number junctions and outlets.
+    /// Vessels renumbered in topological order, junctions and terminals numbered.
+    #[allow(clippy::type_complexity)]
+    fn renumber(
+        &self,
+        g: &Graph,
+        order: &[usize],
+        checked: Vec<Checked>,
+    ) -> Res<(Vec<Vessel>, Vec<Junction>, Terminals)> {
+        let Graph {
+            ids,
+            starts,
+            ends,
+            outgoing,
+            ..
+        } = g;
+        let n = ids.len();
         let mut taken: Vec<Option<Checked>> = checked.into_iter().map(Some).collect();
         let mut junction_of: BTreeMap<Node, usize> = BTreeMap::new();
         let mut junctions: Vec<Junction> = Vec::new();
@@ -200,7 +298,7 @@ impl Validator<'_> {
                 junctions.len() - 1
             })
         };
-        for &k in &order {
+        for &k in order {
             let Some(c) = taken[k].take() else { continue };
             let mut v = c.vessel;
             let i = vessels.len();
@@ -234,16 +332,7 @@ impl Validator<'_> {
             }
             vessels.push(v);
         }
-        let outlets = self.outlets(&vessels, &ids, terminals, &blood, rule)?;
-        Ok(Network {
-            name: name.to_string(),
-            blood,
-            vessels,
-            junctions,
-            outlets,
-            groups: groups.iter().map(|g| Group { name: g.clone() }).collect(),
-            root: 0,
-        })
+        Ok((vessels, junctions, terminals))
     }
 
     /// Start and end node of every artery (file order), from parent/daughters or sn/tn.
@@ -254,31 +343,45 @@ impl Validator<'_> {
         pos: &HashMap<u32, usize>,
         inlet_node: Option<u32>,
     ) -> Res<(Vec<Node>, Vec<Node>, Option<u32>)> {
-        let n = arteries.len();
         let node_style = arteries.iter().any(|a| a.sn.is_some() || a.tn.is_some());
         if node_style {
-            let mut starts = Vec::with_capacity(n);
-            let mut ends = Vec::with_capacity(n);
-            for (a, &id) in arteries.iter().zip(ids) {
-                if a.parent.is_some() || a.daughters.is_some() {
-                    return Err(self.topology(
-                        TopologyError::Inconsistent,
-                        format!("artery[id={id}].parent"),
-                        "given",
-                        "this preset uses sn/tn node numbers: parent/daughters cannot be mixed in",
-                    ));
-                }
-                let sn = self.req(
-                    a.sn,
-                    &format!("artery[id={id}].sn"),
-                    "the start node number",
-                )?;
-                let tn = self.req(a.tn, &format!("artery[id={id}].tn"), "the end node number")?;
-                starts.push(sn);
-                ends.push(tn);
+            return self.numbered_nodes(arteries, ids, inlet_node);
+        }
+        self.tree_nodes(arteries, ids, pos)
+    }
+
+    /// Node style: start and end node numbers; the inlet given or the smallest start node
+    /// that no vessel ends at.
+    fn numbered_nodes(
+        &self,
+        arteries: &[RawArtery],
+        ids: &[u32],
+        inlet_node: Option<u32>,
+    ) -> Res<(Vec<Node>, Vec<Node>, Option<u32>)> {
+        let n = arteries.len();
+        let mut starts = Vec::with_capacity(n);
+        let mut ends = Vec::with_capacity(n);
+        for (a, &id) in arteries.iter().zip(ids) {
+            if a.parent.is_some() || a.daughters.is_some() {
+                return Err(self.topology(
+                    TopologyError::Inconsistent,
+                    format!("artery[id={id}].parent"),
+                    "given",
+                    "this preset uses sn/tn node numbers: parent/daughters cannot be mixed in",
+                ));
             }
-            let end_set: BTreeSet<u32> = ends.iter().copied().collect();
-            let inlet = match inlet_node {
+            let sn = self.req(
+                a.sn,
+                &format!("artery[id={id}].sn"),
+                "the start node number",
+            )?;
+            let tn = self.req(a.tn, &format!("artery[id={id}].tn"), "the end node number")?;
+            starts.push(sn);
+            ends.push(tn);
+        }
+        let end_set: BTreeSet<u32> = ends.iter().copied().collect();
+        let inlet =
+            match inlet_node {
                 Some(v) => {
                     if !starts.contains(&v) {
                         return Err(self.topology(
@@ -300,21 +403,29 @@ impl Validator<'_> {
                     )),
                 },
             };
-            let map = |v: u32| {
-                if v == inlet {
-                    Node::Inlet
-                } else {
-                    Node::Num(v)
-                }
-            };
-            return Ok((
-                starts.into_iter().map(map).collect(),
-                ends.into_iter().map(map).collect(),
-                Some(inlet),
-            ));
-        }
+        let map = |v: u32| {
+            if v == inlet {
+                Node::Inlet
+            } else {
+                Node::Num(v)
+            }
+        };
+        Ok((
+            starts.into_iter().map(map).collect(),
+            ends.into_iter().map(map).collect(),
+            Some(inlet),
+        ))
+    }
 
-        // Tree style.
+    /// Tree style: every artery starts at the end of its parent; the first parentless one at
+    /// the inlet.
+    fn tree_nodes(
+        &self,
+        arteries: &[RawArtery],
+        ids: &[u32],
+        pos: &HashMap<u32, usize>,
+    ) -> Res<(Vec<Node>, Vec<Node>, Option<u32>)> {
+        let n = arteries.len();
         let mut parent: Vec<Option<usize>> = vec![None; n];
         for (k, a) in arteries.iter().enumerate() {
             if let Some(pid) = a.parent {
