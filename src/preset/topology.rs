@@ -448,6 +448,42 @@ impl Validator<'_> {
                 parent[k] = Some(pk);
             }
         }
+        self.daughters(arteries, ids, pos, &mut parent)?;
+        // The root: the first artery without a parent. Any other parentless artery is
+        // disconnected (reported by the reachability check).
+        let root = (0..n).find(|&k| parent[k].is_none());
+        let Some(root) = root else {
+            return Err(self.topology(
+                TopologyError::Cycle,
+                format!("artery[id={}].parent", ids[0]),
+                arteries[0]
+                    .parent
+                    .map_or_else(|| "(none)".into(), |p| p.to_string()),
+                "every artery has a parent: there is no root (the arteries form a cycle)",
+            ));
+        };
+        let starts = (0..n)
+            .map(|k| match parent[k] {
+                Some(pk) => Node::EndOf(ids[pk]),
+                None if k == root => Node::Inlet,
+                // A second parentless artery starts at its own private node, so the
+                // reachability check reports it as disconnected.
+                None => Node::Orphan(ids[k]),
+            })
+            .collect();
+        let ends = ids.iter().map(|&id| Node::EndOf(id)).collect();
+        Ok((starts, ends, None))
+    }
+
+    /// Parents from the `daughters` lists (which must agree with `parent` and be complete).
+    fn daughters(
+        &self,
+        arteries: &[RawArtery],
+        ids: &[u32],
+        pos: &HashMap<u32, usize>,
+        parent: &mut [Option<usize>],
+    ) -> Res<()> {
+        let n = arteries.len();
         for (k, a) in arteries.iter().enumerate() {
             let Some(ds) = &a.daughters else { continue };
             let field = format!("artery[id={}].daughters", ids[k]);
@@ -502,30 +538,7 @@ impl Validator<'_> {
                 }
             }
         }
-        // The root: the first artery without a parent. Any other parentless artery is
-        // disconnected (reported by the reachability check).
-        let root = (0..n).find(|&k| parent[k].is_none());
-        let Some(root) = root else {
-            return Err(self.topology(
-                TopologyError::Cycle,
-                format!("artery[id={}].parent", ids[0]),
-                arteries[0]
-                    .parent
-                    .map_or_else(|| "(none)".into(), |p| p.to_string()),
-                "every artery has a parent: there is no root (the arteries form a cycle)",
-            ));
-        };
-        let starts = (0..n)
-            .map(|k| match parent[k] {
-                Some(pk) => Node::EndOf(ids[pk]),
-                None if k == root => Node::Inlet,
-                // A second parentless artery starts at its own private node, so the
-                // reachability check reports it as disconnected.
-                None => Node::Orphan(ids[k]),
-            })
-            .collect();
-        let ends = ids.iter().map(|&id| Node::EndOf(id)).collect();
-        Ok((starts, ends, None))
+        Ok(())
     }
 
     /// The error for vessels left over by Kahn's algorithm: find one cycle and name it.
