@@ -420,6 +420,13 @@ fn bad_solver_values() {
         assert!(matches!(e, PresetError::Invalid { .. }), "{e:?}");
         assert_names(&e, field, value);
     }
+    let e = error(&edit(
+        BASE,
+        0,
+        "max_cycles = 20",
+        "max_cycles = 20\nlts_levels = 7",
+    ));
+    assert_names(&e, "solver.lts_levels", "= 7");
     // cfl = 1 is allowed (the interval is (0, 1]).
     assert!(preset::parse(&edit(BASE, 0, "cfl = 0.9", "cfl = 1.0"), FILE).is_ok());
     // Probes must name an existing artery.

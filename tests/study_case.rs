@@ -171,3 +171,32 @@ fn tree_metadata() {
     assert_eq!(by_id(7).generation, 3);
     assert_eq!(by_id(21).generation, 4);
 }
+
+/// A case's `[solver]` table follows the preset's rules (one validator): cfl in (0, 1],
+/// lts_levels up to 6, and the errors name the case file and the field.
+#[test]
+fn case_solver_settings_follow_the_preset_rules() {
+    let base = case::builtin("inflow").expect("case");
+    for (table, field, value) in [
+        ("[solver]\ncfl = 1.5\n", "solver.cfl", "1.5"),
+        ("[solver]\nlts_levels = 9\n", "solver.lts_levels", "9"),
+        ("[solver]\norder = 0\n", "solver.order", "0"),
+        ("[grid]\nrule = \"clenshaw\"\n", "grid.rule", "\"clenshaw\""),
+    ] {
+        let text = if table.starts_with("[grid]") {
+            base.replace("rule = \"gauss-patterson\"", "rule = \"clenshaw\"")
+        } else {
+            format!("{base}\n{table}")
+        };
+        let e = case::parse(&text, "s.toml", None)
+            .expect_err("rejected")
+            .to_string();
+        assert!(
+            e.contains("s.toml") && e.contains(field) && e.contains(value),
+            "{e}"
+        );
+    }
+    let ok = format!("{base}\n[solver]\ncfl = 1.0\nsamples_per_cycle = 2\nlts_levels = 6\n");
+    let c = case::parse(&ok, "s.toml", None).expect("accepted");
+    assert_eq!(c.scenario.solver.lts_levels, 6);
+}

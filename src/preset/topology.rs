@@ -268,7 +268,6 @@ impl Validator<'_> {
     }
 
     /// Vessels renumbered in topological order, junctions and terminals numbered.
-    #[allow(clippy::type_complexity)]
     fn renumber(
         &self,
         g: &Graph,

@@ -8,8 +8,8 @@
 //! [grid]   rule = "gauss-patterson", level (default target), max_level (largest --level allowed)
 //! [pce]    order                 total order of the Legendre chaos
 //! [output] quantities = ["p_mean", "pp", "ad", "rm", "af"], waveform_samples (per cycle)
-//! [solver] order, elements_per_m, cfl, periodic_tolerance, max_cycles, samples_per_cycle,
-//!          init, lts_levels, accelerate           (overrides of the network preset's)
+//! [solver] overrides of the network preset's solver settings: the same keys and rules as a
+//!          preset's [solver] table ([`crate::preset::SolverSettings`])
 //! [[input]] name, parameter = period_s | q_mean_ml_s | q_max_ml_s | c0_m_s | kl_mode,
 //!           artery (c0_m_s), mode (kl_mode, 1-based),
 //!           distribution: min + max | mean + std | mean + half_width_percent
