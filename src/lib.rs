@@ -25,6 +25,7 @@ pub mod analysis;
 pub mod cli;
 pub mod inflow;
 pub mod network;
+pub mod numeric;
 pub mod preset;
 pub mod solver;
 pub mod study;

@@ -5,8 +5,12 @@
 //! generator `src/uq/gauss_patterson_table.py`.
 #![allow(clippy::needless_range_loop)] // index notation mirrors the formulas
 
-use pulsescope::uq::legendre::legendre;
 use pulsescope::uq::quadrature::*;
+
+/// `P_n(x)` from the crate's one Legendre recurrence.
+fn legendre(n: usize, x: f64) -> f64 {
+    pulsescope::numeric::legendre(n, x).0
+}
 
 /// Exactness is tested on Legendre polynomials (bounded by 1 on [-1, 1], so the absolute error
 /// is a relative one) and on monomials (relative to 2/(k+1); all GP weights are positive so

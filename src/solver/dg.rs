@@ -27,7 +27,7 @@
 //! Reference: Sherwin, Franke, Peiró & Parker, J. Eng. Math. 47:217 (2003), §3;
 //! Karniadakis & Sherwin (2005).
 
-use super::basis::{gauss_legendre, legendre_all};
+use crate::numeric::{gauss_legendre, legendre_all};
 use super::boundary;
 use super::error::SolverError;
 use super::junction::{self, MAX_JUNCTION_VESSELS};

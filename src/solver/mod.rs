@@ -95,7 +95,6 @@ impl Default for SolverConfig {
     }
 }
 
-pub mod basis;
 pub mod boundary;
 pub mod dg;
 pub mod error;

@@ -22,7 +22,7 @@
 //! the compliance of the current state. It changes only the transient, not the periodic state
 //! (the fixed point), and convergence is still judged by two consecutive cycles.
 
-use super::basis::legendre_all;
+use crate::numeric::legendre_all;
 use super::dg::{Discretization, OutletKind};
 use super::error::SolverError;
 use super::init::{mean_flow, MeanFlow};

@@ -8,44 +8,15 @@
 //! orthonormal basis:  phi_n(x) = sqrt(2n + 1) P_n(x),   E[phi_m phi_n] = delta_mn  for xi ~ U(-1, 1)
 //! ```
 //!
-//! Reference: Abramowitz & Stegun (1964), §22.7 and §22.8.
+//! Reference: Abramowitz & Stegun (1964), §22.7 and §22.8. The recurrences themselves are
+//! [`crate::numeric`]'s (one implementation for the solver and the UQ engine).
 
-/// Classical Legendre polynomial `P_n(x)` by the three-term recurrence.
-pub fn legendre(n: usize, x: f64) -> f64 {
-    let (mut p0, mut p1) = (1.0, x);
-    if n == 0 {
-        return p0;
-    }
-    for k in 1..n {
-        let kf = k as f64;
-        let p2 = ((2.0 * kf + 1.0) * x * p1 - kf * p0) / (kf + 1.0);
-        p0 = p1;
-        p1 = p2;
-    }
-    p1
-}
-
-/// Fills `out[k] = P_k(x)` for `k = 0..out.len()`.
-pub fn legendre_all(x: f64, out: &mut [f64]) {
-    let n = out.len();
-    if n == 0 {
-        return;
-    }
-    out[0] = 1.0;
-    if n == 1 {
-        return;
-    }
-    out[1] = x;
-    for k in 1..n - 1 {
-        let kf = k as f64;
-        out[k + 1] = ((2.0 * kf + 1.0) * x * out[k] - kf * out[k - 1]) / (kf + 1.0);
-    }
-}
+use crate::numeric::{legendre_derivative_next, legendre_next, legendre_values};
 
 /// Fills `out[k] = phi_k(x) = sqrt(2k + 1) P_k(x)` (orthonormal for the uniform probability
 /// measure on [-1, 1]) for `k = 0..out.len()`.
 pub fn orthonormal_all(x: f64, out: &mut [f64]) {
-    legendre_all(x, out);
+    legendre_values(x, out);
     for (k, v) in out.iter_mut().enumerate() {
         *v *= ((2 * k + 1) as f64).sqrt();
     }
@@ -62,9 +33,8 @@ pub fn series_with_derivative(a: &[f64], x: f64) -> (f64, f64) {
             0 => (1.0, 0.0),
             1 => (x, 1.0),
             _ => {
-                let kf = (k - 1) as f64;
-                let p2 = ((2.0 * kf + 1.0) * x * p1 - kf * p0) / (kf + 1.0);
-                let d2 = d0 + (2.0 * kf + 1.0) * p1;
+                let p2 = legendre_next(k - 1, x, p0, p1);
+                let d2 = legendre_derivative_next(k - 1, d0, p1);
                 p0 = p1;
                 p1 = p2;
                 d0 = d1;
@@ -81,19 +51,20 @@ pub fn series_with_derivative(a: &[f64], x: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numeric::legendre;
 
     #[test]
     fn closed_forms() {
-        // P_2 = (3x^2 - 1)/2, P_3 = (5x^3 - 3x)/2 (Abramowitz & Stegun Table 22.9).
+        // P_3 = (5x^3 - 3x)/2 (Abramowitz & Stegun Table 22.9); phi_3 = sqrt(7) P_3.
         let x: f64 = 0.3;
-        assert!((legendre(2, x) - (3.0 * x * x - 1.0) / 2.0).abs() < 1e-15);
-        assert!((legendre(3, x) - (5.0 * x.powi(3) - 3.0 * x) / 2.0).abs() < 1e-15);
+        let p3 = legendre(3, x).0;
+        assert!((p3 - (5.0 * x.powi(3) - 3.0 * x) / 2.0).abs() < 1e-15);
         let mut v = [0.0; 4];
-        legendre_all(x, &mut v);
-        assert!((v[3] - legendre(3, x)).abs() < 1e-15);
+        orthonormal_all(x, &mut v);
+        assert!((v[3] - 7f64.sqrt() * p3).abs() < 1e-15);
         // q = P_3: derivative (15 x^2 - 3)/2.
         let (q, dq) = series_with_derivative(&[0.0, 0.0, 0.0, 1.0], x);
-        assert!((q - legendre(3, x)).abs() < 1e-15);
+        assert!((q - p3).abs() < 1e-15);
         assert!((dq - (15.0 * x * x - 3.0) / 2.0).abs() < 1e-14);
     }
 }

@@ -7,7 +7,8 @@
 //! # Gauss-Legendre
 //!
 //! ```text
-//! nodes:   the n roots of P_n, by Newton from x ~ cos(pi (i - 1/4) / (n + 1/2))
+//! nodes:   the n roots of P_n, by Newton from x ~ -cos(pi (i + 3/4) / (n + 1/2)), i = 0..n
+//!          (the one implementation of the crate, in `crate::numeric`)
 //! weights: w_i = 2 / ((1 - x_i^2) P_n'(x_i)^2)
 //! exact for polynomials of degree <= 2n - 1
 //! ```
@@ -50,7 +51,6 @@
 //! (1965); Abramowitz & Stegun (1964) §25.4.29 for Gauss-Legendre.
 
 use super::gauss_patterson_table::*;
-use super::legendre::legendre;
 
 /// Number of Gauss-Patterson rules available (levels 1..=7: 1 to 127 points).
 pub const GP_MAX_LEVEL: usize = 7;
@@ -142,35 +142,10 @@ pub fn gauss_patterson(level: usize) -> Option<Rule1d> {
     Some(Rule1d { nodes, weights })
 }
 
-/// The n-point Gauss-Legendre rule (n >= 1).
+/// The n-point Gauss-Legendre rule (n >= 1): [`crate::numeric::gauss_legendre`] as a
+/// [`Rule1d`].
 pub fn gauss_legendre(n: usize) -> Rule1d {
-    let mut nodes = vec![0.0; n];
-    let mut weights = vec![0.0; n];
-    let nf = n as f64;
-    for i in 0..n.div_ceil(2) {
-        // Root i counted from x = 1 downwards.
-        let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (nf + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            let (p, d) = legendre_and_derivative(n, x);
-            dp = d;
-            let dx = p / d;
-            x -= dx;
-            if dx.abs() <= 1e-16 * x.abs().max(1.0) {
-                let (_, d) = legendre_and_derivative(n, x);
-                dp = d;
-                break;
-            }
-        }
-        let w = 2.0 / ((1.0 - x * x) * dp * dp);
-        nodes[n - 1 - i] = x;
-        weights[n - 1 - i] = w;
-        nodes[i] = -x;
-        weights[i] = w;
-    }
-    if n % 2 == 1 {
-        nodes[n / 2] = 0.0;
-    }
+    let (nodes, weights) = crate::numeric::gauss_legendre(n);
     Rule1d { nodes, weights }
 }
 
@@ -182,15 +157,6 @@ pub fn gauss_legendre_on(n: usize, a: f64, b: f64) -> Rule1d {
         nodes: r.nodes.iter().map(|&x| a + h * (x + 1.0)).collect(),
         weights: r.weights.iter().map(|&w| h * w).collect(),
     }
-}
-
-fn legendre_and_derivative(n: usize, x: f64) -> (f64, f64) {
-    let p = legendre(n, x);
-    if n == 0 {
-        return (p, 0.0);
-    }
-    let pm1 = legendre(n - 1, x);
-    (p, n as f64 * (x * p - pm1) / (x * x - 1.0))
 }
 
 #[cfg(test)]
