@@ -123,7 +123,11 @@ mod tests {
             0.568_888_888_888_888_9,
         ];
         for k in 0..3 {
-            assert!((x[4 - k] - nodes[k]).abs() < 1e-15, "node {k}: {}", x[4 - k]);
+            assert!(
+                (x[4 - k] - nodes[k]).abs() < 1e-15,
+                "node {k}: {}",
+                x[4 - k]
+            );
             assert!((x[k] + nodes[k]).abs() < 1e-15, "node {k}: {}", x[k]);
             assert!((w[4 - k] - weights[k]).abs() < 1e-15, "weight {k}");
             assert!((w[k] - weights[k]).abs() < 1e-15, "weight {k}");

@@ -27,7 +27,6 @@
 //! Reference: Sherwin, Franke, Peiró & Parker, J. Eng. Math. 47:217 (2003), §3;
 //! Karniadakis & Sherwin (2005).
 
-use crate::numeric::{gauss_legendre, legendre_all};
 use super::boundary;
 use super::error::SolverError;
 use super::junction::{self, MAX_JUNCTION_VESSELS};
@@ -36,6 +35,7 @@ use super::tube_law::Wall;
 use super::SolverConfig;
 use crate::inflow::Inflow;
 use crate::network::{End, Network, Outlet, Start};
+use crate::numeric::{gauss_legendre, legendre_all};
 
 /// A row-major `NQ x NM` reference operator as a fixed-size array view.
 #[inline(always)]

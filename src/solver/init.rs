@@ -18,9 +18,29 @@
 pub use crate::network::MeanFlow;
 use crate::network::Network;
 
-/// Solves the mean-flow problem (see [`Network::mean_flow`]).
-pub fn mean_flow(net: &Network, q_mean: f64) -> Result<MeanFlow, String> {
-    net.mean_flow(q_mean)
+/// Why the initial state cannot be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InitError {
+    /// The nodal mean-flow system of the network has no solution at the mean inflow
+    /// `q_mean_m3s` [m^3/s] (e.g. no outlet drains the network); `reason` is the network's
+    /// explanation.
+    #[error("{reason}")]
+    MeanFlow { q_mean_m3s: f64, reason: String },
+}
+
+impl From<InitError> for super::SolverError {
+    fn from(e: InitError) -> Self {
+        super::SolverError::Setup(e.to_string())
+    }
+}
+
+/// Solves the mean-flow problem at the mean inflow `q_mean` [m^3/s] (see
+/// [`Network::mean_flow`]).
+pub fn mean_flow(net: &Network, q_mean: f64) -> Result<MeanFlow, InitError> {
+    net.mean_flow(q_mean).map_err(|reason| InitError::MeanFlow {
+        q_mean_m3s: q_mean,
+        reason,
+    })
 }
 
 /// Total compliance of the network at rest: every vessel's plus every windkessel's [m^3/Pa].

@@ -22,15 +22,15 @@
 //! the compliance of the current state. It changes only the transient, not the periodic state
 //! (the fixed point), and convergence is still judged by two consecutive cycles.
 
-use crate::numeric::legendre_all;
-use super::dg::{Discretization, OutletKind};
+use super::dg::{Discretization, OutletKind, Workspace};
 use super::error::SolverError;
-use super::init::{mean_flow, MeanFlow};
+use super::init::{mean_flow, total_compliance, windkessel_cycle_start, MeanFlow};
 use super::stepper::Stepper;
 use super::tube_law::Wall;
 use super::{InitialState, SolverConfig};
 use crate::inflow::Inflow;
 use crate::network::Network;
+use crate::numeric::legendre_all;
 
 /// Time series at one point over the last computed cycle. All series of a [`Simulation`]
 /// share its time vector `t`.
@@ -139,35 +139,110 @@ pub struct Simulation {
     pub volume_out: f64,
 }
 
-struct Probe {
+/// What it takes to sample the state at one recorded point: the element holding the point,
+/// the basis values `P_i(xi)` there, and the wall at the point.
+struct PointSampler {
     el: usize,
     basis: Vec<f64>,
     wall: Wall,
 }
 
-fn make_probe(disc: &Discretization, net: &Network, v: usize, fraction: f64) -> (Probe, f64) {
-    let ves = &net.vessels[v];
-    let x = fraction.clamp(0.0, 1.0) * ves.length_m;
-    let (el, xi) = disc.locate(v, x);
-    let mut basis = vec![0.0; disc.nm_of(el)];
-    let mut d = vec![0.0; disc.nm_of(el)];
-    legendre_all(xi, &mut basis, &mut d);
-    let wall = Wall::new(
-        ves.stiffness.beta_at(x),
-        ves.a0_at(x),
-        ves.p_ext_pa,
-        net.blood.rho,
-    );
-    (Probe { el, basis, wall }, x)
+impl PointSampler {
+    /// The sampler of the point at `fraction` (clamped to [0, 1]) of vessel `v`'s length, and
+    /// that point's axial position [m].
+    fn new(disc: &Discretization, net: &Network, v: usize, fraction: f64) -> (Self, f64) {
+        let ves = &net.vessels[v];
+        let x = fraction.clamp(0.0, 1.0) * ves.length_m;
+        let (el, xi) = disc.locate(v, x);
+        let mut basis = vec![0.0; disc.nm_of(el)];
+        let mut d = vec![0.0; disc.nm_of(el)];
+        legendre_all(xi, &mut basis, &mut d);
+        let wall = Wall::new(
+            ves.stiffness.beta_at(x),
+            ves.a0_at(x),
+            ves.p_ext_pa,
+            net.blood.rho,
+        );
+        (PointSampler { el, basis, wall }, x)
+    }
 }
 
-fn record(disc: &Discretization, y: &[f64], probes: &[Probe], out: &mut [PointSeries]) {
-    for (p, s) in probes.iter().zip(out.iter_mut()) {
-        let (a, u) = disc.eval(y, p.el, &p.basis);
-        s.p.push(p.wall.pressure(a));
-        s.u.push(u);
-        s.a.push(a);
-        s.c.push(p.wall.wave_speed(a));
+/// The record of the cycle being computed: sample times from the cycle start, the inlet flow,
+/// the series at every vessel's midpoint (first `n_mid`) and at the extra probes, and the
+/// network volume at the cycle start.
+struct CycleRecord {
+    samplers: Vec<PointSampler>,
+    series: Vec<PointSeries>,
+    n_mid: usize,
+    times: Vec<f64>,
+    inlet_q: Vec<f64>,
+    volume_start: f64,
+}
+
+impl CycleRecord {
+    /// Samplers at every midpoint, then at the configured probes (an error names a probe
+    /// vessel that does not exist). Nothing is recorded yet.
+    fn new(disc: &Discretization, net: &Network, cfg: &SolverConfig) -> Result<Self, SolverError> {
+        let mut samplers = Vec::new();
+        let mut series = Vec::new();
+        for v in 0..net.vessels.len() {
+            let (p, x) = PointSampler::new(disc, net, v, 0.5);
+            series.push(PointSeries::new(v, x, p.wall));
+            samplers.push(p);
+        }
+        for pr in &cfg.probes {
+            if pr.vessel >= net.vessels.len() {
+                return Err(SolverError::Setup(format!(
+                    "probe vessel index {} does not exist",
+                    pr.vessel
+                )));
+            }
+            let (p, x) = PointSampler::new(disc, net, pr.vessel, pr.fraction);
+            series.push(PointSeries::new(pr.vessel, x, p.wall));
+            samplers.push(p);
+        }
+        Ok(CycleRecord {
+            samplers,
+            series,
+            n_mid: net.vessels.len(),
+            times: Vec::new(),
+            inlet_q: Vec::new(),
+            volume_start: 0.0,
+        })
+    }
+
+    /// Appends one sample of every point: time `t_rel` [s] from the cycle start, inlet flow
+    /// `q_in` [m^3/s], and (p, u, A, c) from the state `y`.
+    fn push(&mut self, disc: &Discretization, y: &[f64], t_rel: f64, q_in: f64) {
+        self.times.push(t_rel);
+        self.inlet_q.push(q_in);
+        for (p, s) in self.samplers.iter().zip(self.series.iter_mut()) {
+            let (a, u) = disc.eval(y, p.el, &p.basis);
+            s.p.push(p.wall.pressure(a));
+            s.u.push(u);
+            s.a.push(a);
+            s.c.push(p.wall.wave_speed(a));
+        }
+    }
+
+    /// Starts a new cycle's record from the state `y` (its first sample at time 0, inlet flow
+    /// `q_in`) and notes the volume at the start.
+    fn restart(&mut self, disc: &Discretization, y: &[f64], q_in: f64) {
+        self.times.clear();
+        self.inlet_q.clear();
+        for s in self.series.iter_mut() {
+            s.clear();
+        }
+        self.push(disc, y, 0.0, q_in);
+        self.volume_start = volume(disc, y);
+    }
+
+    /// The midpoint pressures of the cycle resampled on `n` uniform phases of `period` [s].
+    fn midpoint_pressures(&self, period: f64, n: usize) -> Vec<Waveform> {
+        self.series[..self.n_mid]
+            .iter()
+            .map(|s| resample(&self.times, &s.p, 0.0, period, n))
+            .collect()
     }
 }
 
@@ -237,23 +312,8 @@ fn shift_pressure(disc: &Discretization, net: &Network, y: &mut [f64], delta: f6
     }
 }
 
-/// Runs the network to its periodic state. See [`simulate_with`] for cancellation.
-pub fn simulate(
-    net: &Network,
-    inflow: &Inflow,
-    cfg: &SolverConfig,
-) -> Result<Simulation, SolverError> {
-    simulate_with(net, inflow, cfg, &|| false)
-}
-
-/// Runs the network to its periodic state; `cancelled()` is polled every few hundred steps
-/// and ends the run with [`SolverError::Cancelled`] when it returns true.
-pub fn simulate_with(
-    net: &Network,
-    inflow: &Inflow,
-    cfg: &SolverConfig,
-    cancelled: &dyn Fn() -> bool,
-) -> Result<Simulation, SolverError> {
+/// The run-level settings `simulate_with` checks itself (the mesh checks its own).
+fn check_config(cfg: &SolverConfig) -> Result<(), SolverError> {
     if !(cfg.cfl > 0.0 && cfg.cfl <= 1.0) {
         return Err(SolverError::Setup(format!(
             "cfl = {} is out of range: allowed (0, 1]",
@@ -265,20 +325,31 @@ pub fn simulate_with(
             "max_cycles must be at least 1 and samples_per_cycle at least 2".into(),
         ));
     }
-    let disc = Discretization::new(net, cfg)?;
-    let period = inflow.period();
-    let mf = mean_flow(net, inflow.mean()).map_err(SolverError::Setup)?;
+    Ok(())
+}
 
-    // Initial state.
+/// Phase 1, the initial state (see [`InitialState`]): every vessel's area projected at the
+/// start pressure `p_start` (the mean-flow inlet pressure p_w, or the whole-network
+/// windkessel's end-diastolic pressure), at rest; every capacitor at
+/// `p_v + s Q_k R2` with `s = (p_start - p_v) / (p_w - p_v)` scaling the mean-flow pressure
+/// drop to the start pressure. `Plain`: `A = A0`, capacitors at `p_v`.
+fn initial_state(
+    disc: &Discretization,
+    net: &Network,
+    inflow: &Inflow,
+    cfg: &SolverConfig,
+    mf: &MeanFlow,
+) -> Vec<f64> {
+    let period = inflow.period();
     let p_start = match cfg.init {
         InitialState::Windkessel | InitialState::Plain => mf.inlet_pressure,
         InitialState::Diastolic => {
             let pv = mf.inlet_pressure - mf.total_resistance * inflow.mean();
-            super::init::windkessel_cycle_start(
+            windkessel_cycle_start(
                 period,
                 |t| inflow.flow(t),
                 mf.total_resistance,
-                super::init::total_compliance(net),
+                total_compliance(net),
                 pv,
             )
         }
@@ -317,166 +388,265 @@ pub fn simulate_with(
             };
         }
     }
+    y
+}
 
-    // Probes: every midpoint, then the extra ones.
-    let mut probes = Vec::new();
-    let mut series = Vec::new();
-    for v in 0..net.vessels.len() {
-        let (p, x) = make_probe(&disc, net, v, 0.5);
-        series.push(PointSeries::new(v, x, p.wall));
-        probes.push(p);
+/// Phase 3, the periodicity check: the smallest pulse pressure `max - min` over the midpoint
+/// waveforms of a cycle [Pa] (the scale of the acceleration's threshold).
+fn smallest_pulse_pressure(cur: &[Waveform]) -> f64 {
+    cur.iter()
+        .map(|c| {
+            let (mx, mn) = c
+                .iter()
+                .fold((f64::MIN, f64::MAX), |(a, b), &v| (a.max(v), b.min(v)));
+            mx - mn
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Phase 3, the periodicity check: the largest change between two cycles' midpoint pressures
+/// on the phase grid, relative to each vessel's pulse pressure
+/// `max_v max_k |p_v,k - p'_v,k| / max(PP_v, 1e-9 |max p_v|, 1e-12 Pa)` (dimensionless).
+fn periodic_change(cur: &[Waveform], prev: &[Waveform]) -> f64 {
+    let mut err: f64 = 0.0;
+    for (c, p) in cur.iter().zip(prev) {
+        let (mx, mn) = c
+            .iter()
+            .fold((f64::MIN, f64::MAX), |(a, b), &v| (a.max(v), b.min(v)));
+        let pp = (mx - mn).max(1e-9 * mx.abs()).max(1e-12);
+        let d = c
+            .iter()
+            .zip(p)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        err = err.max(d / pp);
     }
-    for pr in &cfg.probes {
-        if pr.vessel >= net.vessels.len() {
-            return Err(SolverError::Setup(format!(
-                "probe vessel index {} does not exist",
-                pr.vessel
-            )));
+    err
+}
+
+/// A run in progress: the discretised network, its state and integrator, and the record of
+/// the current cycle.
+struct Run<'a> {
+    net: &'a Network,
+    inflow: &'a Inflow,
+    cfg: &'a SolverConfig,
+    disc: Discretization,
+    period: f64,
+    mf: MeanFlow,
+    y: Vec<f64>,
+    ws: Workspace,
+    stepper: Stepper,
+    record: CycleRecord,
+    /// Simulated time [s].
+    t: f64,
+    steps_total: usize,
+}
+
+impl<'a> Run<'a> {
+    /// Meshes the network, solves the mean flow, sets the initial state (phase 1), places the
+    /// samplers, sizes the local time steps from the initial state and records its first
+    /// sample.
+    fn start(
+        net: &'a Network,
+        inflow: &'a Inflow,
+        cfg: &'a SolverConfig,
+    ) -> Result<Self, SolverError> {
+        let disc = Discretization::new(net, cfg)?;
+        let period = inflow.period();
+        let mf = mean_flow(net, inflow.mean())?;
+        let y = initial_state(&disc, net, inflow, cfg, &mf);
+        let mut record = CycleRecord::new(&disc, net, cfg)?;
+        let mut ws = disc.workspace();
+        // One evaluation of every vessel fills the element time scales for the strides.
+        let mut scratch = vec![0.0; disc.n_state];
+        for v in 0..net.vessels.len() {
+            disc.vessel_rhs(v, 0.0, inflow, &y, &mut scratch, &mut ws)?;
         }
-        let (p, x) = make_probe(&disc, net, pr.vessel, pr.fraction);
-        series.push(PointSeries::new(pr.vessel, x, p.wall));
-        probes.push(p);
+        let stepper = Stepper::new(&disc, &ws, cfg.lts_levels);
+        record.restart(&disc, &y, inflow.flow(0.0));
+        Ok(Run {
+            net,
+            inflow,
+            cfg,
+            disc,
+            period,
+            mf,
+            y,
+            ws,
+            stepper,
+            record,
+            t: 0.0,
+            steps_total: 0,
+        })
     }
-    let n_mid = net.vessels.len();
 
-    let mut ws = disc.workspace();
-    // One evaluation of every vessel fills the element time scales for the strides.
-    let mut scratch = vec![0.0; disc.n_state];
-    for v in 0..net.vessels.len() {
-        disc.vessel_rhs(v, 0.0, inflow, &y, &mut scratch, &mut ws)?;
-    }
-    let mut stepper = Stepper::new(&disc, &ws, cfg.lts_levels);
-
-    let mut t = 0.0;
-    let mut times = vec![0.0];
-    let mut inlet_q = vec![inflow.flow(0.0)];
-    record(&disc, &y, &probes, &mut series);
-    let mut prev_cycle: Option<Vec<Waveform>> = None;
-    let mut history = Vec::new();
-    let mut steps_total = 0usize;
-    let mut cycles = 0;
-    let mut converged = false;
-    let mut periodic_error = f64::INFINITY;
-    let mut steps_cycle = 0;
-    let mut vol_start = volume(&disc, &y);
-    let mut stored: Vec<f64> = vec![stored_volume(&disc, &y)];
-
-    for cycle in 1..=cfg.max_cycles {
+    /// Phase 2, one cycle: integrates from the current time to the end of cycle `cycle` in
+    /// macro steps of the CFL-limited size, stretched so that the cycle ends exactly on a
+    /// step, recording every step. Returns the fine steps taken; `cancelled()` is polled
+    /// about every 512 fine steps.
+    fn integrate_cycle(
+        &mut self,
+        cycle: usize,
+        cancelled: &dyn Fn() -> bool,
+    ) -> Result<usize, SolverError> {
+        let (period, macro_len) = (self.period, self.stepper.schedule.macro_len);
         let t_end = cycle as f64 * period;
-        let t_start = t;
-        steps_cycle = 0;
-        while t < t_end - 1e-9 * period {
-            let dt_cfl = stepper.fine_dt(&disc, &ws, cfg.cfl) * stepper.macro_len as f64;
+        let t_start = self.t;
+        let mut steps_cycle = 0;
+        while self.t < t_end - 1e-9 * period {
+            let dt_cfl =
+                self.stepper.fine_dt(&self.disc, &self.ws, self.cfg.cfl) * macro_len as f64;
             if !(dt_cfl.is_finite() && dt_cfl > 0.0) {
                 return Err(SolverError::Setup(format!(
                     "time step {dt_cfl} s is not positive"
                 )));
             }
-            let remaining = t_end - t;
+            let remaining = t_end - self.t;
             let n_rem = (remaining / dt_cfl).ceil().max(1.0);
             let big = remaining / n_rem;
-            let delta = big / stepper.macro_len as f64;
-            stepper.macro_step(&disc, inflow, &mut y, t, delta, &mut ws)?;
-            t += big;
-            times.push(t - t_start);
-            inlet_q.push(inflow.flow(t));
-            record(&disc, &y, &probes, &mut series);
-            steps_cycle += stepper.macro_len;
-            steps_total += stepper.macro_len;
-            if steps_total % 512 < stepper.macro_len && cancelled() {
+            let delta = big / macro_len as f64;
+            self.stepper.macro_step(
+                &self.disc,
+                self.inflow,
+                &mut self.y,
+                self.t,
+                delta,
+                &mut self.ws,
+            )?;
+            self.t += big;
+            let q_in = self.inflow.flow(self.t);
+            self.record
+                .push(&self.disc, &self.y, self.t - t_start, q_in);
+            steps_cycle += macro_len;
+            self.steps_total += macro_len;
+            if self.steps_total % 512 < macro_len && cancelled() {
                 return Err(SolverError::Cancelled);
             }
         }
-        t = t_end;
-        cycles = cycle;
-        // Periodicity check on the midpoint pressures.
-        let cur: Vec<Waveform> = series[..n_mid]
-            .iter()
-            .map(|s| resample(&times, &s.p, 0.0, period, cfg.samples_per_cycle))
-            .collect();
-        let pulse_scale = cur
-            .iter()
-            .map(|c| {
-                let (mx, mn) = c
-                    .iter()
-                    .fold((f64::MIN, f64::MAX), |(a, b), &v| (a.max(v), b.min(v)));
-                mx - mn
-            })
-            .fold(f64::INFINITY, f64::min);
+        self.t = t_end;
+        Ok(steps_cycle)
+    }
+
+    /// Phase 4, acceleration: removes the slow whole-network R_T C_T mode (see the module
+    /// docs). `stored` holds the stored volume at every cycle end so far (its last entry is
+    /// this cycle's and is updated after a shift); the shift is skipped when it is below a
+    /// tenth of the tolerance times the smallest pulse pressure `pulse_scale` [Pa].
+    fn remove_slow_mode(&mut self, stored: &mut [f64], pulse_scale: f64) {
+        let k = stored.len() - 1;
+        // Slow-mode estimate from this cycle's change of stored volume.
+        let c_total = state_compliance(&self.disc, self.net, &self.y);
+        let a = (-self.period / (self.mf.total_resistance * c_total)).exp();
+        let ds = stored[k] - stored[k - 1];
+        let delta = a * ds / ((1.0 - a) * c_total);
+        if delta.abs() > 0.1 * self.cfg.periodic_tolerance * pulse_scale {
+            shift_pressure(&self.disc, self.net, &mut self.y, delta);
+            stored[k] = stored_volume(&self.disc, &self.y);
+        }
+    }
+}
+
+/// What the cycle loop of [`simulate_with`] found.
+struct Outcome {
+    cycles: usize,
+    converged: bool,
+    periodic_error: f64,
+    history: Vec<f64>,
+    steps_last_cycle: usize,
+}
+
+impl Run<'_> {
+    /// The result of the run after its last cycle.
+    fn finish(self, out: Outcome) -> Simulation {
+        let volume_end = volume(&self.disc, &self.y);
+        let mut rec = self.record;
+        let probes = rec.series.split_off(rec.n_mid);
+        Simulation {
+            cycles: out.cycles,
+            converged: out.converged,
+            periodic_error: out.periodic_error,
+            periodic_history: out.history,
+            period_s: self.period,
+            elements: self.disc.n_el,
+            unknowns: self.disc.n_state,
+            steps_last_cycle: out.steps_last_cycle,
+            steps_total: self.steps_total,
+            rhs_evaluations: self.stepper.rhs_evaluations,
+            strides: self.stepper.schedule.stride.clone(),
+            mean_flow: self.mf,
+            t: rec.times,
+            midpoints: rec.series,
+            probes,
+            inlet_q: rec.inlet_q,
+            volume_start: rec.volume_start,
+            volume_end,
+            volume_in: self.stepper.vol_in,
+            volume_out: self.stepper.vol_out,
+        }
+    }
+}
+
+/// Runs the network to its periodic state. See [`simulate_with`] for cancellation.
+pub fn simulate(
+    net: &Network,
+    inflow: &Inflow,
+    cfg: &SolverConfig,
+) -> Result<Simulation, SolverError> {
+    simulate_with(net, inflow, cfg, &|| false)
+}
+
+/// Runs the network to its periodic state; `cancelled()` is polled every few hundred steps
+/// and ends the run with [`SolverError::Cancelled`] when it returns true.
+///
+/// The phases: the initial state ([`Run::start`]), then per cycle the integration
+/// ([`Run::integrate_cycle`]), the periodicity check on the midpoint pressures
+/// ([`periodic_change`]) and, from the second cycle on, the slow-mode acceleration
+/// ([`Run::remove_slow_mode`]).
+pub fn simulate_with(
+    net: &Network,
+    inflow: &Inflow,
+    cfg: &SolverConfig,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Simulation, SolverError> {
+    check_config(cfg)?;
+    let mut run = Run::start(net, inflow, cfg)?;
+    let mut out = Outcome {
+        cycles: 0,
+        converged: false,
+        periodic_error: f64::INFINITY,
+        history: Vec::new(),
+        steps_last_cycle: 0,
+    };
+    let mut prev_cycle: Option<Vec<Waveform>> = None;
+    let mut stored: Vec<f64> = vec![stored_volume(&run.disc, &run.y)];
+    for cycle in 1..=cfg.max_cycles {
+        out.steps_last_cycle = run.integrate_cycle(cycle, cancelled)?;
+        out.cycles = cycle;
+        let cur = run
+            .record
+            .midpoint_pressures(run.period, cfg.samples_per_cycle);
+        let pulse_scale = smallest_pulse_pressure(&cur);
         if let Some(prev) = &prev_cycle {
-            let mut err: f64 = 0.0;
-            for (c, p) in cur.iter().zip(prev) {
-                let (mx, mn) = c
-                    .iter()
-                    .fold((f64::MIN, f64::MAX), |(a, b), &v| (a.max(v), b.min(v)));
-                let pp = (mx - mn).max(1e-9 * mx.abs()).max(1e-12);
-                let d = c
-                    .iter()
-                    .zip(p)
-                    .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
-                err = err.max(d / pp);
-            }
-            periodic_error = err;
-            history.push(err);
+            let err = periodic_change(&cur, prev);
+            out.periodic_error = err;
+            out.history.push(err);
             if err < cfg.periodic_tolerance {
-                converged = true;
+                out.converged = true;
             }
         }
-        if converged || cycle == cfg.max_cycles {
+        if out.converged || cycle == cfg.max_cycles {
             break;
         }
         if cancelled() {
             return Err(SolverError::Cancelled);
         }
         prev_cycle = Some(cur);
-        stored.push(stored_volume(&disc, &y));
-        let k = stored.len() - 1;
+        stored.push(stored_volume(&run.disc, &run.y));
         if cfg.accelerate && cycle >= 2 {
-            // Slow-mode estimate from this cycle's change of stored volume.
-            let c_total = state_compliance(&disc, net, &y);
-            let a = (-period / (mf.total_resistance * c_total)).exp();
-            let ds = stored[k] - stored[k - 1];
-            let delta = a * ds / ((1.0 - a) * c_total);
-            if delta.abs() > 0.1 * cfg.periodic_tolerance * pulse_scale {
-                shift_pressure(&disc, net, &mut y, delta);
-                stored[k] = stored_volume(&disc, &y);
-            }
+            run.remove_slow_mode(&mut stored, pulse_scale);
         }
         // Start the next cycle's record from the current state.
-        times.clear();
-        times.push(0.0);
-        inlet_q.clear();
-        inlet_q.push(inflow.flow(t));
-        for s in series.iter_mut() {
-            s.clear();
-        }
-        record(&disc, &y, &probes, &mut series);
-        vol_start = volume(&disc, &y);
-        stepper.vol_in = 0.0;
-        stepper.vol_out = 0.0;
+        run.record.restart(&run.disc, &run.y, inflow.flow(run.t));
+        run.stepper.vol_in = 0.0;
+        run.stepper.vol_out = 0.0;
     }
-    let volume_end = volume(&disc, &y);
-    let probes_out = series.split_off(n_mid);
-    Ok(Simulation {
-        cycles,
-        converged,
-        periodic_error,
-        periodic_history: history,
-        period_s: period,
-        elements: disc.n_el,
-        unknowns: disc.n_state,
-        steps_last_cycle: steps_cycle,
-        steps_total,
-        rhs_evaluations: stepper.rhs_evaluations,
-        strides: stepper.stride.clone(),
-        mean_flow: mf,
-        t: times,
-        midpoints: series,
-        probes: probes_out,
-        inlet_q,
-        volume_start: vol_start,
-        volume_end,
-        volume_in: stepper.vol_in,
-        volume_out: stepper.vol_out,
-    })
+    Ok(run.finish(out))
 }

@@ -26,54 +26,33 @@ use super::dg::{Discretization, Workspace};
 use super::error::SolverError;
 use crate::inflow::Inflow;
 
-pub(crate) struct Stepper {
+/// The precomputed multirate schedule: strides, the macro step, and for each fine step of a
+/// macro step which junctions are solved and which vessel steps start and end. Fixed for the
+/// run (computed from the initial state).
+pub(crate) struct Schedule {
+    /// Stride of each vessel, in fine steps (a power of two).
     pub stride: Vec<usize>,
+    /// Fine steps per macro step: the largest stride.
     pub macro_len: usize,
     /// For each fine step m of a macro step: the junctions solved at m, the vessels starting
     /// a step at m, and the vessels whose step ends at m + 1.
     due_j: Vec<Vec<usize>>,
     start_v: Vec<Vec<usize>>,
     end_v: Vec<Vec<usize>>,
+    /// Stride of each junction: the smallest of its vessels'.
     j_stride: Vec<usize>,
-    /// Last solved junction areas (the next solve starts from them).
-    j_guess: Vec<Vec<f64>>,
-    /// Coefficient range of each vessel in the state, and its windkessel state.
+    /// Coefficient range of each vessel in the state.
     range: Vec<(usize, usize)>,
     /// Junction ends of each vessel: (junction, end index, element, sign).
     ends_of: Vec<Vec<(usize, usize, usize, f64)>>,
+    /// Windkessel capacitor state of each vessel that ends at one.
     wk_state: Vec<Option<usize>>,
-    f_cur: Vec<f64>,
-    f_prev: Vec<f64>,
-    have_prev: Vec<bool>,
-    dt_prev: Vec<f64>,
-    /// Prediction rate of each vessel's current step (only on the elements at junctions):
-    /// while a vessel is inside a step, its state in `y` is still the step's start state and
-    /// its junction traces are predicted as `y + tau * rate`.
-    rate: Vec<f64>,
-    t_start: Vec<f64>,
-    /// Accumulated time-weighted junction fluxes of each junction end over the current step
-    /// of its vessel, lifted onto the modes when that step ends (J_v).
-    acc: Vec<Vec<(f64, f64)>>,
-    // Junction history.
-    jf_cur: Vec<Vec<(f64, f64)>>,
-    jf_prev: Vec<Vec<(f64, f64)>>,
-    j_have_prev: Vec<bool>,
-    j_dt_prev: Vec<f64>,
-    states: Vec<(f64, f64)>,
-    fluxes: Vec<(f64, f64)>,
-    // Boundary-flow history for the volume balance.
-    qin_prev: f64,
-    qout_prev: Vec<f64>,
-    /// Volume through the inlet and the outlets since the last reset [m^3].
-    pub vol_in: f64,
-    pub vol_out: f64,
-    pub rhs_evaluations: usize,
 }
 
-impl Stepper {
-    /// Strides from the element time scales of the current state (`ws.lambda` must be
-    /// filled for every element, e.g. by one `vessel_rhs` of each vessel).
-    pub fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> Self {
+impl Schedule {
+    /// Strides from the element time scales of the current state (`ws.lambda` filled):
+    /// `s_v = 2^min(floor(log2(dt_v / min dt)), levels)`.
+    fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> Self {
         let nv = disc.first_el.len();
         let dtv: Vec<f64> = (0..nv).map(|v| vessel_dt(disc, ws, v)).collect();
         let dmin = dtv.iter().cloned().fold(f64::INFINITY, f64::min);
@@ -123,56 +102,138 @@ impl Stepper {
                 ends_of[v].push((j, i, el, sign));
             }
         }
-        let n = disc.n_state;
-        let nj = disc.junctions.len();
-        let maxe = disc
-            .junctions
-            .iter()
-            .map(|j| j.ends.len())
-            .max()
-            .unwrap_or(0);
-        Stepper {
+        Schedule {
             stride,
             macro_len,
             due_j,
             start_v,
             end_v,
             j_stride,
+            range,
+            ends_of,
+            wk_state,
+        }
+    }
+}
+
+/// One zero pair per end of every junction.
+fn per_junction_end(disc: &Discretization) -> Vec<Vec<(f64, f64)>> {
+    disc.junctions
+        .iter()
+        .map(|j| vec![(0.0, 0.0); j.ends.len()])
+        .collect()
+}
+
+/// The AB2 history: the previous right-hand sides and step sizes of every vessel and
+/// junction, and the previous boundary flows of the volume balance.
+struct History {
+    /// Right-hand side of each vessel's previous step (whole state vector).
+    f_prev: Vec<f64>,
+    have_prev: Vec<bool>,
+    dt_prev: Vec<f64>,
+    /// Fluxes of each junction end at the junction's previous solve.
+    jf_prev: Vec<Vec<(f64, f64)>>,
+    j_have_prev: Vec<bool>,
+    j_dt_prev: Vec<f64>,
+    /// Inlet and outlet flows at the previous steps of their vessels [m^3/s].
+    qin_prev: f64,
+    qout_prev: Vec<f64>,
+}
+
+impl History {
+    /// No history: every first step is forward Euler.
+    fn new(disc: &Discretization) -> Self {
+        let (nv, nj) = (disc.first_el.len(), disc.junctions.len());
+        History {
+            f_prev: vec![0.0; disc.n_state],
+            have_prev: vec![false; nv],
+            dt_prev: vec![0.0; nv],
+            jf_prev: per_junction_end(disc),
+            j_have_prev: vec![false; nj],
+            j_dt_prev: vec![0.0; nj],
+            qin_prev: 0.0,
+            qout_prev: vec![0.0; disc.outlets.len()],
+        }
+    }
+}
+
+/// The integrator's working state within a macro step, allocated once: current right-hand
+/// sides, prediction rates, step start times, the junction-flux accumulators and the
+/// junction solves' buffers and initial guesses.
+struct Scratch {
+    /// Right-hand side of each vessel's current step.
+    f_cur: Vec<f64>,
+    /// Prediction rate of each vessel's current step (only on the elements at junctions):
+    /// while a vessel is inside a step, its state in `y` is still the step's start state and
+    /// its junction traces are predicted as `y + tau * rate`.
+    rate: Vec<f64>,
+    /// Start time of each vessel's current step [s].
+    t_start: Vec<f64>,
+    /// Accumulated time-weighted junction fluxes of each junction end over the current step
+    /// of its vessel, lifted onto the modes when that step ends (J_v).
+    acc: Vec<Vec<(f64, f64)>>,
+    /// Fluxes of each junction end at the junction's latest solve.
+    jf_cur: Vec<Vec<(f64, f64)>>,
+    /// Last solved junction areas (the next solve starts from them).
+    j_guess: Vec<Vec<f64>>,
+    /// End states and fluxes of the junction being solved.
+    states: Vec<(f64, f64)>,
+    fluxes: Vec<(f64, f64)>,
+}
+
+impl Scratch {
+    fn new(disc: &Discretization) -> Self {
+        let n = disc.n_state;
+        let maxe = disc
+            .junctions
+            .iter()
+            .map(|j| j.ends.len())
+            .max()
+            .unwrap_or(0);
+        Scratch {
+            f_cur: vec![0.0; n],
+            rate: vec![0.0; n],
+            t_start: vec![f64::NAN; disc.first_el.len()],
+            acc: per_junction_end(disc),
+            jf_cur: per_junction_end(disc),
             j_guess: disc
                 .junctions
                 .iter()
                 .map(|j| vec![0.0; j.ends.len()])
                 .collect(),
-            range,
-            ends_of,
-            wk_state,
-            f_cur: vec![0.0; n],
-            f_prev: vec![0.0; n],
-            have_prev: vec![false; nv],
-            dt_prev: vec![0.0; nv],
-            rate: vec![0.0; n],
-            t_start: vec![f64::NAN; nv],
-            acc: disc
-                .junctions
-                .iter()
-                .map(|j| vec![(0.0, 0.0); j.ends.len()])
-                .collect(),
-            jf_cur: disc
-                .junctions
-                .iter()
-                .map(|j| vec![(0.0, 0.0); j.ends.len()])
-                .collect(),
-            jf_prev: disc
-                .junctions
-                .iter()
-                .map(|j| vec![(0.0, 0.0); j.ends.len()])
-                .collect(),
-            j_have_prev: vec![false; nj],
-            j_dt_prev: vec![0.0; nj],
             states: vec![(0.0, 0.0); maxe],
             fluxes: vec![(0.0, 0.0); maxe],
-            qin_prev: 0.0,
-            qout_prev: vec![0.0; disc.outlets.len()],
+        }
+    }
+}
+
+/// Fine step `m` of a macro step, at time `t` [s], of size `delta` [s].
+#[derive(Clone, Copy)]
+struct FineStep {
+    m: usize,
+    t: f64,
+    delta: f64,
+}
+
+/// The multirate AB2 integrator: its schedule, history and scratch, and the volume balance.
+pub(crate) struct Stepper {
+    pub schedule: Schedule,
+    history: History,
+    scratch: Scratch,
+    /// Volume through the inlet and the outlets since the last reset [m^3].
+    pub vol_in: f64,
+    pub vol_out: f64,
+    pub rhs_evaluations: usize,
+}
+
+impl Stepper {
+    /// Strides from the element time scales of the current state (`ws.lambda` must be
+    /// filled for every element, e.g. by one `vessel_rhs` of each vessel).
+    pub fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> Self {
+        Stepper {
+            schedule: Schedule::new(disc, ws, levels),
+            history: History::new(disc),
+            scratch: Scratch::new(disc),
             vol_in: 0.0,
             vol_out: 0.0,
             rhs_evaluations: 0,
@@ -182,14 +243,17 @@ impl Stepper {
     /// The largest fine step the current state allows at Courant number `cfl` (relative to
     /// each vessel's stability limit).
     pub fn fine_dt(&self, disc: &Discretization, ws: &Workspace, cfl: f64) -> f64 {
-        (0..self.stride.len())
-            .map(|v| vessel_dt(disc, ws, v) / self.stride[v] as f64)
+        let stride = &self.schedule.stride;
+        (0..stride.len())
+            .map(|v| vessel_dt(disc, ws, v) / stride[v] as f64)
             .fold(f64::INFINITY, f64::min)
             * cfl
     }
 
     /// One macro step of `macro_len` fine steps of size `delta` from time `t0`; at its end
-    /// every vessel is at `t0 + macro_len * delta`.
+    /// every vessel is at `t0 + macro_len * delta`. Each fine step: (b) the vessels starting
+    /// a step evaluate their local operator, (a) the junctions due are solved, (c) the
+    /// vessels whose step ends are advanced.
     pub fn macro_step(
         &mut self,
         disc: &Discretization,
@@ -199,106 +263,148 @@ impl Stepper {
         delta: f64,
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        for m in 0..self.macro_len {
-            let t = t0 + m as f64 * delta;
-            // (b) Vessels starting a step now (their local operator needs no junction data).
-            for &v in &self.start_v[m] {
-                let sv = self.stride[v];
-                disc.vessel_rhs(v, t, inflow, y, &mut self.f_cur, ws)?;
-                self.rhs_evaluations += 1;
-                let dtv = sv as f64 * delta;
-                let (c1, c0) = ab2_weights(self.have_prev[v], dtv, self.dt_prev[v]);
-                if sv > 1 {
-                    // Vessels that do not step every fine step are predicted at junctions.
-                    for &(_, _, el, _) in &self.ends_of[v] {
-                        let o = disc.offset(el);
-                        for i in o..o + 2 * disc.nm_of(el) {
-                            self.rate[i] = c1 * self.f_cur[i] + c0 * self.f_prev[i];
-                        }
+        for m in 0..self.schedule.macro_len {
+            let at = FineStep {
+                m,
+                t: t0 + m as f64 * delta,
+                delta,
+            };
+            self.start_vessel_steps(disc, inflow, y, at, ws)?;
+            self.solve_junctions(disc, y, at, ws)?;
+            self.end_vessel_steps(disc, y, at);
+        }
+        Ok(())
+    }
+
+    /// (b) Vessels starting a step now: their local operator (it needs no junction data), the
+    /// prediction rates at their junction ends, and the volume balance at inlet and outlets.
+    #[inline]
+    fn start_vessel_steps(
+        &mut self,
+        disc: &Discretization,
+        inflow: &Inflow,
+        y: &[f64],
+        at: FineStep,
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
+        for &v in &sched.start_v[at.m] {
+            let sv = sched.stride[v];
+            disc.vessel_rhs(v, at.t, inflow, y, &mut scr.f_cur, ws)?;
+            self.rhs_evaluations += 1;
+            let dtv = sv as f64 * at.delta;
+            let (c1, c0) = ab2_weights(hist.have_prev[v], dtv, hist.dt_prev[v]);
+            if sv > 1 {
+                // Vessels that do not step every fine step are predicted at junctions.
+                for &(_, _, el, _) in &sched.ends_of[v] {
+                    let o = disc.offset(el);
+                    for i in o..o + 2 * disc.nm_of(el) {
+                        scr.rate[i] = c1 * scr.f_cur[i] + c0 * hist.f_prev[i];
                     }
                 }
-                if v == disc.root {
-                    let q = ws.inlet_q;
-                    self.vol_in += dtv * (c1 * q + c0 * self.qin_prev);
-                    self.qin_prev = q;
-                }
-                if let Some(k) = disc.outlet_of[v] {
-                    let q = ws.outlet_q[k];
-                    self.vol_out += dtv * (c1 * q + c0 * self.qout_prev[k]);
-                    self.qout_prev[k] = q;
-                }
-                self.t_start[v] = t;
             }
-            // (a) Junctions due now, with every vessel's trace at this time.
-            for &j in &self.due_j[m] {
-                let sj = self.j_stride[j];
-                let spec = &disc.junctions[j];
-                for (i, &(v, el, sign)) in spec.ends.iter().enumerate() {
-                    let side = if sign > 0.0 { 1.0 } else { -1.0 };
-                    // A vessel that started its step now has its traces from (b); a slower
-                    // one is predicted linearly from its current step.
-                    self.states[i] = if self.t_start[v] == t {
-                        ws.trace(el, side)
-                    } else {
-                        disc.end_state(el, side, y, &self.rate, t - self.t_start[v])
-                    };
-                }
-                let n = spec.ends.len();
-                let guess = &mut self.j_guess[j];
-                if !self.j_have_prev[j] {
-                    for i in 0..n {
-                        guess[i] = self.states[i].0;
-                    }
-                }
-                disc.junction_fluxes(j, &self.states[..n], guess, &mut self.fluxes[..n], t, ws)?;
-                let dtj = sj as f64 * delta;
-                let (c1, c0) = ab2_weights(self.j_have_prev[j], dtj, self.j_dt_prev[j]);
+            if v == disc.root {
+                let q = ws.inlet_q;
+                self.vol_in += dtv * (c1 * q + c0 * hist.qin_prev);
+                hist.qin_prev = q;
+            }
+            if let Some(k) = disc.outlet_of[v] {
+                let q = ws.outlet_q[k];
+                self.vol_out += dtv * (c1 * q + c0 * hist.qout_prev[k]);
+                hist.qout_prev[k] = q;
+            }
+            scr.t_start[v] = at.t;
+        }
+        Ok(())
+    }
+
+    /// (a) Junctions due now, with every vessel's trace at this time; their fluxes are
+    /// accumulated for the vessel steps and lifted into the prediction rates of the vessels
+    /// that started a step now.
+    #[inline]
+    fn solve_junctions(
+        &mut self,
+        disc: &Discretization,
+        y: &[f64],
+        at: FineStep,
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
+        let t = at.t;
+        for &j in &sched.due_j[at.m] {
+            let sj = sched.j_stride[j];
+            let spec = &disc.junctions[j];
+            for (i, &(v, el, sign)) in spec.ends.iter().enumerate() {
+                let side = if sign > 0.0 { 1.0 } else { -1.0 };
+                // A vessel that started its step now has its traces from (b); a slower
+                // one is predicted linearly from its current step.
+                scr.states[i] = if scr.t_start[v] == t {
+                    ws.trace(el, side)
+                } else {
+                    disc.end_state(el, side, y, &scr.rate, t - scr.t_start[v])
+                };
+            }
+            let n = spec.ends.len();
+            let guess = &mut scr.j_guess[j];
+            if !hist.j_have_prev[j] {
                 for i in 0..n {
-                    let f = self.fluxes[i];
-                    let fp = self.jf_prev[j][i];
-                    let acc = &mut self.acc[j][i];
-                    acc.0 += dtj * (c1 * f.0 + c0 * fp.0);
-                    acc.1 += dtj * (c1 * f.1 + c0 * fp.1);
-                    self.jf_prev[j][i] = f;
-                    self.jf_cur[j][i] = f;
-                }
-                self.j_have_prev[j] = true;
-                self.j_dt_prev[j] = dtj;
-            }
-            // The prediction rates also carry the junction fluxes at the step start.
-            for &v in &self.start_v[m] {
-                if self.stride[v] == 1 {
-                    continue;
-                }
-                for &(j, i, el, sign) in &self.ends_of[v] {
-                    disc.lift(el, sign, self.jf_cur[j][i], 1.0, &mut self.rate);
+                    guess[i] = scr.states[i].0;
                 }
             }
-            // (c) Vessels whose step ends at the next fine time.
-            for &v in &self.end_v[m] {
-                let sv = self.stride[v];
-                let dtv = sv as f64 * delta;
-                let (c1, c0) = ab2_weights(self.have_prev[v], dtv, self.dt_prev[v]);
-                let (r0, r1) = self.range[v];
-                let y_v = &mut y[r0..r1];
-                let (fc, fp) = (&self.f_cur[r0..r1], &mut self.f_prev[r0..r1]);
-                for i in 0..r1 - r0 {
-                    y_v[i] += dtv * (c1 * fc[i] + c0 * fp[i]);
-                }
-                fp.copy_from_slice(fc);
-                for &(j, i, el, sign) in &self.ends_of[v] {
-                    let acc = std::mem::take(&mut self.acc[j][i]);
-                    disc.lift(el, sign, acc, 1.0, y);
-                }
-                if let Some(s) = self.wk_state[v] {
-                    y[s] += dtv * (c1 * self.f_cur[s] + c0 * self.f_prev[s]);
-                    self.f_prev[s] = self.f_cur[s];
-                }
-                self.have_prev[v] = true;
-                self.dt_prev[v] = dtv;
+            disc.junction_fluxes(j, &scr.states[..n], guess, &mut scr.fluxes[..n], t, ws)?;
+            let dtj = sj as f64 * at.delta;
+            let (c1, c0) = ab2_weights(hist.j_have_prev[j], dtj, hist.j_dt_prev[j]);
+            for i in 0..n {
+                let f = scr.fluxes[i];
+                let fp = hist.jf_prev[j][i];
+                let acc = &mut scr.acc[j][i];
+                acc.0 += dtj * (c1 * f.0 + c0 * fp.0);
+                acc.1 += dtj * (c1 * f.1 + c0 * fp.1);
+                hist.jf_prev[j][i] = f;
+                scr.jf_cur[j][i] = f;
+            }
+            hist.j_have_prev[j] = true;
+            hist.j_dt_prev[j] = dtj;
+        }
+        // The prediction rates also carry the junction fluxes at the step start.
+        for &v in &sched.start_v[at.m] {
+            if sched.stride[v] == 1 {
+                continue;
+            }
+            for &(j, i, el, sign) in &sched.ends_of[v] {
+                disc.lift(el, sign, scr.jf_cur[j][i], 1.0, &mut scr.rate);
             }
         }
         Ok(())
+    }
+
+    /// (c) Vessels whose step ends at the next fine time: the AB2 update of their
+    /// coefficients and windkessel, plus the lifted junction fluxes accumulated over the step.
+    #[inline]
+    fn end_vessel_steps(&mut self, disc: &Discretization, y: &mut [f64], at: FineStep) {
+        let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
+        for &v in &sched.end_v[at.m] {
+            let sv = sched.stride[v];
+            let dtv = sv as f64 * at.delta;
+            let (c1, c0) = ab2_weights(hist.have_prev[v], dtv, hist.dt_prev[v]);
+            let (r0, r1) = sched.range[v];
+            let y_v = &mut y[r0..r1];
+            let (fc, fp) = (&scr.f_cur[r0..r1], &mut hist.f_prev[r0..r1]);
+            for i in 0..r1 - r0 {
+                y_v[i] += dtv * (c1 * fc[i] + c0 * fp[i]);
+            }
+            fp.copy_from_slice(fc);
+            for &(j, i, el, sign) in &sched.ends_of[v] {
+                let acc = std::mem::take(&mut scr.acc[j][i]);
+                disc.lift(el, sign, acc, 1.0, y);
+            }
+            if let Some(s) = sched.wk_state[v] {
+                y[s] += dtv * (c1 * scr.f_cur[s] + c0 * hist.f_prev[s]);
+                hist.f_prev[s] = scr.f_cur[s];
+            }
+            hist.have_prev[v] = true;
+            hist.dt_prev[v] = dtv;
+        }
     }
 }
 
