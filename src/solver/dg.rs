@@ -30,19 +30,14 @@
 use super::boundary;
 use super::error::SolverError;
 use super::junction::{self, MAX_JUNCTION_VESSELS};
+use super::mesh;
+use super::operators::{fixed, RefOp};
 use super::riemann::flux;
 use super::tube_law::Wall;
 use super::SolverConfig;
 use crate::inflow::Inflow;
-use crate::network::{End, Network, Outlet, Start};
+use crate::network::Network;
 use crate::numeric::{gauss_legendre, legendre_all};
-
-/// A row-major `NQ x NM` reference operator as a fixed-size array view.
-#[inline(always)]
-fn fixed<const NM: usize, const NQ: usize>(v: &[f64]) -> &[[f64; NM]; NQ] {
-    let (rows, _) = v.as_chunks::<NM>();
-    rows.try_into().expect("NQ x NM operator")
-}
 
 /// An outlet as the discretisation sees it.
 #[derive(Clone, Debug)]
@@ -71,53 +66,6 @@ pub(crate) struct OutletSpec {
 pub(crate) struct JunctionSpec {
     /// (vessel, element at the junction, sign: +1 ends here / -1 starts here)
     pub ends: Vec<(usize, usize, f64)>,
-}
-
-/// Basis values, weighted derivatives and weighted values of the modal basis at the Gauss
-/// points of the reference element, row-major `[k * nm + i]`.
-#[derive(Clone, Debug)]
-pub(crate) struct RefOp {
-    pub nm: usize,
-    pub nq: usize,
-    /// Quadrature nodes and weights on [-1, 1].
-    pub xi: Vec<f64>,
-    pub wq: Vec<f64>,
-    pub bq: Vec<f64>,
-    dq_w: Vec<f64>,
-    bq_w: Vec<f64>,
-}
-
-impl RefOp {
-    fn new(nm: usize, nq: usize) -> Self {
-        let (xi, wq) = gauss_legendre(nq);
-        let mut bq = vec![0.0; nq * nm];
-        let mut dq_w = vec![0.0; nq * nm];
-        let mut bq_w = vec![0.0; nq * nm];
-        let mut v = vec![0.0; nm];
-        let mut d = vec![0.0; nm];
-        for k in 0..nq {
-            legendre_all(xi[k], &mut v, &mut d);
-            for i in 0..nm {
-                bq[k * nm + i] = v[i];
-                dq_w[k * nm + i] = d[i] * wq[k];
-                bq_w[k * nm + i] = v[i] * wq[k];
-            }
-        }
-        RefOp {
-            nm,
-            nq,
-            xi,
-            wq,
-            bq,
-            dq_w,
-            bq_w,
-        }
-    }
-}
-
-/// The default number of Gauss points for `nm` modes: the 3/2 over-integration rule.
-fn default_nq(nm: usize) -> usize {
-    (3 * nm).div_ceil(2)
 }
 
 /// Mesh, operators and boundary data of one network. Immutable during a run.
@@ -200,159 +148,16 @@ impl Workspace {
 }
 
 impl Discretization {
-    /// Meshes the network: `max(1, round(L * elements_per_m))` equal elements per vessel.
+    /// Meshes the network: `max(1, round(L * elements_per_m))` equal elements per vessel
+    /// (see [`super::mesh`] for the steps).
     pub fn new(net: &Network, cfg: &SolverConfig) -> Result<Self, SolverError> {
-        if !(1..=8).contains(&cfg.order) {
-            return Err(SolverError::Setup(format!(
-                "order = {} is out of range: allowed 1..=8",
-                cfg.order
-            )));
-        }
-        if !(cfg.elements_per_m.is_finite() && cfg.elements_per_m > 0.0) {
-            return Err(SolverError::Setup(format!(
-                "elements_per_m = {} must be a positive number",
-                cfg.elements_per_m
-            )));
-        }
-        let nm = cfg.order + 1;
-        let nq = cfg.quadrature_points.unwrap_or(default_nq(nm)).max(1);
-        if !Self::supported(cfg.order, nq) {
-            return Err(SolverError::Setup(format!(
-                "quadrature_points = {nq} is not supported at order {}: allowed {}, {} or {}",
-                cfg.order,
-                nm,
-                default_nq(nm),
-                2 * nm
-            )));
-        }
-        let mut ops: Vec<RefOp> = Vec::new();
-        let op_index = |ops: &mut Vec<RefOp>, nm: usize, nq: usize| -> usize {
-            if let Some(i) = ops.iter().position(|o| o.nm == nm && o.nq == nq) {
-                return i;
-            }
-            ops.push(RefOp::new(nm, nq));
-            ops.len() - 1
-        };
-        let mut nm_v = Vec::new();
-        let mut nq_v = Vec::new();
-        let mut op_v = Vec::new();
+        let (nm, nq) = mesh::check_settings(cfg)?;
+        let m = mesh::Mesh::new(net, cfg, nm, nq);
+        let n_el = m.h.len();
+        let junctions = mesh::junction_specs(net, &m.first_el, &m.n_el_v)?;
+        let (outlets, n_state) = mesh::outlet_specs(net, &m.first_el, &m.n_el_v, m.el_off[n_el]);
+        mesh::check_topology(net)?;
         let rho = net.blood.rho;
-        let mut h = Vec::new();
-        let mut x_left = Vec::new();
-        let mut vessel_of = Vec::new();
-        let mut wall_q = Vec::new();
-        let mut wall_l = Vec::new();
-        let mut wall_r = Vec::new();
-        let mut first_el = Vec::new();
-        let mut n_el_v = Vec::new();
-        let mut el_off = vec![0];
-        let mut q_off = vec![0];
-        let h_target = 1.0 / cfg.elements_per_m;
-        for (vi, ves) in net.vessels.iter().enumerate() {
-            let ne = ((ves.length_m * cfg.elements_per_m).round() as usize).max(1);
-            let he = ves.length_m / ne as f64;
-            // Order reduction for vessels shorter than one target element: the lowest order
-            // whose resolution h/p is at least that of the target mesh (h_target / p).
-            let pv = if cfg.adapt_order {
-                ((cfg.order as f64 * he / h_target - 1e-9).ceil() as usize).clamp(1, cfg.order)
-            } else {
-                cfg.order
-            };
-            let (nmv, nqv) = if pv == cfg.order {
-                (nm, nq)
-            } else {
-                (pv + 1, default_nq(pv + 1))
-            };
-            let oi = op_index(&mut ops, nmv, nqv);
-            nm_v.push(nmv);
-            nq_v.push(nqv);
-            op_v.push(oi);
-            let xi = ops[oi].xi.clone();
-            first_el.push(h.len());
-            n_el_v.push(ne);
-            let wall_at =
-                |x: f64| Wall::new(ves.stiffness.beta_at(x), ves.a0_at(x), ves.p_ext_pa, rho);
-            for e in 0..ne {
-                let x0 = e as f64 * he;
-                h.push(he);
-                x_left.push(x0);
-                vessel_of.push(vi);
-                for &x in &xi {
-                    wall_q.push(wall_at(x0 + 0.5 * (1.0 + x) * he));
-                }
-                wall_l.push(wall_at(x0));
-                wall_r.push(wall_at(x0 + he));
-                el_off.push(el_off[el_off.len() - 1] + 2 * nmv);
-                q_off.push(wall_q.len());
-            }
-        }
-        let n_el = h.len();
-        let mut junctions = Vec::new();
-        for j in &net.junctions {
-            let mut ends = Vec::new();
-            for &v in &j.incoming {
-                ends.push((v, first_el[v] + n_el_v[v] - 1, 1.0));
-            }
-            for &v in &j.outgoing {
-                ends.push((v, first_el[v], -1.0));
-            }
-            if ends.len() < 2 || ends.len() > MAX_JUNCTION_VESSELS {
-                return Err(SolverError::Setup(format!(
-                    "a junction joins {} vessels; allowed 2..={MAX_JUNCTION_VESSELS}",
-                    ends.len()
-                )));
-            }
-            junctions.push(JunctionSpec { ends });
-        }
-        let mut outlets = Vec::new();
-        let mut n_state = el_off[n_el];
-        for (v, o) in &net.outlets {
-            let element = first_el[*v] + n_el_v[*v] - 1;
-            let kind = match o {
-                Outlet::Windkessel {
-                    r1,
-                    c,
-                    r2,
-                    p_venous,
-                } => {
-                    let k = OutletKind::Windkessel {
-                        r1: *r1,
-                        inv_c: 1.0 / c,
-                        inv_r2: 1.0 / r2,
-                        p_venous: *p_venous,
-                        state: n_state,
-                    };
-                    n_state += 1;
-                    k
-                }
-                Outlet::Reflection { rt } => OutletKind::Reflection { rt: *rt },
-            };
-            outlets.push(OutletSpec {
-                vessel: *v,
-                element,
-                kind,
-            });
-        }
-        // Sanity of the topology the preset loader promised.
-        for (vi, ves) in net.vessels.iter().enumerate() {
-            match (ves.start, vi == net.root) {
-                (Start::Inlet, false) | (Start::Junction(_), true) => {
-                    return Err(SolverError::Setup(format!(
-                        "vessel {} ({}) and the network root disagree about the inlet",
-                        ves.id, ves.name
-                    )))
-                }
-                _ => {}
-            }
-            if let End::Outlet(k) = ves.end {
-                if k >= net.outlets.len() || net.outlets[k].0 != vi {
-                    return Err(SolverError::Setup(format!(
-                        "vessel {} ({}) ends at outlet {k}, which is not its own",
-                        ves.id, ves.name
-                    )));
-                }
-            }
-        }
         Ok(Discretization {
             order: cfg.order,
             n_el,
@@ -360,20 +165,20 @@ impl Discretization {
             rho,
             inv_rho: 1.0 / rho,
             friction: net.blood.friction_coefficient(),
-            ops,
-            nm_v,
-            nq_v,
-            op_v,
-            el_off,
-            q_off,
-            h,
-            x_left,
-            vessel_of,
-            wall_q,
-            wall_l,
-            wall_r,
-            first_el,
-            n_el_v,
+            ops: m.ops,
+            nm_v: m.nm_v,
+            nq_v: m.nq_v,
+            op_v: m.op_v,
+            el_off: m.el_off,
+            q_off: m.q_off,
+            h: m.h,
+            x_left: m.x_left,
+            vessel_of: m.vessel_of,
+            wall_q: m.wall_q,
+            wall_l: m.wall_l,
+            wall_r: m.wall_r,
+            first_el: m.first_el,
+            n_el_v: m.n_el_v,
             vessel_ids: net.vessels.iter().map(|v| v.id).collect(),
             vessel_names: net.vessels.iter().map(|v| v.name.clone()).collect(),
             root: net.root,
@@ -476,10 +281,10 @@ impl Discretization {
         )
     }
 
-    /// The (modes, quadrature points) pairs the operator is compiled for.
+    /// The (modes, quadrature points) pairs the operator is compiled for (see
+    /// [`super::operators::supported`]).
     pub fn supported(order: usize, nq: usize) -> bool {
-        let nm = order + 1;
-        (2..=9).contains(&nm) && (nq == nm || nq == (3 * nm).div_ceil(2) || nq == 2 * nm)
+        super::operators::supported(order, nq)
     }
 
     #[inline(always)]

@@ -100,6 +100,8 @@ pub mod dg;
 pub mod error;
 pub mod init;
 pub mod junction;
+mod mesh;
+mod operators;
 pub mod riemann;
 pub mod simulate;
 pub mod stepper;
