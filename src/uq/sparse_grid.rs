@@ -362,8 +362,35 @@ fn new_keys_1d(k: usize) -> Vec<u8> {
     }
 }
 
+/// The Smolyak grid of `dim` dimensions and `level` on the nested Gauss-Patterson rules:
+/// its point set (level by level) and its combined weights.
 fn smolyak_gp(dim: usize, level: usize) -> SparseGrid {
-    // 1. The point set, level by level, sorted by key within a level.
+    let (keys, first_levels, level_starts) = gp_point_set(dim, level);
+    let weights = smolyak_weights(dim, level, &keys);
+    let points = keys
+        .iter()
+        .flat_map(|k| k.0.iter().map(|&i| super::quadrature::gp_node(i)))
+        .map(|x| x.expect("keys index the 127-point rule"))
+        .collect();
+    debug_assert!(keys
+        .iter()
+        .all(|k| { k.0.iter().map(|&i| gp_key_level(i) - 1).sum::<usize>() < level }));
+    SparseGrid {
+        dim,
+        level,
+        rule: Rule::GaussPatterson,
+        points,
+        weights,
+        keys,
+        first_levels,
+        level_starts,
+    }
+}
+
+/// Step 1: the point set, level by level (the points new at level `l` have 1D node levels
+/// `k_j >= 1` with `sum (k_j - 1) = l - 1`), sorted by key within a level. Returns the keys,
+/// the level at which each key first appears, and the start of each level in the keys.
+fn gp_point_set(dim: usize, level: usize) -> (Vec<PointKey>, Vec<usize>, Vec<usize>) {
     let new_1d: Vec<Vec<u8>> = (0..=GP_MAX_LEVEL)
         .map(|k| if k == 0 { Vec::new() } else { new_keys_1d(k) })
         .collect();
@@ -398,6 +425,14 @@ fn smolyak_gp(dim: usize, level: usize) -> SparseGrid {
         keys.extend(this_level);
         level_starts.push(keys.len());
     }
+    (keys, first_levels, level_starts)
+}
+
+/// Step 2, the Smolyak combination: the weight of every point (in the order of `keys`) is
+/// the sum over the tensor rules `i` with `level <= |i| <= level + dim - 1` of
+/// `(-1)^q C(dim - 1, q) prod_j w_{i_j}` (q = level + dim - 1 - |i|, weights for the uniform
+/// probability measure), accumulated with Neumaier-compensated sums.
+fn smolyak_weights(dim: usize, level: usize, keys: &[PointKey]) -> Vec<f64> {
     let index: HashMap<u128, usize> = keys
         .iter()
         .enumerate()
@@ -452,24 +487,7 @@ fn smolyak_gp(dim: usize, level: usize) -> SparseGrid {
     for (w, c) in weights.iter_mut().zip(&compensation) {
         *w += c;
     }
-    let points = keys
-        .iter()
-        .flat_map(|k| k.0.iter().map(|&i| super::quadrature::gp_node(i)))
-        .map(|x| x.expect("keys index the 127-point rule"))
-        .collect();
-    debug_assert!(keys
-        .iter()
-        .all(|k| { k.0.iter().map(|&i| gp_key_level(i) - 1).sum::<usize>() < level }));
-    SparseGrid {
-        dim,
-        level,
-        rule: Rule::GaussPatterson,
-        points,
-        weights,
-        keys,
-        first_levels,
-        level_starts,
-    }
+    weights
 }
 
 fn tensor_gl(dim: usize, n: usize) -> SparseGrid {
