@@ -13,9 +13,44 @@
 //!
 //! Pure: the reference CSVs are embedded strings; no file is read here.
 
-use crate::preset::{self, BenchmarkReference, DrReference, Scenario};
-use crate::solver::{simulate, Probe, Simulation};
+use crate::preset::{self, BenchmarkReference, DrReference, PresetError, Scenario};
+use crate::solver::{simulate, Probe, Simulation, SolverError};
 use serde::Serialize;
+
+/// Why a benchmark comparison could not be made. Reference-file variants name the embedded
+/// file (`presets/benchmarks/<case>/<file>`), the 1-based row and column.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ValidationError {
+    /// `case` has no reference data; `known` lists the cases that have.
+    #[error("no reference data for case `{case}`; cases with data: {known}")]
+    UnknownCase { case: String, known: String },
+    /// A reference location names an artery id the case's preset does not have.
+    #[error("{case}: reference artery {artery_id} not in the preset")]
+    MissingArtery { case: String, artery_id: u32 },
+    /// The run of the case failed.
+    #[error("{case}: {error}")]
+    Run { case: String, error: SolverError },
+    /// A row of a reference CSV is not a record.
+    #[error("{file}: row {row}: {message}")]
+    Csv {
+        file: String,
+        row: usize,
+        message: String,
+    },
+    /// A reference CSV field is not a number.
+    #[error("{file}: row {row}, column {column}: not a number")]
+    NotANumber {
+        file: String,
+        row: usize,
+        column: usize,
+    },
+    /// A reference CSV has fewer than the two samples interpolation needs.
+    #[error("{file}: fewer than two samples")]
+    TooFewSamples { file: String },
+    /// The built-in preset of the case did not load.
+    #[error(transparent)]
+    Preset(#[from] PresetError),
+}
 
 /// Error norms of one variable at one location.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -105,7 +140,7 @@ struct RefCurve {
     dr: Vec<f64>,
 }
 
-fn parse_reference(r: &BenchmarkReference) -> Result<RefCurve, String> {
+fn parse_reference(r: &BenchmarkReference) -> Result<RefCurve, ValidationError> {
     let mut rd = csv::Reader::from_reader(r.csv.as_bytes());
     let mut c = RefCurve {
         t: Vec::new(),
@@ -114,11 +149,19 @@ fn parse_reference(r: &BenchmarkReference) -> Result<RefCurve, String> {
         dr: Vec::new(),
     };
     for (i, rec) in rd.records().enumerate() {
-        let rec = rec.map_err(|e| format!("{}: row {}: {e}", r.file, i + 2))?;
-        let num = |k: usize| -> Result<f64, String> {
+        let rec = rec.map_err(|e| ValidationError::Csv {
+            file: r.file.to_string(),
+            row: i + 2,
+            message: e.to_string(),
+        })?;
+        let num = |k: usize| -> Result<f64, ValidationError> {
             rec.get(k)
                 .and_then(|s| s.trim().parse::<f64>().ok())
-                .ok_or_else(|| format!("{}: row {}, column {}: not a number", r.file, i + 2, k + 1))
+                .ok_or_else(|| ValidationError::NotANumber {
+                    file: r.file.to_string(),
+                    row: i + 2,
+                    column: k + 1,
+                })
         };
         c.t.push(num(0)?);
         c.p.push(num(1)?);
@@ -126,7 +169,9 @@ fn parse_reference(r: &BenchmarkReference) -> Result<RefCurve, String> {
         c.dr.push(num(3)?);
     }
     if c.t.len() < 2 {
-        return Err(format!("{}: fewer than two samples", r.file));
+        return Err(ValidationError::TooFewSamples {
+            file: r.file.to_string(),
+        });
     }
     Ok(c)
 }
@@ -152,16 +197,16 @@ fn norms(sim: &[f64], reference: &[f64], relative_to_peak: bool) -> Norms {
 }
 
 /// Runs `scenario` with probes at every reference location of `case` and compares.
-pub fn validate_scenario(case: &str, scenario: &Scenario) -> Result<CaseReport, String> {
+pub fn validate_scenario(case: &str, scenario: &Scenario) -> Result<CaseReport, ValidationError> {
     let refs: Vec<&BenchmarkReference> = preset::BENCHMARK_REFERENCES
         .iter()
         .filter(|r| r.case == case)
         .collect();
     if refs.is_empty() {
-        return Err(format!(
-            "no reference data for case `{case}`; cases with data: {}",
-            cases().join(", ")
-        ));
+        return Err(ValidationError::UnknownCase {
+            case: case.to_string(),
+            known: cases().join(", "),
+        });
     }
     let net = &scenario.network;
     let mut cfg = scenario.solver.clone();
@@ -169,7 +214,10 @@ pub fn validate_scenario(case: &str, scenario: &Scenario) -> Result<CaseReport, 
     for r in &refs {
         let v = net
             .index_of(r.artery_id)
-            .ok_or_else(|| format!("{case}: reference artery {} not in the preset", r.artery_id))?;
+            .ok_or_else(|| ValidationError::MissingArtery {
+                case: case.to_string(),
+                artery_id: r.artery_id,
+            })?;
         probe_of.push(cfg.probes.len());
         cfg.probes.push(Probe {
             vessel: v,
@@ -177,7 +225,10 @@ pub fn validate_scenario(case: &str, scenario: &Scenario) -> Result<CaseReport, 
         });
     }
     let sim: Simulation =
-        simulate(net, &scenario.inflow, &cfg).map_err(|e| format!("{case}: {e}"))?;
+        simulate(net, &scenario.inflow, &cfg).map_err(|error| ValidationError::Run {
+            case: case.to_string(),
+            error,
+        })?;
     let period = sim.period_s;
     let mut locations = Vec::new();
     for (r, &pi) in refs.iter().zip(&probe_of) {
@@ -217,7 +268,7 @@ pub fn validate_scenario(case: &str, scenario: &Scenario) -> Result<CaseReport, 
 }
 
 /// Loads the built-in preset of `case` and validates it.
-pub fn validate_case(case: &str) -> Result<CaseReport, String> {
-    let sc = preset::load_builtin(case).map_err(|e| e.to_string())?;
+pub fn validate_case(case: &str) -> Result<CaseReport, ValidationError> {
+    let sc = preset::load_builtin(case)?;
     validate_scenario(case, &sc)
 }

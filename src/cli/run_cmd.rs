@@ -340,7 +340,7 @@ pub fn validate(a: &ValidateArgs) -> Result<(), CliError> {
     };
     let mut reports = Vec::new();
     for case in chosen {
-        let r = validation::validate_case(case).map_err(CliError::failed)?;
+        let r = validation::validate_case(case).map_err(|e| CliError::failed(e.to_string()))?;
         reports.push(r);
     }
     let all: Vec<&validation::LocationReport> =
