@@ -149,7 +149,7 @@ impl Workspace {
 
 impl Discretization {
     /// Meshes the network: `max(1, round(L * elements_per_m))` equal elements per vessel
-    /// (see [`super::mesh`] for the steps).
+    /// (the steps are in the private module `solver::mesh`).
     pub fn new(net: &Network, cfg: &SolverConfig) -> Result<Self, SolverError> {
         let (nm, nq) = mesh::check_settings(cfg)?;
         let m = mesh::Mesh::new(net, cfg, nm, nq);
@@ -282,7 +282,7 @@ impl Discretization {
     }
 
     /// The (modes, quadrature points) pairs the operator is compiled for (see
-    /// [`super::operators::supported`]).
+    /// `solver::operators::supported`).
     pub fn supported(order: usize, nq: usize) -> bool {
         super::operators::supported(order, nq)
     }

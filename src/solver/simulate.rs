@@ -596,10 +596,10 @@ pub fn simulate(
 /// Runs the network to its periodic state; `cancelled()` is polled every few hundred steps
 /// and ends the run with [`SolverError::Cancelled`] when it returns true.
 ///
-/// The phases: the initial state ([`Run::start`]), then per cycle the integration
-/// ([`Run::integrate_cycle`]), the periodicity check on the midpoint pressures
-/// ([`periodic_change`]) and, from the second cycle on, the slow-mode acceleration
-/// ([`Run::remove_slow_mode`]).
+/// The phases (private functions of this module): the initial state (`Run::start`,
+/// `initial_state`), then per cycle the integration (`Run::integrate_cycle`), the
+/// periodicity check on the midpoint pressures (`periodic_change`) and, from the second
+/// cycle on, the slow-mode acceleration (`Run::remove_slow_mode`).
 pub fn simulate_with(
     net: &Network,
     inflow: &Inflow,
