@@ -95,12 +95,13 @@ impl Default for SolverConfig {
     }
 }
 
-pub mod basis;
 pub mod boundary;
 pub mod dg;
 pub mod error;
 pub mod init;
 pub mod junction;
+mod mesh;
+mod operators;
 pub mod riemann;
 pub mod simulate;
 pub mod stepper;
