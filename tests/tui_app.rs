@@ -1,10 +1,10 @@
 //! The workbench's state machine, driven by scripted events only (no terminal, no threads).
 
 use crossterm::event::{Event as TermEvent, KeyCode, KeyEvent, KeyModifiers};
+use pulsescope::study::scan::{ScanParam, StiffnessTarget};
 use pulsescope::tui::app::{CaseState, Mode, Row};
-use pulsescope::tui::data::{Quantity, StudyMsg};
+use pulsescope::tui::data::{Qoi, StudyMsg};
 use pulsescope::tui::fixture;
-use pulsescope::tui::scan::{ScanParam, StiffnessTarget};
 use pulsescope::tui::theme::Theme;
 use pulsescope::tui::{App, Effect, Event};
 use std::time::{Duration, Instant};
@@ -118,19 +118,19 @@ fn running_statistics_match_a_direct_computation() {
     fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31], 20, &[]);
     let n = app.arteries.len();
     let xs: Vec<f64> = (0..20)
-        .map(|i| fixture::sample(n, i, false).values[0][0])
+        .map(|i| fixture::sample(n, i, false).values[0].pp)
         .collect();
     let mean = xs.iter().sum::<f64>() / 20.0;
     let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 19.0;
-    let r = app.cases[0].running[0][0];
+    let r = app.cases[0].running[0].pp;
     assert!((r.mean - mean).abs() <= 1e-9 * mean.abs());
     assert!((r.std() - var.sqrt()).abs() <= 1e-9 * var.sqrt());
     // After level 2 (7 runs) the tree shows the level's statistics instead.
     let l = app.cases[0].levels.last().expect("level 2 is done");
     assert_eq!(l.level, 2);
     let (m, s) = app.figure(0).expect("a figure for artery 0");
-    assert_eq!(m, l.arteries[0].mean[0]);
-    assert_eq!(s, Some(l.arteries[0].std[0]));
+    assert_eq!(m, l.arteries[0].mean.pp);
+    assert_eq!(s, Some(l.arteries[0].std.pp));
 }
 
 #[test]
@@ -148,9 +148,9 @@ fn keys_move_fold_and_pick_the_quantity() {
     key(&mut app, KeyCode::Enter);
     assert!(!app.folded[0]);
     ch(&mut app, 'a');
-    assert_eq!(app.quantity, Quantity::Ad);
+    assert_eq!(app.quantity, Qoi::Ad);
     ch(&mut app, 'r');
-    assert_eq!(app.quantity, Quantity::Rm);
+    assert_eq!(app.quantity, Qoi::Rm);
     key(&mut app, KeyCode::End);
     assert_eq!(app.cursor, app.rows().len() - 1);
     ch(&mut app, 'k');

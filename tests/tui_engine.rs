@@ -54,7 +54,7 @@ fn run_resume_and_watch_a_one_point_study() {
     };
     assert_eq!(result.values.len(), 55);
     // PP at the ascending aorta of the nominal run: positive and a few tens of mmHg.
-    let pp = pulsescope::units::pa_to_mmhg(result.values[0][0]);
+    let pp = pulsescope::units::pa_to_mmhg(result.values[0].pp);
     assert!(pp > 5.0 && pp < 100.0, "PP {pp} mmHg");
     assert!(result
         .waveforms

@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod output;
 pub mod run_cmd;
+pub mod scan_cmd;
 pub mod slurm_cmd;
 pub mod study_cmd;
 pub mod tui_cmd;
@@ -74,7 +76,7 @@ pub enum Command {
     /// The terminal workbench (also what `pulsescope` with no command opens).
     Tui(tui_cmd::TuiArgs),
     /// Sweep one or two parameters of the deterministic model.
-    Scan(tui_cmd::ScanArgs),
+    Scan(scan_cmd::ScanArgs),
     /// Sparse-grid (or tensor) design: points and weights, one row per point.
     Design(uq_cmd::DesignArgs),
     /// Polynomial-chaos analysis of model outputs on a design: moments, Sobol' indices,
@@ -91,7 +93,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Slurm(a)) => slurm_cmd::slurm(&a),
         Some(Command::Report(a)) => study_cmd::report(&a),
         Some(Command::Tui(a)) => tui_cmd::tui(&a),
-        Some(Command::Scan(a)) => tui_cmd::scan(&a),
+        Some(Command::Scan(a)) => scan_cmd::scan(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),
         Some(Command::Analyze(a)) => uq_cmd::analyze(&a),
         None => tui_cmd::tui(&tui_cmd::TuiArgs::default()),

@@ -24,6 +24,7 @@ pub mod event;
 pub mod record;
 pub mod runner;
 pub mod sample;
+pub mod scan;
 pub mod slurm;
 pub mod stats;
 pub mod store;

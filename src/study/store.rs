@@ -6,7 +6,12 @@
 //! DIR/samples.jsonl        one JSON line per finished sample (ok or failed, see record.rs),
 //! DIR/samples-<shard>.jsonl  written with one write and flushed as each sample ends;
 //!                          a reader takes every samples*.jsonl file (sorted by name)
+//! DIR/runs.jsonl           one JSON line per invocation of a study (the wall-time history)
+//! DIR/slurm-array.sh       the Slurm array script of `pulsescope slurm`, if any
 //! ```
+//!
+//! These names are known here only: the front ends ask this module ([`is_study_dir`],
+//! [`Follower`], [`append_run_log`], [`write_slurm_script`]).
 //!
 //! Durability: a line is written with a single `write` call right after its run, so killing
 //! the process loses no finished sample (the OS keeps what was written). A torn last line
@@ -19,6 +24,7 @@
 //! A directory made from a different case text (hash) is refused with both names and hashes.
 
 use super::case::Case;
+use super::event::Outcome;
 use super::record::{QoiValues, SampleRecord};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
@@ -27,6 +33,24 @@ use std::path::{Path, PathBuf};
 
 /// Store format version.
 pub const FORMAT: u32 = 1;
+
+/// The manifest's file name (for messages; ask [`is_study_dir`] whether a directory has one).
+pub const MANIFEST: &str = "manifest.json";
+const RUN_LOG: &str = "runs.jsonl";
+const SLURM_SCRIPT: &str = "slurm-array.sh";
+
+/// The record file of an unsharded study, or of shard `shard`.
+fn record_file_name(shard: Option<&str>) -> String {
+    match shard {
+        Some(s) => format!("samples-{s}.jsonl"),
+        None => "samples.jsonl".into(),
+    }
+}
+
+/// Whether a file name is one of a study's record files.
+fn is_record_file_name(name: &str) -> bool {
+    name.starts_with("samples") && name.ends_with(".jsonl")
+}
 
 /// Why a store cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -182,7 +206,7 @@ pub fn record_files(dir: &Path) -> Result<Vec<PathBuf>, StoreError> {
         .filter(|p| {
             p.file_name()
                 .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("samples") && n.ends_with(".jsonl"))
+                .is_some_and(is_record_file_name)
         })
         .collect();
     files.sort();
@@ -191,7 +215,7 @@ pub fn record_files(dir: &Path) -> Result<Vec<PathBuf>, StoreError> {
 
 /// Reads the manifest of a study directory.
 pub fn read_manifest(dir: &Path) -> Result<Manifest, StoreError> {
-    let path = dir.join("manifest.json");
+    let path = dir.join(MANIFEST);
     if !path.exists() {
         return Err(StoreError::NotAStudy {
             dir: dir.display().to_string(),
@@ -210,9 +234,9 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, StoreError> {
 }
 
 fn write_manifest(dir: &Path, m: &Manifest) -> Result<(), StoreError> {
-    let path = dir.join("manifest.json");
+    let path = dir.join(MANIFEST);
     // A name of our own: shards starting at once may each write the (same) manifest.
-    let tmp = dir.join(format!("manifest.json.tmp.{}", std::process::id()));
+    let tmp = dir.join(format!("{MANIFEST}.tmp.{}", std::process::id()));
     let text = serde_json::to_string_pretty(m).map_err(|e| io_err(&path, e))?;
     std::fs::write(&tmp, text + "\n").map_err(|e| io_err(&tmp, e))?;
     std::fs::rename(&tmp, &path).map_err(|e| io_err(&path, e))
@@ -353,11 +377,7 @@ impl Store {
         shard: Option<&str>,
     ) -> Result<(Store, Vec<StoredSample>, ReadReport), StoreError> {
         let manifest = init(dir, case, level, points)?;
-        let name = match shard {
-            Some(s) => format!("samples-{s}.jsonl"),
-            None => "samples.jsonl".into(),
-        };
-        let path = dir.join(name);
+        let path = dir.join(record_file_name(shard));
         let (samples, rep) = read_samples(dir)?;
         // Cut off a torn last line of our own file before appending to it.
         if let Ok(bytes) = std::fs::read(&path) {
@@ -412,4 +432,99 @@ impl SampleSink for Store {
     fn record(&mut self, rec: &SampleRecord) -> Result<(), String> {
         self.append(rec).map_err(|e| e.to_string())
     }
+}
+
+/// Whether `dir` is a study directory (it has a manifest).
+pub fn is_study_dir(dir: &Path) -> bool {
+    dir.join(MANIFEST).is_file()
+}
+
+/// One line of the run log: what one invocation of a study did.
+///
+/// The fields are in alphabetical order, the order the log has always had.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunLogEntry {
+    pub failed: usize,
+    pub level: usize,
+    pub outcome: Outcome,
+    pub program_version: String,
+    pub ran: usize,
+    pub resumed: usize,
+    /// `K/N` of a shard.
+    pub shard: Option<String>,
+    pub threads: usize,
+    /// Wall time of the invocation [s].
+    pub wall_s: f64,
+}
+
+/// Appends one line to the directory's run log (its wall-time history).
+pub fn append_run_log(dir: &Path, entry: &RunLogEntry) -> Result<(), StoreError> {
+    let path = dir.join(RUN_LOG);
+    let line = serde_json::to_string(entry).map_err(|e| io_err(&path, e))?;
+    OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .and_then(|mut f| writeln!(f, "{line}"))
+        .map_err(|e| io_err(&path, e))
+}
+
+/// Writes the Slurm array script into the directory; returns its path.
+pub fn write_slurm_script(dir: &Path, text: &str) -> Result<PathBuf, StoreError> {
+    let path = dir.join(SLURM_SCRIPT);
+    std::fs::write(&path, text).map_err(|e| io_err(&path, e))?;
+    Ok(path)
+}
+
+/// Follows a directory that another process fills: each [`Follower::poll`] returns the
+/// records completed since the last one, from every record file (new shard files included).
+///
+/// Only complete lines are read: a line being written is read at the next poll, from where the
+/// last read ended. A line that is not a record (torn by a kill, or foreign) is skipped.
+#[derive(Debug)]
+pub struct Follower {
+    dir: PathBuf,
+    offsets: std::collections::HashMap<PathBuf, u64>,
+}
+
+impl Follower {
+    /// A follower of `dir` that has read nothing yet.
+    pub fn new(dir: &Path) -> Follower {
+        Follower {
+            dir: dir.to_path_buf(),
+            offsets: std::collections::HashMap::new(),
+        }
+    }
+
+    /// The records completed since the last poll, file by file in name order; a file that
+    /// cannot be read now is read next time.
+    pub fn poll(&mut self) -> Result<Vec<SampleRecord>, StoreError> {
+        let files = record_files(&self.dir)?;
+        let mut out = Vec::new();
+        for path in files {
+            let from = self.offsets.get(&path).copied().unwrap_or(0);
+            let Ok(bytes) = read_from(&path, from) else {
+                continue;
+            };
+            let Some(end) = bytes.iter().rposition(|&b| b == b'\n') else {
+                continue;
+            };
+            self.offsets.insert(path, from + end as u64 + 1);
+            out.extend(
+                bytes[..end]
+                    .split(|&b| b == b'\n')
+                    .filter_map(|line| serde_json::from_slice::<SampleRecord>(line).ok()),
+            );
+        }
+        Ok(out)
+    }
+}
+
+fn read_from(path: &Path, offset: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut f = File::open(path)?;
+    f.seek(SeekFrom::Start(offset))?;
+    let mut buf = Vec::new();
+    f.read_to_end(&mut buf)?;
+    Ok(buf)
 }

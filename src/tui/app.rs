@@ -3,9 +3,11 @@
 //! Nothing here does IO or looks at a clock, so a test drives the whole App with scripted
 //! events, and drawing ([`super::ui::draw`]) is a pure function of `&App`.
 
-use super::data::{LevelStats, Quantity, SampleResult, StudyId, StudyMsg, Waveforms};
-use super::scan::{ScanParam, ScanParams, ScanResult, StiffnessTarget};
+use super::data::{
+    LevelStats, MidpointWaveforms, PerQoi, Qoi, RunId, SampleResult, StudyMsg, SHOWN,
+};
 use super::theme::Theme;
+use crate::study::scan::{ScanParam, ScanParams, ScanResult, StiffnessTarget};
 use crossterm::event::{Event as TermEvent, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use std::collections::{BTreeMap, VecDeque};
 use std::time::{Duration, Instant};
@@ -17,8 +19,8 @@ pub enum Event {
     /// Time to redraw (at most once per tick); carries the time, so rates need no clock here.
     Tick(Instant),
     Input(TermEvent),
-    /// A message of the study run `StudyId`.
-    Study(StudyId, StudyMsg),
+    /// A message of the study run `RunId`.
+    Study(RunId, StudyMsg),
     /// The result of scan job `generation`.
     Scan(u64, Result<Box<ScanResult>, String>),
     /// Ctrl-C outside raw mode, SIGTERM, SIGHUP: quit cleanly.
@@ -31,7 +33,7 @@ pub enum Effect {
     /// Start (or resume from its directory) the study of case `case`, tagging its events `id`.
     RunStudy {
         case: usize,
-        id: StudyId,
+        id: RunId,
     },
     /// Pause the study of `case` (it keeps what it has; [`Effect::ResumeStudy`] goes on).
     PauseStudy {
@@ -51,7 +53,7 @@ pub enum Effect {
 
 /// One artery as the tree shows it.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ArteryInfo {
+pub struct TreeArtery {
     pub id: u32,
     pub name: String,
     pub group: usize,
@@ -177,19 +179,19 @@ impl RateMeter {
 pub struct CaseView {
     pub name: String,
     /// The study run whose events are accepted; anything else is dropped.
-    pub id: Option<StudyId>,
+    pub id: Option<RunId>,
     pub state: CaseState,
     /// Whether the user paused it (a hidden case is paused too, but resumes when shown).
     pub user_paused: bool,
     pub inputs: Vec<String>,
     /// Cumulative runs after each level.
     pub level_runs: Vec<usize>,
-    /// Per sample index, every artery's `[PP, AD, RM]` (None: not done, or failed).
-    pub samples: Vec<Option<Vec<[f64; 3]>>>,
+    /// Per sample index, every artery's shown quantities (None: not done, or failed).
+    pub samples: Vec<Option<Vec<PerQoi<f64>>>>,
     pub failures: BTreeMap<usize, String>,
     pub done: usize,
     /// Per artery, per quantity, over the samples so far.
-    pub running: Vec<[Running; 3]>,
+    pub running: Vec<PerQoi<Running>>,
     /// Per artery: p, Q, A.
     pub waves: Vec<[RunningWave; 3]>,
     /// Statistics of each completed level, in order.
@@ -249,8 +251,10 @@ impl CaseView {
             self.running.resize(r.values.len(), Default::default());
         }
         for (acc, v) in self.running.iter_mut().zip(&r.values) {
-            for k in 0..3 {
-                acc[k].push(v[k]);
+            for q in SHOWN {
+                if let (Some(a), Some(x)) = (acc.get_mut(q), v.get(q)) {
+                    a.push(*x);
+                }
             }
         }
         if let Some(w) = &r.waveforms {
@@ -298,13 +302,13 @@ pub enum Mode {
 /// The whole state of the workbench.
 #[derive(Clone, Debug, PartialEq)]
 pub struct App {
-    pub arteries: Vec<ArteryInfo>,
+    pub arteries: Vec<TreeArtery>,
     pub groups: Vec<String>,
     /// Per group, its arteries in network order.
     pub members: Vec<Vec<usize>>,
     pub folded: Vec<bool>,
     pub cursor: usize,
-    pub quantity: Quantity,
+    pub quantity: Qoi,
     pub cases: Vec<CaseView>,
     pub case: usize,
     pub mode: Mode,
@@ -318,14 +322,14 @@ pub struct App {
     pub live: bool,
     /// The latest tick's time.
     pub now: Option<Instant>,
-    next_id: StudyId,
+    next_id: RunId,
 }
 
 impl App {
     /// A workbench for these arteries (network order) and groups, with one study slot per
     /// case name.
     pub fn new(
-        arteries: Vec<ArteryInfo>,
+        arteries: Vec<TreeArtery>,
         groups: Vec<String>,
         cases: &[&str],
         nominal_params: ScanParams,
@@ -343,7 +347,7 @@ impl App {
             arteries,
             groups,
             cursor: 1,
-            quantity: Quantity::Pp,
+            quantity: Qoi::Pp,
             cases: cases.iter().map(|c| CaseView::new(c)).collect(),
             case: 0,
             mode: Mode::Study,
@@ -377,7 +381,7 @@ impl App {
         let arteries = net
             .vessels
             .iter()
-            .map(|v| ArteryInfo {
+            .map(|v| TreeArtery {
                 id: v.id,
                 name: v.name.clone(),
                 group: v.group,
@@ -407,14 +411,14 @@ impl App {
     }
 
     /// A fresh study id (watch mode and tests assign their own through [`App::set_study_id`]).
-    pub fn new_id(&mut self) -> StudyId {
+    pub fn new_id(&mut self) -> RunId {
         let id = self.next_id;
         self.next_id += 1;
         id
     }
 
     /// Accept the events of study run `id` in slot `case` (and no other run's).
-    pub fn set_study_id(&mut self, case: usize, id: StudyId) {
+    pub fn set_study_id(&mut self, case: usize, id: RunId) {
         if let Some(c) = self.cases.get_mut(case) {
             c.id = Some(id);
         }
@@ -474,7 +478,7 @@ impl App {
         }
     }
 
-    fn study(&mut self, id: StudyId, msg: StudyMsg) {
+    fn study(&mut self, id: RunId, msg: StudyMsg) {
         let Some(slot) = self.cases.iter().position(|c| c.id == Some(id)) else {
             return; // a run that is no longer followed
         };
@@ -591,9 +595,9 @@ impl App {
             KeyCode::Home => self.cursor = 0,
             KeyCode::End | KeyCode::Char('G') => self.cursor = self.rows().len().saturating_sub(1),
             KeyCode::Enter => self.toggle_fold(None),
-            KeyCode::Char('p') => self.quantity = Quantity::Pp,
-            KeyCode::Char('a') => self.quantity = Quantity::Ad,
-            KeyCode::Char('r') => self.quantity = Quantity::Rm,
+            KeyCode::Char('p') => self.quantity = Qoi::Pp,
+            KeyCode::Char('a') => self.quantity = Qoi::Ad,
+            KeyCode::Char('r') => self.quantity = Qoi::Rm,
             KeyCode::Char(' ') => return self.toggle_pause(),
             KeyCode::Char('s') => {
                 self.mode = match self.mode {
@@ -768,24 +772,24 @@ impl App {
     /// The figure the tree shows for artery `v`: mean and (when known) std of the selected
     /// quantity, SI units, and where it comes from.
     pub fn figure(&self, v: usize) -> Option<(f64, Option<f64>)> {
-        let k = self.quantity.index();
+        let q = self.quantity;
         if self.mode == Mode::Scan {
             let r = self.scan.current.as_ref().or(self.nominal.as_ref())?;
-            return r.values(v).map(|x| (x[k], None));
+            return r.value(v, q).map(|x| (x, None));
         }
         let c = self.visible();
         if let (Some(l), _) = c.last_levels() {
             if let Some(a) = l.arteries.get(v) {
-                return Some((a.mean[k], Some(a.std[k])));
+                return Some((*a.mean.get(q)?, a.std.get(q).copied()));
             }
         }
-        if let Some(r) = c.running.get(v).filter(|r| r[k].n > 0) {
-            return Some((r[k].mean, (r[k].n > 1).then(|| r[k].std())));
+        if let Some(r) = c.running.get(v).and_then(|r| r.get(q)).filter(|r| r.n > 0) {
+            return Some((r.mean, (r.n > 1).then(|| r.std())));
         }
         self.nominal
             .as_ref()
-            .and_then(|r| r.values(v))
-            .map(|x| (x[k], None))
+            .and_then(|r| r.value(v, q))
+            .map(|x| (x, None))
     }
 
     /// Where [`App::figure`] comes from, for the tree's title.
@@ -804,7 +808,7 @@ impl App {
     }
 
     /// The nominal waveforms of artery `v`.
-    pub fn nominal_waves(&self, v: usize) -> Option<&Waveforms> {
+    pub fn nominal_waves(&self, v: usize) -> Option<&MidpointWaveforms> {
         self.nominal.as_ref().and_then(|r| r.waveforms.get(v))
     }
 }

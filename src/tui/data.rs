@@ -2,97 +2,116 @@
 //! a parameter scan, or a test fixture. The study engine's own types are turned into these by
 //! [`super::engine`]; everything else in the TUI only knows these.
 //!
-//! Units are SI (Pa, m^3/s, m^2) everywhere; [`Quantity::display`] converts for the screen.
+//! Units are SI (Pa, m^3/s, m^2) everywhere; [`QoiDisplay::display`] converts for the screen.
 
+pub use crate::study::Qoi;
 use crate::units::pa_to_mmhg;
 
-/// The per-artery quantities the workbench can show (SPEC §5), in the order of the `p`/`a`/`r`
-/// keys.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Quantity {
+/// The quantities the workbench shows (SPEC §5), in the order of the `p`/`a`/`r` keys.
+pub const SHOWN: [Qoi; 3] = [Qoi::Pp, Qoi::Ad, Qoi::Rm];
+
+/// One value per quantity the workbench shows ([`SHOWN`]), keyed by [`Qoi`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PerQoi<T> {
     /// Pulse pressure PP = P_sys - P_dia [Pa].
-    #[default]
-    Pp,
+    pub pp: T,
     /// Area distensibility AD = (A_sys - A_dia) / A_dia.
-    Ad,
+    pub ad: T,
     /// Reflection magnitude RM = P_b / P_f.
-    Rm,
+    pub rm: T,
 }
 
-impl Quantity {
-    pub const ALL: [Quantity; 3] = [Quantity::Pp, Quantity::Ad, Quantity::Rm];
-
-    /// Position in a `[f64; 3]` of values.
-    pub fn index(self) -> usize {
-        match self {
-            Quantity::Pp => 0,
-            Quantity::Ad => 1,
-            Quantity::Rm => 2,
+impl<T> PerQoi<T> {
+    /// The value of each shown quantity.
+    pub fn from_fn(mut f: impl FnMut(Qoi) -> T) -> Self {
+        PerQoi {
+            pp: f(Qoi::Pp),
+            ad: f(Qoi::Ad),
+            rm: f(Qoi::Rm),
         }
     }
 
-    pub fn label(self) -> &'static str {
-        match self {
-            Quantity::Pp => "PP",
-            Quantity::Ad => "AD",
-            Quantity::Rm => "RM",
+    /// The value of `q` (`None` for a quantity the workbench does not show).
+    pub fn get(&self, q: Qoi) -> Option<&T> {
+        match q {
+            Qoi::Pp => Some(&self.pp),
+            Qoi::Ad => Some(&self.ad),
+            Qoi::Rm => Some(&self.rm),
+            Qoi::PMean | Qoi::Af => None,
         }
     }
 
-    /// The unit of [`Quantity::display`].
-    pub fn unit(self) -> &'static str {
-        match self {
-            Quantity::Pp => "mmHg",
-            Quantity::Ad => "%",
-            Quantity::Rm => "",
+    /// The value of `q`, to change (`None` for a quantity the workbench does not show).
+    pub fn get_mut(&mut self, q: Qoi) -> Option<&mut T> {
+        match q {
+            Qoi::Pp => Some(&mut self.pp),
+            Qoi::Ad => Some(&mut self.ad),
+            Qoi::Rm => Some(&mut self.rm),
+            Qoi::PMean | Qoi::Af => None,
         }
     }
+}
 
+/// How the workbench labels and converts a quantity for the screen.
+pub trait QoiDisplay {
+    /// The short label (`PP`, `AD`, `RM`, ...).
+    fn label(self) -> &'static str;
+    /// The unit of [`QoiDisplay::display`].
+    fn unit(self) -> &'static str;
     /// An SI value (or a standard deviation) in display units: mmHg, percent, plain ratio.
-    pub fn display(self, si: f64) -> f64 {
+    fn display(self, si: f64) -> f64;
+    /// A value in display units, with a precision that suits the quantity.
+    fn format(self, si: f64) -> String;
+}
+
+impl QoiDisplay for Qoi {
+    fn label(self) -> &'static str {
         match self {
-            Quantity::Pp => pa_to_mmhg(si),
-            Quantity::Ad => 100.0 * si,
-            Quantity::Rm => si,
+            Qoi::PMean => "p",
+            Qoi::Pp => "PP",
+            Qoi::Ad => "AD",
+            Qoi::Rm => "RM",
+            Qoi::Af => "AF",
         }
     }
 
-    /// A value in display units, with a precision that suits the quantity.
-    pub fn format(self, si: f64) -> String {
+    fn unit(self) -> &'static str {
+        match self {
+            Qoi::PMean | Qoi::Pp => "mmHg",
+            Qoi::Ad => "%",
+            Qoi::Rm | Qoi::Af => "",
+        }
+    }
+
+    fn display(self, si: f64) -> f64 {
+        match self {
+            Qoi::PMean | Qoi::Pp => pa_to_mmhg(si),
+            Qoi::Ad => 100.0 * si,
+            Qoi::Rm | Qoi::Af => si,
+        }
+    }
+
+    fn format(self, si: f64) -> String {
         let v = self.display(si);
         if !v.is_finite() {
             return "–".into();
         }
         match self {
-            Quantity::Pp => format!("{v:.1}"),
-            Quantity::Ad => format!("{v:.1}"),
-            Quantity::Rm => format!("{v:.2}"),
+            Qoi::PMean | Qoi::Pp | Qoi::Ad => format!("{v:.1}"),
+            Qoi::Rm | Qoi::Af => format!("{v:.2}"),
         }
     }
 }
 
-/// Last-cycle waveforms of one artery at its midpoint, on a uniform phase grid (SI: Pa, m^3/s,
-/// m^2).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Waveforms {
-    pub p: Vec<f64>,
-    pub q: Vec<f64>,
-    pub a: Vec<f64>,
-}
-
-impl Waveforms {
-    /// The three series in the order they are drawn (pressure, flow, area).
-    pub fn series(&self) -> [&[f64]; 3] {
-        [&self.p, &self.q, &self.a]
-    }
-}
+/// Last-cycle waveforms of one artery at its midpoint (the scan's and the study's alike).
+pub use crate::study::scan::MidpointWaveforms;
 
 /// One finished sample of a study: every artery's `[PP, AD, RM]` and, when the study records
 /// them, every artery's waveforms.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SampleResult {
-    pub values: Vec<[f64; 3]>,
-    pub waveforms: Option<Vec<Waveforms>>,
+    pub values: Vec<PerQoi<f64>>,
+    pub waveforms: Option<Vec<MidpointWaveforms>>,
 }
 
 /// Sobol' indices of one quantity at one artery.
@@ -107,12 +126,12 @@ pub struct Sobol {
 }
 
 /// Statistics of one artery after a level: mean, standard deviation and Sobol' indices of each
-/// quantity (indexed by [`Quantity::index`]).
+/// shown quantity.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ArteryStats {
-    pub mean: [f64; 3],
-    pub std: [f64; 3],
-    pub sobol: [Sobol; 3],
+    pub mean: PerQoi<f64>,
+    pub std: PerQoi<f64>,
+    pub sobol: PerQoi<Sobol>,
 }
 
 /// The statistics a study has after completing a level.
@@ -151,6 +170,7 @@ pub enum StudyMsg {
     Error(String),
 }
 
-/// Identifies one study run (one start or resume of one case). Events carry it, so events of a
-/// study that is no longer shown are recognised and dropped.
-pub type StudyId = u64;
+/// The workbench's id of one study run (one start or resume of one case; not the engine's
+/// [`crate::study::StudyId`] of the study itself). Events carry it, so events of a run that is
+/// no longer shown are recognised and dropped.
+pub type RunId = u64;

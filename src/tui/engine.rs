@@ -1,21 +1,21 @@
 //! Carries out the App's effects: the scan job, and the studies (wired to `crate::study`).
 //!
-//! The study engine's events ([`StudyEvent`]) are turned into the workbench's own messages
-//! ([`StudyMsg`]) by [`Adapter`], which also checks that every event belongs to the study the
+//! The study engine's events are turned into the workbench's own messages by
+//! [`super::adapter::Adapter`], which also checks that every event belongs to the study the
 //! slot follows (the engine's [`crate::study::StudyId`]); the workbench then tags them with its
-//! own per-run id, so a case switch or a restart never mixes two runs.
+//! own per-run id ([`RunId`]), so a case switch or a restart never mixes two runs.
 
+use super::adapter::{level_stats, sample_msg_at, Adapter};
 use super::app::{Effect, Event};
-use super::data::{ArteryStats, LevelStats, SampleResult, Sobol, StudyId, StudyMsg, Waveforms};
+use super::data::{RunId, StudyMsg};
 use super::scan::ScanJobs;
 use super::Engine;
 use crate::preset::Scenario;
+use crate::study::case::CaseError;
 use crate::study::stats::PointResult;
-use crate::study::store::{read_manifest, read_records, record_files};
-use crate::study::{LevelStatistics, Qoi, SampleRecord, StudyEvent};
-use crate::study::{Store, StoreError, Study};
+use crate::study::store::{read_manifest, read_records, Follower};
+use crate::study::{Store, StoreError, Study, StudyError, StudyEvent};
 use std::collections::HashMap;
-use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
@@ -23,8 +23,21 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-/// The three cases of the paper, in the order of the Tab key.
-pub const CASES: [&str; 3] = ["inflow", "proximal", "proximal-distal"];
+/// The built-in cases, in the order of the Tab key.
+pub use crate::study::case::BUILTIN as CASES;
+
+/// Why a study of the workbench stopped (shown in its pane).
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("{0}")]
+    Thread(std::io::Error),
+}
 
 /// How the studies run.
 #[derive(Clone, Debug)]
@@ -40,7 +53,7 @@ pub struct StudyConfig {
 /// One case's runner thread and its cancel flag.
 #[derive(Default)]
 struct CaseRun {
-    id: StudyId,
+    id: RunId,
     cancel: Arc<AtomicBool>,
     thread: Option<JoinHandle<()>>,
     /// Whether the store's records were replayed to the App already in this session.
@@ -112,7 +125,7 @@ impl Workers {
                     replay,
                 };
                 if let Err(e) = job.run(&cancel, &tx, id) {
-                    let _ = tx.send(Event::Study(id, StudyMsg::Error(e)));
+                    let _ = tx.send(Event::Study(id, StudyMsg::Error(e.to_string())));
                 }
             });
         match spawned {
@@ -127,7 +140,7 @@ impl Workers {
     }
 
     /// Follows `dir` (another process fills it) as study `id`.
-    pub fn watch(&mut self, dir: PathBuf, id: StudyId) {
+    pub fn watch(&mut self, dir: PathBuf, id: RunId) {
         let stop = Arc::new(AtomicBool::new(false));
         let tx = self.tx.clone();
         let flag = Arc::clone(&stop);
@@ -135,7 +148,7 @@ impl Workers {
             .name("watch".into())
             .spawn(move || {
                 if let Err(e) = watch_dir(&dir, &flag, &tx, id) {
-                    let _ = tx.send(Event::Study(id, StudyMsg::Error(e)));
+                    let _ = tx.send(Event::Study(id, StudyMsg::Error(e.to_string())));
                 }
             })
         {
@@ -154,7 +167,7 @@ impl Engine for Workers {
                     Arc::clone(&self.scenario),
                     params,
                     move |g, r| {
-                        let _ = tx.send(Event::Scan(g, r.map(Box::new)));
+                        let _ = tx.send(Event::Scan(g, r.map(Box::new).map_err(|e| e.to_string())));
                     },
                 );
             }
@@ -217,14 +230,13 @@ struct CaseJob<'a> {
 impl CaseJob<'_> {
     /// Sends everything as `Event::Study(id, ..)`: the replayed records, then the runner's
     /// events.
-    fn run(&self, cancel: &AtomicBool, tx: &Sender<Event>, id: StudyId) -> Result<(), String> {
-        let case = crate::study::case::resolve(self.name).map_err(|e| e.to_string())?;
-        let study = Study::new(case, self.level).map_err(|e| e.to_string())?;
+    fn run(&self, cancel: &AtomicBool, tx: &Sender<Event>, id: RunId) -> Result<(), EngineError> {
+        let case = crate::study::case::resolve(self.name)?;
+        let study = Study::new(case, self.level)?;
         let (mut store, stored, _) =
-            Store::open(self.dir, &study.case, study.level, study.grid.len(), None)
-                .map_err(|e| e.to_string())?;
+            Store::open(self.dir, &study.case, study.level, study.grid.len(), None)?;
         if self.replay && !stored.is_empty() {
-            let (records, _) = read_records(self.dir).map_err(|e| e.to_string())?;
+            let (records, _) = read_records(self.dir)?;
             let keys = key_index(&study);
             for r in &records {
                 if cancel.load(Ordering::Relaxed) {
@@ -235,9 +247,7 @@ impl CaseJob<'_> {
                 }
             }
         }
-        let prior = study
-            .points_from_store(&stored)
-            .map_err(|e| e.to_string())?;
+        let prior = study.points_from_store(&stored)?;
         let (etx, erx) = std::sync::mpsc::channel::<StudyEvent>();
         let ftx = tx.clone();
         let forward = std::thread::Builder::new()
@@ -252,11 +262,11 @@ impl CaseJob<'_> {
                     }
                 }
             })
-            .map_err(|e| e.to_string())?;
+            .map_err(EngineError::Thread)?;
         let result = crate::study::run(&study, prior, &mut store, self.threads, &etx, cancel);
         drop(etx);
         let _ = forward.join();
-        result.map(|_| ()).map_err(|e| e.to_string())
+        result.map(|_| ()).map_err(EngineError::from)
     }
 }
 
@@ -270,19 +280,23 @@ fn key_index(study: &Study) -> HashMap<String, usize> {
         .collect()
 }
 
-/// Follows a study directory: the manifest gives the case and level; new complete lines of
-/// every `samples*.jsonl` are read as they appear (from where the last read ended), and a
-/// level's statistics are computed as soon as all its points are in.
-fn watch_dir(dir: &Path, stop: &AtomicBool, tx: &Sender<Event>, id: StudyId) -> Result<(), String> {
+/// Follows a study directory: the manifest gives the case and level; new complete records are
+/// read as they appear ([`Follower`]), and a level's statistics are computed as soon as all
+/// its points are in.
+fn watch_dir(
+    dir: &Path,
+    stop: &AtomicBool,
+    tx: &Sender<Event>,
+    id: RunId,
+) -> Result<(), EngineError> {
     let send = |m: StudyMsg| tx.send(Event::Study(id, m)).is_ok();
-    let manifest = read_manifest(dir).map_err(|e| e.to_string())?;
+    let manifest = read_manifest(dir)?;
     let case = crate::study::case::parse(
         &manifest.case_text,
         &manifest.case_origin,
         manifest.case_dir.as_deref().map(Path::new),
-    )
-    .map_err(|e| e.to_string())?;
-    let study = Study::new(case, Some(manifest.level)).map_err(|e| e.to_string())?;
+    )?;
+    let study = Study::new(case, Some(manifest.level))?;
     let level_runs: Vec<usize> = (1..=study.level).map(|l| study.ctx.points_at(l)).collect();
     if !send(StudyMsg::Planned {
         case: study.case.name.clone(),
@@ -294,259 +308,55 @@ fn watch_dir(dir: &Path, stop: &AtomicBool, tx: &Sender<Event>, id: StudyId) -> 
     }
     let keys = key_index(&study);
     let mut points = vec![PointResult::Missing; study.grid.len()];
-    let mut offsets: HashMap<PathBuf, u64> = HashMap::new();
+    let mut follower = Follower::new(dir);
     let mut stats_level = 0;
     while !stop.load(Ordering::Relaxed) {
         let mut fresh = false;
-        let files = match record_files(dir) {
-            Ok(f) => f,
-            Err(StoreError::NotAStudy { .. }) => Vec::new(),
-            Err(e) => return Err(e.to_string()),
-        };
-        for path in files {
-            let from = offsets.get(&path).copied().unwrap_or(0);
-            let Ok(bytes) = read_from(&path, from) else {
+        for rec in follower.poll()? {
+            let Some(&k) = keys.get(&rec.key) else {
                 continue;
             };
-            // Only complete lines; a line being written is read next time.
-            let Some(end) = bytes.iter().rposition(|&b| b == b'\n') else {
-                continue;
-            };
-            offsets.insert(path.clone(), from + end as u64 + 1);
-            for line in bytes[..end].split(|&b| b == b'\n') {
-                let Ok(rec) = serde_json::from_slice::<SampleRecord>(line) else {
-                    continue; // torn or foreign line
-                };
-                let Some(&k) = keys.get(&rec.key) else {
-                    continue;
-                };
-                points[k] = study.point_from_record(&rec);
-                if !send(sample_msg_at(&rec, k)) {
-                    return Ok(());
-                }
-                fresh = true;
+            points[k] = study.point_from_record(&rec);
+            if !send(sample_msg_at(&rec, k)) {
+                return Ok(());
             }
+            fresh = true;
         }
         if fresh {
-            let complete = level_runs
-                .iter()
-                .take_while(|&&n| {
-                    points[..n]
-                        .iter()
-                        .all(|p| !matches!(p, PointResult::Missing))
-                })
-                .count();
-            if complete > stats_level {
-                if let Ok(st) = study.statistics(&points) {
-                    if let Some(ls) = &st.statistics {
-                        send(StudyMsg::LevelDone(level_stats(ls)));
-                    }
-                    if st.finished {
-                        send(StudyMsg::Finished);
-                    }
-                }
-                stats_level = complete;
-            }
+            stats_level = send_complete_levels(&study, &points, &level_runs, stats_level, &send);
         }
         std::thread::sleep(Duration::from_millis(300));
     }
     Ok(())
 }
 
-fn read_from(path: &Path, offset: u64) -> std::io::Result<Vec<u8>> {
-    let mut f = std::fs::File::open(path)?;
-    f.seek(SeekFrom::Start(offset))?;
-    let mut buf = Vec::new();
-    f.read_to_end(&mut buf)?;
-    Ok(buf)
-}
-
-/// Opens the workbench for the command line's arguments.
-pub fn launch(a: &crate::cli::tui_cmd::TuiArgs) -> Result<(), String> {
-    let sc = crate::preset::resolve("network55").map_err(|e| e.to_string())?;
-    let params = super::scan::ScanParams::nominal(&sc);
-    let theme = super::theme::Theme::from_env();
-    let threads = a
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let config = StudyConfig {
-        root: a.studies.clone(),
-        level: a.level,
-        threads: threads.max(1),
-    };
-    let (tx, rx) = super::channel();
-    let scenario = Arc::new(sc);
-    if let Some(dir) = &a.watch {
-        if !dir.join("manifest.json").is_file() {
-            return Err(format!(
-                "--watch {}: not a study directory (no manifest.json); start one with `pulsescope study --case NAME --out {}`",
-                dir.display(),
-                dir.display()
-            ));
-        }
-        let name = dir
-            .file_name()
-            .map_or("study".to_string(), |n| n.to_string_lossy().into_owned());
-        let mut app = super::App::for_network(&scenario.network, &[&name], params, theme);
-        app.live = false;
-        let id = app.new_id();
-        app.set_study_id(0, id);
-        app.cases[0].state = super::app::CaseState::Watching;
-        let mut workers = Workers::new(tx.clone(), Arc::clone(&scenario), config, &[]);
-        workers.watch(dir.clone(), id);
-        return super::run(app, tx, rx, &mut workers).map_err(|e| format!("terminal: {e}"));
-    }
-    let app = super::App::for_network(&scenario.network, &CASES, params, theme);
-    let mut workers = Workers::new(tx.clone(), scenario, config, &CASES);
-    super::run(app, tx, rx, &mut workers).map_err(|e| format!("terminal: {e}"))
-}
-
-/// Turns one study's [`StudyEvent`]s into [`StudyMsg`]s.
-#[derive(Clone, Debug, Default)]
-pub struct Adapter {
-    /// The engine's id of the study, from its plan; events of any other study are dropped.
-    pub study: Option<crate::study::StudyId>,
-}
-
-/// The workbench's three quantities in the engine's terms.
-const QOIS: [Qoi; 3] = [Qoi::Pp, Qoi::Ad, Qoi::Rm];
-
-impl Adapter {
-    /// The messages for one event (none for an event of another study).
-    pub fn convert(&mut self, ev: &StudyEvent) -> Vec<StudyMsg> {
-        if let StudyEvent::Planned(p) = ev {
-            self.study = Some(p.study);
-            return vec![StudyMsg::Planned {
-                case: p.case.clone(),
-                inputs: p.inputs.iter().map(|i| i.name.clone()).collect(),
-                level_runs: p.points_per_level.clone(),
-                resumed: p.resumed,
-            }];
-        }
-        if self.study != Some(ev.study()) {
-            return Vec::new();
-        }
-        match ev {
-            StudyEvent::Planned(_) => Vec::new(),
-            StudyEvent::SampleFinished { sample, .. } => vec![sample_msg(sample)],
-            StudyEvent::SampleFailed { failure, .. } => vec![StudyMsg::SampleFailed {
-                index: failure.index,
-                reason: failure.reason.clone(),
-            }],
-            StudyEvent::LevelCompleted {
-                failures,
-                statistics,
-                ..
-            } => {
-                let mut out: Vec<StudyMsg> = failures
-                    .iter()
-                    .map(|f| StudyMsg::SampleFailed {
-                        index: f.index,
-                        reason: f.reason.clone(),
-                    })
-                    .collect();
-                if let Some(s) = statistics {
-                    out.push(StudyMsg::LevelDone(level_stats(s)));
-                }
-                out
-            }
-            StudyEvent::Finished { summary, .. } => match summary.outcome {
-                crate::study::Outcome::Cancelled => vec![StudyMsg::Stopped],
-                _ => vec![StudyMsg::Finished],
-            },
-        }
-    }
-}
-
-/// A record as the message of grid point `index` (stored indices are informative only:
-/// points are matched by key).
-pub fn sample_msg_at(r: &SampleRecord, index: usize) -> StudyMsg {
-    match sample_msg(r) {
-        StudyMsg::SampleDone { result, .. } => StudyMsg::SampleDone { index, result },
-        StudyMsg::SampleFailed { reason, .. } => StudyMsg::SampleFailed { index, reason },
-        other => other,
-    }
-}
-
-/// A stored or streamed sample record as a message.
-pub fn sample_msg(r: &SampleRecord) -> StudyMsg {
-    match r.output() {
-        None => StudyMsg::SampleFailed {
-            index: r.index,
-            reason: r.failure().unwrap_or("failed").to_string(),
-        },
-        Some(o) => {
-            let cols: Vec<Option<&[f64]>> = QOIS.iter().map(|q| o.values(*q)).collect();
-            let n = cols.iter().flatten().map(|c| c.len()).max().unwrap_or(0);
-            let values = (0..n)
-                .map(|a| {
-                    let mut v = [f64::NAN; 3];
-                    for (k, c) in cols.iter().enumerate() {
-                        if let Some(x) = c.and_then(|c| c.get(a)) {
-                            v[k] = *x;
-                        }
-                    }
-                    v
-                })
-                .collect();
-            let w = &o.waveforms;
-            let f64s = |s: &[f32]| s.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
-            let waves: Vec<Waveforms> = (0..n)
-                .map(|a| Waveforms {
-                    p: f64s(w.pressure(a)),
-                    q: f64s(w.flow(a)),
-                    a: f64s(w.area(a)),
-                })
-                .collect();
-            let has_waves = waves.iter().any(|w| !w.p.is_empty());
-            StudyMsg::SampleDone {
-                index: r.index,
-                result: SampleResult {
-                    values,
-                    waveforms: has_waves.then_some(waves),
-                },
-            }
-        }
-    }
-}
-
-/// A level's statistics in the workbench's terms (PP, AD, RM; quantities the case does not
-/// keep are NaN with empty indices).
-pub fn level_stats(s: &LevelStatistics) -> LevelStats {
-    let arteries = s
-        .arteries
+/// Sends the statistics once a level more than `stats_level` is complete; returns the number
+/// of complete levels.
+fn send_complete_levels(
+    study: &Study,
+    points: &[PointResult],
+    level_runs: &[usize],
+    stats_level: usize,
+    send: &dyn Fn(StudyMsg) -> bool,
+) -> usize {
+    let complete = level_runs
         .iter()
-        .map(|a| {
-            let mut st = ArteryStats {
-                mean: [f64::NAN; 3],
-                std: [f64::NAN; 3],
-                sobol: Default::default(),
-            };
-            for (k, q) in QOIS.iter().enumerate() {
-                let Some(qs) = a.quantities.iter().find(|x| x.qoi == *q) else {
-                    continue;
-                };
-                let o = &qs.stats;
-                st.mean[k] = o.mean;
-                st.std[k] = o.std;
-                let mut second = Vec::new();
-                for (i, row) in o.second.iter().enumerate() {
-                    for (j, v) in row.iter().enumerate().skip(i + 1) {
-                        second.push(((i, j), *v));
-                    }
-                }
-                st.sobol[k] = Sobol {
-                    first: o.first.clone(),
-                    second,
-                    total: o.total.clone(),
-                };
-            }
-            st
+        .take_while(|&&n| {
+            points[..n]
+                .iter()
+                .all(|p| !matches!(p, PointResult::Missing))
         })
-        .collect();
-    LevelStats {
-        level: s.level,
-        runs: s.points,
-        arteries,
+        .count();
+    if complete <= stats_level {
+        return stats_level;
     }
+    if let Ok(st) = study.statistics(points) {
+        if let Some(ls) = &st.statistics {
+            send(StudyMsg::LevelDone(level_stats(ls)));
+        }
+        if st.finished {
+            send(StudyMsg::Finished);
+        }
+    }
+    complete
 }

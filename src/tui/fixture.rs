@@ -3,10 +3,12 @@
 //! statistics, so pictures and snapshots do not change when the solver does.
 
 use super::app::{App, Event};
-use super::data::{ArteryStats, LevelStats, SampleResult, Sobol, StudyId, StudyMsg, Waveforms};
-use super::scan::{ScanParams, ScanResult};
+use super::data::{
+    ArteryStats, LevelStats, MidpointWaveforms, PerQoi, RunId, SampleResult, Sobol, StudyMsg,
+};
 use super::theme::Theme;
 use crate::analysis::qoi::{ArteryQuantities, Quantities};
+use crate::study::scan::{ScanParams, ScanResult};
 use crate::units::mmhg_to_pa;
 use std::time::Duration;
 
@@ -30,13 +32,13 @@ pub fn unit(i: u64) -> f64 {
     (x >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// Waveforms of artery `v` scaled by `amp` (1 = nominal).
-pub fn waves(v: usize, amp: f64) -> Waveforms {
+/// MidpointWaveforms of artery `v` scaled by `amp` (1 = nominal).
+pub fn waves(v: usize, amp: f64) -> MidpointWaveforms {
     let pp = mmhg_to_pa(30.0 + 0.5 * v as f64) * amp;
     let p0 = mmhg_to_pa(75.0);
     let q0 = 1e-5 / (1.0 + 0.1 * v as f64);
     let a0 = 3e-4 / (1.0 + 0.2 * v as f64);
-    let mut w = Waveforms::default();
+    let mut w = MidpointWaveforms::default();
     for k in 0..PHASES {
         let s = k as f64 / PHASES as f64;
         let f = pulse(s);
@@ -54,7 +56,7 @@ pub fn nominal(n: usize, params: ScanParams) -> ScanResult {
 
 /// A scan result with every amplitude scaled by `amp`.
 pub fn scan_result(n: usize, params: ScanParams, amp: f64) -> ScanResult {
-    let waveforms: Vec<Waveforms> = (0..n).map(|v| waves(v, amp)).collect();
+    let waveforms: Vec<MidpointWaveforms> = (0..n).map(|v| waves(v, amp)).collect();
     let quantities = waveforms
         .iter()
         .enumerate()
@@ -105,7 +107,9 @@ pub fn sample(n: usize, index: usize, with_waves: bool) -> SampleResult {
     let amp = 0.9 + 0.3 * unit(index as u64);
     let r = scan_result(n, ScanParams::default_for_tests(), amp);
     SampleResult {
-        values: (0..n).map(|v| r.values(v).unwrap_or([0.0; 3])).collect(),
+        values: (0..n)
+            .map(|v| PerQoi::from_fn(|q| r.value(v, q).unwrap_or(0.0)))
+            .collect(),
         waveforms: with_waves.then_some(r.waveforms),
     }
 }
@@ -141,8 +145,16 @@ pub fn level(n: usize, d: usize, level: usize, runs: usize) -> LevelStats {
             let nom = nominal_values(v);
             ArteryStats {
                 mean: nom,
-                std: [0.12 * nom[0], 0.1 * nom[1], 0.05 * nom[2]],
-                sobol: [sobol.clone(), sobol.clone(), sobol],
+                std: PerQoi {
+                    pp: 0.12 * nom.pp,
+                    ad: 0.1 * nom.ad,
+                    rm: 0.05 * nom.rm,
+                },
+                sobol: PerQoi {
+                    pp: sobol.clone(),
+                    ad: sobol.clone(),
+                    rm: sobol,
+                },
             }
         })
         .collect();
@@ -153,18 +165,22 @@ pub fn level(n: usize, d: usize, level: usize, runs: usize) -> LevelStats {
     }
 }
 
-fn nominal_values(v: usize) -> [f64; 3] {
+fn nominal_values(v: usize) -> PerQoi<f64> {
     let w = waves(v, 1.0);
     let (pmax, pmin) = max_min(&w.p);
     let (amax, amin) = max_min(&w.a);
-    [pmax - pmin, (amax - amin) / amin, 0.4 + 0.005 * v as f64]
+    PerQoi {
+        pp: pmax - pmin,
+        ad: (amax - amin) / amin,
+        rm: 0.4 + 0.005 * v as f64,
+    }
 }
 
 /// The workbench over the built-in 55-artery network, with the synthetic nominal run.
 pub fn app(theme: Theme) -> App {
     let sc = crate::preset::resolve("network55").expect("the built-in network55 preset loads");
     let params = ScanParams::nominal(&sc);
-    let mut app = App::for_network(&sc.network, &crate::tui::engine::CASES, params, theme);
+    let mut app = App::for_network(&sc.network, crate::tui::engine::CASES, params, theme);
     let n = app.arteries.len();
     app.nominal = Some(Box::new(nominal(n, params)));
     app
@@ -179,7 +195,7 @@ pub fn load_study(
     level_runs: &[usize],
     done: usize,
     fail: &[usize],
-) -> StudyId {
+) -> RunId {
     let id = app.new_id();
     app.set_study_id(case, id);
     let n = app.arteries.len();

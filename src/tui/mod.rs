@@ -10,18 +10,21 @@
 //! on drop, a panic hook restores it before the panic message prints, Ctrl-C arrives as a key
 //! in raw mode, and SIGTERM/SIGHUP/SIGINT set a flag the ticker turns into [`Event::Terminate`].
 
+pub mod adapter;
 pub mod app;
 pub mod data;
 pub mod engine;
 pub mod export;
 #[doc(hidden)]
 pub mod fixture;
+pub mod launch;
 pub mod scan;
 pub mod theme;
 pub mod ui;
 pub mod widgets;
 
 pub use app::{App, Effect, Event};
+pub use launch::{launch, LaunchError, Options};
 
 use crossterm::event as ct;
 use crossterm::terminal::{self, EnterAlternateScreen, LeaveAlternateScreen};

@@ -18,14 +18,14 @@
 //! Below [`MIN_WIDTH`] x [`MIN_HEIGHT`] only a message that says so is drawn.
 
 use super::app::{App, CaseState, Mode};
-use super::data::Quantity;
-use super::scan::{ScanParam, StiffnessTarget};
+use super::data::{QoiDisplay, SHOWN};
 use super::theme::Theme;
 use super::widgets::artery_tree::ArteryTree;
 use super::widgets::sobol::SobolChart;
 use super::widgets::status::StatusBar;
 use super::widgets::truncate;
 use super::widgets::waveform::{Curve, Waveform};
+use crate::study::scan::{ScanParam, StiffnessTarget};
 use crate::units::{m3s_to_mls, pa_to_mmhg};
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
@@ -244,7 +244,7 @@ fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
         );
         let mut curves = Vec::new();
         let mut band = None;
-        let series = |w: &crate::tui::data::Waveforms| conv(k, w.series()[k]);
+        let series = |w: &crate::study::scan::MidpointWaveforms| conv(k, w.series()[k]);
         match app.mode {
             Mode::Study => {
                 if let Some(n) = app.nominal_waves(v) {
@@ -332,7 +332,6 @@ fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
             .render(inner, buf);
         return;
     };
-    let k = q.index();
     let header = format!(
         "{:<7}{:<w$}{:>5} {:>4} {:>5}",
         "input",
@@ -352,16 +351,19 @@ fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
     let previous = prev
         .zip(v)
         .and_then(|(p, v)| p.arteries.get(v))
-        .map(|a| &a.sobol[k]);
+        .and_then(|a| a.sobol.get(q));
     let chart = Rect::new(
         inner.x,
         inner.y + 1,
         inner.width,
         inner.height.saturating_sub(1),
     );
+    let Some(sobol) = s.sobol.get(q) else {
+        return;
+    };
     SobolChart {
         inputs: &c.inputs,
-        sobol: &s.sobol[k],
+        sobol,
         previous,
         theme: t,
     }
@@ -408,12 +410,11 @@ fn render_scan(app: &App, area: Rect, buf: &mut Buffer) {
         lines.push(Line::styled(format!("✗ {e}"), t.bad()));
     }
     if let Some(v) = app.selected_artery() {
-        let cur = s.current.as_ref().and_then(|r| r.values(v));
-        let prev = s.previous.as_ref().and_then(|r| r.values(v));
-        let nom = app.nominal.as_ref().and_then(|r| r.values(v));
-        for q in Quantity::ALL {
-            let k = q.index();
-            let f = |x: Option<[f64; 3]>| x.map_or("–".to_string(), |x| q.format(x[k]));
+        for q in SHOWN {
+            let cur = s.current.as_ref().and_then(|r| r.value(v, q));
+            let prev = s.previous.as_ref().and_then(|r| r.value(v, q));
+            let nom = app.nominal.as_ref().and_then(|r| r.value(v, q));
+            let f = |x: Option<f64>| x.map_or("–".to_string(), |x| q.format(x));
             let style = if q == app.quantity {
                 t.title()
             } else {

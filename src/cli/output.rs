@@ -1,0 +1,67 @@
+//! Output helpers shared by the commands: cutting names to a column, durations, number lists
+//! and the default thread count.
+
+/// The first `n` characters of `s` (a column of a plain table).
+pub fn truncate(s: &str, n: usize) -> String {
+    s.chars().take(n).collect()
+}
+
+/// `s` cut to `w` characters, with `…` as the last one when it was longer.
+pub fn ellipsize(s: &str, w: usize) -> String {
+    let n = s.chars().count();
+    if n <= w {
+        return s.to_string();
+    }
+    if w == 0 {
+        return String::new();
+    }
+    let mut out: String = s.chars().take(w - 1).collect();
+    out.push('…');
+    out
+}
+
+/// A duration in seconds as `42s`, `3m07s` or `2h05m` (`?` when not finite).
+pub fn fmt_secs(s: f64) -> String {
+    if !s.is_finite() {
+        return "?".into();
+    }
+    let s = s.round() as u64;
+    if s >= 3600 {
+        format!("{}h{:02}m", s / 3600, (s % 3600) / 60)
+    } else if s >= 60 {
+        format!("{}m{:02}s", s / 60, s % 60)
+    } else {
+        format!("{s}s")
+    }
+}
+
+/// Numbers with `digits` decimals, space-separated.
+pub fn join(v: &[f64], digits: usize) -> String {
+    v.iter()
+        .map(|x| format!("{x:.digits$}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Worker threads when none are asked for: the available cores (at least 1).
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cuts_and_durations() {
+        assert_eq!(truncate("Ascending Aorta", 4), "Asce");
+        assert_eq!(ellipsize("Ascending Aorta", 4), "Asc…");
+        assert_eq!(ellipsize("Aorta", 5), "Aorta");
+        assert_eq!(ellipsize("Aorta", 0), "");
+        assert_eq!(fmt_secs(42.0), "42s");
+        assert_eq!(fmt_secs(187.0), "3m07s");
+        assert_eq!(fmt_secs(7500.0), "2h05m");
+        assert_eq!(fmt_secs(f64::INFINITY), "?");
+        assert_eq!(join(&[0.5, 0.25], 2), "0.50 0.25");
+    }
+}

@@ -1,0 +1,444 @@
+//! Parameter scans of the deterministic model: the scan's parameters and their ranges, applying
+//! them to a scenario, one run ([`run_scan_point`]) and the one- and two-parameter sweep grid
+//! ([`sweep_grid`], [`run_sweep`]). The workbench's interactive scan and `pulsescope scan` are
+//! two front ends of this module.
+//!
+//! Parameters: the Stevens inflow's period T [s], mean flow Qmean and peak flow Qmax [ml/s]
+//! (SPEC §2; Stevens et al. 2003), and a stiffness factor f [1] that multiplies the wall
+//! parameter beta [Pa/m] of one artery or of every aortic segment, so that the linear wave
+//! speed c0 = sqrt(beta sqrt(A0) / (2 rho)) is multiplied by sqrt(f) (Sherwin et al. 2003).
+//!
+//! Each parameter kind is applied to the scenario by one function ([`apply_inflow`],
+//! [`apply_stiffness`]), so that the scenario-editing methods of the model types can take their
+//! place one by one.
+
+use crate::analysis::qoi::{network_quantities, ArteryQuantities};
+use crate::inflow::{Inflow, InflowError, Stevens};
+use crate::network::Stiffness;
+use crate::preset::Scenario;
+use crate::solver::{simulate::simulate_with, SolverError};
+use crate::study::Qoi;
+use crate::units::{m3s_to_mls, mls_to_m3s};
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// Most points one sweep grid may have.
+pub const MAX_POINTS: usize = 10_000;
+
+/// Which arteries the stiffness factor applies to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StiffnessTarget {
+    /// Every vessel of the network's aorta group.
+    Aorta,
+    /// One vessel (index in the network).
+    Artery(usize),
+}
+
+/// A scannable parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScanParam {
+    /// Period T of the Stevens inflow [s].
+    Period,
+    /// Mean flow Qmean of the Stevens inflow [ml/s].
+    QMean,
+    /// Peak flow Qmax of the Stevens inflow [ml/s].
+    QMax,
+    /// Factor on beta of the stiffness target [1].
+    Stiffness,
+}
+
+impl ScanParam {
+    pub const ALL: [ScanParam; 4] = [
+        ScanParam::Period,
+        ScanParam::QMean,
+        ScanParam::QMax,
+        ScanParam::Stiffness,
+    ];
+
+    /// The command-line name (`--param NAME=...`).
+    pub fn cli_name(self) -> &'static str {
+        match self {
+            ScanParam::Period => "period-s",
+            ScanParam::QMean => "q-mean-ml-s",
+            ScanParam::QMax => "q-max-ml-s",
+            ScanParam::Stiffness => "stiffness",
+        }
+    }
+
+    /// The short label on screen.
+    pub fn label(self) -> &'static str {
+        match self {
+            ScanParam::Period => "T",
+            ScanParam::QMean => "Qmean",
+            ScanParam::QMax => "Qmax",
+            ScanParam::Stiffness => "stiff",
+        }
+    }
+
+    /// The parameter of a [`ScanParam::cli_name`].
+    pub fn parse(name: &str) -> Option<ScanParam> {
+        ScanParam::ALL.into_iter().find(|p| p.cli_name() == name)
+    }
+
+    /// Every command-line name, comma-separated (for messages).
+    pub fn names() -> String {
+        ScanParam::ALL
+            .iter()
+            .map(|p| p.cli_name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// One key press changes the parameter by this much (display units: s, ml/s, factor).
+    pub fn step(self) -> f64 {
+        match self {
+            ScanParam::Period => 0.02,
+            ScanParam::QMean => 5.0,
+            ScanParam::QMax => 25.0,
+            ScanParam::Stiffness => 0.1,
+        }
+    }
+
+    /// The values a key press may reach (display units).
+    pub fn range(self) -> (f64, f64) {
+        match self {
+            ScanParam::Period => (0.3, 2.0),
+            ScanParam::QMean => (20.0, 300.0),
+            ScanParam::QMax => (100.0, 2000.0),
+            ScanParam::Stiffness => (0.2, 5.0),
+        }
+    }
+}
+
+/// Why scan parameters are not a valid model.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ScanError {
+    #[error("preset `{preset}` has no Stevens inflow to scan")]
+    NoStevensInflow { preset: String },
+    #[error("T, Qmean, Qmax: {0}")]
+    Inflow(#[source] InflowError),
+    #[error("stiffness factor {value}: must be a positive number")]
+    StiffnessFactor { value: f64 },
+    #[error("no artery at index {index}")]
+    NoArtery { index: usize },
+    #[error("preset `{preset}` has no group named `aorta`")]
+    NoAortaGroup { preset: String },
+    #[error("{count} sweeps: a scan sweeps one parameter or a grid of two")]
+    TooManySweeps { count: usize },
+    #[error("{param} swept twice: a grid needs two different parameters")]
+    SameParameter { param: &'static str },
+    #[error("the grid has {points} points; at most {MAX_POINTS}")]
+    TooManyPoints { points: usize },
+}
+
+/// The values of the scan parameters (display units: s, ml/s, ml/s, factor).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScanParams {
+    pub period_s: f64,
+    pub q_mean_ml_s: f64,
+    pub q_max_ml_s: f64,
+    pub stiffness: f64,
+    pub target: StiffnessTarget,
+}
+
+impl ScanParams {
+    /// The scenario's own values (factor 1 on the aorta).
+    pub fn nominal(sc: &Scenario) -> ScanParams {
+        let (period_s, q_mean_ml_s, q_max_ml_s) = match &sc.inflow {
+            Inflow::Stevens(s) => (s.period_s, m3s_to_mls(s.q_mean), m3s_to_mls(s.q_max)),
+            other => (other.period(), m3s_to_mls(other.mean()), f64::NAN),
+        };
+        ScanParams {
+            period_s,
+            q_mean_ml_s,
+            q_max_ml_s,
+            stiffness: 1.0,
+            target: StiffnessTarget::Aorta,
+        }
+    }
+
+    /// The network55 preset's values (T 0.86 s, Qmean 100 ml/s, Qmax 650 ml/s), for
+    /// fixtures that do not load a preset.
+    pub fn default_for_tests() -> ScanParams {
+        ScanParams {
+            period_s: 0.86,
+            q_mean_ml_s: 100.0,
+            q_max_ml_s: 650.0,
+            stiffness: 1.0,
+            target: StiffnessTarget::Aorta,
+        }
+    }
+
+    pub fn get(&self, p: ScanParam) -> f64 {
+        match p {
+            ScanParam::Period => self.period_s,
+            ScanParam::QMean => self.q_mean_ml_s,
+            ScanParam::QMax => self.q_max_ml_s,
+            ScanParam::Stiffness => self.stiffness,
+        }
+    }
+
+    pub fn set(&mut self, p: ScanParam, v: f64) {
+        match p {
+            ScanParam::Period => self.period_s = v,
+            ScanParam::QMean => self.q_mean_ml_s = v,
+            ScanParam::QMax => self.q_max_ml_s = v,
+            ScanParam::Stiffness => self.stiffness = v,
+        }
+    }
+
+    /// Nudges a parameter by `steps` key steps, within its range; rounds to the step so repeated
+    /// presses do not accumulate floating-point noise.
+    pub fn nudge(&mut self, p: ScanParam, steps: i32) {
+        let (lo, hi) = p.range();
+        let s = p.step();
+        let v = self.get(p) + s * steps as f64;
+        let v = ((v / s).round() * s).clamp(lo, hi);
+        self.set(p, v);
+    }
+
+    /// The scenario with these values applied: a new Stevens inflow and the stiffness factor.
+    pub fn apply(&self, base: &Scenario) -> Result<Scenario, ScanError> {
+        let mut sc = base.clone();
+        apply_inflow(&mut sc, self.period_s, self.q_mean_ml_s, self.q_max_ml_s)?;
+        apply_stiffness(&mut sc, self.target, self.stiffness)?;
+        Ok(sc)
+    }
+
+    /// `NAME=value` of the swept parameters, space-separated (for messages).
+    pub fn describe(&self, swept: &[ScanParam]) -> String {
+        swept
+            .iter()
+            .map(|p| format!("{}={}", p.cli_name(), self.get(*p)))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+}
+
+/// Replaces the scenario's Stevens inflow by the one of period `period_s` [s], mean flow
+/// `q_mean_ml_s` and peak flow `q_max_ml_s` [ml/s], with the same number of harmonics.
+pub fn apply_inflow(
+    sc: &mut Scenario,
+    period_s: f64,
+    q_mean_ml_s: f64,
+    q_max_ml_s: f64,
+) -> Result<(), ScanError> {
+    let n = match &sc.inflow {
+        Inflow::Stevens(s) => s.n,
+        _ => {
+            return Err(ScanError::NoStevensInflow {
+                preset: sc.name.clone(),
+            })
+        }
+    };
+    let st = Stevens::new(period_s, mls_to_m3s(q_mean_ml_s), mls_to_m3s(q_max_ml_s), n)
+        .map_err(ScanError::Inflow)?;
+    sc.inflow = Inflow::Stevens(st);
+    Ok(())
+}
+
+/// Multiplies beta of the vessels `target` names by `factor` (> 0; 1 leaves them as they are).
+pub fn apply_stiffness(
+    sc: &mut Scenario,
+    target: StiffnessTarget,
+    factor: f64,
+) -> Result<(), ScanError> {
+    if !(factor.is_finite() && factor > 0.0) {
+        return Err(ScanError::StiffnessFactor { value: factor });
+    }
+    if factor != 1.0 {
+        for v in target_vessels(sc, target)? {
+            scale_stiffness(&mut sc.network.vessels[v].stiffness, factor);
+        }
+    }
+    Ok(())
+}
+
+/// The vessels a stiffness target names.
+pub fn target_vessels(sc: &Scenario, t: StiffnessTarget) -> Result<Vec<usize>, ScanError> {
+    let net = &sc.network;
+    match t {
+        StiffnessTarget::Artery(v) if v < net.vessels.len() => Ok(vec![v]),
+        StiffnessTarget::Artery(v) => Err(ScanError::NoArtery { index: v }),
+        StiffnessTarget::Aorta => {
+            let g = aorta_group(sc).ok_or_else(|| ScanError::NoAortaGroup {
+                preset: sc.name.clone(),
+            })?;
+            Ok((0..net.vessels.len())
+                .filter(|&i| net.vessels[i].group == g)
+                .collect())
+        }
+    }
+}
+
+/// Index of the group named "aorta" (case-insensitive).
+pub fn aorta_group(sc: &Scenario) -> Option<usize> {
+    sc.network
+        .groups
+        .iter()
+        .position(|g| g.name.eq_ignore_ascii_case("aorta"))
+}
+
+/// Multiplies beta by `f` everywhere along a vessel.
+pub fn scale_stiffness(s: &mut Stiffness, f: f64) {
+    match s {
+        Stiffness::Uniform(b) => *b *= f,
+        Stiffness::Table { beta, .. } => beta.iter_mut().for_each(|b| *b *= f),
+        Stiffness::Logistic { beta0, .. } => *beta0 *= f,
+    }
+}
+
+/// Last-cycle waveforms of one artery at its midpoint, on a uniform phase grid: pressure [Pa],
+/// flow [m^3/s], area [m^2].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MidpointWaveforms {
+    pub p: Vec<f64>,
+    pub q: Vec<f64>,
+    pub a: Vec<f64>,
+}
+
+impl MidpointWaveforms {
+    /// The three series in the order pressure, flow, area.
+    pub fn series(&self) -> [&[f64]; 3] {
+        [&self.p, &self.q, &self.a]
+    }
+}
+
+/// One deterministic run of a scan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScanResult {
+    pub params: ScanParams,
+    pub quantities: Vec<ArteryQuantities>,
+    /// Every artery's last-cycle midpoint waveforms.
+    pub waveforms: Vec<MidpointWaveforms>,
+    pub cycles: usize,
+    pub converged: bool,
+    pub elapsed: Duration,
+}
+
+impl ScanResult {
+    /// Quantity `q` of artery `v` (SI; `None` for an unknown artery, or AF without reference).
+    pub fn value(&self, v: usize, q: Qoi) -> Option<f64> {
+        let a = self.quantities.get(v)?;
+        let m = &a.midpoint;
+        match q {
+            Qoi::PMean => Some(m.p_mean),
+            Qoi::Pp => Some(m.pp),
+            Qoi::Ad => Some(m.ad),
+            Qoi::Rm => Some(m.rm),
+            Qoi::Af => a.af_pp,
+        }
+    }
+}
+
+/// Why a scan point has no result.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ScanFailure {
+    /// A newer request superseded it.
+    #[error("cancelled")]
+    Cancelled,
+    /// The parameters are not a valid model (e.g. no Stevens phase reaches that Qmax/Qmean).
+    #[error(transparent)]
+    Invalid(#[from] ScanError),
+    /// The solver failed.
+    #[error(transparent)]
+    Solver(SolverError),
+}
+
+/// Runs the model for `params`; `cancelled` is polled by the solver.
+pub fn run_scan_point(
+    base: &Scenario,
+    params: &ScanParams,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<ScanResult, ScanFailure> {
+    let start = Instant::now();
+    let sc = params.apply(base)?;
+    let sim =
+        simulate_with(&sc.network, &sc.inflow, &sc.solver, cancelled).map_err(|e| match e {
+            SolverError::Cancelled => ScanFailure::Cancelled,
+            e => ScanFailure::Solver(e),
+        })?;
+    let quantities = network_quantities(&sim, &sc.network);
+    let waveforms = sim
+        .midpoints
+        .iter()
+        .map(|s| MidpointWaveforms {
+            p: s.p.clone(),
+            q: s.q(),
+            a: s.a.clone(),
+        })
+        .collect();
+    Ok(ScanResult {
+        params: *params,
+        quantities,
+        waveforms,
+        cycles: sim.cycles,
+        converged: sim.converged,
+        elapsed: start.elapsed(),
+    })
+}
+
+/// The values one parameter of a sweep takes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    pub param: ScanParam,
+    pub values: Vec<f64>,
+}
+
+/// `n` equally spaced values from `lo` to `hi`, ends included (`lo` alone for `n` = 1).
+pub fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    if n == 1 {
+        vec![lo]
+    } else {
+        (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
+}
+
+/// The grid of one sweep or two (the first parameter slowest) around `base`: at most two
+/// different parameters and [`MAX_POINTS`] points.
+pub fn sweep_grid(base: ScanParams, sweeps: &[Sweep]) -> Result<Vec<ScanParams>, ScanError> {
+    if sweeps.len() > 2 {
+        return Err(ScanError::TooManySweeps {
+            count: sweeps.len(),
+        });
+    }
+    if let [a, b] = sweeps {
+        if a.param == b.param {
+            return Err(ScanError::SameParameter {
+                param: a.param.cli_name(),
+            });
+        }
+    }
+    let mut points: Vec<ScanParams> = vec![base];
+    for s in sweeps {
+        points = points
+            .iter()
+            .flat_map(|pt| {
+                s.values.iter().map(move |v| {
+                    let mut q = *pt;
+                    q.set(s.param, *v);
+                    q
+                })
+            })
+            .collect();
+        if points.len() > MAX_POINTS {
+            break;
+        }
+    }
+    if points.len() > MAX_POINTS {
+        return Err(ScanError::TooManyPoints {
+            points: sweeps.iter().map(|s| s.values.len()).product(),
+        });
+    }
+    Ok(points)
+}
+
+/// Runs every point of a grid on the rayon pool, in the grid's order.
+pub fn run_sweep(base: &Scenario, points: &[ScanParams]) -> Vec<Result<ScanResult, ScanFailure>> {
+    points
+        .par_iter()
+        .map(|pt| run_scan_point(base, pt, &|| false))
+        .collect()
+}

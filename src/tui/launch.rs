@@ -1,0 +1,86 @@
+//! The workbench's front door: its [`Options`] and [`launch`].
+
+use super::data::RunId;
+use super::engine::{StudyConfig, Workers, CASES};
+use crate::study::scan::ScanParams;
+use crate::study::store;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// How the workbench opens.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// Follow a study directory that another process fills (read only; no runs here).
+    pub watch: Option<PathBuf>,
+    /// Where the cases' study directories are (`<studies>/<case>`).
+    pub studies: PathBuf,
+    /// Worker threads of the visible study (`None`: available cores).
+    pub threads: Option<usize>,
+    /// Target level of every case (`None`: each case's own).
+    pub level: Option<usize>,
+}
+
+impl Default for Options {
+    /// What `pulsescope` alone opens: the built-in cases in `studies/<case>`.
+    fn default() -> Self {
+        Options {
+            watch: None,
+            studies: PathBuf::from("studies"),
+            threads: None,
+            level: None,
+        }
+    }
+}
+
+/// Why the workbench could not open (or closed on a terminal failure).
+#[derive(Debug, thiserror::Error)]
+pub enum LaunchError {
+    #[error(transparent)]
+    Preset(#[from] crate::preset::PresetError),
+    #[error(
+        "--watch {dir}: not a study directory (no {manifest}); start one with `pulsescope study --case NAME --out {dir}`"
+    )]
+    NotAStudy { dir: String, manifest: &'static str },
+    #[error("terminal: {0}")]
+    Terminal(#[from] std::io::Error),
+}
+
+/// Opens the workbench: the built-in cases' studies under `options.studies`, or the study
+/// directory `options.watch` another process fills.
+pub fn launch(options: Options) -> Result<(), LaunchError> {
+    let sc = crate::preset::resolve("network55")?;
+    let params = ScanParams::nominal(&sc);
+    let theme = super::theme::Theme::from_env();
+    let threads = options
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let config = StudyConfig {
+        root: options.studies.clone(),
+        level: options.level,
+        threads: threads.max(1),
+    };
+    let (tx, rx) = super::channel();
+    let scenario = Arc::new(sc);
+    if let Some(dir) = &options.watch {
+        if !store::is_study_dir(dir) {
+            return Err(LaunchError::NotAStudy {
+                dir: dir.display().to_string(),
+                manifest: store::MANIFEST,
+            });
+        }
+        let name = dir
+            .file_name()
+            .map_or("study".to_string(), |n| n.to_string_lossy().into_owned());
+        let mut app = super::App::for_network(&scenario.network, &[&name], params, theme);
+        app.live = false;
+        let id: RunId = app.new_id();
+        app.set_study_id(0, id);
+        app.cases[0].state = super::app::CaseState::Watching;
+        let mut workers = Workers::new(tx.clone(), Arc::clone(&scenario), config, &[]);
+        workers.watch(dir.clone(), id);
+        return Ok(super::run(app, tx, rx, &mut workers)?);
+    }
+    let app = super::App::for_network(&scenario.network, CASES, params, theme);
+    let mut workers = Workers::new(tx.clone(), scenario, config, CASES);
+    Ok(super::run(app, tx, rx, &mut workers)?)
+}
