@@ -3,6 +3,8 @@
 use clap::{Parser, Subcommand};
 
 pub mod output;
+mod progress;
+pub mod report_cmd;
 pub mod run_cmd;
 pub mod scan_cmd;
 pub mod slurm_cmd;
@@ -72,7 +74,7 @@ pub enum Command {
     /// Run a study as a Slurm job array (one shard per task); again: only unfinished shards.
     Slurm(slurm_cmd::SlurmArgs),
     /// Statistics of a study directory: per artery and group mean, std, Sobol' indices.
-    Report(study_cmd::ReportArgs),
+    Report(report_cmd::ReportArgs),
     /// The terminal workbench (also what `pulsescope` with no command opens).
     Tui(tui_cmd::TuiArgs),
     /// Sweep one or two parameters of the deterministic model.
@@ -91,7 +93,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Validate(a)) => run_cmd::validate(&a),
         Some(Command::Study(a)) => study_cmd::study(&a),
         Some(Command::Slurm(a)) => slurm_cmd::slurm(&a),
-        Some(Command::Report(a)) => study_cmd::report(&a),
+        Some(Command::Report(a)) => report_cmd::report(&a),
         Some(Command::Tui(a)) => tui_cmd::tui(&a),
         Some(Command::Scan(a)) => scan_cmd::scan(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),

@@ -5,7 +5,7 @@
 //!     [--partition P] [--time 02:00:00] [--cpus-per-task 4] [--sbatch-opt=--mem=2G]... [--dry-run]
 //! ```
 //!
-//! Creates the study directory (manifest), writes `DIR/slurm-array.sh` and submits it with
+//! Creates the study directory (manifest), writes the array script into it and submits it with
 //! `sbatch --parsable`, printing the job id. The same command again submits only the shards
 //! whose points are not all recorded yet; with none left it says so and submits nothing.
 
@@ -68,7 +68,7 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
     let exe = std::env::current_exe()
         .map_err(|e| CliError::failed(format!("the path of this executable: {e}")))?;
     // What is finished already (nothing, for a new directory).
-    let stored = if dir.join("manifest.json").is_file() {
+    let stored = if store::is_study_dir(&dir) {
         if !a.dry_run {
             // Refuses another case's directory before anything is submitted.
             store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
@@ -115,9 +115,7 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
         return Ok(());
     }
     store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
-    let script = dir.join("slurm-array.sh");
-    std::fs::write(&script, &text)
-        .map_err(|e| CliError::failed(format!("{}: {e}", script.display())))?;
+    let script = store::write_slurm_script(&dir, &text).map_err(store_error)?;
     let out = std::process::Command::new("sbatch")
         .arg("--parsable")
         .arg(&script)

@@ -1,0 +1,496 @@
+//! `pulsescope report`: the statistics of a study directory's last complete level.
+//!
+//! ```text
+//! pulsescope report studies/inflow [--format table|json|csv] [--by artery|group] [--qoi pp]
+//! ```
+//!
+//! `report` reads a directory (finished, running or stopped) and prints the statistics of its
+//! last complete level.
+
+use super::output::truncate;
+use super::study_cmd::study_error;
+use super::{CliError, Format};
+use crate::study::case;
+use crate::study::stats::{QoiStatistics, StudyStatistics};
+use crate::study::store;
+use crate::study::{Qoi, Study};
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Grouping of report rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Default)]
+pub enum By {
+    #[default]
+    Artery,
+    Group,
+}
+
+/// Quantity selection of a report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum QoiArg {
+    PMean,
+    Pp,
+    Ad,
+    Rm,
+    Af,
+}
+
+impl From<QoiArg> for Qoi {
+    fn from(q: QoiArg) -> Qoi {
+        match q {
+            QoiArg::PMean => Qoi::PMean,
+            QoiArg::Pp => Qoi::Pp,
+            QoiArg::Ad => Qoi::Ad,
+            QoiArg::Rm => Qoi::Rm,
+            QoiArg::Af => Qoi::Af,
+        }
+    }
+}
+
+/// Statistics of a study directory (finished, still running, or stopped part-way).
+///
+/// Per artery (or group): mean, std, Sobol' first/second/total indices, correlation with each
+/// input and the change from the previous complete level, for the last complete level of the
+/// grid. Pressures in mmHg. Artery rows carry the path distance from the aortic root to the
+/// midpoint [m] and the bifurcation generation. Group rows are the statistics of the
+/// group-averaged quantity. RM = P_b / P_f from Parker & Jones wave separation (amplitudes of
+/// the separated waves over the last cycle); AF = PP / PP of artery 5 (right common carotid).
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// Study directory.
+    pub dir: PathBuf,
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+    #[arg(long, value_enum, default_value = "artery")]
+    pub by: By,
+    /// Quantity (default: pp for a table, every kept quantity for json/csv).
+    #[arg(long, value_enum)]
+    pub qoi: Option<QoiArg>,
+}
+
+/// One line per level, and what the statistics are.
+pub(super) fn write_status(out: &mut impl Write, st: &StudyStatistics) -> std::io::Result<()> {
+    for l in &st.levels {
+        writeln!(
+            out,
+            "  level {}: {:>5} points, {:>5} ok, {:>3} failed, order {}{}",
+            l.level,
+            l.points,
+            l.ok,
+            l.failed,
+            l.order,
+            if l.complete { ", complete" } else { "" }
+        )?;
+    }
+    writeln!(out, "{}", status_note(st))
+}
+
+/// What the statistics shown are, in words.
+pub(super) fn status_note(st: &StudyStatistics) -> String {
+    let used = st.statistics.as_ref().map(|s| s.level);
+    let mut s = match (st.finished, st.failures.is_empty()) {
+        (true, true) => format!("finished: every point of level {} ran", st.target_level),
+        (true, false) => format!(
+            "finished with {} failed points: a sparse-grid projection needs every point of a level",
+            st.failures.len()
+        ),
+        (false, _) => {
+            let done: usize = st.levels.last().map_or(0, |l| l.ok + l.failed);
+            format!(
+                "NOT FINISHED (still running, or stopped part-way): {} of {} points of level {} done",
+                done,
+                st.levels.last().map_or(0, |l| l.points),
+                st.target_level
+            )
+        }
+    };
+    match used {
+        Some(l) if l == st.target_level => s.push_str(&format!("; statistics of level {l}")),
+        Some(l) => s.push_str(&format!(
+            "; statistics are those of level {l}, the last complete level"
+        )),
+        None => s.push_str("; no level is complete yet, so there are no statistics"),
+    }
+    s
+}
+
+#[derive(Serialize)]
+struct Row<'a> {
+    scope: &'static str,
+    id: Option<u32>,
+    name: &'a str,
+    group: &'a str,
+    path_distance_m: Option<f64>,
+    generation: Option<usize>,
+    qoi: &'static str,
+    unit: &'static str,
+    mean: f64,
+    std: f64,
+    first: Vec<(String, f64)>,
+    second: Vec<(String, f64)>,
+    total: Vec<(String, f64)>,
+    correlation: Vec<(String, f64)>,
+    change_mean: Option<f64>,
+    change_std: Option<f64>,
+    change_first: Option<f64>,
+    change_total: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct ReportJson<'a> {
+    study: String,
+    case: &'a str,
+    dir: String,
+    program_version: &'a str,
+    status: String,
+    target_level: usize,
+    samples: SampleCounts,
+    levels: &'a [crate::study::LevelStatus],
+    failures: &'a [crate::study::FailedPoint],
+    field: Option<FieldInfo>,
+    definitions: &'static str,
+    statistics: Option<StatsJson<'a>>,
+}
+
+#[derive(Serialize)]
+struct StatsJson<'a> {
+    level: usize,
+    order: usize,
+    points: usize,
+    change_from_level: Option<usize>,
+    inputs: &'a [String],
+    rows: Vec<Row<'a>>,
+}
+
+#[derive(Serialize)]
+struct SampleCounts {
+    records: usize,
+    ok: usize,
+    failed: usize,
+    not_converged: usize,
+    torn_discarded: usize,
+    /// Records of a point already read from another line or shard file (counted once).
+    duplicates_skipped: usize,
+    store_bytes: u64,
+}
+
+#[derive(Serialize)]
+struct FieldInfo {
+    arteries: Vec<u32>,
+    length_m: f64,
+    correlation_length_m: f64,
+    modes: usize,
+    variance_fraction: f64,
+    applied: bool,
+}
+
+const DEFINITIONS: &str = "midpoint of each artery, last cycle: PP = Psys - Pdia [mmHg]; AD = (Asys - Adia)/Adia; RM = Pb/Pf with Pf, Pb the amplitudes of the Parker & Jones (1990) separated waves; AF = PP / PP(artery 5, right common carotid); p_mean = cycle mean [mmHg]. Group rows: statistics of the group-averaged quantity. Sobol' indices from the PCE coefficients (Sudret 2008); change = |level - previous complete level|.";
+
+fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> Vec<Row<'a>> {
+    let names = &st.inputs;
+    let mk = |scope, id, name: &'a str, group: &'a str, dist, gen, q: &QoiStatistics| {
+        let (unit, f) = q.qoi.report_unit();
+        let pairs = |v: &[f64]| -> Vec<(String, f64)> {
+            names.iter().cloned().zip(v.iter().copied()).collect()
+        };
+        let mut second = Vec::new();
+        for i in 0..names.len() {
+            for j in i + 1..names.len() {
+                second.push((format!("{}:{}", names[i], names[j]), q.stats.second[i][j]));
+            }
+        }
+        Row {
+            scope,
+            id,
+            name,
+            group,
+            path_distance_m: dist,
+            generation: gen,
+            qoi: q.qoi.name(),
+            unit,
+            mean: q.stats.mean * f,
+            std: q.stats.std * f,
+            first: pairs(&q.stats.first),
+            second,
+            total: pairs(&q.stats.total),
+            correlation: pairs(&q.stats.correlation),
+            change_mean: q.change.as_ref().map(|c| c.mean * f),
+            change_std: q.change.as_ref().map(|c| c.std * f),
+            change_first: q.change.as_ref().map(|c| c.first),
+            change_total: q.change.as_ref().map(|c| c.total),
+        }
+    };
+    let keep = |q: &QoiStatistics| qoi.is_none_or(|x| x == q.qoi);
+    let mut out = Vec::new();
+    match by {
+        By::Artery => {
+            for a in &st.arteries {
+                for q in a.quantities.iter().filter(|q| keep(q)) {
+                    out.push(mk(
+                        "artery",
+                        Some(a.info.id),
+                        &a.info.name,
+                        &a.info.group,
+                        Some(a.info.path_distance_m),
+                        Some(a.info.generation),
+                        q,
+                    ));
+                }
+            }
+        }
+        By::Group => {
+            for g in &st.groups {
+                for q in g.quantities.iter().filter(|q| keep(q)) {
+                    out.push(mk("group", None, &g.name, &g.name, None, None, q));
+                }
+            }
+        }
+    }
+    out
+}
+
+pub fn report(a: &ReportArgs) -> Result<(), CliError> {
+    let manifest = store::read_manifest(&a.dir).map_err(|e| CliError::input(e.to_string()))?;
+    let case = case::parse(
+        &manifest.case_text,
+        &manifest.case_origin,
+        manifest.case_dir.as_deref().map(Path::new),
+    )
+    .map_err(|e| CliError::failed(format!("the case stored in {}: {e}", a.dir.display())))?;
+    let study = Study::new(case, Some(manifest.level)).map_err(study_error)?;
+    let (stored, rep) = store::read_samples(&a.dir).map_err(|e| CliError::failed(e.to_string()))?;
+    let points = study.points_from_store(&stored).map_err(study_error)?;
+    let st = study.statistics(&points).map_err(study_error)?;
+    let counts = SampleCounts {
+        records: stored.len(),
+        ok: stored.iter().filter(|s| s.is_ok()).count(),
+        failed: stored.iter().filter(|s| !s.is_ok()).count(),
+        not_converged: stored.iter().filter(|s| s.converged == Some(false)).count(),
+        torn_discarded: rep.torn,
+        duplicates_skipped: rep.duplicates,
+        store_bytes: rep.bytes,
+    };
+    let field = study.case.field.as_ref().map(|f| FieldInfo {
+        arteries: f.arteries.clone(),
+        length_m: f.length_m,
+        correlation_length_m: f.corr_length_m,
+        modes: f.modes,
+        variance_fraction: f.variance_fraction(),
+        applied: f.applied,
+    });
+    let qoi = a.qoi.map(Qoi::from);
+    let mut out = std::io::stdout().lock();
+    let io = |e: std::io::Error| CliError::failed(e.to_string());
+    match a.format {
+        Format::Json => {
+            let rep = ReportJson {
+                study: study.id.to_string(),
+                case: &study.case.name,
+                dir: a.dir.display().to_string(),
+                program_version: &manifest.program_version,
+                status: status_note(&st),
+                target_level: st.target_level,
+                samples: counts,
+                levels: &st.levels,
+                failures: &st.failures,
+                field,
+                definitions: DEFINITIONS,
+                statistics: st.statistics.as_ref().map(|s| StatsJson {
+                    level: s.level,
+                    order: s.order,
+                    points: s.points,
+                    change_from_level: s.change_from_level,
+                    inputs: &s.inputs,
+                    rows: rows(s, a.by, qoi),
+                }),
+            };
+            serde_json::to_writer_pretty(&mut out, &rep)
+                .map_err(|e| CliError::failed(e.to_string()))?;
+            writeln!(out).map_err(io)?;
+        }
+        Format::Csv => {
+            let Some(s) = st.statistics.as_ref() else {
+                return Err(CliError::failed(status_note(&st)));
+            };
+            eprintln!("{}", status_note(&st));
+            write_csv(&mut out, s, a.by, qoi).map_err(io)?;
+        }
+        Format::Table => {
+            writeln!(
+                out,
+                "study `{}` (id {}) in {}, program {}",
+                study.case.name,
+                study.id,
+                a.dir.display(),
+                manifest.program_version
+            )
+            .map_err(io)?;
+            writeln!(
+                out,
+                "samples: {} records ({} ok, {} failed, {} at the cycle cap), {} torn discarded, {:.1} MB",
+                counts.records,
+                counts.ok,
+                counts.failed,
+                counts.not_converged,
+                counts.torn_discarded,
+                counts.store_bytes as f64 / 1e6
+            )
+            .map_err(io)?;
+            if let Some(f) = &field {
+                writeln!(
+                    out,
+                    "c0 field: arteries {:?}, l = {:.3} m, Cl = {:.3} m, {} modes keep {:.2} % of the variance{}",
+                    f.arteries,
+                    f.length_m,
+                    f.correlation_length_m,
+                    f.modes,
+                    100.0 * f.variance_fraction,
+                    if f.applied { "" } else { " (field used only to match c0 of the proximal input)" }
+                )
+                .map_err(io)?;
+            }
+            write_status(&mut out, &st).map_err(io)?;
+            for f in &st.failures {
+                writeln!(
+                    out,
+                    "  failed: point {} (key {}, level {}, inputs {:?}): {}",
+                    f.index, f.key, f.level, f.inputs, f.reason
+                )
+                .map_err(io)?;
+            }
+            if let Some(s) = st.statistics.as_ref() {
+                write_table(&mut out, s, a.by, qoi.unwrap_or(Qoi::Pp)).map_err(io)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn write_csv(
+    out: &mut impl Write,
+    s: &crate::study::LevelStatistics,
+    by: By,
+    qoi: Option<Qoi>,
+) -> std::io::Result<()> {
+    let names = &s.inputs;
+    let mut w = csv::Writer::from_writer(out);
+    let mut header: Vec<String> = [
+        "scope",
+        "id",
+        "name",
+        "group",
+        "path_distance_m",
+        "generation",
+        "qoi",
+        "unit",
+        "level",
+        "order",
+        "mean",
+        "std",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
+    header.extend(names.iter().map(|n| format!("S_{n}")));
+    for i in 0..names.len() {
+        for j in i + 1..names.len() {
+            header.push(format!("S_{}_{}", names[i], names[j]));
+        }
+    }
+    header.extend(names.iter().map(|n| format!("ST_{n}")));
+    header.extend(names.iter().map(|n| format!("rho_{n}")));
+    header.extend(
+        ["change_mean", "change_std", "change_first", "change_total"]
+            .iter()
+            .map(|x| x.to_string()),
+    );
+    w.write_record(&header)?;
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    for r in rows(s, by, qoi) {
+        let mut rec = vec![
+            r.scope.to_string(),
+            r.id.map_or(String::new(), |i| i.to_string()),
+            r.name.to_string(),
+            r.group.to_string(),
+            opt(r.path_distance_m),
+            r.generation.map_or(String::new(), |g| g.to_string()),
+            r.qoi.to_string(),
+            r.unit.to_string(),
+            s.level.to_string(),
+            s.order.to_string(),
+            r.mean.to_string(),
+            r.std.to_string(),
+        ];
+        rec.extend(r.first.iter().map(|(_, v)| v.to_string()));
+        rec.extend(r.second.iter().map(|(_, v)| v.to_string()));
+        rec.extend(r.total.iter().map(|(_, v)| v.to_string()));
+        rec.extend(r.correlation.iter().map(|(_, v)| v.to_string()));
+        rec.extend([
+            opt(r.change_mean),
+            opt(r.change_std),
+            opt(r.change_first),
+            opt(r.change_total),
+        ]);
+        w.write_record(&rec)?;
+    }
+    w.flush()
+}
+
+fn write_table(
+    out: &mut impl Write,
+    s: &crate::study::LevelStatistics,
+    by: By,
+    qoi: Qoi,
+) -> std::io::Result<()> {
+    let (unit, _) = qoi.report_unit();
+    writeln!(
+        out,
+        "\n{} [{}] at level {} ({} points, order {}){}",
+        qoi.name(),
+        unit,
+        s.level,
+        s.points,
+        s.order,
+        s.change_from_level
+            .map_or(String::new(), |l| format!("; change from level {l}"))
+    )?;
+    let names = &s.inputs;
+    let mut head = format!(
+        "{:>3} {:<24} {:>6} {:>3} {:>9} {:>8}",
+        "id", "name", "dist_m", "gen", "mean", "std"
+    );
+    for n in names {
+        head.push_str(&format!(" {:>6}", format!("S_{n}")));
+    }
+    for n in names {
+        head.push_str(&format!(" {:>6}", format!("ST_{n}")));
+    }
+    for n in names {
+        head.push_str(&format!(" {:>6}", format!("r_{n}")));
+    }
+    head.push_str(&format!(" {:>8} {:>8}", "d_mean", "d_std"));
+    writeln!(out, "{head}")?;
+    for r in rows(s, by, Some(qoi)) {
+        let mut line = format!(
+            "{:>3} {:<24} {:>6} {:>3} {:>9.4} {:>8.4}",
+            r.id.map_or("-".into(), |i| i.to_string()),
+            truncate(r.name, 24),
+            r.path_distance_m.map_or("-".into(), |d| format!("{d:.3}")),
+            r.generation.map_or("-".into(), |g| g.to_string()),
+            r.mean,
+            r.std
+        );
+        for (_, v) in r.first.iter().chain(&r.total).chain(&r.correlation) {
+            line.push_str(&format!(" {v:>6.3}"));
+        }
+        line.push_str(&format!(
+            " {:>8} {:>8}",
+            r.change_mean.map_or("-".into(), |v| format!("{v:.2e}")),
+            r.change_std.map_or("-".into(), |v| format!("{v:.2e}"))
+        ));
+        writeln!(out, "{line}")?;
+    }
+    Ok(())
+}
