@@ -1,5 +1,30 @@
-//! Output helpers shared by the commands: cutting names to a column, durations, number lists
-//! and the default thread count.
+//! Output helpers shared by the commands: aligned tables, cutting names to a column,
+//! durations, number lists and the default thread count.
+
+use std::fmt::Write;
+
+/// Appends a table with right-aligned columns as wide as their widest cell, two spaces
+/// apart, header first.
+pub fn write_aligned(s: &mut String, header: &[String], rows: &[Vec<String>]) {
+    let mut widths: Vec<usize> = header.iter().map(|h| h.len()).collect();
+    for r in rows {
+        for (w, c) in widths.iter_mut().zip(r) {
+            *w = (*w).max(c.len());
+        }
+    }
+    let line = |s: &mut String, cells: &[String]| {
+        let parts: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect();
+        let _ = writeln!(s, "{}", parts.join("  ").trim_end());
+    };
+    line(s, header);
+    for r in rows {
+        line(s, r);
+    }
+}
 
 /// The first `n` characters of `s` (a column of a plain table).
 pub fn truncate(s: &str, n: usize) -> String {

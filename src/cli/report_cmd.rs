@@ -317,53 +317,74 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
             eprintln!("{}", status_note(&st));
             write_csv(&mut out, s, a.by, qoi).map_err(io)?;
         }
-        Format::Table => {
-            writeln!(
-                out,
-                "study `{}` (id {}) in {}, program {}",
-                study.case.name,
-                study.id,
-                a.dir.display(),
-                manifest.program_version
-            )
-            .map_err(io)?;
-            writeln!(
-                out,
-                "samples: {} records ({} ok, {} failed, {} at the cycle cap), {} torn discarded, {:.1} MB",
-                counts.records,
-                counts.ok,
-                counts.failed,
-                counts.not_converged,
-                counts.torn_discarded,
-                counts.store_bytes as f64 / 1e6
-            )
-            .map_err(io)?;
-            if let Some(f) = &field {
-                writeln!(
-                    out,
-                    "c0 field: arteries {:?}, l = {:.3} m, Cl = {:.3} m, {} modes keep {:.2} % of the variance{}",
-                    f.arteries,
-                    f.length_m,
-                    f.correlation_length_m,
-                    f.modes,
-                    100.0 * f.variance_fraction,
-                    if f.applied { "" } else { " (field used only to match c0 of the proximal input)" }
-                )
-                .map_err(io)?;
-            }
-            write_status(&mut out, &st).map_err(io)?;
-            for f in &st.failures {
-                writeln!(
-                    out,
-                    "  failed: point {} (key {}, level {}, inputs {:?}): {}",
-                    f.index, f.key, f.level, f.inputs, f.reason
-                )
-                .map_err(io)?;
-            }
-            if let Some(s) = st.statistics.as_ref() {
-                write_table(&mut out, s, a.by, qoi.unwrap_or(Qoi::Pp)).map_err(io)?;
-            }
-        }
+        Format::Table => print_table(
+            &mut out,
+            a,
+            &study,
+            &manifest,
+            &counts,
+            field.as_ref(),
+            &st,
+            qoi,
+        )
+        .map_err(io)?,
+    }
+    Ok(())
+}
+
+/// The report as a table: the study, its samples, levels and failures, then the statistics.
+#[allow(clippy::too_many_arguments)]
+fn print_table(
+    out: &mut impl Write,
+    a: &ReportArgs,
+    study: &Study,
+    manifest: &store::Manifest,
+    counts: &SampleCounts,
+    field: Option<&FieldInfo>,
+    st: &StudyStatistics,
+    qoi: Option<Qoi>,
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "study `{}` (id {}) in {}, program {}",
+        study.case.name,
+        study.id,
+        a.dir.display(),
+        manifest.program_version
+    )?;
+    writeln!(
+        out,
+        "samples: {} records ({} ok, {} failed, {} at the cycle cap), {} torn discarded, {:.1} MB",
+        counts.records,
+        counts.ok,
+        counts.failed,
+        counts.not_converged,
+        counts.torn_discarded,
+        counts.store_bytes as f64 / 1e6
+    )?;
+    if let Some(f) = field {
+        writeln!(
+            out,
+            "c0 field: arteries {:?}, l = {:.3} m, Cl = {:.3} m, {} modes keep {:.2} % of the variance{}",
+            f.arteries,
+            f.length_m,
+            f.correlation_length_m,
+            f.modes,
+            100.0 * f.variance_fraction,
+            if f.applied { "" } else { " (field used only to match c0 of the proximal input)" }
+        )
+        ?;
+    }
+    write_status(out, st)?;
+    for f in &st.failures {
+        writeln!(
+            out,
+            "  failed: point {} (key {}, level {}, inputs {:?}): {}",
+            f.index, f.key, f.level, f.inputs, f.reason
+        )?;
+    }
+    if let Some(s) = st.statistics.as_ref() {
+        write_table(out, s, a.by, qoi.unwrap_or(Qoi::Pp))?;
     }
     Ok(())
 }

@@ -116,9 +116,36 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
     }
     store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
     let script = store::write_slurm_script(&dir, &text).map_err(store_error)?;
+    let id = sbatch(&script)?;
+    eprintln!(
+        "submitted {} of {} shards (--array={}) of study `{}` level {} into {}",
+        tasks.len(),
+        a.shards,
+        slurm::array_spec(&tasks),
+        study.case.name,
+        study.level,
+        dir.display()
+    );
+    eprintln!(
+        "follow it: squeue -j {id}; pulsescope report {d}; pulsescope tui --watch {d}",
+        d = dir.display()
+    );
+    println!("{id}");
+    Ok(())
+}
+
+fn store_error(e: StoreError) -> CliError {
+    match e {
+        StoreError::DifferentCase(_) => CliError::input(e.to_string()),
+        _ => CliError::failed(e.to_string()),
+    }
+}
+
+/// Submits the script with `sbatch --parsable`; returns the job id.
+fn sbatch(script: &Path) -> Result<u64, CliError> {
     let out = std::process::Command::new("sbatch")
         .arg("--parsable")
-        .arg(&script)
+        .arg(script)
         .output()
         .map_err(|e| {
             CliError::failed(format!(
@@ -142,26 +169,5 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
             (stdout.to_string() + &String::from_utf8_lossy(&out.stderr)).trim()
         ))
     })?;
-    eprintln!(
-        "submitted {} of {} shards (--array={}) of study `{}` level {} into {}",
-        tasks.len(),
-        a.shards,
-        slurm::array_spec(&tasks),
-        study.case.name,
-        study.level,
-        dir.display()
-    );
-    eprintln!(
-        "follow it: squeue -j {id}; pulsescope report {d}; pulsescope tui --watch {d}",
-        d = dir.display()
-    );
-    println!("{id}");
-    Ok(())
-}
-
-fn store_error(e: StoreError) -> CliError {
-    match e {
-        StoreError::DifferentCase(_) => CliError::input(e.to_string()),
-        _ => CliError::failed(e.to_string()),
-    }
+    Ok(id)
 }

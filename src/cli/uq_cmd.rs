@@ -7,6 +7,7 @@
 //! pulsescope analyze --design design.csv --values values.csv --order 3
 //! ```
 
+use super::output::write_aligned;
 use super::{CliError, Format};
 use crate::uq::pce::Projector;
 use crate::uq::{Basis, Distribution, OutputStatistics, Rule, SparseGrid, UqError};
@@ -356,27 +357,6 @@ fn render_design(
     Ok(s)
 }
 
-fn write_aligned(s: &mut String, header: &[String], rows: &[Vec<String>]) {
-    let mut widths: Vec<usize> = header.iter().map(|h| h.len()).collect();
-    for r in rows {
-        for (w, c) in widths.iter_mut().zip(r) {
-            *w = (*w).max(c.len());
-        }
-    }
-    let line = |s: &mut String, cells: &[String]| {
-        let parts: Vec<String> = cells
-            .iter()
-            .zip(&widths)
-            .map(|(c, w)| format!("{c:>w$}"))
-            .collect();
-        let _ = writeln!(s, "{}", parts.join("  ").trim_end());
-    };
-    line(s, header);
-    for r in rows {
-        line(s, r);
-    }
-}
-
 /// A design read back: reference points (row-major) and weights.
 struct DesignFile {
     dim: usize,
@@ -585,29 +565,7 @@ fn render_analysis(
         .collect();
     let mut s = String::new();
     match format {
-        Format::Csv => {
-            let mut h: Vec<String> = vec!["output".into(), "mean".into(), "std".into()];
-            h.extend(info.inputs.iter().map(|x| format!("S_{x}")));
-            h.extend(
-                pairs
-                    .iter()
-                    .map(|&(i, j)| format!("S_{}_{}", info.inputs[i], info.inputs[j])),
-            );
-            h.extend(info.inputs.iter().map(|x| format!("ST_{x}")));
-            h.extend(info.inputs.iter().map(|x| format!("rho_{x}")));
-            s.push_str(&h.join(","));
-            s.push('\n');
-            for (name, st) in names.iter().zip(stats) {
-                let mut r: Vec<String> =
-                    vec![csv_quote(name), st.mean.to_string(), st.std.to_string()];
-                r.extend(st.first.iter().map(|v| v.to_string()));
-                r.extend(pairs.iter().map(|&(i, j)| st.second[i][j].to_string()));
-                r.extend(st.total.iter().map(|v| v.to_string()));
-                r.extend(st.correlation.iter().map(|v| v.to_string()));
-                s.push_str(&r.join(","));
-                s.push('\n');
-            }
-        }
+        Format::Csv => s = analysis_csv(info, names, stats, &pairs),
         Format::Json => {
             let outputs: Vec<serde_json::Value> = names
                 .iter()
@@ -675,6 +633,37 @@ fn render_analysis(
         }
     }
     Ok(s)
+}
+
+/// The analysis as CSV: one row per output (mean, std, Sobol' indices, correlations).
+fn analysis_csv(
+    info: &AnalysisInfo,
+    names: &[String],
+    stats: &[OutputStatistics],
+    pairs: &[(usize, usize)],
+) -> String {
+    let mut s = String::new();
+    let mut h: Vec<String> = vec!["output".into(), "mean".into(), "std".into()];
+    h.extend(info.inputs.iter().map(|x| format!("S_{x}")));
+    h.extend(
+        pairs
+            .iter()
+            .map(|&(i, j)| format!("S_{}_{}", info.inputs[i], info.inputs[j])),
+    );
+    h.extend(info.inputs.iter().map(|x| format!("ST_{x}")));
+    h.extend(info.inputs.iter().map(|x| format!("rho_{x}")));
+    s.push_str(&h.join(","));
+    s.push('\n');
+    for (name, st) in names.iter().zip(stats) {
+        let mut r: Vec<String> = vec![csv_quote(name), st.mean.to_string(), st.std.to_string()];
+        r.extend(st.first.iter().map(|v| v.to_string()));
+        r.extend(pairs.iter().map(|&(i, j)| st.second[i][j].to_string()));
+        r.extend(st.total.iter().map(|v| v.to_string()));
+        r.extend(st.correlation.iter().map(|v| v.to_string()));
+        s.push_str(&r.join(","));
+        s.push('\n');
+    }
+    s
 }
 
 fn csv_quote(s: &str) -> String {

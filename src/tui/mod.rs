@@ -18,6 +18,7 @@ pub mod export;
 #[doc(hidden)]
 pub mod fixture;
 pub mod launch;
+mod running;
 pub mod scan;
 pub mod theme;
 pub mod ui;

@@ -17,7 +17,7 @@
 //!
 //! Below [`MIN_WIDTH`] x [`MIN_HEIGHT`] only a message that says so is drawn.
 
-use super::app::{App, CaseState, Mode};
+use super::app::{App, CaseState, Mode, RunningWave};
 use super::data::{QoiDisplay, SHOWN};
 use super::theme::Theme;
 use super::widgets::artery_tree::ArteryTree;
@@ -184,43 +184,9 @@ fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
     if inner.height < 4 {
         return;
     }
-    // Legend.
     let c = app.visible();
-    let mut legend = vec![Span::styled(
-        "━ nominal ",
-        Style::default().fg(t.line(Theme::NOMINAL)),
-    )];
     let waves = c.waves.get(v).filter(|w| w[0].n() > 0);
-    match app.mode {
-        Mode::Study => {
-            if let Some(w) = waves {
-                legend.push(Span::styled(
-                    "━ mean ",
-                    Style::default().fg(t.line(Theme::MEAN)),
-                ));
-                let band = match t.band() {
-                    Some(bg) => Span::styled("  ", Style::default().bg(bg)),
-                    None => Span::raw("░░"),
-                };
-                legend.push(band);
-                legend.push(Span::raw(format!(" ±std, n={} ", w[0].n())));
-            } else if c.done > 0 {
-                legend.push(Span::styled("(no waveforms in this study)", t.dim()));
-            }
-        }
-        Mode::Scan => {
-            legend.push(Span::styled(
-                "━ scan ",
-                Style::default().fg(t.line(Theme::SCAN)),
-            ));
-            if app.scan.previous.is_some() {
-                legend.push(Span::styled(
-                    "━ previous ",
-                    Style::default().fg(t.line(Theme::PREVIOUS)),
-                ));
-            }
-        }
-    }
+    let legend = waves_legend(app, waves, c.done);
     let units = SERIES
         .iter()
         .map(|(n, u)| format!("{n} {u}"))
@@ -242,50 +208,7 @@ fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
             plots.width,
             each + extra,
         );
-        let mut curves = Vec::new();
-        let mut band = None;
-        let series = |w: &crate::study::scan::MidpointWaveforms| conv(k, w.series()[k]);
-        match app.mode {
-            Mode::Study => {
-                if let Some(n) = app.nominal_waves(v) {
-                    curves.push(Curve {
-                        data: series(n),
-                        color: Theme::NOMINAL,
-                    });
-                }
-                if let Some(w) = waves {
-                    let m = w[k].mean();
-                    let s = w[k].std();
-                    let lo: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m - s).collect();
-                    let hi: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m + s).collect();
-                    band = Some((conv(k, &lo), conv(k, &hi)));
-                    curves.push(Curve {
-                        data: conv(k, &m),
-                        color: Theme::MEAN,
-                    });
-                }
-            }
-            Mode::Scan => {
-                if let Some(w) = app.scan.previous.as_ref().and_then(|r| r.waveforms.get(v)) {
-                    curves.push(Curve {
-                        data: series(w),
-                        color: Theme::PREVIOUS,
-                    });
-                }
-                if let Some(n) = app.nominal_waves(v) {
-                    curves.push(Curve {
-                        data: series(n),
-                        color: Theme::NOMINAL,
-                    });
-                }
-                if let Some(w) = app.scan.current.as_ref().and_then(|r| r.waveforms.get(v)) {
-                    curves.push(Curve {
-                        data: series(w),
-                        color: Theme::SCAN,
-                    });
-                }
-            }
-        }
+        let (curves, band) = waves_curves(app, v, waves, k);
         Waveform {
             label: SERIES[k].0,
             curves,
@@ -294,6 +217,100 @@ fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
         }
         .render(r, buf);
     }
+}
+
+/// The legend of the waveform pane: which curves and band are drawn.
+fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec<Span<'static>> {
+    let t = app.theme;
+    let mut legend = vec![Span::styled(
+        "━ nominal ",
+        Style::default().fg(t.line(Theme::NOMINAL)),
+    )];
+    match app.mode {
+        Mode::Study => {
+            if let Some(w) = waves {
+                legend.push(Span::styled(
+                    "━ mean ",
+                    Style::default().fg(t.line(Theme::MEAN)),
+                ));
+                let band = match t.band() {
+                    Some(bg) => Span::styled("  ", Style::default().bg(bg)),
+                    None => Span::raw("░░"),
+                };
+                legend.push(band);
+                legend.push(Span::raw(format!(" ±std, n={} ", w[0].n())));
+            } else if done > 0 {
+                legend.push(Span::styled("(no waveforms in this study)", t.dim()));
+            }
+        }
+        Mode::Scan => {
+            legend.push(Span::styled(
+                "━ scan ",
+                Style::default().fg(t.line(Theme::SCAN)),
+            ));
+            if app.scan.previous.is_some() {
+                legend.push(Span::styled(
+                    "━ previous ",
+                    Style::default().fg(t.line(Theme::PREVIOUS)),
+                ));
+            }
+        }
+    }
+    legend
+}
+
+/// The curves (and band) of series `k` (p, Q, A) of artery `v` in the waveform pane.
+fn waves_curves(
+    app: &App,
+    v: usize,
+    waves: Option<&[RunningWave; 3]>,
+    k: usize,
+) -> (Vec<Curve>, Option<(Vec<f64>, Vec<f64>)>) {
+    let mut curves = Vec::new();
+    let mut band = None;
+    let series = |w: &crate::study::scan::MidpointWaveforms| conv(k, w.series()[k]);
+    match app.mode {
+        Mode::Study => {
+            if let Some(n) = app.nominal_waves(v) {
+                curves.push(Curve {
+                    data: series(n),
+                    color: Theme::NOMINAL,
+                });
+            }
+            if let Some(w) = waves {
+                let m = w[k].mean();
+                let s = w[k].std();
+                let lo: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m - s).collect();
+                let hi: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m + s).collect();
+                band = Some((conv(k, &lo), conv(k, &hi)));
+                curves.push(Curve {
+                    data: conv(k, &m),
+                    color: Theme::MEAN,
+                });
+            }
+        }
+        Mode::Scan => {
+            if let Some(w) = app.scan.previous.as_ref().and_then(|r| r.waveforms.get(v)) {
+                curves.push(Curve {
+                    data: series(w),
+                    color: Theme::PREVIOUS,
+                });
+            }
+            if let Some(n) = app.nominal_waves(v) {
+                curves.push(Curve {
+                    data: series(n),
+                    color: Theme::NOMINAL,
+                });
+            }
+            if let Some(w) = app.scan.current.as_ref().and_then(|r| r.waveforms.get(v)) {
+                curves.push(Curve {
+                    data: series(w),
+                    color: Theme::SCAN,
+                });
+            }
+        }
+    }
+    (curves, band)
 }
 
 fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
