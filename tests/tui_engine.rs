@@ -38,7 +38,7 @@ fn run_resume_and_watch_a_one_point_study() {
         threads: 1,
     };
     let (tx, rx) = channel();
-    let mut w = Workers::new(tx.clone(), Arc::clone(&sc), config.clone(), &CASES);
+    let mut w = Workers::new(tx.clone(), Arc::clone(&sc), config.clone(), CASES);
     w.apply(Effect::RunStudy { case: 0, id: 7 });
     let msgs = collect(&rx, |m| {
         matches!(m, StudyMsg::Finished | StudyMsg::Error(_))
@@ -66,7 +66,7 @@ fn run_resume_and_watch_a_one_point_study() {
     assert!(root.join("inflow").join("manifest.json").is_file());
 
     // A new session resumes: the stored sample is replayed, nothing runs again.
-    let mut w = Workers::new(tx.clone(), Arc::clone(&sc), config, &CASES);
+    let mut w = Workers::new(tx.clone(), Arc::clone(&sc), config, CASES);
     w.apply(Effect::RunStudy { case: 0, id: 8 });
     let msgs = collect(&rx, |m| {
         matches!(m, StudyMsg::Finished | StudyMsg::Error(_))

@@ -7,7 +7,7 @@
 //! runner::run(study, store, ...)   levels 1..=L: run the new points on a rayon pool, append
 //!                                  each finished sample to the store, then project the level
 //!                                  (StudyEvent::LevelCompleted with its statistics)
-//! store::Store::open(dir)          manifest + append-only samples*.jsonl; resume
+//! store::Store::open(dir)          manifest + append-only record files; resume
 //! ```
 //!
 //! - [`case`]: case presets (inputs, grid, order, kept quantities, the aortic c0 field).

@@ -259,13 +259,16 @@ fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec
     legend
 }
 
+/// Lower and upper edges of a ±std band.
+type Band = (Vec<f64>, Vec<f64>);
+
 /// The curves (and band) of series `k` (p, Q, A) of artery `v` in the waveform pane.
 fn waves_curves(
     app: &App,
     v: usize,
     waves: Option<&[RunningWave; 3]>,
     k: usize,
-) -> (Vec<Curve>, Option<(Vec<f64>, Vec<f64>)>) {
+) -> (Vec<Curve>, Option<Band>) {
     let mut curves = Vec::new();
     let mut band = None;
     let series = |w: &crate::study::scan::MidpointWaveforms| conv(k, w.series()[k]);
