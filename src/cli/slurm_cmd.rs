@@ -5,7 +5,7 @@
 //!     [--partition P] [--time 02:00:00] [--cpus-per-task 4] [--sbatch-opt=--mem=2G]... [--dry-run]
 //! ```
 //!
-//! Creates the study directory (manifest), writes `DIR/slurm-array.sh` and submits it with
+//! Creates the study directory (manifest), writes the array script into it and submits it with
 //! `sbatch --parsable`, printing the job id. The same command again submits only the shards
 //! whose points are not all recorded yet; with none left it says so and submits nothing.
 
@@ -68,7 +68,7 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
     let exe = std::env::current_exe()
         .map_err(|e| CliError::failed(format!("the path of this executable: {e}")))?;
     // What is finished already (nothing, for a new directory).
-    let stored = if dir.join("manifest.json").is_file() {
+    let stored = if store::is_study_dir(&dir) {
         if !a.dry_run {
             // Refuses another case's directory before anything is submitted.
             store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
@@ -115,12 +115,37 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
         return Ok(());
     }
     store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
-    let script = dir.join("slurm-array.sh");
-    std::fs::write(&script, &text)
-        .map_err(|e| CliError::failed(format!("{}: {e}", script.display())))?;
+    let script = store::write_slurm_script(&dir, &text).map_err(store_error)?;
+    let id = sbatch(&script)?;
+    eprintln!(
+        "submitted {} of {} shards (--array={}) of study `{}` level {} into {}",
+        tasks.len(),
+        a.shards,
+        slurm::array_spec(&tasks),
+        study.case.name,
+        study.level,
+        dir.display()
+    );
+    eprintln!(
+        "follow it: squeue -j {id}; pulsescope report {d}; pulsescope tui --watch {d}",
+        d = dir.display()
+    );
+    println!("{id}");
+    Ok(())
+}
+
+fn store_error(e: StoreError) -> CliError {
+    match e {
+        StoreError::DifferentCase(_) => CliError::input(e.to_string()),
+        _ => CliError::failed(e.to_string()),
+    }
+}
+
+/// Submits the script with `sbatch --parsable`; returns the job id.
+fn sbatch(script: &Path) -> Result<u64, CliError> {
     let out = std::process::Command::new("sbatch")
         .arg("--parsable")
-        .arg(&script)
+        .arg(script)
         .output()
         .map_err(|e| {
             CliError::failed(format!(
@@ -144,26 +169,5 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
             (stdout.to_string() + &String::from_utf8_lossy(&out.stderr)).trim()
         ))
     })?;
-    eprintln!(
-        "submitted {} of {} shards (--array={}) of study `{}` level {} into {}",
-        tasks.len(),
-        a.shards,
-        slurm::array_spec(&tasks),
-        study.case.name,
-        study.level,
-        dir.display()
-    );
-    eprintln!(
-        "follow it: squeue -j {id}; pulsescope report {d}; pulsescope tui --watch {d}",
-        d = dir.display()
-    );
-    println!("{id}");
-    Ok(())
-}
-
-fn store_error(e: StoreError) -> CliError {
-    match e {
-        StoreError::DifferentCase(_) => CliError::input(e.to_string()),
-        _ => CliError::failed(e.to_string()),
-    }
+    Ok(id)
 }

@@ -17,15 +17,15 @@
 //!
 //! Below [`MIN_WIDTH`] x [`MIN_HEIGHT`] only a message that says so is drawn.
 
-use super::app::{App, CaseState, Mode};
-use super::data::Quantity;
-use super::scan::{ScanParam, StiffnessTarget};
+use super::app::{App, CaseState, Mode, RunningWave};
+use super::data::{QoiDisplay, SHOWN};
 use super::theme::Theme;
 use super::widgets::artery_tree::ArteryTree;
 use super::widgets::sobol::SobolChart;
 use super::widgets::status::StatusBar;
 use super::widgets::truncate;
 use super::widgets::waveform::{Curve, Waveform};
+use crate::study::scan::{ScanParam, StiffnessTarget};
 use crate::units::{m3s_to_mls, pa_to_mmhg};
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
@@ -184,43 +184,9 @@ fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
     if inner.height < 4 {
         return;
     }
-    // Legend.
     let c = app.visible();
-    let mut legend = vec![Span::styled(
-        "━ nominal ",
-        Style::default().fg(t.line(Theme::NOMINAL)),
-    )];
     let waves = c.waves.get(v).filter(|w| w[0].n() > 0);
-    match app.mode {
-        Mode::Study => {
-            if let Some(w) = waves {
-                legend.push(Span::styled(
-                    "━ mean ",
-                    Style::default().fg(t.line(Theme::MEAN)),
-                ));
-                let band = match t.band() {
-                    Some(bg) => Span::styled("  ", Style::default().bg(bg)),
-                    None => Span::raw("░░"),
-                };
-                legend.push(band);
-                legend.push(Span::raw(format!(" ±std, n={} ", w[0].n())));
-            } else if c.done > 0 {
-                legend.push(Span::styled("(no waveforms in this study)", t.dim()));
-            }
-        }
-        Mode::Scan => {
-            legend.push(Span::styled(
-                "━ scan ",
-                Style::default().fg(t.line(Theme::SCAN)),
-            ));
-            if app.scan.previous.is_some() {
-                legend.push(Span::styled(
-                    "━ previous ",
-                    Style::default().fg(t.line(Theme::PREVIOUS)),
-                ));
-            }
-        }
-    }
+    let legend = waves_legend(app, waves, c.done);
     let units = SERIES
         .iter()
         .map(|(n, u)| format!("{n} {u}"))
@@ -242,50 +208,7 @@ fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
             plots.width,
             each + extra,
         );
-        let mut curves = Vec::new();
-        let mut band = None;
-        let series = |w: &crate::tui::data::Waveforms| conv(k, w.series()[k]);
-        match app.mode {
-            Mode::Study => {
-                if let Some(n) = app.nominal_waves(v) {
-                    curves.push(Curve {
-                        data: series(n),
-                        color: Theme::NOMINAL,
-                    });
-                }
-                if let Some(w) = waves {
-                    let m = w[k].mean();
-                    let s = w[k].std();
-                    let lo: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m - s).collect();
-                    let hi: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m + s).collect();
-                    band = Some((conv(k, &lo), conv(k, &hi)));
-                    curves.push(Curve {
-                        data: conv(k, &m),
-                        color: Theme::MEAN,
-                    });
-                }
-            }
-            Mode::Scan => {
-                if let Some(w) = app.scan.previous.as_ref().and_then(|r| r.waveforms.get(v)) {
-                    curves.push(Curve {
-                        data: series(w),
-                        color: Theme::PREVIOUS,
-                    });
-                }
-                if let Some(n) = app.nominal_waves(v) {
-                    curves.push(Curve {
-                        data: series(n),
-                        color: Theme::NOMINAL,
-                    });
-                }
-                if let Some(w) = app.scan.current.as_ref().and_then(|r| r.waveforms.get(v)) {
-                    curves.push(Curve {
-                        data: series(w),
-                        color: Theme::SCAN,
-                    });
-                }
-            }
-        }
+        let (curves, band) = waves_curves(app, v, waves, k);
         Waveform {
             label: SERIES[k].0,
             curves,
@@ -294,6 +217,103 @@ fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
         }
         .render(r, buf);
     }
+}
+
+/// The legend of the waveform pane: which curves and band are drawn.
+fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec<Span<'static>> {
+    let t = app.theme;
+    let mut legend = vec![Span::styled(
+        "━ nominal ",
+        Style::default().fg(t.line(Theme::NOMINAL)),
+    )];
+    match app.mode {
+        Mode::Study => {
+            if let Some(w) = waves {
+                legend.push(Span::styled(
+                    "━ mean ",
+                    Style::default().fg(t.line(Theme::MEAN)),
+                ));
+                let band = match t.band() {
+                    Some(bg) => Span::styled("  ", Style::default().bg(bg)),
+                    None => Span::raw("░░"),
+                };
+                legend.push(band);
+                legend.push(Span::raw(format!(" ±std, n={} ", w[0].n())));
+            } else if done > 0 {
+                legend.push(Span::styled("(no waveforms in this study)", t.dim()));
+            }
+        }
+        Mode::Scan => {
+            legend.push(Span::styled(
+                "━ scan ",
+                Style::default().fg(t.line(Theme::SCAN)),
+            ));
+            if app.scan.previous.is_some() {
+                legend.push(Span::styled(
+                    "━ previous ",
+                    Style::default().fg(t.line(Theme::PREVIOUS)),
+                ));
+            }
+        }
+    }
+    legend
+}
+
+/// Lower and upper edges of a ±std band.
+type Band = (Vec<f64>, Vec<f64>);
+
+/// The curves (and band) of series `k` (p, Q, A) of artery `v` in the waveform pane.
+fn waves_curves(
+    app: &App,
+    v: usize,
+    waves: Option<&[RunningWave; 3]>,
+    k: usize,
+) -> (Vec<Curve>, Option<Band>) {
+    let mut curves = Vec::new();
+    let mut band = None;
+    let series = |w: &crate::study::scan::MidpointWaveforms| conv(k, w.series()[k]);
+    match app.mode {
+        Mode::Study => {
+            if let Some(n) = app.nominal_waves(v) {
+                curves.push(Curve {
+                    data: series(n),
+                    color: Theme::NOMINAL,
+                });
+            }
+            if let Some(w) = waves {
+                let m = w[k].mean();
+                let s = w[k].std();
+                let lo: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m - s).collect();
+                let hi: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m + s).collect();
+                band = Some((conv(k, &lo), conv(k, &hi)));
+                curves.push(Curve {
+                    data: conv(k, &m),
+                    color: Theme::MEAN,
+                });
+            }
+        }
+        Mode::Scan => {
+            if let Some(w) = app.scan.previous.as_ref().and_then(|r| r.waveforms.get(v)) {
+                curves.push(Curve {
+                    data: series(w),
+                    color: Theme::PREVIOUS,
+                });
+            }
+            if let Some(n) = app.nominal_waves(v) {
+                curves.push(Curve {
+                    data: series(n),
+                    color: Theme::NOMINAL,
+                });
+            }
+            if let Some(w) = app.scan.current.as_ref().and_then(|r| r.waveforms.get(v)) {
+                curves.push(Curve {
+                    data: series(w),
+                    color: Theme::SCAN,
+                });
+            }
+        }
+    }
+    (curves, band)
 }
 
 fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
@@ -332,7 +352,6 @@ fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
             .render(inner, buf);
         return;
     };
-    let k = q.index();
     let header = format!(
         "{:<7}{:<w$}{:>5} {:>4} {:>5}",
         "input",
@@ -352,16 +371,19 @@ fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
     let previous = prev
         .zip(v)
         .and_then(|(p, v)| p.arteries.get(v))
-        .map(|a| &a.sobol[k]);
+        .and_then(|a| a.sobol.get(q));
     let chart = Rect::new(
         inner.x,
         inner.y + 1,
         inner.width,
         inner.height.saturating_sub(1),
     );
+    let Some(sobol) = s.sobol.get(q) else {
+        return;
+    };
     SobolChart {
         inputs: &c.inputs,
-        sobol: &s.sobol[k],
+        sobol,
         previous,
         theme: t,
     }
@@ -408,12 +430,11 @@ fn render_scan(app: &App, area: Rect, buf: &mut Buffer) {
         lines.push(Line::styled(format!("✗ {e}"), t.bad()));
     }
     if let Some(v) = app.selected_artery() {
-        let cur = s.current.as_ref().and_then(|r| r.values(v));
-        let prev = s.previous.as_ref().and_then(|r| r.values(v));
-        let nom = app.nominal.as_ref().and_then(|r| r.values(v));
-        for q in Quantity::ALL {
-            let k = q.index();
-            let f = |x: Option<[f64; 3]>| x.map_or("–".to_string(), |x| q.format(x[k]));
+        for q in SHOWN {
+            let cur = s.current.as_ref().and_then(|r| r.value(v, q));
+            let prev = s.previous.as_ref().and_then(|r| r.value(v, q));
+            let nom = app.nominal.as_ref().and_then(|r| r.value(v, q));
+            let f = |x: Option<f64>| x.map_or("–".to_string(), |x| q.format(x));
             let style = if q == app.quantity {
                 t.title()
             } else {
