@@ -132,7 +132,10 @@ fn the_old_store_reports_the_recorded_statistics() {
     ];
     for (qoi, mean, std) in recorded {
         let x = row(&r, 1, qoi);
-        let (m, s) = (x["mean"].as_f64().expect("mean"), x["std"].as_f64().expect("std"));
+        let (m, s) = (
+            x["mean"].as_f64().expect("mean"),
+            x["std"].as_f64().expect("std"),
+        );
         assert!(close(m, mean, 1e-12), "{qoi} mean {m} vs recorded {mean}");
         assert!(close(s, std, 1e-12), "{qoi} std {s} vs recorded {std}");
     }
@@ -206,7 +209,11 @@ fn the_old_store_resumes() {
         "--quiet",
     ]);
     let out = text(&o.stdout);
-    assert!(o.status.success(), "study failed: {out}\n{}", text(&o.stderr));
+    assert!(
+        o.status.success(),
+        "study failed: {out}\n{}",
+        text(&o.stderr)
+    );
     assert!(out.contains("ran 0 samples"), "{out}");
     assert!(out.contains("(7 resumed)"), "{out}");
 }

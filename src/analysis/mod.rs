@@ -10,7 +10,7 @@ pub mod qoi;
 pub mod wave_separation;
 
 pub use qoi::{
-    network_quantities, point_quantities, ArteryQuantities, Quantities, AF_REFERENCE_ID,
+    network_quantities, point_quantities, ArteryQuantities, Qoi, Quantities, AF_REFERENCE_ID,
 };
 pub use wave_separation::{separate, Separation};
 

@@ -20,7 +20,71 @@ use super::{max_min, time_mean};
 use crate::network::Network;
 use crate::solver::simulate::PointSeries;
 use crate::solver::Simulation;
-use serde::Serialize;
+use crate::units::PA_PER_MMHG;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// A quantity of interest per artery (SPEC §5), at the midpoint over the last cycle: which of
+/// the fields of [`Quantities`] a study keeps. Its [`Qoi::name`] is the word used in case
+/// presets, reports and the study store (`p_mean`, `pp`, `ad`, `rm`, `af`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Qoi {
+    /// Cycle-mean pressure [Pa].
+    PMean,
+    /// Pulse pressure P_sys - P_dia [Pa].
+    Pp,
+    /// Area distensibility (A_sys - A_dia) / A_dia.
+    Ad,
+    /// Reflection magnitude P_b / P_f (Parker & Jones wave separation).
+    Rm,
+    /// Pulse-pressure amplification PP / PP(artery 5, right common carotid).
+    Af,
+}
+
+impl Qoi {
+    /// Every quantity, in the default order.
+    pub const ALL: [Qoi; 5] = [Qoi::PMean, Qoi::Pp, Qoi::Ad, Qoi::Rm, Qoi::Af];
+
+    /// The name used in presets, reports and the store.
+    pub fn name(self) -> &'static str {
+        match self {
+            Qoi::PMean => "p_mean",
+            Qoi::Pp => "pp",
+            Qoi::Ad => "ad",
+            Qoi::Rm => "rm",
+            Qoi::Af => "af",
+        }
+    }
+
+    /// Parses a name of [`Qoi::name`].
+    pub fn from_name(s: &str) -> Option<Qoi> {
+        Qoi::ALL.into_iter().find(|q| q.name() == s)
+    }
+
+    /// SI unit of the stored values.
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Qoi::PMean | Qoi::Pp => "Pa",
+            _ => "1",
+        }
+    }
+
+    /// Unit shown in reports, and the factor from SI to it (pressures in mmHg).
+    pub fn report_unit(self) -> (&'static str, f64) {
+        match self {
+            Qoi::PMean | Qoi::Pp => ("mmHg", 1.0 / PA_PER_MMHG),
+            _ => ("1", 1.0),
+        }
+    }
+}
+
+impl fmt::Display for Qoi {
+    /// The [`Qoi::name`].
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// User id of the reference artery of the amplification factor AF_PP (right common carotid in
 /// the 55-artery network of Sherwin et al. 2003).

@@ -50,7 +50,7 @@
 //! case). The case is rejected if some point of the grid could make c0 <= 0: the bound
 //! `mu(s) - sqrt(3) sigma(s) sum_i sqrt(lambda_i) |r_i(s)| > 0` is checked at every table node.
 
-use super::stats::Qoi;
+use crate::analysis::Qoi;
 use crate::inflow::{Inflow, Stevens};
 use crate::network::{End, Network, Start, VesselIdx};
 use crate::preset::{self, PresetError, Scenario};

@@ -14,21 +14,11 @@
 //! A consumer showing several studies (a case switch) must drop events whose `study` is not
 //! the one it shows.
 
+use super::id::{FailedPoint, StudyId};
 use super::record::SampleRecord;
-use super::stats::{ArteryInfo, LevelStatistics, Qoi};
+use super::stats::{ArteryInfo, LevelStatistics};
+use crate::analysis::Qoi;
 use serde::Serialize;
-use std::fmt;
-
-/// Identity of a study: a stable 64-bit hash (FNV-1a) of the case preset text and the target
-/// level. Two runs of the same case to the same level have the same id, in any process.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub struct StudyId(pub u64);
-
-impl fmt::Display for StudyId {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{:016x}", self.0)
-    }
-}
 
 /// One uncertain input as shown to users.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -84,20 +74,6 @@ pub struct Progress {
     pub resumed: usize,
     /// Seconds since the runner started.
     pub elapsed_s: f64,
-}
-
-/// A point whose run failed, and why.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct FailedPoint {
-    /// Index in the grid (level-by-level order).
-    pub index: usize,
-    /// Stable key of the point (Gauss-Patterson node indices joined by `-`).
-    pub key: String,
-    /// Level at which the point first appears.
-    pub level: usize,
-    /// Physical input values, in the units of [`InputInfo::unit`].
-    pub inputs: Vec<f64>,
-    pub reason: String,
 }
 
 /// How a study ended.

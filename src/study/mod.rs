@@ -14,6 +14,7 @@
 //! - [`sample`]: a grid point -> a scenario; a run -> a [`record::SampleRecord`].
 //! - [`runner`]: the pool, the cancel flag, events; results identical for any thread count.
 //! - [`event`]: [`event::StudyEvent`] and what it carries.
+//! - [`id`]: [`id::StudyId`] and [`id::FailedPoint`], shared by events, statistics and runner.
 //! - [`store`]: the study directory.
 //! - [`stats`]: per-artery and per-group statistics, level by level.
 //!
@@ -21,6 +22,7 @@
 
 pub mod case;
 pub mod event;
+pub mod id;
 pub mod record;
 pub mod runner;
 pub mod sample;
@@ -28,12 +30,14 @@ pub mod slurm;
 pub mod stats;
 pub mod store;
 
+pub use crate::analysis::Qoi;
 pub use case::{Case, CaseError, Input, Parameter};
-pub use event::{FailedPoint, Outcome, Plan, Progress, StudyEvent, StudyId, Summary};
+pub use event::{Outcome, Plan, Progress, StudyEvent, Summary};
+pub use id::{FailedPoint, StudyId};
 pub use record::{SampleOutcome, SampleOutput, SampleRecord, Waveforms};
 pub use runner::{run, run_shard, Shard, Study, StudyError};
 pub use stats::{
-    ArteryInfo, ArteryStatistics, GroupStatistics, LevelStatistics, LevelStatus, Qoi,
-    QoiStatistics, StudyStatistics,
+    ArteryInfo, ArteryStatistics, GroupStatistics, LevelStatistics, LevelStatus, QoiStatistics,
+    StudyStatistics,
 };
 pub use store::{Manifest, SampleSink, Store, StoreError};

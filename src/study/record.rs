@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use super::stats::Qoi;
+use crate::analysis::Qoi;
 
 /// One finished sample (ok or failed).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

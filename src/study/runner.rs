@@ -12,8 +12,8 @@
 //! not recorded), no new one starts, and `Finished` reports `Cancelled`.
 
 use super::case::Case;
-use super::event::InputInfo;
-use super::event::{FailedPoint, Outcome, Plan, Progress, StudyEvent, StudyId, Summary};
+use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
+use super::id::{FailedPoint, StudyId};
 use super::record::SampleRecord;
 use super::sample::run_point;
 use super::stats::{study_statistics, PointResult, StatsContext, StudyStatistics};

@@ -13,8 +13,8 @@
 
 use super::case::{Case, Parameter};
 use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, Waveforms};
-use super::stats::Qoi;
 use crate::analysis::network_quantities;
+use crate::analysis::Qoi;
 use crate::inflow::{Inflow, Stevens};
 use crate::network::{Network, Stiffness, VesselIdx};
 use crate::preset::Scenario;

@@ -21,65 +21,12 @@
 //! proper indices of one output); `artery_std_mean` is the plain average of the arteries' own
 //! standard deviations, the other reading of "std averaged over a group".
 
-use super::event::{FailedPoint, StudyId};
+use super::id::{FailedPoint, StudyId};
+use crate::analysis::Qoi;
 use crate::network::{Network, Start};
-use crate::units::PA_PER_MMHG;
 use crate::uq::pce::{Projector, GRAM_TOLERANCE};
 use crate::uq::{Basis, OutputStatistics, Pce, Rule, SparseGrid, StatisticsDiff, UqError};
 use serde::{Deserialize, Serialize};
-
-/// A quantity of interest per artery (SPEC §5), at the midpoint over the last cycle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Qoi {
-    /// Cycle-mean pressure [Pa].
-    PMean,
-    /// Pulse pressure P_sys - P_dia [Pa].
-    Pp,
-    /// Area distensibility (A_sys - A_dia) / A_dia.
-    Ad,
-    /// Reflection magnitude P_b / P_f (Parker & Jones wave separation).
-    Rm,
-    /// Pulse-pressure amplification PP / PP(artery 5, right common carotid).
-    Af,
-}
-
-impl Qoi {
-    /// Every quantity, in the default order.
-    pub const ALL: [Qoi; 5] = [Qoi::PMean, Qoi::Pp, Qoi::Ad, Qoi::Rm, Qoi::Af];
-
-    /// The name used in presets, reports and the store.
-    pub fn name(self) -> &'static str {
-        match self {
-            Qoi::PMean => "p_mean",
-            Qoi::Pp => "pp",
-            Qoi::Ad => "ad",
-            Qoi::Rm => "rm",
-            Qoi::Af => "af",
-        }
-    }
-
-    /// Parses a name of [`Qoi::name`].
-    pub fn from_name(s: &str) -> Option<Qoi> {
-        Qoi::ALL.into_iter().find(|q| q.name() == s)
-    }
-
-    /// SI unit of the stored values.
-    pub fn si_unit(self) -> &'static str {
-        match self {
-            Qoi::PMean | Qoi::Pp => "Pa",
-            _ => "1",
-        }
-    }
-
-    /// Unit shown in reports, and the factor from SI to it (pressures in mmHg).
-    pub fn report_unit(self) -> (&'static str, f64) {
-        match self {
-            Qoi::PMean | Qoi::Pp => ("mmHg", 1.0 / PA_PER_MMHG),
-            _ => ("1", 1.0),
-        }
-    }
-}
 
 /// Where an artery sits in the tree, for plots along arterial paths.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
