@@ -3,8 +3,9 @@
 //!
 //! On disk each record is one JSON line (see [`super::store`]). Waveforms are the last cycle's
 //! midpoint pressure, flow and area of every artery, resampled on `samples_per_cycle` uniform
-//! phases and stored as little-endian f32, base64-encoded (standard alphabet, padded): about
-//! 55 x 3 x 64 x 4 x 4/3 = 56 kB a sample at 64 phases, so a 2561-sample store is ~150 MB.
+//! phases and stored as little-endian f32, base64-encoded (RFC 4648 standard alphabet, padded;
+//! the `base64` crate): about 55 x 3 x 64 x 4 x 4/3 = 56 kB a sample at 64 phases, so a
+//! 2561-sample store is ~150 MB.
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -140,97 +141,49 @@ mod nan_as_null {
     }
 }
 
+/// `Vec<f32>` as base64 text (RFC 4648 §4: standard alphabet, `=` padding) of the values'
+/// little-endian bytes, through the `base64` crate. Reading requires canonical padding, which
+/// is what every writer of store format 1 produced.
 mod f32_base64 {
     use super::*;
+    use base64::engine::general_purpose::STANDARD;
+    use base64::Engine;
 
     pub fn serialize<S: Serializer>(v: &[f32], s: S) -> Result<S::Ok, S::Error> {
         let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
-        s.serialize_str(&super::base64::encode(&bytes))
+        s.serialize_str(&STANDARD.encode(&bytes))
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f32>, D::Error> {
         let text: std::borrow::Cow<'de, str> = serde::Deserialize::deserialize(d)?;
-        let bytes = super::base64::decode(&text).map_err(serde::de::Error::custom)?;
+        let bytes = STANDARD.decode(text.as_bytes()).map_err(|e| {
+            serde::de::Error::custom(format_args!(
+                "waveform is not padded standard base64 (RFC 4648): {e}"
+            ))
+        })?;
         if bytes.len() % 4 != 0 {
-            return Err(serde::de::Error::custom(
-                "waveform byte count is not a multiple of 4",
-            ));
+            return Err(serde::de::Error::custom(format_args!(
+                "waveform has {} bytes, not a multiple of 4 (one little-endian f32 each)",
+                bytes.len()
+            )));
         }
         Ok(bytes
             .chunks_exact(4)
             .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
             .collect())
     }
-}
-
-/// Standard base64 (RFC 4648, padded).
-pub mod base64 {
-    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-    /// Encodes bytes.
-    pub fn encode(bytes: &[u8]) -> String {
-        let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-        for chunk in bytes.chunks(3) {
-            let b = [
-                chunk[0],
-                chunk.get(1).copied().unwrap_or(0),
-                chunk.get(2).copied().unwrap_or(0),
-            ];
-            let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-            for k in 0..4 {
-                if k <= chunk.len() {
-                    out.push(ALPHABET[((n >> (18 - 6 * k)) & 63) as usize] as char);
-                } else {
-                    out.push('=');
-                }
-            }
-        }
-        out
-    }
-
-    fn value(c: u8) -> Option<u32> {
-        match c {
-            b'A'..=b'Z' => Some(u32::from(c - b'A')),
-            b'a'..=b'z' => Some(u32::from(c - b'a') + 26),
-            b'0'..=b'9' => Some(u32::from(c - b'0') + 52),
-            b'+' => Some(62),
-            b'/' => Some(63),
-            _ => None,
-        }
-    }
-
-    /// Decodes padded base64.
-    pub fn decode(text: &str) -> Result<Vec<u8>, String> {
-        let t = text.as_bytes();
-        if !t.len().is_multiple_of(4) {
-            return Err(format!("base64 length {} is not a multiple of 4", t.len()));
-        }
-        let mut out = Vec::with_capacity(t.len() / 4 * 3);
-        for chunk in t.chunks(4) {
-            let pad = chunk.iter().rev().take_while(|&&c| c == b'=').count();
-            if pad > 2 {
-                return Err("bad base64 padding".into());
-            }
-            let mut n = 0u32;
-            for (k, &c) in chunk.iter().enumerate() {
-                let v = if k >= 4 - pad {
-                    0
-                } else {
-                    value(c).ok_or_else(|| format!("bad base64 character {:?}", c as char))?
-                };
-                n = (n << 6) | v;
-            }
-            let b = [(n >> 16) as u8, (n >> 8) as u8, n as u8];
-            out.extend_from_slice(&b[..3 - pad]);
-        }
-        Ok(out)
-    }
 
     #[cfg(test)]
     mod tests {
         use super::*;
 
-        /// RFC 4648 §10 test vectors.
+        #[derive(Debug, PartialEq, Serialize, Deserialize)]
+        struct W {
+            #[serde(with = "super")]
+            v: Vec<f32>,
+        }
+
+        /// RFC 4648 §10 test vectors, through the encoding the store uses.
         #[test]
         fn rfc4648_vectors() {
             let cases = [
@@ -243,9 +196,23 @@ pub mod base64 {
                 ("foobar", "Zm9vYmFy"),
             ];
             for (plain, enc) in cases {
-                assert_eq!(encode(plain.as_bytes()), enc);
-                assert_eq!(decode(enc).as_deref(), Ok(plain.as_bytes()));
+                assert_eq!(STANDARD.encode(plain.as_bytes()), enc);
+                assert_eq!(STANDARD.decode(enc).ok().as_deref(), Some(plain.as_bytes()));
             }
+        }
+
+        /// f32 values as little-endian bytes: 1.0 = 00 00 80 3f, -2.5 = 00 00 20 c0.
+        #[test]
+        fn waveforms_round_trip_in_the_format_1_text() {
+            let w = W { v: vec![1.0, -2.5] };
+            let json = serde_json::to_string(&w).ok();
+            assert_eq!(json.as_deref(), Some(r#"{"v":"AACAPwAAIMA="}"#));
+            let back: Option<W> = serde_json::from_str(r#"{"v":"AACAPwAAIMA="}"#).ok();
+            assert_eq!(back, Some(w));
+            let bad = serde_json::from_str::<W>(r#"{"v":"AACA"}"#);
+            assert!(bad.is_err_and(|e| e.to_string().contains("multiple of 4")));
+            let bad = serde_json::from_str::<W>(r#"{"v":"AAC*PwAAIMA="}"#);
+            assert!(bad.is_err_and(|e| e.to_string().contains("RFC 4648")));
         }
     }
 }
