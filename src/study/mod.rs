@@ -35,7 +35,7 @@ pub use case::{Case, CaseError, Input, Parameter};
 pub use event::{Outcome, Plan, Progress, StudyEvent, Summary};
 pub use id::{FailedPoint, StudyId};
 pub use record::{SampleOutcome, SampleOutput, SampleRecord, Waveforms};
-pub use runner::{run, run_shard, Shard, Study, StudyError};
+pub use runner::{run, run_shard, Shard, ShardError, Study, StudyError};
 pub use stats::{
     ArteryInfo, ArteryStatistics, GroupStatistics, LevelStatistics, LevelStatus, QoiStatistics,
     StudyStatistics,

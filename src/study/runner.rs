@@ -176,6 +176,20 @@ impl Study {
     }
 }
 
+/// Why a shard specification is not one.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    #[error("shard {index}/{count}: the shard count N must be at least 1")]
+    NoShards { index: usize, count: usize },
+    #[error(
+        "shard {index}/{count}: the shard index K must be in 0..={last} (K < N)",
+        last = .count.saturating_sub(1)
+    )]
+    IndexOutOfRange { index: usize, count: usize },
+    #[error("shard `{text}`: expected K/N with whole numbers 0 <= K < N (e.g. 0/4 .. 3/4)")]
+    Syntax { text: String },
+}
+
 /// Shard `index` of `count` of a study: the points whose grid index k has
 /// `k % count == index`, so every shard has work at every level.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -186,25 +200,21 @@ pub struct Shard {
 
 impl Shard {
     /// Shard `index` of `count`; errors name the value and what is allowed.
-    pub fn new(index: usize, count: usize) -> Result<Shard, String> {
+    pub fn new(index: usize, count: usize) -> Result<Shard, ShardError> {
         if count == 0 {
-            return Err(format!(
-                "shard {index}/{count}: the shard count N must be at least 1"
-            ));
+            return Err(ShardError::NoShards { index, count });
         }
         if index >= count {
-            return Err(format!(
-                "shard {index}/{count}: the shard index K must be in 0..={} (K < N)",
-                count - 1
-            ));
+            return Err(ShardError::IndexOutOfRange { index, count });
         }
         Ok(Shard { index, count })
     }
 
     /// Parses `K/N` (e.g. `3/4`).
-    pub fn parse(s: &str) -> Result<Shard, String> {
-        let bad =
-            || format!("shard `{s}`: expected K/N with whole numbers 0 <= K < N (e.g. 0/4 .. 3/4)");
+    pub fn parse(s: &str) -> Result<Shard, ShardError> {
+        let bad = || ShardError::Syntax {
+            text: s.to_string(),
+        };
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let k: usize = k.trim().parse().map_err(|_| bad())?;
         let n: usize = n.trim().parse().map_err(|_| bad())?;
@@ -246,6 +256,10 @@ pub fn run(
 /// (from any shard's records) are not run again. A level's statistics (`LevelCompleted`) are
 /// sent only when every point of the level is known, whichever shard ran it; the summary's
 /// counts and outcome are the shard's.
+///
+/// Phases: plan (counts of what the store holds, `Planned`); for each level, run the shard's
+/// missing points of the level ([`ShardRun::run_level`]) and project it if every point is in
+/// ([`ShardRun::finish_level`]); the summary (`Finished`).
 pub fn run_shard(
     study: &Study,
     prior: Vec<PointResult>,
@@ -255,162 +269,290 @@ pub fn run_shard(
     cancel: &AtomicBool,
     shard: Option<Shard>,
 ) -> Result<(Summary, Vec<PointResult>), StudyError> {
-    let mine = |k: usize| shard.is_none_or(|s| s.owns(k));
-    let start = Instant::now();
     let threads = threads.max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .thread_name(|i| format!("study-{i}"))
         .build()
         .map_err(|e| StudyError::Pool(e.to_string()))?;
-    let mut points = prior;
-    points.resize(study.grid.len(), PointResult::Missing);
-    let total = (0..points.len()).filter(|&k| mine(k)).count();
-    let resumed = (0..points.len())
-        .filter(|&k| mine(k) && !matches!(points[k], PointResult::Missing))
-        .count();
-    let resumed_failed = (0..points.len())
-        .filter(|&k| mine(k) && matches!(points[k], PointResult::Failed(_)))
-        .count();
-    let send = |e: StudyEvent| {
-        let _ = events.send(e);
-    };
-    send(StudyEvent::Planned(Box::new(Plan {
-        study: study.id,
-        case: study.case.name.clone(),
-        inputs: study.input_info(),
-        quantities: study.case.quantities.clone(),
-        arteries: study.ctx.arteries.clone(),
-        groups: study.ctx.groups.iter().map(|(n, _)| n.clone()).collect(),
-        target_level: study.level,
-        points_per_level: (1..=study.level).map(|l| study.ctx.points_at(l)).collect(),
-        total,
-        resumed,
-        resumed_failed,
-        threads,
-    })));
-    let mut done = resumed;
-    let mut failed = resumed_failed;
-    let mut ran = 0;
-    let mut last_complete = None;
-    let abort = AtomicBool::new(false);
-    let mut sink_error = None;
-    let stop = || cancel.load(Ordering::Relaxed) || abort.load(Ordering::Relaxed);
+    let mut run = ShardRun::new(study, prior, shard, events);
+    run.send(StudyEvent::Planned(Box::new(run.plan(threads))));
     for level in 1..=study.level {
-        let todo: Vec<usize> = study
-            .grid
-            .new_at_level(level)
-            .filter(|&k| mine(k) && matches!(points[k], PointResult::Missing))
-            .collect();
-        if !todo.is_empty() && !stop() {
-            let (tx, rx) = mpsc::channel::<SampleRecord>();
-            std::thread::scope(|s| {
-                let pool = &pool;
-                let todo = &todo;
-                let stop = &stop;
-                s.spawn(move || {
-                    pool.install(|| {
-                        todo.par_iter().with_max_len(1).for_each_with(tx, |tx, &k| {
-                            if stop() {
-                                return;
-                            }
-                            let rec = run_point(
-                                &study.case,
-                                k,
-                                study.key_text(k),
-                                study.first_level(k),
-                                study.grid.point(k),
-                                stop,
-                            );
-                            if let Some(r) = rec {
-                                let _ = tx.send(r);
-                            }
-                        });
-                    });
-                });
-                for rec in rx {
-                    if let Err(e) = sink.record(&rec) {
-                        sink_error = Some(e);
-                        abort.store(true, Ordering::Relaxed);
-                        continue;
-                    }
-                    let k = rec.index;
-                    points[k] = study.point_from_record(&rec);
-                    done += 1;
-                    ran += 1;
-                    let progress = |failed| Progress {
-                        level,
-                        done,
-                        failed,
-                        total,
-                        resumed,
-                        elapsed_s: start.elapsed().as_secs_f64(),
-                    };
-                    match &points[k] {
-                        PointResult::Failed(f) => {
-                            failed += 1;
-                            send(StudyEvent::SampleFailed {
-                                study: study.id,
-                                failure: f.clone(),
-                                progress: progress(failed),
-                            });
-                        }
-                        _ => send(StudyEvent::SampleFinished {
-                            study: study.id,
-                            sample: Box::new(rec),
-                            progress: progress(failed),
-                        }),
-                    }
-                }
-            });
+        run.run_level(level, &pool, sink, cancel)?;
+        match run.finish_level(level)? {
+            LevelEnd::Interrupted => break,
+            LevelEnd::Waiting | LevelEnd::Projected => {}
         }
-        if let Some(e) = sink_error {
-            return Err(StudyError::Sink(e));
-        }
-        let n = study.ctx.points_at(level);
-        if (0..n).any(|k| mine(k) && matches!(points[k], PointResult::Missing)) {
-            break; // cancelled part-way through this level
-        }
-        if points[..n]
-            .iter()
-            .any(|p| matches!(p, PointResult::Missing))
-        {
-            continue; // other shards' points of this level are not in yet
-        }
-        // Project the levels up to this one (cheap next to the runs).
-        let st = study.statistics(&points)?;
-        let failures: Vec<FailedPoint> = st.failures.clone();
-        if failures.is_empty() {
-            last_complete = Some(level);
-        }
-        send(StudyEvent::LevelCompleted {
-            study: study.id,
-            level,
-            failures,
-            statistics: st.statistics.map(Box::new),
-        });
     }
-    let outcome = if (0..points.len()).any(|k| mine(k) && matches!(points[k], PointResult::Missing))
-    {
-        Outcome::Cancelled
-    } else if failed > 0 {
-        Outcome::CompleteWithFailures
-    } else {
-        Outcome::Complete
-    };
-    let summary = Summary {
-        outcome,
-        target_level: study.level,
-        last_complete_level: last_complete,
-        ran,
-        resumed,
-        failed,
-        total,
-        wall_s: start.elapsed().as_secs_f64(),
-    };
-    send(StudyEvent::Finished {
+    let summary = run.summary();
+    run.send(StudyEvent::Finished {
         study: study.id,
         summary: summary.clone(),
     });
-    Ok((summary, points))
+    Ok((summary, run.points))
+}
+
+/// What became of a level once its run is over.
+enum LevelEnd {
+    /// Some of the shard's points of the level are missing: cancelled part-way.
+    Interrupted,
+    /// The shard's points are in, other shards' points of the level are not yet.
+    Waiting,
+    /// Every point of the level is known: projected, `LevelCompleted` sent.
+    Projected,
+}
+
+/// The state of one runner: what is known of every point, and the shard's counters.
+struct ShardRun<'a> {
+    study: &'a Study,
+    shard: Option<Shard>,
+    events: &'a Sender<StudyEvent>,
+    start: Instant,
+    /// `points[k]`: point k of the target grid.
+    points: Vec<PointResult>,
+    /// Points of the target grid the shard owns.
+    total: usize,
+    /// Of those, known before the run (ok or failed), and failed among them.
+    resumed: usize,
+    resumed_failed: usize,
+    /// Known (resumed included), failed among them, and run by this runner.
+    done: usize,
+    failed: usize,
+    ran: usize,
+    /// Last level whose every point finished without failure.
+    last_complete: Option<usize>,
+}
+
+impl<'a> ShardRun<'a> {
+    fn new(
+        study: &'a Study,
+        mut points: Vec<PointResult>,
+        shard: Option<Shard>,
+        events: &'a Sender<StudyEvent>,
+    ) -> Self {
+        points.resize(study.grid.len(), PointResult::Missing);
+        let mine = |k: usize| shard.is_none_or(|s| s.owns(k));
+        let count = |f: fn(&PointResult) -> bool| {
+            (0..points.len())
+                .filter(|&k| mine(k) && f(&points[k]))
+                .count()
+        };
+        let total = count(|_| true);
+        let resumed = count(|p| !matches!(p, PointResult::Missing));
+        let resumed_failed = count(|p| matches!(p, PointResult::Failed(_)));
+        ShardRun {
+            study,
+            shard,
+            events,
+            start: Instant::now(),
+            points,
+            total,
+            resumed,
+            resumed_failed,
+            done: resumed,
+            failed: resumed_failed,
+            ran: 0,
+            last_complete: None,
+        }
+    }
+
+    /// Whether grid point `k` is the shard's.
+    fn mine(&self, k: usize) -> bool {
+        self.shard.is_none_or(|s| s.owns(k))
+    }
+
+    /// Whether one of the shard's points among the first `n` has no result yet.
+    fn missing_mine(&self, n: usize) -> bool {
+        (0..n).any(|k| self.mine(k) && matches!(self.points[k], PointResult::Missing))
+    }
+
+    /// Sends an event (a consumer that went away does not stop the study).
+    fn send(&self, e: StudyEvent) {
+        let _ = self.events.send(e);
+    }
+
+    fn plan(&self, threads: usize) -> Plan {
+        let study = self.study;
+        Plan {
+            study: study.id,
+            case: study.case.name.clone(),
+            inputs: study.input_info(),
+            quantities: study.case.quantities.clone(),
+            arteries: study.ctx.arteries.clone(),
+            groups: study.ctx.groups.iter().map(|(n, _)| n.clone()).collect(),
+            target_level: study.level,
+            points_per_level: (1..=study.level).map(|l| study.ctx.points_at(l)).collect(),
+            total: self.total,
+            resumed: self.resumed,
+            resumed_failed: self.resumed_failed,
+            threads,
+        }
+    }
+
+    /// Runs the shard's points new at `level` that have no result yet on the pool, one sample
+    /// per task; the calling thread records each result as it comes back. A sink error stops
+    /// the runs that have not started and is returned once the running ones are back.
+    fn run_level(
+        &mut self,
+        level: usize,
+        pool: &rayon::ThreadPool,
+        sink: &mut dyn SampleSink,
+        cancel: &AtomicBool,
+    ) -> Result<(), StudyError> {
+        let study = self.study;
+        let todo: Vec<usize> = study
+            .grid
+            .new_at_level(level)
+            .filter(|&k| self.mine(k) && matches!(self.points[k], PointResult::Missing))
+            .collect();
+        let abort = AtomicBool::new(false);
+        let stop = || cancel.load(Ordering::Relaxed) || abort.load(Ordering::Relaxed);
+        if todo.is_empty() || stop() {
+            return Ok(());
+        }
+        let mut sink_error = None;
+        let (tx, rx) = mpsc::channel::<SampleRecord>();
+        std::thread::scope(|s| {
+            let (todo, stop) = (&todo, &stop);
+            s.spawn(move || {
+                pool.install(|| {
+                    todo.par_iter().with_max_len(1).for_each_with(tx, |tx, &k| {
+                        if stop() {
+                            return;
+                        }
+                        let rec = run_point(
+                            &study.case,
+                            k,
+                            study.key_text(k),
+                            study.first_level(k),
+                            study.grid.point(k),
+                            stop,
+                        );
+                        if let Some(r) = rec {
+                            let _ = tx.send(r);
+                        }
+                    });
+                });
+            });
+            for rec in rx {
+                if let Err(e) = sink.record(&rec) {
+                    sink_error = Some(e);
+                    abort.store(true, Ordering::Relaxed);
+                    continue;
+                }
+                self.record(level, rec);
+            }
+        });
+        match sink_error {
+            Some(e) => Err(StudyError::Sink(e)),
+            None => Ok(()),
+        }
+    }
+
+    /// Takes in a record the sink has kept, and announces it.
+    fn record(&mut self, level: usize, rec: SampleRecord) {
+        let k = rec.index;
+        self.points[k] = self.study.point_from_record(&rec);
+        self.done += 1;
+        self.ran += 1;
+        let failure = match &self.points[k] {
+            PointResult::Failed(f) => Some(f.clone()),
+            _ => None,
+        };
+        if failure.is_some() {
+            self.failed += 1;
+        }
+        let progress = Progress {
+            level,
+            done: self.done,
+            failed: self.failed,
+            total: self.total,
+            resumed: self.resumed,
+            elapsed_s: self.start.elapsed().as_secs_f64(),
+        };
+        let study = self.study.id;
+        self.send(match failure {
+            Some(failure) => StudyEvent::SampleFailed {
+                study,
+                failure,
+                progress,
+            },
+            None => StudyEvent::SampleFinished {
+                study,
+                sample: Box::new(rec),
+                progress,
+            },
+        });
+    }
+
+    /// After a level's runs: projects the levels up to `level` (cheap next to the runs) and
+    /// sends `LevelCompleted` if every point of it is known, whichever shard ran it.
+    fn finish_level(&mut self, level: usize) -> Result<LevelEnd, StudyError> {
+        let n = self.study.ctx.points_at(level);
+        if self.missing_mine(n) {
+            return Ok(LevelEnd::Interrupted);
+        }
+        if self.points[..n]
+            .iter()
+            .any(|p| matches!(p, PointResult::Missing))
+        {
+            return Ok(LevelEnd::Waiting);
+        }
+        let st = self.study.statistics(&self.points)?;
+        if st.failures.is_empty() {
+            self.last_complete = Some(level);
+        }
+        self.send(StudyEvent::LevelCompleted {
+            study: self.study.id,
+            level,
+            failures: st.failures,
+            statistics: st.statistics.map(Box::new),
+        });
+        Ok(LevelEnd::Projected)
+    }
+
+    fn summary(&self) -> Summary {
+        let outcome = if self.missing_mine(self.points.len()) {
+            Outcome::Cancelled
+        } else if self.failed > 0 {
+            Outcome::CompleteWithFailures
+        } else {
+            Outcome::Complete
+        };
+        Summary {
+            outcome,
+            target_level: self.study.level,
+            last_complete_level: self.last_complete,
+            ran: self.ran,
+            resumed: self.resumed,
+            failed: self.failed,
+            total: self.total,
+            wall_s: self.start.elapsed().as_secs_f64(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Shard errors name the value given and what is allowed.
+    #[test]
+    fn shard_specifications() {
+        assert_eq!(Shard::parse(" 3 / 4"), Ok(Shard { index: 3, count: 4 }));
+        let msg = |s: &str| Shard::parse(s).err().map(|e| e.to_string());
+        assert_eq!(
+            msg("4/4").as_deref(),
+            Some("shard 4/4: the shard index K must be in 0..=3 (K < N)")
+        );
+        assert_eq!(
+            msg("0/0").as_deref(),
+            Some("shard 0/0: the shard count N must be at least 1")
+        );
+        assert_eq!(
+            msg("x/4").as_deref(),
+            Some("shard `x/4`: expected K/N with whole numbers 0 <= K < N (e.g. 0/4 .. 3/4)")
+        );
+        assert!(matches!(Shard::parse("3"), Err(ShardError::Syntax { .. })));
+    }
 }
