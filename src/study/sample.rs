@@ -13,8 +13,8 @@
 
 use super::case::{C0Field, Case, Parameter};
 use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, Waveforms};
-use super::stats::Qoi;
 use crate::analysis::network_quantities;
+use crate::analysis::Qoi;
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::simulate::{resample, simulate_with};

@@ -56,7 +56,7 @@ mod raw;
 
 pub use field::{C0Field, FieldTable};
 
-use super::stats::Qoi;
+use crate::analysis::Qoi;
 use crate::inflow::{Inflow, Stevens};
 use crate::network::VesselIdx;
 use crate::preset::{self, PresetError, Scenario};

@@ -2,7 +2,7 @@
 //! is kept as [`Closed::Unknown`] so the validator can name the field, the value and the
 //! allowed values.
 
-use super::super::stats::Qoi;
+use crate::analysis::Qoi;
 use crate::preset::SolverSettings;
 use serde::de::{DeserializeOwned, IntoDeserializer};
 use serde::{Deserialize, Deserializer};
