@@ -23,7 +23,6 @@ use pulsescope::study::case;
 use pulsescope::study::stats::{LevelFit, PointResult, StudyStatistics};
 use pulsescope::study::store::{self, StoredSample};
 use pulsescope::study::{Qoi, Study};
-use pulsescope::units::PA_PER_MMHG;
 use pulsescope::uq::sobol::OutputStatistics;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -68,9 +67,9 @@ fn load_with(dir: &Path, level: Option<usize>, stored: Vec<StoredSample>, bytes:
         })
         .collect();
     let fit = study.ctx.fit(s.level, &rows)?;
-    let used: std::collections::HashSet<&str> =
-        study.grid.key_index().keys().copied().collect();
-    let mine: Vec<&StoredSample> = stored.iter().filter(|s| used.contains(s.key.as_str())).collect();
+    let used: std::collections::HashSet<String> =
+        study.grid.key_index().keys().map(|k| k.to_string()).collect();
+    let mine: Vec<&StoredSample> = stored.iter().filter(|s| used.contains(&s.key)).collect();
     let cycles: Vec<usize> = mine.iter().filter_map(|s| s.cycles).collect();
     let (full, _) = store::read_records(dir)?;
     let cpu_s = full.iter().filter_map(|r| r.output().map(|o| o.elapsed_s)).sum();
@@ -158,11 +157,11 @@ const LOWER: [u32; 4] = [35, 37, 39, 41];
 const PERIPH: [u32; 5] = [8, 22, 44, 46, 49];
 const LIMBS: [&str; 4] = ["right upper limb", "left upper limb", "left lower limb", "right lower limb"];
 
-/// The cases of one network variant.
+/// The cases of one network variant the findings need (the proximal case, Case 1, enters only
+/// the group tables: the paper states no finding of its own for it).
 #[derive(Default)]
 struct Cases<'a> {
     inflow: Option<&'a Loaded>,
-    prox: Option<&'a Loaded>,
     pd: Option<&'a Loaded>,
 }
 
@@ -220,7 +219,7 @@ fn inflow_findings(i: &Loaded) -> Vec<(&'static str, &'static str, &'static str,
     let ad: Vec<(String, f64)> = i.group_names().into_iter().map(|g| { let m = i.group(Qoi::Ad, &g).0; (g, m) }).collect();
     let top = ad.iter().max_by(|a, b| a.1.total_cmp(&b.1)).map(|x| x.0.clone()).unwrap_or_default();
     out.push(("AD aorta largest", "the aorta is the most compliant group (largest mean AD)",
-        "the aorta group has the largest mean AD", (format!("largest: {top} ({:.1} %)", ad.iter().map(|x| x.1).fold(0.0, f64::max)), top == "aorta")));
+        "the aorta group has the largest mean AD", (format!("largest: {top} ({:.1} %)", 100.0 * ad.iter().map(|x| x.1).fold(0.0, f64::max)), top == "aorta")));
     let (rma, _) = i.group(Qoi::Rm, "aorta");
     let rml = i.group(Qoi::Rm, "left lower limb").0.max(i.group(Qoi::Rm, "right lower limb").0);
     out.push(("RM legs < aorta", "RM in the lower limbs lower than in the aorta",
@@ -438,7 +437,7 @@ fn rm_of(study: &Study, o: &pulsescope::study::record::SampleOutput, def: RmDef)
     (0..net.vessels.len()).map(|v| {
         let ves = &net.vessels[v];
         let x = 0.5 * ves.length_m;
-        let (beta, a0) = (ves.beta_at(x), ves.a0_at(x));
+        let (beta, a0) = (ves.stiffness.beta_at(x), ves.a0_at(x));
         let p: Vec<f64> = w.pressure(v).iter().map(|&x| x as f64).collect();
         let a: Vec<f64> = w.area(v).iter().map(|&x| x as f64).collect();
         let u: Vec<f64> = w.flow(v).iter().zip(&a).map(|(&q, &a)| q as f64 / a).collect();
@@ -548,7 +547,7 @@ fn groups_table(w: &mut String, ls: &[&Loaded]) {
         let _ = write!(w, "| {g} |");
         for l in ls {
             let (a, b, c) = (l.group(Qoi::Pp, &g), l.group(Qoi::Ad, &g), l.group(Qoi::Rm, &g));
-            let _ = write!(w, " {:.1} ± {:.2} | {:.1} ± {:.2} | {:.3} ± {:.3} |", a.0, a.1, b.0, b.1, c.0, c.1);
+            let _ = write!(w, " {:.1} ± {:.2} | {:.1} ± {:.2} | {:.3} ± {:.3} |", a.0, a.1, 100.0 * b.0, 100.0 * b.1, c.0, c.1);
         }
         let _ = writeln!(w);
     }
@@ -584,7 +583,7 @@ fn load_variants(dir: &Path) -> BTreeMap<String, Loaded> {
 
 fn variant_sections(w: &mut String, v: &BTreeMap<String, Loaded>) -> Res<()> {
     let get = |k: &str| v.get(k);
-    let col = |net: &str, pd: &str| Cases { inflow: get(&format!("{net}-inflow")), prox: get(&format!("{net}-prox")), pd: get(&format!("{net}-{pd}")) };
+    let col = |net: &str, pd: &str| Cases { inflow: get(&format!("{net}-inflow")), pd: get(&format!("{net}-{pd}")) };
     let _ = writeln!(w, "### Network and peripheral compliance\n");
     let _ = writeln!(w, "`t` = the table's beta (`network55`), `p` = the paper's formula (`network55-paper-beta`); `cX` = peripheral compliance X ml/mmHg \
 (total arterial compliance at the operating pressure: t 3.48 / 3.98 / 4.73, p 1.21 / 1.46 / 1.71 / 2.46 ml/mmHg for the columns in order). Inflow studies at level 4 (111 runs); the case-comparison and KL rows need the proximal-distal study (level 4, 545 runs), run for some columns only.\n");
@@ -593,8 +592,9 @@ fn variant_sections(w: &mut String, v: &BTreeMap<String, Loaded>) -> Res<()> {
     variant_table(w, &cols);
     let _ = writeln!(w, "### Outlets and inflow shape (inflow studies, level 4)\n");
     let _ = writeln!(w, "`r1op`: R1 = rho c(A)/A matched at the operating pressure (95 mmHg) instead of at A0, R1 + R2 unchanged; \
-`pv10`: venous (outflow) pressure 10 mmHg, resistances rescaled to keep 95 mmHg; `n9`, `n17`: the Stevens exponent n = 9 or 17 (broader or narrower systole) instead of 13.\n");
-    let outs = ["t-c0.25", "t-r1op", "t-pv10", "t-n9", "t-n17", "p-c0.5", "p-r1op", "p-pv10", "p-n9", "p-n17"];
+`pv10`: venous (outflow) pressure 10 mmHg, resistances rescaled to keep 95 mmHg; `n9`: the Stevens exponent n = 9 (a broader systole) instead of 13. \
+(n = 17, a narrower systole, cannot carry the paper's ranges: the case is refused because (Qmean, Qmax) = (110, 585) ml/s has no Stevens phase at n = 17, whose smallest ratio is 5.39.)\n");
+    let outs = ["t-c0.25", "t-r1op", "t-pv10", "t-n9", "p-c0.5", "p-r1op", "p-pv10", "p-n9"];
     let cols: Vec<(String, Cases)> = outs.iter().filter(|n| get(&format!("{n}-inflow")).is_some()).map(|n| (n.to_string(), Cases { inflow: get(&format!("{n}-inflow")), ..Default::default() })).collect();
     variant_table(w, &cols);
     let _ = writeln!(w, "### The KL field's sigma profile (proximal-distal, level 4)\n");
@@ -631,47 +631,66 @@ fn variant_sections(w: &mut String, v: &BTreeMap<String, Loaded>) -> Res<()> {
     Ok(())
 }
 
-fn main() -> Res<()> {
-    let mut args = std::env::args().skip(1);
-    let mut root = PathBuf::from("studies");
-    let mut variants: Option<PathBuf> = None;
-    while let Some(a) = args.next() {
-        if a == "--variants" {
-            variants = args.next().map(PathBuf::from);
-        } else {
-            root = PathBuf::from(a);
-        }
-    }
+/// The full-size section of one network: the studies, the verdicts at level 4 and 5, the
+/// variance shares and convergence, group statistics and the index tables.
+fn full_size_section(w: &mut String, root: &Path, title: &str) -> Res<()> {
     let inf = load(&root.join("inflow"), None)?;
     let prox = load(&root.join("proximal"), None)?;
     let pd5 = load(&root.join("proximal-distal"), None)?;
     let pd4 = load(&root.join("proximal-distal"), Some(4))?;
+    let _ = writeln!(w, "## {title}: {}\n", inf.study.case.scenario.network.name);
+    studies_table(w, &[&inf, &prox, &pd4, &pd5]);
+    let _ = writeln!(w, "\nThe proximal-distal rows are one store: its level-4 subset (545 runs, the paper's) and level 5. Wall times were measured while other work shared the 2 cores; see the README for clean figures.\n");
+    field_note(w, &pd5);
+    let _ = writeln!(w, "### Verdicts, finding by finding (inflow 351 runs; proximal-distal level 4, 545 runs)\n");
+    let c4 = Cases { inflow: Some(&inf), pd: Some(&pd4) };
+    verdict_table(w, &c4);
+    let n4 = findings(&c4).iter().filter(|f| f.ok == Some(true)).count();
+    let c5 = Cases { inflow: Some(&inf), pd: Some(&pd5) };
+    let f5 = findings(&c5);
+    let changed: Vec<String> = findings(&c4).iter().zip(&f5).filter(|(a, b)| a.ok != b.ok).map(|(a, b)| format!("{} ({} -> {})", a.code, mark(a.ok), mark(b.ok))).collect();
+    let _ = writeln!(w, "\n**{n4} of {} reproduced.** With the proximal-distal case at level 5 (2561 runs): {} of {} reproduced; verdicts that change: {}.\n",
+        f5.len(), f5.iter().filter(|f| f.ok == Some(true)).count(), f5.len(), if changed.is_empty() { "none".to_string() } else { changed.join(", ") });
+    let _ = writeln!(w, "### Each input's share of the variance, and convergence between the last two levels\n");
+    shares_table(w, &[&inf, &prox, &pd4, &pd5]);
+    let _ = writeln!(w, "\n### Group statistics of the three cases (PP mmHg, AD %, RM)\n");
+    groups_table(w, &[&inf, &prox, &pd4]);
+    for (t, l, qoi) in [("PP, inflow case", &inf, Qoi::Pp), ("RM, inflow case", &inf, Qoi::Rm), ("PP, proximal case", &prox, Qoi::Pp), ("PP, proximal-distal case (level 5)", &pd5, Qoi::Pp), ("RM, proximal-distal case (level 5)", &pd5, Qoi::Rm)] {
+        let _ = writeln!(w, "\n### First-order beside total indices: {t}\n");
+        indices_table(w, l, qoi);
+    }
+    let _ = writeln!(w);
+    Ok(())
+}
+
+fn main() -> Res<()> {
+    let mut args = std::env::args().skip(1);
+    let mut root = PathBuf::from("studies");
+    let mut physio: Option<PathBuf> = None;
+    let mut variants: Option<PathBuf> = None;
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--variants" => variants = args.next().map(PathBuf::from),
+            "--physio" => physio = args.next().map(PathBuf::from),
+            _ => root = PathBuf::from(a),
+        }
+    }
     let mut o = String::new();
     let w = &mut o;
     let _ = writeln!(w, "# pulsescope against Brault, Dumas & Lucor (2017)\n");
-    let _ = writeln!(w, "GENERATED by `cargo run --release --example paper_comparison -- studies --variants variants > docs/paper_comparison.md` \
-(the studies and variants as in `examples/paper_comparison.rs` and `tools/variant_studies.sh`). Do not edit by hand.\n");
-    let _ = writeln!(w, "Statistics are polynomial-chaos (Legendre, total order 3) projections on nested Gauss-Patterson sparse grids; quantities at each artery's midpoint over the last computed cycle; \
+    let _ = writeln!(w, "GENERATED by `cargo run --release --example paper_comparison -- DIR/full --physio DIR/physio --variants DIR/studies > docs/paper_comparison.md` \
+after `tools/variant_studies.sh DIR` (the studies it runs are listed there). Do not edit by hand.\n");
+    let _ = writeln!(w, "Every finding of the paper (SPEC §7, and the reflection-magnitude, correlation and case-comparison paragraphs of its §4) with a numeric criterion and a verdict. \
+Statistics are polynomial-chaos (Legendre, total order 3) projections on nested Gauss-Patterson sparse grids; quantities at each artery's midpoint over the last computed cycle; \
 PP in mmHg, AD in %, RM = P_b / P_f (Parker-Jones separation, c(A(t)), amplitudes max - min). S = first-order, ST = total Sobol' index, in the input order given. \
-Group values: the group-averaged quantity's mean ± the mean of its arteries' stds. The verdicts use the numeric criteria stated beside them; they are ours, the paper's statements are qualitative.\n");
-    let _ = writeln!(w, "## The default network's full-size studies\n");
-    studies_table(w, &[&inf, &prox, &pd4, &pd5]);
-    let _ = writeln!(w);
-    field_note(w, &pd5);
-    let _ = writeln!(w, "### Verdicts, finding by finding (inflow 351, proximal-distal level 4: 545 runs)\n");
-    verdict_table(w, &Cases { inflow: Some(&inf), prox: Some(&prox), pd: Some(&pd4) });
-    let _ = writeln!(w, "\n### The same with the proximal-distal case at level 5 (2561 runs)\n");
-    verdict_table(w, &Cases { inflow: Some(&inf), prox: Some(&prox), pd: Some(&pd5) });
-    let _ = writeln!(w, "\n### Each input's share of the variance and convergence between the last two levels\n");
-    shares_table(w, &[&inf, &prox, &pd4, &pd5]);
-    let _ = writeln!(w, "\n### Group statistics of the three cases\n");
-    groups_table(w, &[&inf, &prox, &pd4]);
-    for (title, l, qoi) in [("PP, inflow case", &inf, Qoi::Pp), ("RM, inflow case", &inf, Qoi::Rm), ("PP, proximal case", &prox, Qoi::Pp), ("RM, proximal-distal case (level 5)", &pd5, Qoi::Rm), ("PP, proximal-distal case (level 5)", &pd5, Qoi::Pp)] {
-        let _ = writeln!(w, "\n### First-order and total indices: {title}\n");
-        indices_table(w, l, qoi);
+Group values: the group-averaged quantity's mean ± the mean of its arteries' stds. The criteria are ours; the paper's statements are qualitative and its figures are not in the source we have.\n");
+    full_size_section(w, &root, "The default network's full-size studies")?;
+    if let Some(p) = physio {
+        full_size_section(w, &p, "The physiological network's full-size studies")?;
     }
     if let Some(v) = variants {
-        let _ = writeln!(w, "\n## Variants: which modelling choice explains which finding\n");
+        let _ = writeln!(w, "## Variants: which modelling choice explains which finding\n");
+        let _ = writeln!(w, "Level-4 studies (inflow 111 runs, proximal-distal 545) are enough for the variant tables: the full-size verdicts above agree with the level-4 columns of the same networks except where the full-size section says so.\n");
         let vs = load_variants(&v);
         variant_sections(w, &vs)?;
     }

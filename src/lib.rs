@@ -13,6 +13,37 @@
 //!
 //! Units are SI everywhere inside (m, s, Pa, m^3/s, kg/m^3); presets and reports convert at
 //! the edges (ml/s, mmHg, cm).
+//!
+//! # Code map
+//!
+//! ```text
+//! main.rs            parse arguments, hand over to cli (or tui::launch); nothing else
+//! cli/               headless commands, one file each (run, study, report, scan, slurm, design/
+//!                    analyze, tui = argument conversion only); output.rs: tables, truncation,
+//!                    durations; progress.rs: the study's progress bar
+//! tui/               the workbench: launch (its own Options), engine (effects), adapter (study
+//!                    events -> messages), app (state + update), ui + widgets (drawing), theme
+//! study/             case/ (case presets, KL field), sample (grid point -> scenario -> record),
+//!                    scan (deterministic sweeps), runner (rayon pool, levels), event, id,
+//!                    record, stats, store (the only module that knows the study directory's
+//!                    files), slurm
+//! solver/            tube_law, dg + operators + mesh, riemann, junction, boundary, init,
+//!                    stepper (schedule / history / scratch), simulate (pure: no I/O)
+//! uq/                quadrature, sparse_grid, legendre, pce, sobol, kl, distribution
+//! analysis/          Qoi, wave_separation, per-artery quantities
+//! preset/            TOML presets: raw serde types, validation, topology, outlets, built-ins
+//! network, inflow    the model types; numeric: Legendre + Gauss-Legendre for solver and uq
+//! ```
+//!
+//! The arrows point one way (measured with `grep crate::` per module):
+//!
+//! ```text
+//! cli -> tui (launch only) -> study -> preset, analysis, uq, validation -> solver
+//!     -> inflow -> network;   solver, uq -> numeric;   units everywhere
+//! ```
+//!
+//! The workbench never imports the CLI; nothing below `study` imports ratatui, crossterm or a
+//! file path of the store.
 #![forbid(unsafe_code)]
 #![deny(clippy::unwrap_used)]
 // `!(x > 0.0)` is used on purpose: unlike `x <= 0.0` it also rejects NaN.

@@ -1,4 +1,5 @@
-//! The nominal 55-artery run (preset `network55`): converged and physiological.
+//! The nominal 55-artery runs (presets `network55-paper-beta`, the default, and `network55`):
+//! converged and physiological.
 //!
 //! References: Brault, Dumas & Lucor (2017) §3.2 and SPEC §7 — mean pulse pressure grows from
 //! the aortic root to the periphery (brachial and ankle arteries); the left and right arms
@@ -15,9 +16,30 @@ fn pp_of(q: &[pulsescope::analysis::qoi::ArteryQuantities], id: u32) -> f64 {
     pa_to_mmhg(q.iter().find(|a| a.id == id).expect("artery").midpoint.pp)
 }
 
+/// The default network (the paper's beta formula) gives an adult aortic-root pulse pressure:
+/// 35-55 mmHg (the adult range the physiology issue, #9, asks for), with the brachial PP above
+/// it (pulse pressure amplification, Brault et al. 2017 §4.1).
+#[test]
+fn paper_beta_network_has_an_adult_pulse_pressure() {
+    let sc = preset::load_builtin("network55-paper-beta").expect("preset");
+    let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("nominal run");
+    let q = network_quantities(&sim, &sc.network);
+    let root = pp_of(&q, 1);
+    assert!((35.0..=55.0).contains(&root), "root PP {root:.2} mmHg");
+    for id in [7, 21] {
+        let b = pp_of(&q, id);
+        assert!(b > root, "brachial PP({id}) {b:.2} vs root {root:.2} mmHg");
+    }
+    check_nominal_run("network55-paper-beta");
+}
+
 #[test]
 fn nominal_run_is_periodic_and_physiological() {
-    let sc = preset::load_builtin("network55").expect("preset");
+    check_nominal_run("network55");
+}
+
+fn check_nominal_run(name: &str) {
+    let sc = preset::load_builtin(name).expect("preset");
     let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("nominal run");
     assert!(sim.converged, "periodic error {}", sim.periodic_error);
     assert!(sim.periodic_error < sc.solver.periodic_tolerance);

@@ -251,6 +251,45 @@ fn network55_nominal_mean_pressure_is_physiological() {
     );
 }
 
+/// network55-paper-beta: beta = sqrt(pi) h0 E / ((1 - nu^2) A0), nu = 1/2, is 8/3 of the
+/// table's beta up to the table's rounding (2.649-2.681, data README §4); the nominal mean
+/// pressure is 95 mmHg (generator, 6 digits); the total arterial compliance at the operating
+/// pressure (1D part sum L 2 sqrt(A(p))/beta, sqrt(A(p)) = sqrt(A0) + p/beta, plus the
+/// peripheral 0.5 ml/mmHg) is 1.463 ml/mmHg, inside the adult 1-2 ml/mmHg (presets/README.md).
+#[test]
+fn paper_beta_network_is_the_table_wall_with_the_paper_formula() {
+    let t = load("network55");
+    let p = load("network55-paper-beta");
+    check_invariants(&p.network);
+    let x = |v: &pulsescope::network::Vessel| 0.5 * v.length_m;
+    for (a, b) in t.network.vessels.iter().zip(&p.network.vessels) {
+        assert_eq!((a.id, &a.name), (b.id, &b.name));
+        let r = b.beta_at(x(b)) / a.beta_at(x(a));
+        assert!((2.64..=2.69).contains(&r), "artery {}: beta ratio {r}", a.id);
+    }
+    let rho = p.network.blood.rho;
+    let c0 = p.network.vessels[p.network.root].c0_at(0.0, rho);
+    assert!((c0 - 5.554).abs() < 1e-3, "root c0 {c0}");
+    let r_total = tree_resistance(&p.network, p.network.root);
+    let p_mean = r_total * p.inflow.mean() / PA_PER_MMHG;
+    assert!((p_mean - 95.0).abs() < 1e-3, "mean pressure {p_mean} mmHg");
+    let p_op = p_mean * PA_PER_MMHG;
+    let c_1d: f64 = p
+        .network
+        .vessels
+        .iter()
+        .map(|v| {
+            let beta = v.beta_at(x(v));
+            v.length_m * 2.0 * (v.a0_at(x(v)).sqrt() + p_op / beta) / beta
+        })
+        .sum();
+    let ml = PA_PER_MMHG * 1e6;
+    let total = (c_1d + p.network.peripheral_compliance()) * ml;
+    assert!((c_1d * ml - 0.963).abs() < 1e-3, "1D compliance {}", c_1d * ml);
+    assert!((total - 1.463).abs() < 1e-3, "total compliance {total} ml/mmHg");
+    assert!((1.0..=2.0).contains(&total));
+}
+
 #[test]
 fn benchmark_presets() {
     // Aortic bifurcation: beta/A0 of parameters.csv (5.2483e6, 1.05315e7 Pa/m), p_ext = p0.

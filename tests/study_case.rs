@@ -61,12 +61,49 @@ fn proximal_c0_matches_the_field_average() {
     let (m, s) = (m / n as f64, s / n as f64);
     assert!((d.mean() - m).abs() < 1e-4 * m, "{} vs {m}", d.mean());
     assert!((d.std() - s).abs() < 1e-4 * s, "{} vs {s}", d.std());
-    // The mean profile passes through the nominal c0 of the ascending aorta at its midpoint
-    // (3.409 m/s, network55 preset header).
+    // The mean profile averages to the nominal c0 of the ascending aorta over segment 1
+    // (3.409 m/s, network55 preset header), to the 2000-interval trapezoid's accuracy.
     let rho = c.scenario.network.blood.rho;
     let nominal = c.scenario.network.vessels[f.vessels[0]].c0_at(0.5 * l1, rho);
-    assert!((f.mu(0.5 * l1) - nominal).abs() < 1e-12 * nominal);
+    assert!((m - nominal).abs() < 1e-6 * nominal, "{m} vs {nominal}");
     assert!((nominal - 3.409).abs() < 1e-3, "{nominal}");
+}
+
+/// At xi = 0 the KL field reproduces the nominal network: on every aortic segment the
+/// segment-averaged c0 of the realised stiffness (beta tables every 1 cm, c0 =
+/// sqrt(beta sqrt(A0) / (2 rho)), averaged by a 4000-interval trapezoid rule) equals the
+/// segment's nominal c0 from the network preset. Tolerance 2e-4 relative: the tables
+/// interpolate beta (not c0) linearly between nodes 1 cm apart (reference: the nominal
+/// preset; the mean profile itself averages exactly, see `nominal_mean_profile`).
+#[test]
+fn kl_field_at_xi_zero_is_the_nominal_network() {
+    for name in ["proximal-distal"] {
+        for network in ["network55-paper-beta", "network55"] {
+            let c = case::resolve_on(name, Some(network)).expect("case");
+            let f = c.field.as_ref().expect("field");
+            let x0 = vec![0.0; c.inputs.len()];
+            let sc = pulsescope::study::sample::scenario_at(&c, &x0).expect("scenario at xi = 0");
+            let rho = c.scenario.network.blood.rho;
+            for &vi in &f.vessels {
+                let nominal_v = &c.scenario.network.vessels[vi];
+                let nominal = nominal_v.c0_at(0.5 * nominal_v.length_m, rho);
+                let v = &sc.network.vessels[vi];
+                let n = 4000;
+                let mut avg = 0.0;
+                for i in 0..=n {
+                    let x = v.length_m * i as f64 / n as f64;
+                    let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+                    avg += w * v.c0_at(x, rho) / n as f64;
+                }
+                assert!(
+                    (avg - nominal).abs() < 2e-4 * nominal,
+                    "{network}: artery {} ({}) averages c0 = {avg:.5} m/s at xi = 0, nominal {nominal:.5}",
+                    nominal_v.id,
+                    nominal_v.name
+                );
+            }
+        }
+    }
 }
 
 /// The KL field is continuous across the aortic segments (beta tables written from one c0(s)),

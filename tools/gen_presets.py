@@ -1,10 +1,19 @@
 #!/usr/bin/env python3
 """Generate pulsescope's built-in presets from the shared data tables.
 
-Run from the repository root:  python3 tools/gen_presets.py [/work/shared/data]
+Run from the repository root:
+
+    python3 tools/gen_presets.py [DATA] [--out DIR]      # DATA defaults to tools/data
+    python3 tools/gen_presets.py --variants DIR          # the variant networks of
+                                                         # docs/paper_comparison.md
+
+DATA is a copy of the project's shared data tables (tools/data/, each folder with its README
+naming the sources); `tests/presets_generated.rs` regenerates the presets from it into a
+temporary directory and checks that they equal the committed files byte for byte.
 
 Reads (never at run time of pulsescope, only here):
-  <data>/network55/arteries.csv                          -> presets/network55.toml
+  <data>/network55/arteries.csv                          -> presets/network55.toml,
+                                                            presets/network55-paper-beta.toml
   <data>/benchmarks/boileau2015_*/                       -> presets/benchmarks/*/ (TOML + CSV copies)
   <data>/benchmarks/boileau2015_adan56/                  -> presets/benchmarks/adan56/
 and writes presets/stent.toml (a documented stand-in, no source data).
@@ -18,7 +27,7 @@ import os
 import shutil
 import sys
 
-DATA = sys.argv[1] if len(sys.argv) > 1 else "/work/shared/data"
+DATA = "tools/data"
 OUT = "presets"
 PA_PER_MMHG = 133.322387415
 ML = 1e-6
@@ -219,7 +228,8 @@ def explicit_outlet(m, v, i):
     return r1, c_k, rtot - r1
 
 
-def gen_network55(name="network55", out_dir=OUT, v=None, explicit=False):
+def gen_network55(name="network55", out_dir=None, v=None, explicit=False):
+    out_dir = out_dir or OUT
     v = v or NETWORK55_VARIANTS[name]
     m = network55_model(v)
     nums = m["nums"]
@@ -917,7 +927,54 @@ def gen_stent():
     return dict(beta0=beta0, c0=c, z0=z)
 
 
+# The modelling variants of docs/paper_comparison.md (tools/variant_studies.sh): the table's
+# beta (`t`) and the paper's formula (`p`) with other peripheral compliances, R1 matched at the
+# operating pressure (explicit windkessels), a venous pressure of 10 mmHg, and the Stevens
+# exponent 9 or 17. `t-c0.25` and `p-c0.5` are the built-in networks themselves.
+def network55_study_variants():
+    base_t = dict(NETWORK55_VARIANTS["network55"])
+    base_p = dict(NETWORK55_VARIANTS["network55-paper-beta"])
+    out = {}
+    for c in [0.25, 0.75, 1.5]:
+        out["t-c%g" % c] = ("network55" if c == base_t["c_periph"] else None, dict(base_t, c_periph=c))
+    for c in [0.25, 0.5, 0.75, 1.5]:
+        out["p-c%g" % c] = ("network55-paper-beta" if c == base_p["c_periph"] else None,
+                            dict(base_p, c_periph=c))
+    for tag, b in [("t", base_t), ("p", base_p)]:
+        out[tag + "-r1op"] = (None, dict(b, r1="operating"))
+        out[tag + "-pv10"] = (None, dict(b, p_venous=10.0))
+        out[tag + "-n9"] = (None, dict(b, n=9))
+        out[tag + "-n17"] = (None, dict(b, n=17))
+    return out
+
+
+def gen_variants(out_dir):
+    for file, (name, v) in network55_study_variants().items():
+        nums = gen_network55(name or file, out_dir, v, explicit=(v["r1"] != "a0"))
+        if name:
+            os.replace(os.path.join(out_dir, name + ".toml"), os.path.join(out_dir, file + ".toml"))
+        print("%-8s resistance scale %.6g, compliance at the operating pressure: 1D %.3f + "
+              "peripheral %.2f = %.3f ml/mmHg" % (file, nums["s"], nums["c_net_op_ml"],
+                                                    v["c_periph"], nums["c_total_op_ml"]))
+
+
 def main():
+    global DATA, OUT
+    args = sys.argv[1:]
+    if "--variants" in args:
+        i = args.index("--variants")
+        if i + 1 >= len(args):
+            sys.exit("--variants needs a directory")
+        gen_variants(args[i + 1])
+        return
+    if "--out" in args:
+        i = args.index("--out")
+        if i + 1 >= len(args):
+            sys.exit("--out needs a directory")
+        OUT = args[i + 1]
+        del args[i:i + 2]
+    if args:
+        DATA = args[0]
     os.makedirs(os.path.join(OUT, "benchmarks"), exist_ok=True)
     n55 = gen_network55()
     n55p = gen_network55("network55-paper-beta")
@@ -926,18 +983,11 @@ def main():
     gen_uta()
     adan = gen_adan56()
     st = gen_stent()
-    print("network55:")
-    for k, v in n55.items():
-        print("  %-14s %r" % (k, v))
-    print("network55-paper-beta:")
-    for k, v in n55p.items():
-        print("  %-14s %r" % (k, v))
-    print("adan56:")
-    for k, v in adan.items():
-        print("  %-14s %r" % (k, v))
-    print("stent:")
-    for k, v in st.items():
-        print("  %-14s %r" % (k, v))
+    for title, nums in [("network55", n55), ("network55-paper-beta", n55p), ("adan56", adan),
+                        ("stent", st)]:
+        print(title + ":")
+        for k, v in nums.items():
+            print("  %-14s %r" % (k, v))
 
 
 if __name__ == "__main__":

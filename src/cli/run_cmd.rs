@@ -1,5 +1,6 @@
 //! `pulsescope run` and `pulsescope validate`.
 
+use super::output::truncate;
 use super::{CliError, Format};
 use crate::analysis::qoi::{network_quantities, ArteryQuantities};
 use crate::inflow::InflowError;
@@ -19,7 +20,7 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 pub struct RunArgs {
     /// Preset: a built-in name (network55, boileau-aortic-bifurcation, ...) or a TOML file.
-    #[arg(long, default_value = "network55")]
+    #[arg(long, visible_alias = "network", default_value = crate::preset::DEFAULT_NETWORK)]
     pub preset: String,
     /// Cardiac period T [s] (Stevens inflow presets only).
     #[arg(long, allow_negative_numbers = true)]
@@ -252,10 +253,6 @@ fn print_table(w: &mut impl Write, s: &RunSummary) -> std::io::Result<()> {
         )?;
     }
     Ok(())
-}
-
-fn truncate(s: &str, n: usize) -> String {
-    s.chars().take(n).collect()
 }
 
 /// Long-format CSV: one row per artery and sample of the last cycle.

@@ -31,7 +31,7 @@ pub struct ScanArgs {
     #[arg(long, value_name = "IDS", value_delimiter = ',')]
     pub artery: Vec<u32>,
     /// Preset: a built-in name or a TOML file (needs a Stevens inflow).
-    #[arg(long, default_value = "network55")]
+    #[arg(long, visible_alias = "network", default_value = crate::preset::DEFAULT_NETWORK)]
     pub preset: String,
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,

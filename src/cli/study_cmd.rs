@@ -53,7 +53,12 @@ pub struct StudyTarget {
     /// Target level (default: the case's grid.level; at most its grid.max_level).
     #[arg(long)]
     pub level: Option<usize>,
-    /// Study directory (default: studies/<case name>).
+    /// Network to run the case on: a built-in network preset (network55-paper-beta,
+    /// network55) or a preset file; default: the case's `network` key.
+    #[arg(long)]
+    pub network: Option<String>,
+    /// Study directory (default: studies/<case name>, or studies/<case name>-<network> on
+    /// another network than the case's own).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -61,12 +66,13 @@ pub struct StudyTarget {
 impl StudyTarget {
     /// Loads the case, plans the study and names its directory.
     pub fn resolve(&self) -> Result<(Study, PathBuf), CliError> {
-        let case = case::resolve(&self.case).map_err(|e| CliError::input(e.to_string()))?;
+        let case = case::resolve_on(&self.case, self.network.as_deref())
+            .map_err(|e| CliError::input(e.to_string()))?;
         let study = Study::new(case, self.level).map_err(study_error)?;
         let dir = self
             .out
             .clone()
-            .unwrap_or_else(|| PathBuf::from("studies").join(&study.case.name));
+            .unwrap_or_else(|| PathBuf::from("studies").join(study.case.dir_name()));
         Ok((study, dir))
     }
 }

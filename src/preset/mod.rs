@@ -261,6 +261,10 @@ pub enum PresetError {
 const BUILTIN_FILES: &[(&str, &str)] = &[
     ("network55", include_str!("../../presets/network55.toml")),
     (
+        "network55-paper-beta",
+        include_str!("../../presets/network55-paper-beta.toml"),
+    ),
+    (
         "boileau-aortic-bifurcation",
         include_str!("../../presets/benchmarks/aortic_bifurcation/preset.toml"),
     ),
@@ -279,9 +283,18 @@ const BUILTIN_FILES: &[(&str, &str)] = &[
     ("stent", include_str!("../../presets/stent.toml")),
 ];
 
+/// The network a case, `run`, `scan` and the workbench use when none is named: the 55-artery
+/// table with its beta as printed. It reproduces more of Brault et al.'s findings than the
+/// physiological `network55-paper-beta` — among them the wave-timing ones (the lower-aortic PP
+/// minimum at 65-70 bpm, carotid PP anticorrelated with T, the RM-T correlation falling along
+/// the aorta), which pin the wave speed — at the price of a low aortic-root PP (16 mmHg): see
+/// docs/paper_comparison.md and the README ("Which network").
+pub const DEFAULT_NETWORK: &str = "network55";
+
 /// Names of the built-in presets (embedded in the binary).
 pub const BUILTIN: &[&str] = &[
     "network55",
+    "network55-paper-beta",
     "boileau-aortic-bifurcation",
     "boileau-common-carotid",
     "boileau-upper-thoracic-aorta",

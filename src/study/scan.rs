@@ -15,7 +15,7 @@
 use crate::analysis::qoi::{network_quantities, ArteryQuantities};
 use crate::inflow::{Inflow, InflowError, Stevens};
 use crate::network::Stiffness;
-use crate::preset::Scenario;
+use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::{simulate::simulate_with, SolverError};
 use crate::study::Qoi;
 use crate::units::{m3s_to_mls, mls_to_m3s};
@@ -123,6 +123,8 @@ pub enum ScanError {
     NoArtery { index: usize },
     #[error("preset `{preset}` has no group named `aorta`")]
     NoAortaGroup { preset: String },
+    #[error("preset `{preset}`: {reason}")]
+    Edit { preset: String, reason: String },
     #[error("{count} sweeps: a scan sweeps one parameter or a grid of two")]
     TooManySweeps { count: usize },
     #[error("{param} swept twice: a grid needs two different parameters")]
@@ -223,18 +225,12 @@ pub fn apply_inflow(
     q_mean_ml_s: f64,
     q_max_ml_s: f64,
 ) -> Result<(), ScanError> {
-    let n = match &sc.inflow {
-        Inflow::Stevens(s) => s.n,
-        _ => {
-            return Err(ScanError::NoStevensInflow {
-                preset: sc.name.clone(),
-            })
-        }
-    };
-    let st = Stevens::new(period_s, mls_to_m3s(q_mean_ml_s), mls_to_m3s(q_max_ml_s), n)
-        .map_err(ScanError::Inflow)?;
-    sc.inflow = Inflow::Stevens(st);
-    Ok(())
+    sc.set_stevens(StevensEdit {
+        period_s: Some(period_s),
+        q_mean_m3_s: Some(mls_to_m3s(q_mean_ml_s)),
+        q_max_m3_s: Some(mls_to_m3s(q_max_ml_s)),
+    })
+    .map_err(|e| scan_error(sc, e))
 }
 
 /// Multiplies beta of the vessels `target` names by `factor` (> 0; 1 leaves them as they are).
@@ -247,44 +243,32 @@ pub fn apply_stiffness(
         return Err(ScanError::StiffnessFactor { value: factor });
     }
     if factor != 1.0 {
-        for v in target_vessels(sc, target)? {
-            scale_stiffness(&mut sc.network.vessels[v].stiffness, factor);
-        }
+        let vessels = target_vessels(sc, target)?;
+        sc.scale_beta(&vessels, factor)
+            .map_err(|e| scan_error(sc, e))?;
     }
     Ok(())
 }
 
 /// The vessels a stiffness target names.
 pub fn target_vessels(sc: &Scenario, t: StiffnessTarget) -> Result<Vec<usize>, ScanError> {
-    let net = &sc.network;
     match t {
-        StiffnessTarget::Artery(v) if v < net.vessels.len() => Ok(vec![v]),
+        StiffnessTarget::Artery(v) if v < sc.network.vessels.len() => Ok(vec![v]),
         StiffnessTarget::Artery(v) => Err(ScanError::NoArtery { index: v }),
-        StiffnessTarget::Aorta => {
-            let g = aorta_group(sc).ok_or_else(|| ScanError::NoAortaGroup {
-                preset: sc.name.clone(),
-            })?;
-            Ok((0..net.vessels.len())
-                .filter(|&i| net.vessels[i].group == g)
-                .collect())
-        }
+        StiffnessTarget::Aorta => sc.group_vessels("aorta").map_err(|e| scan_error(sc, e)),
     }
 }
 
-/// Index of the group named "aorta" (case-insensitive).
-pub fn aorta_group(sc: &Scenario) -> Option<usize> {
-    sc.network
-        .groups
-        .iter()
-        .position(|g| g.name.eq_ignore_ascii_case("aorta"))
-}
-
-/// Multiplies beta by `f` everywhere along a vessel.
-pub fn scale_stiffness(s: &mut Stiffness, f: f64) {
-    match s {
-        Stiffness::Uniform(b) => *b *= f,
-        Stiffness::Table { beta, .. } => beta.iter_mut().for_each(|b| *b *= f),
-        Stiffness::Logistic { beta0, .. } => *beta0 *= f,
+/// The scan's wording of a refused scenario edit.
+fn scan_error(sc: &Scenario, e: EditError) -> ScanError {
+    match e {
+        EditError::NotStevens { preset } => ScanError::NoStevensInflow { preset },
+        EditError::Inflow(e) => ScanError::Inflow(e),
+        EditError::NoGroup { preset, .. } => ScanError::NoAortaGroup { preset },
+        EditError::Network(e) => ScanError::Edit {
+            preset: sc.name.clone(),
+            reason: e.to_string(),
+        },
     }
 }
 

@@ -181,8 +181,8 @@ fn path(v: &V<'_>, ids: &[u32], net: &Network) -> Res<Path> {
     })
 }
 
-/// Knots (s [m], c0 [m/s]) of the mean profile: the network's c0 at each artery's midpoint
-/// ("nominal"), or the given table.
+/// Knots (s [m], c0 [m/s]) of the mean profile: "nominal" (see [`nominal_mean_profile`]), or
+/// the given table.
 fn mean_profile(
     v: &V<'_>,
     mean: Option<RawMean>,
@@ -192,18 +192,17 @@ fn mean_profile(
     let rho = net.blood.rho;
     match mean.unwrap_or(RawMean::Named(Closed::Known(NamedMean::Nominal))) {
         RawMean::Named(Closed::Known(NamedMean::Nominal)) => {
-            let xs: Vec<f64> = path
-                .vessels
-                .iter()
-                .zip(&path.starts)
-                .map(|(&vi, &s0)| s0 + 0.5 * net.vessels[vi].length_m)
-                .collect();
-            let cs: Vec<f64> = path
+            let c0s: Vec<f64> = path
                 .vessels
                 .iter()
                 .map(|&vi| net.vessels[vi].c0_at(0.5 * net.vessels[vi].length_m, rho))
                 .collect();
-            Ok((xs, cs))
+            let lengths: Vec<f64> = path
+                .vessels
+                .iter()
+                .map(|&vi| net.vessels[vi].length_m)
+                .collect();
+            Ok(nominal_mean_profile(&path.starts, &lengths, &c0s))
         }
         RawMean::Named(Closed::Unknown(n)) => Err(v.invalid(
             "field.mean",
@@ -311,7 +310,11 @@ fn tables(v: &V<'_>, f: &C0Field, net: &Network, p0: f64) -> Res<Vec<FieldTable>
     let bound = 3f64.sqrt();
     for (k, &vi) in f.vessels.iter().enumerate() {
         let l = net.vessels[vi].length_m;
-        let n = ((l / f.table_spacing_m).ceil() as usize).max(1);
+        // An even node count puts a node at the artery's midpoint, where the nominal mean
+        // profile has a knot (see `nominal_mean_profile`).
+        let n = ((l / f.table_spacing_m).ceil() as usize)
+            .max(1)
+            .next_multiple_of(2);
         let x_m: Vec<f64> = (0..=n).map(|j| l * j as f64 / n as f64).collect();
         let ss: Vec<f64> = x_m.iter().map(|x| f.starts_m[k] + x).collect();
         let mus: Vec<f64> = ss.iter().map(|&s| f.mu(s)).collect();
@@ -341,4 +344,37 @@ fn tables(v: &V<'_>, f: &C0Field, net: &Network, p0: f64) -> Res<Vec<FieldTable>
         });
     }
     Ok(tables)
+}
+
+/// The `mean = "nominal"` profile of the c0 field: continuous and piecewise linear along the
+/// path, with knots at the artery ends and midpoints, such that its average over every artery
+/// equals that artery's nominal c0 — the field at xi = 0 reproduces the nominal network.
+///
+/// ```text
+/// at a junction between arteries k and k+1:   a = (c0_k + c0_{k+1}) / 2   (path ends: c0 itself)
+/// at the midpoint of artery k (ends a_k, b_k): m_k = 2 c0_k - (a_k + b_k) / 2
+/// ```
+///
+/// The mean of the two linear halves is `(a + 2 m + b) / 4 = c0_k`.
+fn nominal_mean_profile(starts: &[f64], lengths: &[f64], c0: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let n = c0.len();
+    let knot = |k: usize| -> f64 {
+        match k {
+            0 => c0[0],
+            k if k == n => c0[n - 1],
+            k => 0.5 * (c0[k - 1] + c0[k]),
+        }
+    };
+    let mut xs = Vec::with_capacity(2 * n + 1);
+    let mut cs = Vec::with_capacity(2 * n + 1);
+    for k in 0..n {
+        let (a, b) = (knot(k), knot(k + 1));
+        xs.push(starts[k]);
+        cs.push(a);
+        xs.push(starts[k] + 0.5 * lengths[k]);
+        cs.push(2.0 * c0[k] - 0.5 * (a + b));
+    }
+    xs.push(starts[n - 1] + lengths[n - 1]);
+    cs.push(knot(n));
+    (xs, cs)
 }

@@ -4,7 +4,9 @@
 //!
 //! ```text
 //! name, description
-//! network = "network55"          built-in network preset, or a path (relative to the case file)
+//! network = "network55"          built-in network preset (network55, network55-paper-beta) or a
+//!                                 path (relative to the case file); default
+//!                                 preset::DEFAULT_NETWORK; `study --network` overrides it
 //! [grid]   rule = "gauss-patterson", level (default target), max_level (largest --level allowed)
 //! [pce]    order                 total order of the Legendre chaos
 //! [output] quantities = ["p_mean", "pp", "ad", "rm", "af"], waveform_samples (per cycle)
@@ -199,18 +201,76 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 
 /// Loads a built-in case by name, or else a case file.
 pub fn resolve(name_or_path: &str) -> Result<Case, CaseError> {
-    if let Some(text) = builtin(name_or_path) {
-        return parse(text, &format!("builtin:{name_or_path}"), None);
+    resolve_on(name_or_path, None)
+}
+
+/// Loads a built-in case by name, or else a case file, run on `network` (a built-in network
+/// preset or a network file) instead of the case's own `network` key when given.
+///
+/// The override is written into the case text (its `network` key), so that the study's
+/// manifest and hash say which network it used and a store of the case on another network is
+/// refused on resume. Giving the case's own network changes nothing.
+pub fn resolve_on(name_or_path: &str, network: Option<&str>) -> Result<Case, CaseError> {
+    let (text, origin, dir) = match builtin(name_or_path) {
+        Some(text) => (text.to_string(), format!("builtin:{name_or_path}"), None),
+        None => {
+            let path = Path::new(name_or_path);
+            let text = std::fs::read_to_string(path).map_err(|e| PresetError::Io {
+                origin: name_or_path.to_string(),
+                message: format!(
+                    "{e} (it is neither a built-in case — {} — nor a readable file)",
+                    BUILTIN.join(", ")
+                ),
+            })?;
+            (text, name_or_path.to_string(), path.parent())
+        }
+    };
+    match network {
+        Some(net) => {
+            let text = with_network(&text, &origin, net)?;
+            parse(&text, &origin, dir)
+        }
+        None => parse(&text, &origin, dir),
     }
-    let path = Path::new(name_or_path);
-    let text = std::fs::read_to_string(path).map_err(|e| PresetError::Io {
-        origin: name_or_path.to_string(),
-        message: format!(
-            "{e} (it is neither a built-in case — {} — nor a readable file)",
-            BUILTIN.join(", ")
-        ),
-    })?;
-    parse(&text, name_or_path, path.parent())
+}
+
+/// The case text with its `network` key set to `network` (unchanged when it already names it).
+fn with_network(text: &str, origin: &str, network: &str) -> Result<String, CaseError> {
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| syntax_error(origin, text, &e))?;
+    let own = table.get("network").and_then(|v| v.as_str()).unwrap_or(DEFAULT_NETWORK);
+    if own == network {
+        return Ok(text.to_string());
+    }
+    table.insert("network".into(), toml::Value::String(network.to_string()));
+    toml::to_string(&table).map_err(|e| PresetError::Invalid {
+        origin: origin.to_string(),
+        field: "network".into(),
+        value: format!("\"{network}\""),
+        allowed: format!("a network name that can be written into the case ({e})"),
+    })
+}
+
+pub use crate::preset::DEFAULT_NETWORK;
+
+impl Case {
+    /// The default study directory name: the case name, followed by the network's name when the
+    /// case runs on another network than the built-in case of that name names
+    /// (`studies/inflow`, `studies/inflow-network55`).
+    pub fn dir_name(&self) -> String {
+        let own = builtin(&self.name).and_then(|t| {
+            toml::from_str::<toml::Table>(t).ok().map(|t| {
+                t.get("network")
+                    .and_then(|v| v.as_str())
+                    .unwrap_or(DEFAULT_NETWORK)
+                    .to_string()
+            })
+        });
+        match own {
+            Some(n) if n == self.network => self.name.clone(),
+            None => self.name.clone(),
+            Some(_) => format!("{}-{}", self.name, self.scenario.network.name),
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -272,7 +332,7 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<&Path>) -> Result<Case, 
     let name = raw
         .name
         .ok_or_else(|| v.missing("name", "the case's name (a string)"))?;
-    let network = raw.network.unwrap_or_else(|| "network55".to_string());
+    let network = raw.network.unwrap_or_else(|| DEFAULT_NETWORK.to_string());
     let mut scenario = network_scenario(&v, &network, base_dir)?;
     let (level, max_level) = grid(&v, raw.grid)?;
     let order = raw
