@@ -1,21 +1,118 @@
-//! Colours. With `NO_COLOR` set (https://no-color.org) no colour is used at all: selection and
-//! emphasis fall back to reverse video and bold, faint curves to the dim attribute.
+//! Colours, for the terminal at hand.
+//!
+//! The colour depth is detected once at start ([`Depth::detect`]): `NO_COLOR` set to anything
+//! non-empty (<https://no-color.org>) means no colour; `COLORTERM=truecolor` (or `24bit`)
+//! means 24-bit RGB; a `TERM` that ends in `-256color` means the xterm 256-colour palette;
+//! anything else gets the 16 ANSI colours (the Linux console, `screen`, plain `xterm`).
+//! `pulsescope tui --color auto|truecolor|256|16|never` overrides it ([`ColorChoice`]).
+//!
+//! Every colour of the workbench is a [`Tone`]: an RGB value together with a counterpart
+//! chosen by hand in the 256-colour palette and among the 16 ANSI colours. The choice is not
+//! the nearest match: at 16 colours, where the nearest match would merge colours, the
+//! selection becomes white on blue, the ±std band a `░` fill, the status bar loses its
+//! background (a black bar hides default-coloured text on light terminals), and the four
+//! curves (nominal, mean, scan, previous) take four different ANSI colours (gray, light cyan,
+//! light yellow, dark gray). Without colour, selection and emphasis fall back to reverse video
+//! and bold, faint curves to the dim attribute.
 
 use ratatui::style::{Color, Modifier, Style};
 
-/// The palette in use; `color: false` means no colours at all.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Theme {
-    pub color: bool,
+/// How many colours the terminal shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Depth {
+    /// 24-bit RGB.
+    TrueColor,
+    /// The xterm 256-colour palette (indices 16..=255 are the 6×6×6 cube and a gray ramp).
+    Ansi256,
+    /// The 16 ANSI colours (8 normal, 8 bright).
+    Ansi16,
+    /// No colours at all (`NO_COLOR`, `--color never`).
+    None,
 }
 
-impl Default for Theme {
-    fn default() -> Self {
-        Theme { color: true }
+/// What `--color` asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ColorChoice {
+    /// Detect from `NO_COLOR`, `COLORTERM` and `TERM`.
+    #[default]
+    Auto,
+    TrueColor,
+    Ansi256,
+    Ansi16,
+    Never,
+}
+
+impl Depth {
+    /// The depth the environment variables describe (pure, for tests: pass the variables'
+    /// values). `NO_COLOR` wins when non-empty; then `COLORTERM` `truecolor`/`24bit`; then a
+    /// `TERM` ending in `-256color`; otherwise 16 colours.
+    pub fn detect(no_color: Option<&str>, colorterm: Option<&str>, term: Option<&str>) -> Depth {
+        if no_color.is_some_and(|v| !v.is_empty()) {
+            return Depth::None;
+        }
+        let ct = colorterm.unwrap_or("").trim().to_ascii_lowercase();
+        if ct == "truecolor" || ct == "24bit" {
+            return Depth::TrueColor;
+        }
+        let term = term.unwrap_or("").trim().to_ascii_lowercase();
+        if term.ends_with("-256color") || term == "256color" {
+            return Depth::Ansi256;
+        }
+        Depth::Ansi16
+    }
+
+    /// [`Depth::detect`] on this process's environment.
+    pub fn from_env() -> Depth {
+        let var = |k: &str| std::env::var(k).ok();
+        Depth::detect(
+            var("NO_COLOR").as_deref(),
+            var("COLORTERM").as_deref(),
+            var("TERM").as_deref(),
+        )
+    }
+
+    /// The depth for `--color`: detected for `auto`, as asked otherwise.
+    pub fn choose(choice: ColorChoice) -> Depth {
+        match choice {
+            ColorChoice::Auto => Depth::from_env(),
+            ColorChoice::TrueColor => Depth::TrueColor,
+            ColorChoice::Ansi256 => Depth::Ansi256,
+            ColorChoice::Ansi16 => Depth::Ansi16,
+            ColorChoice::Never => Depth::None,
+        }
     }
 }
 
-/// Stops of the value scale, low to high (a perceptually ordered blue-green-yellow-red ramp).
+/// A colour of the theme at every depth: RGB, a 256-palette index, one of the 16 ANSI colours.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Tone {
+    pub rgb: (u8, u8, u8),
+    pub c256: u8,
+    pub c16: Color,
+}
+
+const fn tone(rgb: (u8, u8, u8), c256: u8, c16: Color) -> Tone {
+    Tone { rgb, c256, c16 }
+}
+
+// The palette. Index comments: the 256-colour cube entry as #rrggbb.
+const TITLE: Tone = tone((220, 220, 170), 187, Color::LightYellow); // #d7d7af
+const DIM: Tone = tone((128, 128, 128), 244, Color::DarkGray); // #808080
+const BORDER: Tone = tone((90, 90, 90), 240, Color::DarkGray); // #585858
+const ACCENT: Tone = tone((86, 156, 214), 74, Color::LightBlue); // #5fafd7
+const SELECTED_BG: Tone = tone((38, 79, 120), 24, Color::Blue); // #005f87
+const GROUP: Tone = tone((197, 134, 192), 176, Color::LightMagenta); // #d787d7
+const GOOD: Tone = tone((106, 153, 85), 71, Color::Green); // #5faf5f
+const WARN: Tone = tone((229, 192, 82), 179, Color::Yellow); // #d7af5f
+const BAD: Tone = tone((244, 71, 71), 203, Color::LightRed); // #ff5f5f
+const STATUS_BG: Tone = tone((37, 37, 38), 235, Color::Reset); // #262626; none at 16
+const TAB_FG: Tone = tone((30, 30, 30), 234, Color::Black); // #1c1c1c
+const TAB_BG: Tone = tone((86, 156, 214), 74, Color::Cyan); // #5fafd7
+const BAND: Tone = tone((33, 66, 60), 23, Color::Reset); // #005f5f; a ░ fill at 16
+const BAR_TOTAL: Tone = tone((45, 80, 110), 24, Color::Blue); // #005f87
+
+/// Stops of the value scale, low to high (a perceptually ordered blue-green-yellow-red ramp),
+/// with their 16-colour counterparts (five different ANSI colours).
 const RAMP: [(u8, u8, u8); 5] = [
     (86, 156, 214),
     (78, 201, 176),
@@ -23,29 +120,84 @@ const RAMP: [(u8, u8, u8); 5] = [
     (229, 192, 82),
     (233, 112, 92),
 ];
+const RAMP16: [Color; 5] = [
+    Color::LightBlue,
+    Color::LightCyan,
+    Color::LightGreen,
+    Color::Yellow,
+    Color::LightRed,
+];
+/// The value scale in the 256-colour cube: nine steps along the same ramp
+/// (#5fafd7 #5fafaf #5fd7af #87d787 #afd75f #d7d75f #d7af5f #d7875f #d75f5f).
+const RAMP256: [u8; 9] = [74, 73, 79, 114, 149, 185, 179, 173, 167];
+
+/// The palette in use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Theme {
+    pub depth: Depth,
+}
+
+impl Default for Theme {
+    /// Truecolor.
+    fn default() -> Self {
+        Theme {
+            depth: Depth::TrueColor,
+        }
+    }
+}
 
 impl Theme {
-    /// From the environment: no colours when `NO_COLOR` is set to anything non-empty.
+    /// From the environment ([`Depth::from_env`]).
     pub fn from_env() -> Theme {
-        let no = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
-        Theme { color: !no }
+        Theme::at(Depth::from_env())
     }
 
+    /// For `--color`.
+    pub fn for_choice(choice: ColorChoice) -> Theme {
+        Theme::at(Depth::choose(choice))
+    }
+
+    pub fn at(depth: Depth) -> Theme {
+        Theme { depth }
+    }
+
+    /// No colours.
     pub fn plain() -> Theme {
-        Theme { color: false }
+        Theme::at(Depth::None)
     }
 
-    fn fg(&self, c: Color) -> Style {
-        if self.color {
-            Style::default().fg(c)
+    /// Whether any colour is used.
+    pub fn has_color(&self) -> bool {
+        self.depth != Depth::None
+    }
+
+    /// The colour of `t` at this depth (`Color::Reset` without colours).
+    pub fn color(&self, t: Tone) -> Color {
+        match self.depth {
+            Depth::TrueColor => Color::Rgb(t.rgb.0, t.rgb.1, t.rgb.2),
+            Depth::Ansi256 => Color::Indexed(t.c256),
+            Depth::Ansi16 => t.c16,
+            Depth::None => Color::Reset,
+        }
+    }
+
+    fn fg(&self, t: Tone) -> Style {
+        if self.has_color() {
+            Style::default().fg(self.color(t))
         } else {
             Style::default()
         }
     }
 
-    /// The colour of a canvas line (canvas lines take a colour, not a style).
+    /// The colour of a curve tone (the curves are [`Theme::NOMINAL`] and its siblings).
+    pub fn curve(&self, t: Tone) -> Color {
+        self.color(t)
+    }
+
+    /// The colour of a canvas line (canvas lines take a colour, not a style): `c` itself, or
+    /// `Color::Reset` without colours.
     pub fn line(&self, c: Color) -> Color {
-        if self.color {
+        if self.has_color() {
             c
         } else {
             Color::Reset
@@ -56,100 +208,119 @@ impl Theme {
         Style::default()
     }
     pub fn title(&self) -> Style {
-        self.fg(Color::Rgb(220, 220, 170))
-            .add_modifier(Modifier::BOLD)
+        self.fg(TITLE).add_modifier(Modifier::BOLD)
     }
     pub fn dim(&self) -> Style {
-        if self.color {
-            Style::default().fg(Color::Rgb(128, 128, 128))
+        if self.has_color() {
+            self.fg(DIM)
         } else {
             Style::default().add_modifier(Modifier::DIM)
         }
     }
     pub fn border(&self) -> Style {
-        self.fg(Color::Rgb(90, 90, 90))
+        self.fg(BORDER)
     }
     pub fn border_focus(&self) -> Style {
-        self.fg(Color::Rgb(86, 156, 214))
+        self.fg(ACCENT)
     }
     pub fn selected(&self) -> Style {
-        if self.color {
-            Style::default()
-                .bg(Color::Rgb(38, 79, 120))
-                .add_modifier(Modifier::BOLD)
-        } else {
-            Style::default().add_modifier(Modifier::REVERSED)
+        match self.depth {
+            Depth::None => Style::default().add_modifier(Modifier::REVERSED),
+            // Blue is dark on every 16-colour palette; white text keeps the row readable
+            // whatever colour its figure had.
+            Depth::Ansi16 => Style::default()
+                .fg(Color::White)
+                .bg(self.color(SELECTED_BG))
+                .add_modifier(Modifier::BOLD),
+            _ => Style::default()
+                .bg(self.color(SELECTED_BG))
+                .add_modifier(Modifier::BOLD),
         }
     }
     pub fn group(&self) -> Style {
-        self.fg(Color::Rgb(197, 134, 192))
-            .add_modifier(Modifier::BOLD)
+        self.fg(GROUP).add_modifier(Modifier::BOLD)
     }
     pub fn good(&self) -> Style {
-        self.fg(Color::Rgb(106, 153, 85))
+        self.fg(GOOD)
     }
     pub fn warn(&self) -> Style {
-        self.fg(Color::Rgb(229, 192, 82))
+        self.fg(WARN)
     }
     pub fn bad(&self) -> Style {
-        self.fg(Color::Rgb(244, 71, 71))
-            .add_modifier(Modifier::BOLD)
+        self.fg(BAD).add_modifier(Modifier::BOLD)
     }
     pub fn key(&self) -> Style {
-        self.fg(Color::Rgb(86, 156, 214))
-            .add_modifier(Modifier::BOLD)
+        self.fg(ACCENT).add_modifier(Modifier::BOLD)
     }
     pub fn status(&self) -> Style {
-        if self.color {
-            Style::default().bg(Color::Rgb(37, 37, 38))
-        } else {
-            Style::default()
+        match self.depth {
+            Depth::TrueColor | Depth::Ansi256 => Style::default().bg(self.color(STATUS_BG)),
+            Depth::Ansi16 | Depth::None => Style::default(),
         }
     }
     pub fn tab_active(&self) -> Style {
-        if self.color {
+        if self.has_color() {
             Style::default()
-                .fg(Color::Rgb(30, 30, 30))
-                .bg(Color::Rgb(86, 156, 214))
+                .fg(self.color(TAB_FG))
+                .bg(self.color(TAB_BG))
                 .add_modifier(Modifier::BOLD)
         } else {
             Style::default().add_modifier(Modifier::REVERSED | Modifier::BOLD)
         }
     }
 
-    /// Curve colours: nominal run, study mean, current scan, previous scan (faint).
-    pub const NOMINAL: Color = Color::Rgb(212, 212, 212);
-    pub const MEAN: Color = Color::Rgb(78, 201, 176);
-    pub const SCAN: Color = Color::Rgb(229, 192, 82);
-    pub const PREVIOUS: Color = Color::Rgb(100, 100, 100);
+    /// Curve tones: nominal run, study mean, current scan, previous scan (faint).
+    pub const NOMINAL: Tone = tone((212, 212, 212), 252, Color::Gray); // #d0d0d0
+    pub const MEAN: Tone = tone((78, 201, 176), 79, Color::LightCyan); // #5fd7af
+    pub const SCAN: Tone = tone((229, 192, 82), 179, Color::LightYellow); // #d7af5f
+    pub const PREVIOUS: Tone = tone((100, 100, 100), 241, Color::DarkGray); // #626262
 
-    /// The background of the ± std band, if colours are on.
+    /// The background of the ± std band; `None` where the band is drawn as a `░` fill
+    /// instead (16 colours and no colours).
     pub fn band(&self) -> Option<Color> {
-        self.color.then_some(Color::Rgb(33, 66, 60))
+        match self.depth {
+            Depth::TrueColor | Depth::Ansi256 => Some(self.color(BAND)),
+            Depth::Ansi16 | Depth::None => None,
+        }
+    }
+
+    /// The style of the band's `░` fill where [`Theme::band`] is `None`.
+    pub fn band_fill(&self) -> Style {
+        self.fg(DIM)
     }
 
     /// First-order bar, and the part of the total index beyond it.
     pub fn bar_first(&self) -> Style {
-        self.fg(Color::Rgb(86, 156, 214))
+        self.fg(ACCENT)
     }
     pub fn bar_total(&self) -> Style {
-        if self.color {
-            Style::default().fg(Color::Rgb(45, 80, 110))
+        if self.has_color() {
+            self.fg(BAR_TOTAL)
         } else {
             Style::default().add_modifier(Modifier::DIM)
         }
     }
 
-    /// The colour of a value at `frac` in [0, 1] of the range shown.
+    /// The colour of a value at `frac` in [0, 1] of the range shown: interpolated along the
+    /// ramp in RGB, the nearest of nine steps at 256 colours, of five at 16.
     pub fn value(&self, frac: f64) -> Style {
-        if !self.color || !frac.is_finite() {
+        if !self.has_color() || !frac.is_finite() {
             return Style::default();
         }
-        let x = frac.clamp(0.0, 1.0) * (RAMP.len() - 1) as f64;
-        let i = (x.floor() as usize).min(RAMP.len() - 2);
-        let t = x - i as f64;
-        let mix = |a: u8, b: u8| (a as f64 + t * (b as f64 - a as f64)).round() as u8;
-        let (a, b) = (RAMP[i], RAMP[i + 1]);
-        Style::default().fg(Color::Rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2)))
+        let f = frac.clamp(0.0, 1.0);
+        let step = |n: usize| ((f * (n - 1) as f64).round() as usize).min(n - 1);
+        let c = match self.depth {
+            Depth::Ansi256 => Color::Indexed(RAMP256[step(RAMP256.len())]),
+            Depth::Ansi16 => RAMP16[step(RAMP16.len())],
+            _ => {
+                let x = f * (RAMP.len() - 1) as f64;
+                let i = (x.floor() as usize).min(RAMP.len() - 2);
+                let t = x - i as f64;
+                let mix = |a: u8, b: u8| (a as f64 + t * (b as f64 - a as f64)).round() as u8;
+                let (a, b) = (RAMP[i], RAMP[i + 1]);
+                Color::Rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+            }
+        };
+        Style::default().fg(c)
     }
 }

@@ -224,18 +224,18 @@ fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec
     let t = app.theme;
     let mut legend = vec![Span::styled(
         "━ nominal ",
-        Style::default().fg(t.line(Theme::NOMINAL)),
+        Style::default().fg(t.curve(Theme::NOMINAL)),
     )];
     match app.mode {
         Mode::Study => {
             if let Some(w) = waves {
                 legend.push(Span::styled(
                     "━ mean ",
-                    Style::default().fg(t.line(Theme::MEAN)),
+                    Style::default().fg(t.curve(Theme::MEAN)),
                 ));
                 let band = match t.band() {
                     Some(bg) => Span::styled("  ", Style::default().bg(bg)),
-                    None => Span::raw("░░"),
+                    None => Span::styled("░░", t.band_fill()),
                 };
                 legend.push(band);
                 legend.push(Span::raw(format!(" ±std, n={} ", w[0].n())));
@@ -246,12 +246,12 @@ fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec
         Mode::Scan => {
             legend.push(Span::styled(
                 "━ scan ",
-                Style::default().fg(t.line(Theme::SCAN)),
+                Style::default().fg(t.curve(Theme::SCAN)),
             ));
             if app.scan.previous.is_some() {
                 legend.push(Span::styled(
                     "━ previous ",
-                    Style::default().fg(t.line(Theme::PREVIOUS)),
+                    Style::default().fg(t.curve(Theme::PREVIOUS)),
                 ));
             }
         }
@@ -277,7 +277,7 @@ fn waves_curves(
             if let Some(n) = app.nominal_waves(v) {
                 curves.push(Curve {
                     data: series(n),
-                    color: Theme::NOMINAL,
+                    color: app.theme.curve(Theme::NOMINAL),
                 });
             }
             if let Some(w) = waves {
@@ -288,7 +288,7 @@ fn waves_curves(
                 band = Some((conv(k, &lo), conv(k, &hi)));
                 curves.push(Curve {
                     data: conv(k, &m),
-                    color: Theme::MEAN,
+                    color: app.theme.curve(Theme::MEAN),
                 });
             }
         }
@@ -296,19 +296,19 @@ fn waves_curves(
             if let Some(w) = app.scan.previous.as_ref().and_then(|r| r.waveforms.get(v)) {
                 curves.push(Curve {
                     data: series(w),
-                    color: Theme::PREVIOUS,
+                    color: app.theme.curve(Theme::PREVIOUS),
                 });
             }
             if let Some(n) = app.nominal_waves(v) {
                 curves.push(Curve {
                     data: series(n),
-                    color: Theme::NOMINAL,
+                    color: app.theme.curve(Theme::NOMINAL),
                 });
             }
             if let Some(w) = app.scan.current.as_ref().and_then(|r| r.waveforms.get(v)) {
                 curves.push(Curve {
                     data: series(w),
-                    color: Theme::SCAN,
+                    color: app.theme.curve(Theme::SCAN),
                 });
             }
         }

@@ -168,7 +168,7 @@ impl Widget for Waveform<'_> {
                         }
                         None => {
                             if cell.symbol() == " " || cell.symbol() == "\u{2800}" {
-                                cell.set_symbol("░");
+                                cell.set_symbol("░").set_style(theme.band_fill());
                             }
                         }
                     }
