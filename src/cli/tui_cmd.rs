@@ -2,7 +2,8 @@
 //! to [`crate::tui::launch`] as [`crate::tui::Options`].
 
 use super::CliError;
-use clap::Args;
+use crate::tui::theme::ColorChoice;
+use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
 /// The terminal workbench: the artery tree, waveforms, Sobol' indices and live studies.
@@ -20,6 +21,53 @@ pub struct TuiArgs {
     /// Target level of every case (default: each case's own; for quick checks and tests).
     #[arg(long, hide = true)]
     pub level: Option<usize>,
+    /// Colours: detected from NO_COLOR, COLORTERM and TERM, or as given.
+    #[arg(long, value_enum, value_name = "WHEN", default_value_t = ColorArg::Auto)]
+    pub color: ColorArg,
+    /// Leave the mouse to the terminal (its text selection works; no clicks in the workbench).
+    #[arg(long)]
+    pub no_mouse: bool,
+}
+
+/// The values of `--color`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ColorArg {
+    /// NO_COLOR set: none; COLORTERM=truecolor|24bit: RGB; TERM=*-256color: 256; else 16.
+    Auto,
+    /// 24-bit RGB.
+    Truecolor,
+    /// The xterm 256-colour palette.
+    #[value(name = "256")]
+    C256,
+    /// The 16 ANSI colours.
+    #[value(name = "16")]
+    C16,
+    /// No colours.
+    Never,
+}
+
+impl From<ColorArg> for ColorChoice {
+    fn from(c: ColorArg) -> Self {
+        match c {
+            ColorArg::Auto => ColorChoice::Auto,
+            ColorArg::Truecolor => ColorChoice::TrueColor,
+            ColorArg::C256 => ColorChoice::Ansi256,
+            ColorArg::C16 => ColorChoice::Ansi16,
+            ColorArg::Never => ColorChoice::Never,
+        }
+    }
+}
+
+impl From<ColorChoice> for ColorArg {
+    fn from(c: ColorChoice) -> Self {
+        match c {
+            ColorChoice::Auto => ColorArg::Auto,
+            ColorChoice::TrueColor => ColorArg::Truecolor,
+            ColorChoice::Ansi256 => ColorArg::C256,
+            ColorChoice::Ansi16 => ColorArg::C16,
+            ColorChoice::Never => ColorArg::Never,
+        }
+    }
 }
 
 impl Default for TuiArgs {
@@ -31,6 +79,8 @@ impl Default for TuiArgs {
             studies: o.studies,
             threads: o.threads,
             level: o.level,
+            color: o.color.into(),
+            no_mouse: !o.mouse,
         }
     }
 }
@@ -42,6 +92,8 @@ impl From<&TuiArgs> for crate::tui::Options {
             studies: a.studies.clone(),
             threads: a.threads,
             level: a.level,
+            color: a.color.into(),
+            mouse: !a.no_mouse,
         }
     }
 }

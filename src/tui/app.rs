@@ -9,7 +9,11 @@ use super::data::{
 pub use super::running::{RateMeter, Running, RunningWave};
 use super::theme::Theme;
 use crate::study::scan::{ScanParam, ScanParams, ScanResult, StiffnessTarget};
-use crossterm::event::{Event as TermEvent, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use crossterm::event::{
+    Event as TermEvent, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent,
+    MouseEventKind,
+};
+use ratatui::layout::Rect;
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
@@ -229,8 +233,14 @@ pub struct App {
     pub live: bool,
     /// The latest tick's time.
     pub now: Option<Instant>,
+    /// The screen's size, from the terminal's resize events (the run loop sends one at
+    /// start): where the mouse's clicks land ([`super::ui::hit`]).
+    pub area: Option<Rect>,
     next_id: RunId,
 }
+
+/// Rows the mouse wheel moves the tree's cursor per notch.
+pub const WHEEL_ROWS: isize = 3;
 
 impl App {
     /// A workbench for these arteries (network order) and groups, with one study slot per
@@ -274,6 +284,7 @@ impl App {
             },
             live: true,
             now: None,
+            area: None,
             next_id: 1,
         }
     }
@@ -369,6 +380,11 @@ impl App {
                 Vec::new()
             }
             Event::Input(TermEvent::Key(k)) => self.key(k),
+            Event::Input(TermEvent::Mouse(m)) => self.mouse(m),
+            Event::Input(TermEvent::Resize(w, h)) => {
+                self.area = Some(Rect::new(0, 0, w, h));
+                Vec::new()
+            }
             Event::Input(_) => Vec::new(),
             Event::Study(id, msg) => {
                 self.study(id, msg);
@@ -516,6 +532,40 @@ impl App {
             KeyCode::Left | KeyCode::Char('h') => self.toggle_fold(Some(true)),
             KeyCode::Right | KeyCode::Char('l') => self.toggle_fold(Some(false)),
             _ => {}
+        }
+        Vec::new()
+    }
+
+    /// A left click selects the artery (or folds the group) under it, or switches to the case
+    /// of the tab under it; the wheel over the tree moves its cursor [`WHEEL_ROWS`] rows (the
+    /// tree scrolls with it). A click closes the help. Everything else is ignored.
+    fn mouse(&mut self, m: MouseEvent) -> Vec<Effect> {
+        let Some(area) = self.area else {
+            return Vec::new();
+        };
+        let click = matches!(m.kind, MouseEventKind::Down(MouseButton::Left));
+        if self.help {
+            if click {
+                self.help = false;
+            }
+            return Vec::new();
+        }
+        let hit = super::ui::hit(self, area, m.column, m.row);
+        let in_tree = matches!(hit, super::ui::Hit::Tree | super::ui::Hit::TreeRow(_));
+        match m.kind {
+            MouseEventKind::ScrollDown if in_tree => self.move_cursor(WHEEL_ROWS),
+            MouseEventKind::ScrollUp if in_tree => self.move_cursor(-WHEEL_ROWS),
+            _ if !click => {}
+            _ => match hit {
+                super::ui::Hit::Tab(i) => return self.switch_case(i),
+                super::ui::Hit::TreeRow(i) => {
+                    self.cursor = i;
+                    if matches!(self.rows().get(i), Some(Row::Group(_))) {
+                        self.toggle_fold(None);
+                    }
+                }
+                super::ui::Hit::Tree | super::ui::Hit::Elsewhere => {}
+            },
         }
         Vec::new()
     }

@@ -18,6 +18,10 @@ pub struct Options {
     pub threads: Option<usize>,
     /// Target level of every case (`None`: each case's own).
     pub level: Option<usize>,
+    /// The colour depth (`Auto`: detected from `NO_COLOR`, `COLORTERM`, `TERM`).
+    pub color: super::theme::ColorChoice,
+    /// Capture the mouse (off: the terminal's own text selection works).
+    pub mouse: bool,
 }
 
 impl Default for Options {
@@ -28,6 +32,8 @@ impl Default for Options {
             studies: PathBuf::from("studies"),
             threads: None,
             level: None,
+            color: super::theme::ColorChoice::Auto,
+            mouse: true,
         }
     }
 }
@@ -50,7 +56,7 @@ pub enum LaunchError {
 pub fn launch(options: Options) -> Result<(), LaunchError> {
     let sc = crate::preset::resolve("network55")?;
     let params = ScanParams::nominal(&sc);
-    let theme = super::theme::Theme::from_env();
+    let theme = super::theme::Theme::for_choice(options.color);
     let threads = options
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -78,9 +84,9 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
         app.cases[0].state = super::app::CaseState::Watching;
         let mut workers = Workers::new(tx.clone(), Arc::clone(&scenario), config, &[]);
         workers.watch(dir.clone(), id);
-        return Ok(super::run(app, tx, rx, &mut workers)?);
+        return Ok(super::run(app, tx, rx, &mut workers, options.mouse)?);
     }
     let app = super::App::for_network(&scenario.network, CASES, params, theme);
     let mut workers = Workers::new(tx.clone(), scenario, config, CASES);
-    Ok(super::run(app, tx, rx, &mut workers)?)
+    Ok(super::run(app, tx, rx, &mut workers, options.mouse)?)
 }

@@ -3,8 +3,14 @@
 //! One channel, one receiver, no async runtime: the input thread, the ticker, the study
 //! workers and the scan job all send [`Event`]s on clones of one `std::sync::mpsc::Sender`.
 //! The loop blocks for the next event, drains everything pending, applies it with
-//! [`App::update`] (which returns the [`Effect`]s to carry out) and draws once per tick at most
-//! ([`ui::draw`], a pure function of `&App`).
+//! [`App::update`] (which returns the [`Effect`]s to carry out) and draws ([`ui::draw`], a
+//! pure function of `&App`).
+//!
+//! For slow links (SSH), a frame goes to the terminal only when it differs from the last one
+//! sent (the screen is rendered into a scratch buffer and compared first, so an idle
+//! workbench writes nothing at all), and at most every [`FRAME`] (10 frames/s) while only
+//! the studies and the clock change it; a key, a click or a resize is answered at once.
+//! ratatui sends only the cells that changed between two frames.
 //!
 //! The terminal is restored on every way out: a guard leaves the alternate screen and raw mode
 //! on drop, a panic hook restores it before the panic message prints, Ctrl-C arrives as a key
@@ -31,6 +37,8 @@ use crossterm::event as ct;
 use crossterm::terminal::{self, EnterAlternateScreen, LeaveAlternateScreen};
 use crossterm::{cursor, execute};
 use ratatui::backend::CrosstermBackend;
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
 use ratatui::Terminal;
 use std::io::{self, Stdout};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -38,8 +46,11 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::{Arc, Once};
 use std::time::{Duration, Instant};
 
-/// Time between ticks (the redraw rate is at most one frame per tick).
+/// Time between ticks.
 pub const TICK: Duration = Duration::from_millis(40);
+
+/// The shortest time between two frames that no input asked for (10 frames/s).
+pub const FRAME: Duration = Duration::from_millis(100);
 
 /// What carries out the [`Effect`]s of the App: study runs and scan jobs.
 pub trait Engine {
@@ -67,6 +78,13 @@ pub fn restore_terminal() {
 impl TerminalGuard {
     /// Raw mode, alternate screen, hidden cursor; and the panic hook that restores first.
     pub fn enter() -> io::Result<TerminalGuard> {
+        TerminalGuard::enter_with(false)
+    }
+
+    /// [`TerminalGuard::enter`], with mouse capture if `mouse`: button presses, releases and
+    /// the wheel in SGR encoding (modes 1000 and 1006; no motion tracking, which would send
+    /// a report for every cell the pointer crosses over the link).
+    pub fn enter_with(mouse: bool) -> io::Result<TerminalGuard> {
         static HOOK: Once = Once::new();
         HOOK.call_once(|| {
             let previous = std::panic::take_hook();
@@ -80,6 +98,16 @@ impl TerminalGuard {
         if let Err(e) = execute!(out, EnterAlternateScreen, cursor::Hide) {
             restore_terminal();
             return Err(e);
+        }
+        if mouse {
+            use std::io::Write;
+            if let Err(e) = out
+                .write_all(b"\x1b[?1000h\x1b[?1006h")
+                .and_then(|()| out.flush())
+            {
+                restore_terminal();
+                return Err(e);
+            }
         }
         match Terminal::new(CrosstermBackend::new(out)) {
             Ok(terminal) => Ok(TerminalGuard { terminal }),
@@ -142,14 +170,54 @@ fn spawn_ticker(
         .map(|_| ())
 }
 
+/// Sends frames to the terminal only when they changed, and no more often than [`FRAME`]
+/// unless asked to.
+struct Frames {
+    last: Option<Buffer>,
+    sent: Option<Instant>,
+}
+
+impl Frames {
+    /// Draws `app` if its screen differs from the last frame sent; `now` forces the check
+    /// (input), otherwise it waits until [`FRAME`] has passed since the last frame.
+    fn draw(
+        &mut self,
+        terminal: &mut Terminal<CrosstermBackend<Stdout>>,
+        app: &App,
+        now: bool,
+    ) -> io::Result<()> {
+        if !now && self.sent.is_some_and(|t| t.elapsed() < FRAME) {
+            return Ok(());
+        }
+        let size = terminal.size()?;
+        let area = Rect::new(0, 0, size.width, size.height);
+        let mut buf = Buffer::empty(area);
+        ui::render(app, area, &mut buf);
+        if self.last.as_ref() == Some(&buf) {
+            return Ok(());
+        }
+        terminal.draw(|f| {
+            if f.area() == area {
+                f.buffer_mut().content.clone_from(&buf.content);
+            } else {
+                ui::draw(f, app);
+            }
+        })?;
+        self.last = Some(buf);
+        self.sent = Some(Instant::now());
+        Ok(())
+    }
+}
+
 /// Runs the workbench until the user quits (or a signal asks it to): takes over the
-/// terminal, starts `engine` on the App's first effects, and restores everything on the way
-/// out.
+/// terminal (with mouse capture if `mouse`), starts `engine` on the App's first effects,
+/// and restores everything on the way out.
 pub fn run(
     mut app: App,
     tx: Sender<Event>,
     rx: Receiver<Event>,
     engine: &mut dyn Engine,
+    mouse: bool,
 ) -> io::Result<()> {
     let signal = Arc::new(AtomicBool::new(false));
     for sig in [
@@ -160,22 +228,29 @@ pub fn run(
         signal_hook::flag::register(sig, Arc::clone(&signal))?;
     }
     let stop = Arc::new(AtomicBool::new(false));
-    let mut guard = TerminalGuard::enter()?;
+    let mut guard = TerminalGuard::enter_with(mouse)?;
     let result = (|| -> io::Result<()> {
         spawn_input(tx.clone(), Arc::clone(&stop))?;
         spawn_ticker(tx.clone(), Arc::clone(&stop), Arc::clone(&signal))?;
         drop(tx);
+        let size = guard.terminal.size()?;
+        app.update(Event::Input(ct::Event::Resize(size.width, size.height)));
         for fx in app.start() {
             engine.apply(fx);
         }
-        guard.terminal.draw(|f| ui::draw(f, &app))?;
+        let mut frames = Frames {
+            last: None,
+            sent: None,
+        };
+        frames.draw(&mut guard.terminal, &app, true)?;
         while !app.quit {
             let Ok(first) = rx.recv() else { break };
-            // Drain the burst, apply all of it, then draw once if a tick was in it.
-            let mut tick = false;
+            // Drain the burst, apply all of it, then draw once: at once after input, at
+            // most every FRAME otherwise (the ticker wakes the loop for a late frame).
+            let mut input = false;
             let mut next = Some(first);
             while let Some(ev) = next.take() {
-                tick |= matches!(ev, Event::Tick(_));
+                input |= matches!(ev, Event::Input(_));
                 for fx in app.update(ev) {
                     engine.apply(fx);
                 }
@@ -184,8 +259,8 @@ pub fn run(
                 }
                 next = rx.try_recv().ok();
             }
-            if tick && !app.quit {
-                guard.terminal.draw(|f| ui::draw(f, &app))?;
+            if !app.quit {
+                frames.draw(&mut guard.terminal, &app, input)?;
             }
         }
         Ok(())

@@ -42,12 +42,24 @@ pub fn draw(frame: &mut Frame, app: &App) {
     render(app, frame.area(), frame.buffer_mut());
 }
 
-/// Renders the whole screen into a buffer area (what [`draw`] does, usable without a
-/// terminal).
-pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
+/// Where everything is on a screen of `area`: computed once, by [`layout`], for both drawing
+/// and the mouse's hit-testing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Areas {
+    pub tabs: Rect,
+    /// The artery tree's pane (with its border) and the rows inside it.
+    pub tree: Rect,
+    pub tree_rows: Rect,
+    pub waves: Rect,
+    /// The Sobol' pane, or the scan pane in scan mode.
+    pub lower: Rect,
+    pub status: Rect,
+}
+
+/// The layout of a screen of `area`; `None` below [`MIN_WIDTH`] x [`MIN_HEIGHT`].
+pub fn layout(area: Rect) -> Option<Areas> {
     if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
-        too_small(app, area, buf);
-        return;
+        return None;
     }
     let [tabs, body, status] = Layout::vertical([
         Constraint::Length(1),
@@ -55,23 +67,113 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         Constraint::Length(1),
     ])
     .areas(area);
-    render_tabs(app, tabs, buf);
     let left_w = (area.width * 2 / 5).clamp(34, 48);
-    let [left, right] =
+    let [tree, right] =
         Layout::horizontal([Constraint::Length(left_w), Constraint::Min(0)]).areas(body);
-    render_tree(app, left, buf);
     let wave_h = (body.height * 11 / 20).max(10);
-    let [top, bottom] =
+    let [waves, lower] =
         Layout::vertical([Constraint::Length(wave_h), Constraint::Min(0)]).areas(right);
-    render_waves(app, top, buf);
+    Some(Areas {
+        tabs,
+        tree,
+        tree_rows: Block::default().borders(Borders::ALL).inner(tree),
+        waves,
+        lower,
+        status,
+    })
+}
+
+/// Renders the whole screen into a buffer area (what [`draw`] does, usable without a
+/// terminal).
+pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
+    let Some(a) = layout(area) else {
+        too_small(app, area, buf);
+        return;
+    };
+    render_tabs(app, a.tabs, buf);
+    render_tree(app, a.tree, a.tree_rows, buf);
+    render_waves(app, a.waves, buf);
     match app.mode {
-        Mode::Study => render_sobol(app, bottom, buf),
-        Mode::Scan => render_scan(app, bottom, buf),
+        Mode::Study => render_sobol(app, a.lower, buf),
+        Mode::Scan => render_scan(app, a.lower, buf),
     }
-    StatusBar { app }.render(status, buf);
+    StatusBar { app }.render(a.status, buf);
     if app.help {
         render_help(app, area, buf);
     }
+}
+
+/// What a click at (`x`, `y`) on a screen of `area` lands on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hit {
+    /// The tab of case `i`.
+    Tab(usize),
+    /// Row `i` of [`App::rows`] in the tree.
+    TreeRow(usize),
+    /// The tree's pane, but no row (its border, or below the last row).
+    Tree,
+    Elsewhere,
+}
+
+/// Hit-testing with the rectangles of [`layout`] (the ones drawing uses).
+pub fn hit(app: &App, area: Rect, x: u16, y: u16) -> Hit {
+    let Some(a) = layout(area) else {
+        return Hit::Elsewhere;
+    };
+    let pos = ratatui::layout::Position::new(x, y);
+    if a.tabs.contains(pos) {
+        return tab_rects(app, a.tabs)
+            .into_iter()
+            .find(|(_, r)| r.contains(pos))
+            .map_or(Hit::Elsewhere, |(i, _)| Hit::Tab(i));
+    }
+    if a.tree_rows.contains(pos) {
+        let n = app.rows().len();
+        let h = a.tree_rows.height as usize;
+        let offset = super::widgets::artery_tree::scroll_offset(n, app.cursor, h);
+        let i = offset + (y - a.tree_rows.y) as usize;
+        return if i < n { Hit::TreeRow(i) } else { Hit::Tree };
+    }
+    if a.tree.contains(pos) {
+        return Hit::Tree;
+    }
+    Hit::Elsewhere
+}
+
+/// The text of each case's tab.
+fn tab_labels(app: &App) -> Vec<String> {
+    app.cases
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let mark = match c.state {
+                CaseState::Running => "▶",
+                CaseState::Finished => "✓",
+                CaseState::Paused => "❚❚",
+                CaseState::Watching => "◉",
+                CaseState::Error(_) => "✗",
+                CaseState::Waiting => "·",
+            };
+            format!(" {} {} {mark} ", i + 1, c.name)
+        })
+        .collect()
+}
+
+/// Where each case's tab is drawn in the tab row `area` (clipped to it): one space, then each
+/// label followed by a space.
+pub fn tab_rects(app: &App, area: Rect) -> Vec<(usize, Rect)> {
+    let mut x = area.x + 1;
+    let end = area.x + area.width;
+    let mut out = Vec::new();
+    for (i, label) in tab_labels(app).iter().enumerate() {
+        let w = Span::raw(label.as_str()).width() as u16;
+        if x >= end {
+            break;
+        }
+        out.push((i, Rect::new(x, area.y, w.min(end - x), 1)));
+        x = x.saturating_add(w + 1);
+    }
+    out
 }
 
 fn block(theme: Theme, title: Line<'static>) -> Block<'static> {
@@ -102,16 +204,7 @@ fn too_small(app: &App, area: Rect, buf: &mut Buffer) {
 fn render_tabs(app: &App, area: Rect, buf: &mut Buffer) {
     let t = app.theme;
     let mut spans = vec![Span::raw(" ")];
-    for (i, c) in app.cases.iter().enumerate() {
-        let mark = match c.state {
-            CaseState::Running => "▶",
-            CaseState::Finished => "✓",
-            CaseState::Paused => "❚❚",
-            CaseState::Watching => "◉",
-            CaseState::Error(_) => "✗",
-            CaseState::Waiting => "·",
-        };
-        let text = format!(" {} {} {mark} ", i + 1, c.name);
+    for (i, text) in tab_labels(app).into_iter().enumerate() {
         if i == app.case {
             spans.push(Span::styled(text, t.tab_active()));
         } else {
@@ -125,7 +218,7 @@ fn render_tabs(app: &App, area: Rect, buf: &mut Buffer) {
     buf.set_string(x, area.y, name, t.title());
 }
 
-fn render_tree(app: &App, area: Rect, buf: &mut Buffer) {
+fn render_tree(app: &App, area: Rect, rows: Rect, buf: &mut Buffer) {
     let q = app.quantity;
     let unit = if q.unit().is_empty() {
         String::new()
@@ -139,10 +232,10 @@ fn render_tree(app: &App, area: Rect, buf: &mut Buffer) {
             app.theme.dim(),
         ),
     ]);
-    let b = block(app.theme, title).border_style(app.theme.border_focus());
-    let inner = b.inner(area);
-    b.render(area, buf);
-    ArteryTree { app }.render(inner, buf);
+    block(app.theme, title)
+        .border_style(app.theme.border_focus())
+        .render(area, buf);
+    ArteryTree { app }.render(rows, buf);
 }
 
 /// Display conversion of the three waveforms: pressure mmHg, flow ml/s, area cm².
