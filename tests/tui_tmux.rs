@@ -149,3 +149,147 @@ fn sigterm_quits_cleanly() {
     drop(session);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Sends `bytes` to the pane as they are (`send-keys -H`: one hex byte per argument), e.g. a
+/// raw SGR mouse report, which `send-keys -M` cannot fabricate in a detached session.
+fn send_raw(session: &str, bytes: &[u8]) -> Option<String> {
+    let hex: Vec<String> = bytes.iter().map(|b| format!("{b:02x}")).collect();
+    let mut args = vec!["send-keys", "-t", session, "-H"];
+    args.extend(hex.iter().map(String::as_str));
+    tmux(&args)
+}
+
+/// A left click at the 0-based cell (`x`, `y`): SGR press `ESC [ < 0 ; X ; Y M` and release
+/// (`m`), 1-based coordinates.
+fn sgr_click(session: &str, x: usize, y: usize) {
+    let press = format!("\x1b[<0;{};{}M", x + 1, y + 1);
+    let release = format!("\x1b[<0;{};{}m", x + 1, y + 1);
+    send_raw(session, press.as_bytes()).expect("send the press");
+    send_raw(session, release.as_bytes()).expect("send the release");
+}
+
+fn status_line(s: &str) -> String {
+    s.lines()
+        .rfind(|l| !l.trim().is_empty())
+        .unwrap_or("")
+        .to_string()
+}
+
+#[test]
+fn mouse_clicks_switch_the_case_and_select_an_artery() {
+    let Some((session, dir)) = start("mouse") else {
+        return;
+    };
+    let name = session.0.clone();
+    let screen = wait_for(&name, &|s| s.contains("Arteries") && s.contains("aorta"), 20)
+        .expect("the workbench starts");
+    let top = screen.lines().next().unwrap_or("");
+    let col = top
+        .find("2 proximal")
+        .map(|b| top[..b].chars().count())
+        .expect("the proximal tab");
+    sgr_click(&name, col + 2, 0);
+    wait_for(&name, &|s| status_line(s).starts_with(" proximal "), 10)
+        .expect("a click on the tab switches to the proximal case");
+    // Click on the row of an artery: the waveform pane names it.
+    let screen = wait_for(&name, &|s| s.contains("Thoracic"), 10).expect("the tree");
+    let (y, line) = screen
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.contains("Thoracic"))
+        .expect("a Thoracic aorta row");
+    let x = line.find("Thoracic").map(|b| line[..b].chars().count()).unwrap_or(6);
+    sgr_click(&name, x, y);
+    wait_for(
+        &name,
+        &|s| s.lines().nth(1).is_some_and(|l| l.contains("Thoracic")),
+        10,
+    )
+    .expect("the waveform pane's title names the clicked artery");
+    tmux(&["send-keys", "-t", &name, "q"]).expect("send q");
+    wait_for(&name, &|s| s.contains("workbench exited: 0"), 10).expect("quits");
+    drop(session);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn resizing_the_window_redraws_without_stale_cells() {
+    let Some((session, dir)) = start("resize") else {
+        return;
+    };
+    let name = session.0.clone();
+    wait_for(&name, &|s| s.contains("Arteries"), 20).expect("the workbench starts");
+    let resize = |w: &str, h: &str| {
+        tmux(&["resize-window", "-t", &name, "-x", w, "-y", h]).expect("resize-window");
+    };
+    resize("40", "12");
+    wait_for(&name, &|s| s.contains("40×12") && !s.contains("Arteries"), 10)
+        .expect("the too-small message, and nothing else");
+    resize("200", "60");
+    let big = wait_for(&name, &|s| s.contains("Arteries") && !s.contains("40×12"), 10)
+        .expect("the full screen at 200×60");
+    assert!(big.lines().count() <= 60);
+    assert!(status_line(&big).starts_with(" inflow "), "{big}");
+    resize("80", "24");
+    let small = wait_for(
+        &name,
+        &|s| s.contains("Arteries") && s.lines().all(|l| l.chars().count() <= 80),
+        10,
+    )
+    .expect("the full screen at 80×24");
+    assert!(!small.contains("40×12"), "{small}");
+    tmux(&["send-keys", "-t", &name, "q"]).expect("send q");
+    wait_for(&name, &|s| s.contains("workbench exited: 0"), 10).expect("quits");
+    drop(session);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Bytes per second the pane's program writes (tmux `pipe-pane` into a file), over `secs`.
+fn rate(file: &std::path::Path, secs: f64) -> f64 {
+    let size = || std::fs::metadata(file).map_or(0, |m| m.len());
+    let n0 = size();
+    std::thread::sleep(Duration::from_secs_f64(secs));
+    (size() - n0) as f64 / secs
+}
+
+/// The byte rates of the README: streaming (the default inflow study at full speed) and idle
+/// (paused), at 120×40 and 80×24. Prints them (`--nocapture`) and checks the targets:
+/// streaming < 5 KB/s, idle < 200 B/s.
+#[test]
+fn bytes_per_second_streaming_and_idle() {
+    let Some((session, dir)) = start("bytes") else {
+        return;
+    };
+    let name = session.0.clone();
+    let out = dir.join("pane.out");
+    let resize = |w: &str, h: &str| {
+        tmux(&["resize-window", "-t", &name, "-x", w, "-y", h]).expect("resize-window");
+        std::thread::sleep(Duration::from_millis(500));
+    };
+    resize("120", "40");
+    wait_for(&name, &|s| s.contains("▶ running"), 60).expect("the study streams");
+    let cmd = format!("cat >> '{}'", out.display());
+    tmux(&["pipe-pane", "-t", &name, "-o", &cmd]).expect("pipe-pane");
+    std::thread::sleep(Duration::from_secs(1));
+    let stream_120 = rate(&out, 6.0);
+    resize("80", "24");
+    let stream_80 = rate(&out, 6.0);
+    tmux(&["send-keys", "-t", &name, "Space"]).expect("pause");
+    wait_for(&name, &|s| s.contains("paused"), 10).expect("paused");
+    std::thread::sleep(Duration::from_secs(2));
+    let idle_80 = rate(&out, 6.0);
+    resize("120", "40");
+    std::thread::sleep(Duration::from_secs(1));
+    let idle_120 = rate(&out, 6.0);
+    eprintln!(
+        "bytes/s: streaming 120x40 {stream_120:.0}, 80x24 {stream_80:.0}; \
+         idle 120x40 {idle_120:.0}, 80x24 {idle_80:.0}"
+    );
+    assert!(stream_120 > 0.0, "the study streams");
+    assert!(stream_120 < 5000.0 && stream_80 < 5000.0);
+    assert!(idle_120 < 200.0 && idle_80 < 200.0);
+    tmux(&["send-keys", "-t", &name, "q"]).expect("send q");
+    wait_for(&name, &|s| s.contains("workbench exited: 0"), 10).expect("quits");
+    drop(session);
+    let _ = std::fs::remove_dir_all(&dir);
+}
