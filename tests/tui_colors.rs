@@ -79,7 +79,10 @@ fn color_dump(buf: &Buffer) -> String {
 #[test]
 fn depth_from_the_environment() {
     let d = Depth::detect;
-    assert_eq!(d(Some("1"), Some("truecolor"), Some("xterm-256color")), Depth::None);
+    assert_eq!(
+        d(Some("1"), Some("truecolor"), Some("xterm-256color")),
+        Depth::None
+    );
     assert_eq!(d(Some(""), Some("truecolor"), None), Depth::TrueColor);
     assert_eq!(d(None, Some("24bit"), Some("screen")), Depth::TrueColor);
     assert_eq!(d(None, None, Some("xterm-256color")), Depth::Ansi256);

@@ -84,10 +84,17 @@ fn clicking_an_artery_selects_what_the_screen_shows_there() {
         assert_eq!(app.selected_artery(), Some(v));
         let name = &app.arteries[v].name;
         let shown: String = name.chars().take(8).collect();
-        assert!(text.contains(&shown), "row {y} shows {text:?}, selected {name}");
+        assert!(
+            text.contains(&shown),
+            "row {y} shows {text:?}, selected {name}"
+        );
         // The waveform pane now names it.
         let buf = render(&app, W, H);
-        assert!(line(&buf, areas.waves.y).contains(&shown), "{}", line(&buf, areas.waves.y));
+        assert!(
+            line(&buf, areas.waves.y).contains(&shown),
+            "{}",
+            line(&buf, areas.waves.y)
+        );
     }
 }
 
@@ -116,7 +123,9 @@ fn clicking_a_tab_switches_the_case() {
     let fx = click(&mut app, x + 3, y);
     assert_eq!(app.case, 1);
     assert!(fx.contains(&Effect::PauseStudy { case: 0 }), "{fx:?}");
-    assert!(fx.iter().any(|f| matches!(f, Effect::RunStudy { case: 1, .. })));
+    assert!(fx
+        .iter()
+        .any(|f| matches!(f, Effect::RunStudy { case: 1, .. })));
     let buf = render(&app, W, H);
     let (x, y) = find(&buf, "1 inflow", 0..1).expect("the inflow tab");
     click(&mut app, x, y);
@@ -131,17 +140,16 @@ fn clicking_a_tab_switches_the_case() {
         let label: String = (rect.x..rect.x + rect.width)
             .map(|x| buf[(x, 0)].symbol())
             .collect();
-        assert!(
-            label.contains(&app.cases[i].name),
-            "tab {i}: {label:?}"
-        );
+        assert!(label.contains(&app.cases[i].name), "tab {i}: {label:?}");
     }
 }
 
 #[test]
 fn the_wheel_scrolls_the_tree_and_other_events_change_nothing() {
     let mut app = app();
-    let r = ui::layout(Rect::new(0, 0, W, H)).expect("big enough").tree_rows;
+    let r = ui::layout(Rect::new(0, 0, W, H))
+        .expect("big enough")
+        .tree_rows;
     let c0 = app.cursor;
     mouse(&mut app, MouseEventKind::ScrollDown, r.x + 1, r.y + 1);
     assert_eq!(app.cursor, c0 + WHEEL_ROWS as usize);
@@ -150,7 +158,9 @@ fn the_wheel_scrolls_the_tree_and_other_events_change_nothing() {
     }
     assert_eq!(app.cursor, app.rows().len() - 1);
     let buf = render(&app, W, H);
-    let last = app.arteries[app.selected_artery().expect("an artery")].name.clone();
+    let last = app.arteries[app.selected_artery().expect("an artery")]
+        .name
+        .clone();
     assert!(
         (r.y..r.y + r.height).any(|y| line(&buf, y).contains(&last[..6])),
         "the tree scrolled to {last}"
@@ -163,8 +173,18 @@ fn the_wheel_scrolls_the_tree_and_other_events_change_nothing() {
     let before = app.clone();
     mouse(&mut app, MouseEventKind::ScrollDown, W - 5, 10);
     mouse(&mut app, MouseEventKind::Moved, r.x + 1, r.y + 3);
-    mouse(&mut app, MouseEventKind::Down(MouseButton::Right), r.x + 1, r.y + 3);
-    mouse(&mut app, MouseEventKind::Up(MouseButton::Left), r.x + 1, r.y + 3);
+    mouse(
+        &mut app,
+        MouseEventKind::Down(MouseButton::Right),
+        r.x + 1,
+        r.y + 3,
+    );
+    mouse(
+        &mut app,
+        MouseEventKind::Up(MouseButton::Left),
+        r.x + 1,
+        r.y + 3,
+    );
     click(&mut app, W - 5, 10);
     click(&mut app, W + 50, H + 50);
     assert_eq!(app, before);
@@ -181,7 +201,10 @@ fn a_click_closes_the_help_and_a_too_small_screen_ignores_clicks() {
     let c = app.cursor;
     click(&mut app, 5, 5);
     assert!(!app.help);
-    assert_eq!(app.cursor, c, "the click that closes the help selects nothing");
+    assert_eq!(
+        app.cursor, c,
+        "the click that closes the help selects nothing"
+    );
     app.update(Event::Input(TermEvent::Resize(40, 12)));
     let before = app.clone();
     for y in 0..12 {

@@ -181,8 +181,12 @@ fn mouse_clicks_switch_the_case_and_select_an_artery() {
         return;
     };
     let name = session.0.clone();
-    let screen = wait_for(&name, &|s| s.contains("Arteries") && s.contains("aorta"), 20)
-        .expect("the workbench starts");
+    let screen = wait_for(
+        &name,
+        &|s| s.contains("Arteries") && s.contains("aorta"),
+        20,
+    )
+    .expect("the workbench starts");
     let top = screen.lines().next().unwrap_or("");
     let col = top
         .find("2 proximal")
@@ -198,7 +202,10 @@ fn mouse_clicks_switch_the_case_and_select_an_artery() {
         .enumerate()
         .find(|(_, l)| l.contains("Thoracic"))
         .expect("a Thoracic aorta row");
-    let x = line.find("Thoracic").map(|b| line[..b].chars().count()).unwrap_or(6);
+    let x = line
+        .find("Thoracic")
+        .map(|b| line[..b].chars().count())
+        .unwrap_or(6);
     sgr_click(&name, x, y);
     wait_for(
         &name,
@@ -223,11 +230,19 @@ fn resizing_the_window_redraws_without_stale_cells() {
         tmux(&["resize-window", "-t", &name, "-x", w, "-y", h]).expect("resize-window");
     };
     resize("40", "12");
-    wait_for(&name, &|s| s.contains("40×12") && !s.contains("Arteries"), 10)
-        .expect("the too-small message, and nothing else");
+    wait_for(
+        &name,
+        &|s| s.contains("40×12") && !s.contains("Arteries"),
+        10,
+    )
+    .expect("the too-small message, and nothing else");
     resize("200", "60");
-    let big = wait_for(&name, &|s| s.contains("Arteries") && !s.contains("40×12"), 10)
-        .expect("the full screen at 200×60");
+    let big = wait_for(
+        &name,
+        &|s| s.contains("Arteries") && !s.contains("40×12"),
+        10,
+    )
+    .expect("the full screen at 200×60");
     assert!(big.lines().count() <= 60);
     assert!(status_line(&big).starts_with(" inflow "), "{big}");
     resize("80", "24");

@@ -84,7 +84,11 @@ impl Widget for SobolChart<'_> {
                         }
                     }
                 } else if b > 0 {
-                    let sym = if theme.has_color() { left_block(b) } else { "░" };
+                    let sym = if theme.has_color() {
+                        left_block(b)
+                    } else {
+                        "░"
+                    };
                     cell.set_symbol(sym).set_style(theme.bar_total());
                 }
             }
