@@ -36,7 +36,7 @@ pub enum StudyError {
     #[error("thread pool: {0}")]
     Pool(String),
     #[error("writing a sample failed, the study stopped: {0}")]
-    Sink(String),
+    Sink(#[source] super::store::StoreError),
     #[error(
         "stored sample {key} has no `{qoi}` values: the store does not match the case's kept \
          quantities"
@@ -435,6 +435,10 @@ impl<'a> ShardRun<'a> {
                 });
             });
             for rec in rx {
+                // After a failed write nothing more is written: the first error is the one.
+                if sink_error.is_some() {
+                    continue;
+                }
                 if let Err(e) = sink.record(&rec) {
                     sink_error = Some(e);
                     abort.store(true, Ordering::Relaxed);

@@ -6,6 +6,8 @@
 //! DIR/samples.jsonl        one JSON line per finished sample (ok or failed, see record.rs),
 //! DIR/samples-<shard>.jsonl  written with one write and flushed as each sample ends;
 //!                          a reader takes every samples*.jsonl file (sorted by name)
+//! DIR/<record file>.lock   the writer's advisory lock, with its pid and host
+//! DIR/study.log            output of a detached `pulsescope study` (see [`detached_log`])
 //! DIR/runs.jsonl           one JSON line per invocation of a study (the wall-time history)
 //! DIR/slurm-array.sh       the Slurm array script of `pulsescope slurm`, if any
 //! ```
@@ -17,9 +19,21 @@
 //! the process loses no finished sample (the OS keeps what was written). A torn last line
 //! (a kill during the write: no trailing newline) is discarded on reading, and cut off when the
 //! file is opened for appending; an unparsable complete line is reported as corruption
-//! (file and line). No lock is taken: do not run two unsharded studies (or two copies of one
-//! shard) on one directory at once; distinct shards (`study --shard K/N`, each its own file) may.
-//! Merging is idempotent: the first record of a key counts, later ones are skipped.
+//! (file and line). Merging is idempotent: the first record of a key counts, later ones are
+//! skipped.
+//!
+//! One writer per record file: [`Store::open`] takes an advisory lock (`flock(2)` through
+//! [`std::fs::File::try_lock`]) on `<record file>.lock` and writes its pid and host there. A
+//! second writer of the same file is refused at once ([`StoreError::Locked`], naming the
+//! holder); distinct shards (`study --shard K/N`, each its own file and lock) may run at once.
+//! The kernel drops the lock of a process that dies (even by `kill -9`), so a lock file left
+//! by a dead process is simply taken over. Readers (`report`, `--watch`, [`Follower`]) take
+//! no lock.
+//!
+//! Disk errors: an append that fails (ENOSPC, EIO, ...) returns [`StoreError::Append`] naming
+//! the file, and the store refuses every later append, so at most the one torn last line is
+//! on disk (discarded on reading, cut off at the next open); the same command resumes once
+//! the disk is writable again.
 //!
 //! A directory made from a different case text (hash) is refused with both names and hashes.
 
@@ -28,7 +42,7 @@ use super::event::Outcome;
 use super::record::{QoiValues, SampleRecord};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
-use std::io::Write;
+use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// Store format version.
@@ -38,6 +52,8 @@ pub const FORMAT: u32 = 1;
 pub const MANIFEST: &str = "manifest.json";
 const RUN_LOG: &str = "runs.jsonl";
 const SLURM_SCRIPT: &str = "slurm-array.sh";
+const DETACHED_LOG: &str = "study.log";
+const LOCK_SUFFIX: &str = ".lock";
 
 /// The record file of an unsharded study, or of shard `shard`.
 fn record_file_name(shard: Option<&str>) -> String {
@@ -82,6 +98,23 @@ pub enum StoreError {
         found: u32,
         expected: u32,
     },
+    #[error(
+        "{dir} is being written by another process ({holder}; lock {lock}): one writer per \
+         record file. Follow that study with `pulsescope tui --watch {dir}` (or `pulsescope \
+         report {dir}`), run another shard beside it (`--shard K/N`), or stop it first"
+    )]
+    Locked {
+        dir: String,
+        lock: String,
+        /// `pid P on host H`, as the holder wrote it (or `pid unknown`).
+        holder: String,
+    },
+    #[error(
+        "{path}: appending a sample record failed ({message}); the study stopped. What is on \
+         disk is kept (at most a torn last record, discarded on reading): free space or fix the \
+         disk, then run the same command again to resume"
+    )]
+    Append { path: String, message: String },
 }
 
 /// The two cases of a refused directory.
@@ -344,31 +377,161 @@ pub fn init(dir: &Path, case: &Case, level: usize, points: usize) -> Result<Mani
 /// Somewhere finished samples go (the store, or memory for an in-process study).
 pub trait SampleSink {
     /// Records one finished sample; an error stops the study.
-    fn record(&mut self, rec: &SampleRecord) -> Result<(), String>;
+    fn record(&mut self, rec: &SampleRecord) -> Result<(), StoreError>;
 }
 
 /// A sink that keeps nothing.
 pub struct NullSink;
 
 impl SampleSink for NullSink {
-    fn record(&mut self, _rec: &SampleRecord) -> Result<(), String> {
+    fn record(&mut self, _rec: &SampleRecord) -> Result<(), StoreError> {
         Ok(())
     }
 }
 
-/// An open study directory, appending to its record file.
-pub struct Store {
-    dir: PathBuf,
-    manifest: Manifest,
+/// The advisory lock of one record file, held while the [`Store`] is open.
+///
+/// `flock(2)` on `<record file>.lock` (released by the kernel when the process ends, however
+/// it ends); the file holds `pid P on host H` of the holder for the message of a refused
+/// writer. The file is emptied (not removed: removing it would let a third process lock a new
+/// file while a second still holds the old one) when the store closes.
+#[derive(Debug)]
+pub struct RecordLock {
     path: PathBuf,
     file: File,
 }
 
+impl RecordLock {
+    /// Takes the lock of `record` (a record file path) in `dir`, or says who holds it.
+    fn acquire(dir: &Path, record: &Path) -> Result<RecordLock, StoreError> {
+        let mut name = record.file_name().unwrap_or_default().to_os_string();
+        name.push(LOCK_SUFFIX);
+        let path = record.with_file_name(name);
+        let mut file = OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(&path)
+            .map_err(|e| io_err(&path, e))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let mut text = String::new();
+                let _ = file.read_to_string(&mut text);
+                let holder = match text.trim() {
+                    "" => "pid unknown (it is starting)".to_string(),
+                    t => t.to_string(),
+                };
+                return Err(StoreError::Locked {
+                    dir: dir.display().to_string(),
+                    lock: path.display().to_string(),
+                    holder,
+                });
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io_err(&path, e)),
+        }
+        // Ours now (a dead holder's text, if any, is replaced).
+        let me = format!("pid {} on host {}\n", std::process::id(), host_name());
+        file.set_len(0)
+            .and_then(|_| file.seek(SeekFrom::Start(0)))
+            .and_then(|_| file.write_all(me.as_bytes()))
+            .map_err(|e| io_err(&path, e))?;
+        Ok(RecordLock { path, file })
+    }
+
+    /// The lock file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for RecordLock {
+    fn drop(&mut self) {
+        // Still locked here: nobody else reads a half-emptied file as theirs.
+        let _ = self.file.set_len(0);
+    }
+}
+
+/// This machine's host name (`/proc/sys/kernel/hostname`, else `$HOSTNAME`, else `unknown`).
+pub fn host_name() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .or_else(|| std::env::var("HOSTNAME").ok().filter(|s| !s.is_empty()))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// Appends records to one writer, one `write_all` per record; after a failed append the
+/// writer is spent (every later append is refused without writing), so a failure leaves at
+/// most one torn line, the last.
+#[derive(Debug)]
+pub struct RecordWriter<W: Write> {
+    path: PathBuf,
+    out: W,
+    failed: bool,
+}
+
+impl<W: Write> RecordWriter<W> {
+    /// A writer of the record file `path` (named in errors).
+    pub fn new(path: PathBuf, out: W) -> Self {
+        RecordWriter {
+            path,
+            out,
+            failed: false,
+        }
+    }
+
+    /// Appends one record as a JSON line (one write, then flush).
+    pub fn append(&mut self, rec: &SampleRecord) -> Result<(), StoreError> {
+        let fail = |path: &Path, message: String| StoreError::Append {
+            path: path.display().to_string(),
+            message,
+        };
+        if self.failed {
+            return Err(fail(
+                &self.path,
+                "an earlier append to this file failed".into(),
+            ));
+        }
+        let mut line = serde_json::to_string(rec).map_err(|e| fail(&self.path, e.to_string()))?;
+        line.push('\n');
+        let r = self
+            .out
+            .write_all(line.as_bytes())
+            .and_then(|_| self.out.flush());
+        r.map_err(|e| {
+            self.failed = true;
+            fail(&self.path, e.to_string())
+        })
+    }
+
+    /// Replaces the output (a test wraps the file in a writer that fails).
+    pub fn map<V: Write>(self, f: impl FnOnce(W) -> V) -> RecordWriter<V> {
+        RecordWriter {
+            path: self.path,
+            out: f(self.out),
+            failed: self.failed,
+        }
+    }
+}
+
+/// An open study directory, appending to its record file (a [`File`]; a test may wrap it,
+/// see [`Store::map_writer`]) under its lock.
+pub struct Store<W: Write = File> {
+    dir: PathBuf,
+    manifest: Manifest,
+    writer: RecordWriter<W>,
+    lock: RecordLock,
+}
+
 impl Store {
     /// Opens `dir` for `case` at `level` (creating it if needed) and appends to
-    /// `samples.jsonl`, or `samples-<shard>.jsonl` with a shard name. Refuses a directory made
-    /// from another case text. Raises the manifest's level if `level` is higher. Returns the
-    /// store and the records already there.
+    /// `samples.jsonl`, or `samples-<shard>.jsonl` with a shard name, holding that file's
+    /// lock until the store is dropped. Refuses a directory made from another case text, and
+    /// a record file another live process writes ([`StoreError::Locked`]). Raises the
+    /// manifest's level if `level` is higher. Returns the store and the records already there.
     pub fn open(
         dir: &Path,
         case: &Case,
@@ -376,8 +539,11 @@ impl Store {
         points: usize,
         shard: Option<&str>,
     ) -> Result<(Store, Vec<StoredSample>, ReadReport), StoreError> {
-        let manifest = init(dir, case, level, points)?;
+        std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
         let path = dir.join(record_file_name(shard));
+        // The lock first: a refused writer changes nothing (not even the manifest's level).
+        let lock = RecordLock::acquire(dir, &path)?;
+        let manifest = init(dir, case, level, points)?;
         let (samples, rep) = read_samples(dir)?;
         // Cut off a torn last line of our own file before appending to it.
         if let Ok(bytes) = std::fs::read(&path) {
@@ -399,12 +565,35 @@ impl Store {
             Store {
                 dir: dir.to_path_buf(),
                 manifest,
-                path,
-                file,
+                writer: RecordWriter::new(path, file),
+                lock,
             },
             samples,
             rep,
         ))
+    }
+}
+
+impl<W: Write> Store<W> {
+    /// The same store with its record file's writer wrapped by `f` (for tests that inject a
+    /// failing disk); the lock stays held.
+    pub fn map_writer<V: Write>(self, f: impl FnOnce(W) -> V) -> Store<V> {
+        Store {
+            dir: self.dir,
+            manifest: self.manifest,
+            writer: self.writer.map(f),
+            lock: self.lock,
+        }
+    }
+
+    /// The record file this store appends to.
+    pub fn record_path(&self) -> &Path {
+        &self.writer.path
+    }
+
+    /// The lock file held.
+    pub fn lock_path(&self) -> &Path {
+        self.lock.path()
     }
 
     /// The directory.
@@ -417,20 +606,15 @@ impl Store {
         &self.manifest
     }
 
-    /// Appends one record as a JSON line (one write, then flush).
+    /// Appends one record as a JSON line (one write, then flush); see [`RecordWriter`].
     pub fn append(&mut self, rec: &SampleRecord) -> Result<(), StoreError> {
-        let mut line = serde_json::to_string(rec).map_err(|e| io_err(&self.path, e))?;
-        line.push('\n');
-        self.file
-            .write_all(line.as_bytes())
-            .and_then(|_| self.file.flush())
-            .map_err(|e| io_err(&self.path, e))
+        self.writer.append(rec)
     }
 }
 
-impl SampleSink for Store {
-    fn record(&mut self, rec: &SampleRecord) -> Result<(), String> {
-        self.append(rec).map_err(|e| e.to_string())
+impl<W: Write> SampleSink for Store<W> {
+    fn record(&mut self, rec: &SampleRecord) -> Result<(), StoreError> {
+        self.append(rec)
     }
 }
 
@@ -474,6 +658,20 @@ pub fn write_slurm_script(dir: &Path, text: &str) -> Result<PathBuf, StoreError>
     let path = dir.join(SLURM_SCRIPT);
     std::fs::write(&path, text).map_err(|e| io_err(&path, e))?;
     Ok(path)
+}
+
+/// Opens (creating `dir` if needed) the log of a detached study in `dir` for appending: the
+/// output of a `pulsescope study` started by the workbench to outlive its session. Returns
+/// the path and the file.
+pub fn detached_log(dir: &Path) -> Result<(PathBuf, File), StoreError> {
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    let path = dir.join(DETACHED_LOG);
+    let file = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .map_err(|e| io_err(&path, e))?;
+    Ok((path, file))
 }
 
 /// Follows a directory that another process fills: each [`Follower::poll`] returns the
@@ -521,7 +719,6 @@ impl Follower {
 }
 
 fn read_from(path: &Path, offset: u64) -> std::io::Result<Vec<u8>> {
-    use std::io::{Read, Seek, SeekFrom};
     let mut f = File::open(path)?;
     f.seek(SeekFrom::Start(offset))?;
     let mut buf = Vec::new();
