@@ -2,7 +2,11 @@
 //! slurmctld and slurmd as root, node on 127.0.0.1): submit 4 tasks, cancel one while it
 //! runs, resubmit (only that shard), and check that the merged statistics equal a local run's.
 //!
-//! Skipped (with a printed `SKIPPED:` line) without sbatch/slurmctld/slurmd/munged or root.
+//! Skipped (with a printed `SKIPPED:` line) without sbatch/slurmctld/slurmd/munged or root,
+//! unless `PULSESCOPE_REQUIRE_SLURM=1` (set by .ci/run after it installed Slurm): then a skip
+//! fails. With the packages there, daemons that do not come up fail the test with their logs.
+//! The outcome (`RAN`, `SKIPPED: why`, or `FAILED`) is written to
+//! `$CARGO_TARGET_TMPDIR/slurm_array.status` for .ci/run to print.
 //! Every wait has a deadline; the daemons are stopped by pid at the end, and their logs are
 //! printed when the test fails.
 
@@ -221,8 +225,45 @@ fn job_id(o: &Output) -> String {
     id
 }
 
+fn status_file() -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("slurm_array.status")
+}
+
+/// Writes the outcome for .ci/run; `FAILED` unless [`Status::set`] replaced it.
+struct Status(String);
+
+impl Status {
+    fn set(&mut self, s: String) {
+        self.0 = s;
+    }
+}
+
+impl Drop for Status {
+    fn drop(&mut self) {
+        let s = if std::thread::panicking() {
+            "FAILED (see the test's output)".to_string()
+        } else {
+            self.0.clone()
+        };
+        let _ = std::fs::write(status_file(), s + "\n");
+    }
+}
+
+/// Skips (printing why), or fails when a skip is not allowed here.
+fn skip(status: &mut Status, why: String) {
+    let required = std::env::var("PULSESCOPE_REQUIRE_SLURM").is_ok_and(|v| v == "1");
+    assert!(
+        !required,
+        "PULSESCOPE_REQUIRE_SLURM=1 but the Slurm test would be skipped: {why}"
+    );
+    println!("SKIPPED: {why}");
+    status.set(format!("SKIPPED: {why}"));
+}
+
 #[test]
 fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
+    let _ = std::fs::create_dir_all(env!("CARGO_TARGET_TMPDIR"));
+    let mut status = Status("FAILED".into());
     let missing: Vec<&str> = [
         "sbatch",
         "squeue",
@@ -236,9 +277,12 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
     .filter(|c| !have(c))
     .collect();
     if !missing.is_empty() {
-        println!(
-            "SKIPPED: no Slurm here ({} not found; CI installs munge slurmctld slurmd slurm-client)",
-            missing.join(", ")
+        skip(
+            &mut status,
+            format!(
+                "no Slurm here ({} not found; CI installs munge slurmctld slurmd slurm-client)",
+                missing.join(", ")
+            ),
         );
         return;
     }
@@ -248,7 +292,7 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
         .map(|o| text(&o.stdout).trim().to_string())
         .unwrap_or_default();
     if uid != "0" {
-        println!("SKIPPED: starting slurmctld/slurmd needs root");
+        skip(&mut status, "starting slurmctld/slurmd needs root".into());
         return;
     }
     let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("slurm_array");
@@ -386,4 +430,8 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
         "merged cluster statistics differ from a local run's"
     );
     eprintln!("slurm test done in {:.1} s", t0.elapsed().as_secs_f64());
+    status.set(format!(
+        "RAN: 4-task array, cancel and resubmit, merged statistics equal a local run's ({:.0} s)",
+        t0.elapsed().as_secs_f64()
+    ));
 }
