@@ -149,3 +149,158 @@ fn sigterm_quits_cleanly() {
     drop(session);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The workbench's pid: the child of the pane's shell.
+fn workbench_pid(name: &str) -> String {
+    let sh = tmux(&["display-message", "-p", "-t", name, "#{pane_pid}"]).expect("pane pid");
+    let sh = sh.trim();
+    let children = std::fs::read_to_string(format!("/proc/{sh}/task/{sh}/children"))
+        .expect("the shell's children");
+    children
+        .split_whitespace()
+        .next()
+        .expect("the workbench's pid")
+        .to_string()
+}
+
+fn alive(pid: &str) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|s| {
+        s.rsplit_once(") ")
+            .is_some_and(|(_, rest)| !rest.starts_with('Z'))
+    })
+}
+
+/// Whether a process holds the lock of a record file now (taking it, if free, for a moment).
+fn locked(lock: &std::path::Path) -> bool {
+    std::fs::File::open(lock)
+        .is_ok_and(|f| matches!(f.try_lock_shared(), Err(std::fs::TryLockError::WouldBlock)))
+}
+
+/// An SSH drop: SIGHUP ends the workbench like SIGTERM (exit 0, main screen back), its
+/// finished runs are in the store, and the store's lock is free for a resume.
+#[test]
+fn sighup_quits_cleanly_and_keeps_the_study_resumable() {
+    let Some((session, dir)) = start("hup") else {
+        return;
+    };
+    let name = session.0.clone();
+    wait_for(&name, &|s| s.contains("Arteries"), 20).expect("the workbench starts");
+    let records = dir.join("studies/inflow/samples.jsonl");
+    let t0 = Instant::now();
+    while std::fs::read(&records).map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count()) < 1 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no sample in 120 s"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let pid = workbench_pid(&name);
+    let ok = Command::new("kill")
+        .args(["-HUP", &pid])
+        .status()
+        .expect("kill runs");
+    assert!(ok.success());
+    let after = wait_for(&name, &|s| s.contains("workbench exited:"), 10)
+        .expect("the workbench quits on SIGHUP");
+    assert!(after.contains("workbench exited: 0"), "{after}");
+    assert_eq!(
+        tmux(&["display-message", "-p", "-t", &name, "#{alternate_on}"]).as_deref(),
+        Some("0\n")
+    );
+    let (kept, _) =
+        pulsescope::study::store::read_samples(&dir.join("studies/inflow")).expect("a valid store");
+    assert!(!kept.is_empty());
+    assert!(!locked(&dir.join("studies/inflow/samples.jsonl.lock")));
+    drop(session);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `D` hands the visible study to a detached `pulsescope study`: closing the workbench (even
+/// by killing its terminal) leaves it running, and a workbench opened again follows it.
+#[test]
+fn a_detached_study_outlives_the_workbench_and_is_followed_on_reopening() {
+    let Some((session, dir)) = start("detach") else {
+        return;
+    };
+    let name = session.0.clone();
+    wait_for(&name, &|s| s.contains("Arteries"), 20).expect("the workbench starts");
+    let study = dir.join("studies/inflow");
+    let lock = study.join("samples.jsonl.lock");
+    let wb = workbench_pid(&name);
+    tmux(&["send-keys", "-t", &name, "D"]).expect("send D");
+    // The detached study holds the lock under its own pid.
+    let holder = |want_other: &str| {
+        std::fs::read_to_string(&lock).ok().and_then(|t| {
+            let pid = t.split_whitespace().nth(1)?.to_string();
+            (pid != want_other && locked(&lock)).then_some(pid)
+        })
+    };
+    let t0 = Instant::now();
+    let detached = loop {
+        if let Some(p) = holder(&wb) {
+            break p;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "no detached study took the lock"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    struct KillPid(String);
+    impl Drop for KillPid {
+        fn drop(&mut self) {
+            let _ = Command::new("kill").arg(&self.0).status();
+        }
+    }
+    let _guard = KillPid(detached.clone());
+    assert!(
+        study.join("study.log").is_file(),
+        "no log of the detached study"
+    );
+    // The terminal goes away (as with a dropped SSH session).
+    drop(session);
+    std::thread::sleep(Duration::from_secs(2));
+    assert!(!alive(&wb), "the workbench outlived its terminal");
+    assert!(
+        alive(&detached),
+        "the detached study ended with the workbench"
+    );
+
+    // Reopened: it follows the running study (no second writer, no error).
+    let name2 = format!("pulsescope-e2e-detach2-{}", std::process::id());
+    let session2 = Session(name2.clone());
+    let script = format!(
+        "cd '{}' && '{}'; echo \"workbench exited: $?\"; sleep 30",
+        dir.display(),
+        env!("CARGO_BIN_EXE_pulsescope")
+    );
+    tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        &name2,
+        "-x",
+        "100",
+        "-y",
+        "30",
+        "sh",
+        "-c",
+        &script,
+    ])
+    .expect("tmux starts a session");
+    let screen = wait_for(&name2, &|s| s.contains("Arteries"), 20).expect("reopened");
+    std::thread::sleep(Duration::from_secs(2));
+    let screen = tmux(&["capture-pane", "-t", &name2, "-p"]).unwrap_or(screen);
+    assert!(
+        !screen.contains("being written by another process"),
+        "{screen}"
+    );
+    assert!(alive(&detached));
+    assert_eq!(holder("").as_deref(), Some(detached.as_str()));
+    tmux(&["send-keys", "-t", &name2, "q"]).expect("send q");
+    wait_for(&name2, &|s| s.contains("workbench exited: 0"), 10).expect("quits");
+    assert!(alive(&detached), "quitting the follower stopped the study");
+    drop(session2);
+    drop(_guard);
+    let _ = std::fs::remove_dir_all(&dir);
+}

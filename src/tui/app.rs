@@ -43,6 +43,12 @@ pub enum Effect {
     ResumeStudy {
         case: usize,
     },
+    /// Hand the study of `case` to a detached `pulsescope study` process (it outlives the
+    /// workbench and the terminal) and follow its directory as `id`.
+    DetachStudy {
+        case: usize,
+        id: RunId,
+    },
     /// Run the model for `params`, superseding any scan job that runs.
     StartScan {
         generation: u64,
@@ -506,6 +512,13 @@ impl App {
             KeyCode::Char('a') => self.quantity = Qoi::Ad,
             KeyCode::Char('r') => self.quantity = Qoi::Rm,
             KeyCode::Char(' ') => return self.toggle_pause(),
+            KeyCode::Char('D') if self.live => {
+                let case = self.case;
+                let id = self.new_id();
+                self.set_study_id(case, id);
+                self.cases[case].state = CaseState::Watching;
+                return vec![Effect::DetachStudy { case, id }];
+            }
             KeyCode::Char('s') => {
                 self.mode = match self.mode {
                     Mode::Study => Mode::Scan,

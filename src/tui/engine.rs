@@ -13,7 +13,7 @@ use super::Engine;
 use crate::preset::Scenario;
 use crate::study::case::CaseError;
 use crate::study::stats::PointResult;
-use crate::study::store::{read_manifest, read_records, Follower};
+use crate::study::store::{self, read_manifest, read_records, Follower};
 use crate::study::{Store, StoreError, Study, StudyError, StudyEvent};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -139,6 +139,46 @@ impl Workers {
         }
     }
 
+    /// Stops this process's runner of `case`, starts the case's study as a detached
+    /// `pulsescope study` (see [`spawn_detached`]) and follows its directory.
+    fn detach_case(&mut self, case: usize) {
+        let Some(name) = self.cases.get(case).cloned() else {
+            return;
+        };
+        let run = &mut self.runs[case];
+        run.cancel.store(true, Ordering::Relaxed);
+        let previous = run.thread.take();
+        run.cancel = Arc::new(AtomicBool::new(false));
+        run.replayed = true;
+        let cancel = Arc::clone(&run.cancel);
+        let id = run.id;
+        let tx = self.tx.clone();
+        let dir = self.config.root.join(&name);
+        let (level, threads) = (self.config.level, self.config.threads);
+        let spawned = std::thread::Builder::new()
+            .name(format!("detach-{name}"))
+            .spawn(move || {
+                // Our runner must let go of the store's lock before the detached one starts.
+                if let Some(h) = previous {
+                    let _ = h.join();
+                }
+                let r = spawn_detached(&name, &dir, level, threads)
+                    .and_then(|_| watch_dir(&dir, &cancel, &tx, id));
+                if let Err(e) = r {
+                    let _ = tx.send(Event::Study(id, StudyMsg::Error(e.to_string())));
+                }
+            });
+        match spawned {
+            Ok(h) => self.runs[case].thread = Some(h),
+            Err(e) => {
+                let _ = self.tx.send(Event::Study(
+                    id,
+                    StudyMsg::Error(format!("cannot start a thread: {e}")),
+                ));
+            }
+        }
+    }
+
     /// Follows `dir` (another process fills it) as study `id`.
     pub fn watch(&mut self, dir: PathBuf, id: RunId) {
         let stop = Arc::new(AtomicBool::new(false));
@@ -188,6 +228,12 @@ impl Engine for Workers {
                     self.start_case(case);
                 }
             }
+            Effect::DetachStudy { case, id } => {
+                if let Some(r) = self.runs.get_mut(case) {
+                    r.id = id;
+                    self.detach_case(case);
+                }
+            }
         }
     }
 
@@ -233,8 +279,12 @@ impl CaseJob<'_> {
     fn run(&self, cancel: &AtomicBool, tx: &Sender<Event>, id: RunId) -> Result<(), EngineError> {
         let case = crate::study::case::resolve(self.name)?;
         let study = Study::new(case, self.level)?;
-        let (mut store, stored, _) =
-            Store::open(self.dir, &study.case, study.level, study.grid.len(), None)?;
+        let opened = Store::open(self.dir, &study.case, study.level, study.grid.len(), None);
+        let (mut store, stored, _) = match opened {
+            // Another process (a detached study, a `pulsescope study`) writes it: follow it.
+            Err(StoreError::Locked { .. }) => return watch_dir(self.dir, cancel, tx, id),
+            r => r?,
+        };
         if self.replay && !stored.is_empty() {
             let (records, _) = read_records(self.dir)?;
             let keys = key_index(&study);
@@ -267,6 +317,62 @@ impl CaseJob<'_> {
         drop(etx);
         let _ = forward.join();
         result.map(|_| ()).map_err(EngineError::from)
+    }
+}
+
+/// Starts `pulsescope study --case NAME --out DIR` as a process of its own session (through
+/// `setsid` where there is one, else in a new process group), with no terminal: stdin empty,
+/// stdout and stderr appended to the directory's detached-study log
+/// ([`store::detached_log`]). It outlives the workbench and a dropped SSH session; the
+/// workbench (opened again, or `pulsescope tui --watch DIR`) follows it.
+fn spawn_detached(
+    name: &str,
+    dir: &Path,
+    level: Option<usize>,
+    threads: usize,
+) -> Result<u32, EngineError> {
+    use std::os::unix::process::CommandExt;
+    use std::process::{Command, Stdio};
+    let exe = std::env::current_exe().map_err(EngineError::Thread)?;
+    let (log, file) = store::detached_log(dir)?;
+    let io = |f: &std::fs::File| {
+        f.try_clone().map_err(|e| {
+            EngineError::Store(StoreError::Io {
+                path: log.display().to_string(),
+                message: e.to_string(),
+            })
+        })
+    };
+    let mut args: Vec<String> = vec![
+        "study".into(),
+        "--case".into(),
+        name.into(),
+        "--out".into(),
+        dir.display().to_string(),
+        "--threads".into(),
+        threads.to_string(),
+        "--quiet".into(),
+    ];
+    if let Some(l) = level {
+        args.extend(["--level".into(), l.to_string()]);
+    }
+    let command = |prog: &Path, pre: &[&Path]| -> Result<u32, EngineError> {
+        let mut c = Command::new(prog);
+        c.args(pre)
+            .args(&args)
+            .stdin(Stdio::null())
+            .stdout(io(&file)?)
+            .stderr(io(&file)?)
+            .process_group(0);
+        c.spawn()
+            .map(|child| child.id())
+            .map_err(EngineError::Thread)
+    };
+    match command(Path::new("setsid"), &[exe.as_path()]) {
+        Err(EngineError::Thread(e)) if e.kind() == std::io::ErrorKind::NotFound => {
+            command(&exe, &[])
+        }
+        r => r,
     }
 }
 

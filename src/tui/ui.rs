@@ -461,6 +461,10 @@ pub const HELP: &[(&str, &str)] = &[
         "quantity: pulse pressure, distensibility, reflection",
     ),
     ("space", "pause or resume the visible study"),
+    (
+        "D",
+        "detach: run the study as a background process and follow it",
+    ),
     ("s", "scan mode: re-run the model with nudged parameters"),
     ("  ←→ h l", "  pick T, Qmean, Qmax or the stiffness factor"),
     ("  + -", "  nudge it (the run re-starts at once)"),
