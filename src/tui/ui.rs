@@ -463,7 +463,7 @@ pub const HELP: &[(&str, &str)] = &[
     ("space", "pause or resume the visible study"),
     (
         "D",
-        "detach: the study runs on alone, followed (log in its dir)",
+        "detach: run on in the background and follow it",
     ),
     ("s", "scan mode: re-run the model with nudged parameters"),
     ("  ←→ h l", "  pick T, Qmean, Qmax or the stiffness factor"),
