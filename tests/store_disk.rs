@@ -83,9 +83,10 @@ fn a_failing_append_stops_the_study_keeps_a_valid_store_and_resumes() {
         budget: 2 * first_line + first_line / 2,
     });
     let (tx, _rx) = mpsc::channel();
-    let e = run(&s, Vec::new(), &mut st, 1, &tx, &AtomicBool::new(false))
-        .err()
-        .expect("the study stops");
+    let e = match run(&s, Vec::new(), &mut st, 1, &tx, &AtomicBool::new(false)) {
+        Err(e) => e,
+        Ok(_) => panic!("the study did not stop on a full disk"),
+    };
     drop(st);
     let msg = e.to_string();
     assert!(

@@ -461,10 +461,7 @@ pub const HELP: &[(&str, &str)] = &[
         "quantity: pulse pressure, distensibility, reflection",
     ),
     ("space", "pause or resume the visible study"),
-    (
-        "D",
-        "detach: run on in the background and follow it",
-    ),
+    ("D", "detach: run on in the background and follow it"),
     ("s", "scan mode: re-run the model with nudged parameters"),
     ("  ←→ h l", "  pick T, Qmean, Qmax or the stiffness factor"),
     ("  + -", "  nudge it (the run re-starts at once)"),
