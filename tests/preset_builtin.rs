@@ -264,8 +264,12 @@ fn paper_beta_network_is_the_table_wall_with_the_paper_formula() {
     let x = |v: &pulsescope::network::Vessel| 0.5 * v.length_m;
     for (a, b) in t.network.vessels.iter().zip(&p.network.vessels) {
         assert_eq!((a.id, &a.name), (b.id, &b.name));
-        let r = b.beta_at(x(b)) / a.beta_at(x(a));
-        assert!((2.64..=2.69).contains(&r), "artery {}: beta ratio {r}", a.id);
+        let r = b.stiffness.beta_at(x(b)) / a.stiffness.beta_at(x(a));
+        assert!(
+            (2.64..=2.69).contains(&r),
+            "artery {}: beta ratio {r}",
+            a.id
+        );
     }
     let rho = p.network.blood.rho;
     let c0 = p.network.vessels[p.network.root].c0_at(0.0, rho);
@@ -279,14 +283,21 @@ fn paper_beta_network_is_the_table_wall_with_the_paper_formula() {
         .vessels
         .iter()
         .map(|v| {
-            let beta = v.beta_at(x(v));
+            let beta = v.stiffness.beta_at(x(v));
             v.length_m * 2.0 * (v.a0_at(x(v)).sqrt() + p_op / beta) / beta
         })
         .sum();
     let ml = PA_PER_MMHG * 1e6;
     let total = (c_1d + p.network.peripheral_compliance()) * ml;
-    assert!((c_1d * ml - 0.963).abs() < 1e-3, "1D compliance {}", c_1d * ml);
-    assert!((total - 1.463).abs() < 1e-3, "total compliance {total} ml/mmHg");
+    assert!(
+        (c_1d * ml - 0.963).abs() < 1e-3,
+        "1D compliance {}",
+        c_1d * ml
+    );
+    assert!(
+        (total - 1.463).abs() < 1e-3,
+        "total compliance {total} ml/mmHg"
+    );
     assert!((1.0..=2.0).contains(&total));
 }
 

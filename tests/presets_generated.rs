@@ -54,8 +54,12 @@ fn regenerated_presets_equal_the_committed_ones() {
     );
     for f in &generated {
         let a = std::fs::read(out.join(f)).expect("generated file");
-        let b = std::fs::read(repo.join("presets").join(f))
-            .unwrap_or_else(|e| panic!("presets/{} is generated but not committed: {e}", f.display()));
+        let b = std::fs::read(repo.join("presets").join(f)).unwrap_or_else(|e| {
+            panic!(
+                "presets/{} is generated but not committed: {e}",
+                f.display()
+            )
+        });
         assert!(
             a == b,
             "presets/{} differs from what tools/gen_presets.py generates (re-run it)",

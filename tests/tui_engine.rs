@@ -36,6 +36,7 @@ fn run_resume_and_watch_a_one_point_study() {
         root: root.clone(),
         level: Some(1),
         threads: 1,
+        network: None,
     };
     let (tx, rx) = channel();
     let mut w = Workers::new(tx.clone(), Arc::clone(&sc), config.clone(), CASES);
@@ -83,6 +84,7 @@ fn run_resume_and_watch_a_one_point_study() {
         root: root.clone(),
         level: None,
         threads: 1,
+        network: None,
     };
     let mut w = Workers::new(tx, sc, watch, &[]);
     w.watch(root.join("inflow"), 9);

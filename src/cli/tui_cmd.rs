@@ -27,6 +27,10 @@ pub struct TuiArgs {
     /// Leave the mouse to the terminal (its text selection works; no clicks in the workbench).
     #[arg(long)]
     pub no_mouse: bool,
+    /// Network every case runs on: a built-in network preset (network55, network55-paper-beta)
+    /// or a preset file; default: each case's own (studies then go to studies/<case>-<network>).
+    #[arg(long)]
+    pub network: Option<String>,
 }
 
 /// The values of `--color`.
@@ -81,6 +85,7 @@ impl Default for TuiArgs {
             level: o.level,
             color: o.color.into(),
             no_mouse: !o.mouse,
+            network: o.network,
         }
     }
 }
@@ -94,6 +99,7 @@ impl From<&TuiArgs> for crate::tui::Options {
             level: a.level,
             color: a.color.into(),
             mouse: !a.no_mouse,
+            network: a.network.clone(),
         }
     }
 }

@@ -13,8 +13,7 @@
 //! place one by one.
 
 use crate::analysis::qoi::{network_quantities, ArteryQuantities};
-use crate::inflow::{Inflow, InflowError, Stevens};
-use crate::network::Stiffness;
+use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::{simulate::simulate_with, SolverError};
 use crate::study::Qoi;

@@ -219,6 +219,8 @@ pub enum Mode {
 /// The whole state of the workbench.
 #[derive(Clone, Debug, PartialEq)]
 pub struct App {
+    /// Name of the network the studies run on (shown in the tab line).
+    pub network: String,
     pub arteries: Vec<TreeArtery>,
     pub groups: Vec<String>,
     /// Per group, its arteries in network order.
@@ -265,6 +267,7 @@ impl App {
             }
         }
         App {
+            network: String::new(),
             folded: vec![false; groups.len()],
             members,
             arteries,
@@ -312,7 +315,9 @@ impl App {
             })
             .collect();
         let groups = net.groups.iter().map(|g| g.name.clone()).collect();
-        App::new(arteries, groups, cases, nominal_params, theme)
+        let mut app = App::new(arteries, groups, cases, nominal_params, theme);
+        app.network = net.name.clone();
+        app
     }
 
     /// The effects of starting up: the visible case's study and the nominal run.

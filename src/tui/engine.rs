@@ -48,6 +48,18 @@ pub struct StudyConfig {
     pub level: Option<usize>,
     /// Worker threads of the visible study's pool.
     pub threads: usize,
+    /// The network every case runs on (`None`: each case's own `network`).
+    pub network: Option<String>,
+}
+
+impl StudyConfig {
+    /// The study directory of case `name`: `<root>/<case>`, or `<root>/<case>-<network>` on
+    /// another network than the case's own (the `study` command's default, [`Case::dir_name`]).
+    fn dir_of(&self, name: &str) -> PathBuf {
+        let dir_name = crate::study::case::resolve_on(name, self.network.as_deref())
+            .map_or_else(|_| name.to_string(), |c| c.dir_name());
+        self.root.join(dir_name)
+    }
 }
 
 /// One case's runner thread and its cancel flag.
@@ -107,9 +119,10 @@ impl Workers {
         run.replayed = true;
         let id = run.id;
         let tx = self.tx.clone();
-        let dir = self.config.root.join(&name);
+        let dir = self.config.dir_of(&name);
         let level = self.config.level;
         let threads = self.config.threads;
+        let network = self.config.network.clone();
         let spawned = std::thread::Builder::new()
             .name(format!("study-{name}"))
             .spawn(move || {
@@ -119,6 +132,7 @@ impl Workers {
                 }
                 let job = CaseJob {
                     name: &name,
+                    network: network.as_deref(),
                     dir: &dir,
                     level,
                     threads,
@@ -153,8 +167,9 @@ impl Workers {
         let cancel = Arc::clone(&run.cancel);
         let id = run.id;
         let tx = self.tx.clone();
-        let dir = self.config.root.join(&name);
+        let dir = self.config.dir_of(&name);
         let (level, threads) = (self.config.level, self.config.threads);
+        let network = self.config.network.clone();
         let spawned = std::thread::Builder::new()
             .name(format!("detach-{name}"))
             .spawn(move || {
@@ -162,7 +177,7 @@ impl Workers {
                 if let Some(h) = previous {
                     let _ = h.join();
                 }
-                let r = spawn_detached(&name, &dir, level, threads)
+                let r = spawn_detached(&name, network.as_deref(), &dir, level, threads)
                     .and_then(|_| watch_dir(&dir, &cancel, &tx, id));
                 if let Err(e) = r {
                     let _ = tx.send(Event::Study(id, StudyMsg::Error(e.to_string())));
@@ -265,6 +280,8 @@ impl Engine for Workers {
 /// One run (or resume) of one case's study in its directory.
 struct CaseJob<'a> {
     name: &'a str,
+    /// The network to run on (`None`: the case's own).
+    network: Option<&'a str>,
     dir: &'a Path,
     level: Option<usize>,
     threads: usize,
@@ -277,7 +294,7 @@ impl CaseJob<'_> {
     /// Sends everything as `Event::Study(id, ..)`: the replayed records, then the runner's
     /// events.
     fn run(&self, cancel: &AtomicBool, tx: &Sender<Event>, id: RunId) -> Result<(), EngineError> {
-        let case = crate::study::case::resolve(self.name)?;
+        let case = crate::study::case::resolve_on(self.name, self.network)?;
         let study = Study::new(case, self.level)?;
         let opened = Store::open(self.dir, &study.case, study.level, study.grid.len(), None);
         let (mut store, stored, _) = match opened {
@@ -327,6 +344,7 @@ impl CaseJob<'_> {
 /// workbench (opened again, or `pulsescope tui --watch DIR`) follows it.
 fn spawn_detached(
     name: &str,
+    network: Option<&str>,
     dir: &Path,
     level: Option<usize>,
     threads: usize,
@@ -355,6 +373,9 @@ fn spawn_detached(
     ];
     if let Some(l) = level {
         args.extend(["--level".into(), l.to_string()]);
+    }
+    if let Some(n) = network {
+        args.extend(["--network".into(), n.to_string()]);
     }
     let command = |prog: &Path, pre: &[&Path]| -> Result<u32, EngineError> {
         let mut c = Command::new(prog);

@@ -22,6 +22,9 @@ pub struct Options {
     pub color: super::theme::ColorChoice,
     /// Capture the mouse (off: the terminal's own text selection works).
     pub mouse: bool,
+    /// The network the cases run on (`None`: each case's own, [`crate::preset::DEFAULT_NETWORK`]
+    /// for the built-in cases); the scan mode uses it too.
+    pub network: Option<String>,
 }
 
 impl Default for Options {
@@ -34,6 +37,7 @@ impl Default for Options {
             level: None,
             color: super::theme::ColorChoice::Auto,
             mouse: true,
+            network: None,
         }
     }
 }
@@ -54,7 +58,12 @@ pub enum LaunchError {
 /// Opens the workbench: the built-in cases' studies under `options.studies`, or the study
 /// directory `options.watch` another process fills.
 pub fn launch(options: Options) -> Result<(), LaunchError> {
-    let sc = crate::preset::resolve("network55")?;
+    let sc = crate::preset::resolve(
+        options
+            .network
+            .as_deref()
+            .unwrap_or(crate::preset::DEFAULT_NETWORK),
+    )?;
     let params = ScanParams::nominal(&sc);
     let theme = super::theme::Theme::for_choice(options.color);
     let threads = options
@@ -64,6 +73,7 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
         root: options.studies.clone(),
         level: options.level,
         threads: threads.max(1),
+        network: options.network.clone(),
     };
     let (tx, rx) = super::channel();
     let scenario = Arc::new(sc);
@@ -79,6 +89,9 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
             .map_or("study".to_string(), |n| n.to_string_lossy().into_owned());
         let mut app = super::App::for_network(&scenario.network, &[&name], params, theme);
         app.live = false;
+        if let Some(net) = watched_network(dir) {
+            app.network = net;
+        }
         let id: RunId = app.new_id();
         app.set_study_id(0, id);
         app.cases[0].state = super::app::CaseState::Watching;
@@ -89,4 +102,12 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
     let app = super::App::for_network(&scenario.network, CASES, params, theme);
     let mut workers = Workers::new(tx.clone(), scenario, config, CASES);
     Ok(super::run(app, tx, rx, &mut workers, options.mouse)?)
+}
+
+/// The name of the network a study directory's case runs on, if its manifest reads.
+fn watched_network(dir: &std::path::Path) -> Option<String> {
+    let m = store::read_manifest(dir).ok()?;
+    let base = m.case_dir.as_deref().map(std::path::Path::new);
+    let case = crate::study::case::parse(&m.case_text, &m.case_origin, base).ok()?;
+    Some(case.scenario.network.name)
 }

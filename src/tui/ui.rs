@@ -213,8 +213,22 @@ fn render_tabs(app: &App, area: Rect, buf: &mut Buffer) {
         spans.push(Span::raw(" "));
     }
     buf.set_line(area.x, area.y, &Line::from(spans), area.width);
+    // The network the studies run on, then the program's name (the network is dropped when
+    // the line is too narrow for both).
     let name = " pulsescope ";
     let x = area.x + area.width.saturating_sub(name.len() as u16);
+    if !app.network.is_empty() {
+        let net = format!(" {} ", app.network);
+        let w = net.chars().count() as u16;
+        let used: u16 = tab_labels(app)
+            .iter()
+            .map(|l| l.chars().count() as u16 + 1)
+            .sum::<u16>()
+            + 1;
+        if x >= area.x + used + w {
+            buf.set_string(x - w, area.y, &net, t.dim());
+        }
+    }
     buf.set_string(x, area.y, name, t.title());
 }
 

@@ -236,8 +236,12 @@ pub fn resolve_on(name_or_path: &str, network: Option<&str>) -> Result<Case, Cas
 
 /// The case text with its `network` key set to `network` (unchanged when it already names it).
 fn with_network(text: &str, origin: &str, network: &str) -> Result<String, CaseError> {
-    let mut table: toml::Table = toml::from_str(text).map_err(|e| syntax_error(origin, text, &e))?;
-    let own = table.get("network").and_then(|v| v.as_str()).unwrap_or(DEFAULT_NETWORK);
+    let mut table: toml::Table =
+        toml::from_str(text).map_err(|e| syntax_error(origin, text, &e))?;
+    let own = table
+        .get("network")
+        .and_then(|v| v.as_str())
+        .unwrap_or(DEFAULT_NETWORK);
     if own == network {
         return Ok(text.to_string());
     }
