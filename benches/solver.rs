@@ -53,3 +53,17 @@ fn network55_to_periodic_state() -> usize {
     let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
     black_box(sim.cycles)
 }
+
+/// The physiological network (beta from the paper's formula): faster waves, smaller steps.
+#[divan::bench(sample_count = 20)]
+fn network55_paper_beta_one_cycle() -> usize {
+    one_cycle("network55-paper-beta")
+}
+
+/// A whole run of the physiological network to its periodic state.
+#[divan::bench(sample_count = 10)]
+fn network55_paper_beta_to_periodic_state() -> usize {
+    let sc = preset::load_builtin("network55-paper-beta").expect("built-in preset");
+    let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
+    black_box(sim.cycles)
+}

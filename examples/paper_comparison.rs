@@ -18,6 +18,9 @@
 //! variant and case, named `<variant>-<case>` with case `inflow`, `prox`, `pd`, `pd-s10`
 //! (sigma 10 % constant) or `pd-s10to5` (10 % -> 5 %).
 
+// Index loops over several parallel arrays read like the formulas (as in the library).
+#![allow(clippy::needless_range_loop)]
+
 use pulsescope::analysis::wave_separation::separate;
 use pulsescope::study::case;
 use pulsescope::study::stats::{LevelFit, PointResult, StudyStatistics};
@@ -1211,6 +1214,20 @@ Group values: the group-averaged quantity's mean ± the mean of its arteries' st
         let vs = load_variants(&v);
         variant_sections(w, &vs)?;
     }
+    let _ = writeln!(w, "{EXPLANATIONS}");
     print!("{o}");
     Ok(())
 }
+
+/// What the tables above say about each finding that is not reproduced (written from the
+/// measured tables of this document's run; the numbers are in the tables).
+const EXPLANATIONS: &str = r#"## What explains the findings that are not reproduced
+
+- **Which network is the paper's.** The three wave-timing findings — the minimum of the lower-aortic E[PP | HR] at 65-70 bpm (#12), internal/external carotid PP anticorrelated with T (#20) and the RM-T correlation falling along the aorta (#15) — hold with the table's beta at every peripheral compliance and outlet variant tried, and fail with the paper's formula at every one. They are set by the time a reflected wave takes to come back relative to the cardiac period, i.e. by the wave speed: c0 = 3.4 m/s in the ascending aorta with the table's beta, 5.6 m/s with the paper's formula. We read this as evidence that the paper's results come from the table's beta (as in the Nektar++ inputs of this network), whatever its tube-law section prints; the paper's figures, which would settle it, are not in the source we have. The physiological network reproduces #8 (aorta ~ head & shoulders) and #28 (KL mode 2 local to the lower aorta) instead; the table network 18 of 29, the physiological one 16 of 29.
+- **#5, the lower-aortic PP shares (25 / 15 / 60 %).** Qmax dominates there with either network (#4), but the split between T and Qmean is network-bound: the table's beta gives T 0.12, Qmean 0.17, the paper's formula T 0.43, Qmean 0.02, and no peripheral compliance (0.25-1.5 ml/mmHg), outlet (R1 at the operating pressure, venous pressure 10 mmHg) or inflow-shape (n = 9) variant moves both within 0.10 of the paper. A network between the two (a stiffer table, or a softer paper-beta) would be needed: not reproduced, with no variant to explain it.
+- **#14, #16, #17, the RM correlations with Qmean and Qmax.** The paper describes RM positively correlated with Qmax and negatively with Qmean in the distal aorta and legs (and Qmax ahead of Qmean in the Sobol' indices there); every variant gives the opposite signs (Qmean positive, Qmax negative): both networks, all peripheral compliances, R1 matched at A0 or at the operating pressure, venous pressure, n = 9, and the four RM definitions recomputed from the stored waveforms (amplitudes max - min with c(A) or c0, amplitudes above the pressure foot, the ratio of maxima with the p̄/2 integration constants). With the ratio of maxima the magnitudes grow (Qmean +0.5, Qmax -0.3) but the signs stay. Physically, a larger Qmean at fixed Qmax shortens the back-flow and raises the mean pressure, which stiffens the wall (c(A) grows with A) and the reflections with it: in this model RM rises with Qmean. Verdict: not reproduced by any variant; the paper's sign may come from a modelling choice not in the paper (e.g. its outlets' exact parameters).
+- **#23, PP and AD means larger in Case 2.** In every variant the proximal-distal means are slightly below the inflow case's (the KL field is symmetric around the nominal c0, so a lower mean means a concave response of PP and AD to c0 over the field's range), while the stds grow (#22, reproduced). With a field mean that reproduces the nominal network at xi = 0 (tested), a larger mean needs a stiffer mean field than the nominal: not reproduced, explained by the field's mean choice.
+- **#24, RM mean lower in Case 2 in every group.** The RM std grows in every group with every variant; the mean falls in 6 of 7 groups against the full-size inflow study (table network; 5 of 7 with the paper's formula) and in 3-5 of 7 in the level-4 variant tables, whatever the sigma profile (15 -> 5 %, 10 % constant, 10 -> 5 %): the mean changes are of the order of the level-to-level differences, so this finding is not established either way.
+- **#26-#29, the KL modes.** The share of Qmean + Qmax in RM does not fall with the field in any variant (#26): RM is T-dominated already in the inflow case (S_T about 0.9 everywhere), so there is little Q sensitivity to flush out. Mode 1 acts on the aorta, not on the periphery (#27), with every network and sigma profile. Mode 2 is local to the lower aorta with the paper's formula (#28: 0.11-0.21 there against 0.01 elsewhere, for all three sigma profiles) but not with the table's beta (0.05-0.10 against 0.02-0.05). Mode 3 is not negligible (#29): 0.22-0.26 (table) and 0.07-0.11 (paper formula); it comes closest with sigma 10 -> 5 %. The mode findings therefore depend on the network (mode 2, 3) and on the field's sigma profile, whose values the paper does not print; mode 1 in the periphery is reproduced by no variant.
+- **Convergence.** Between levels 4 and 5 of the proximal-distal study no verdict changes, but single RM indices move by up to 0.4 at some arteries (the shares table): the per-artery RM indices of the 6-input case are not converged at level 4 (the paper's 545 runs), so the KL verdicts rest on group averages, which are stable between the levels.
+"#;

@@ -53,7 +53,7 @@ fn check_invariants(net: &Network) {
 
 #[test]
 fn every_builtin_preset_loads() {
-    assert_eq!(preset::BUILTIN.len(), 6);
+    assert_eq!(preset::BUILTIN.len(), 7);
     for name in preset::BUILTIN {
         let s = load(name);
         assert_eq!(&s.name, name);

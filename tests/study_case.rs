@@ -72,16 +72,19 @@ fn proximal_c0_matches_the_field_average() {
 /// At xi = 0 the KL field reproduces the nominal network: on every aortic segment the
 /// segment-averaged c0 of the realised stiffness (beta tables every 1 cm, c0 =
 /// sqrt(beta sqrt(A0) / (2 rho)), averaged by a 4000-interval trapezoid rule) equals the
-/// segment's nominal c0 from the network preset. Tolerance 2e-4 relative: the tables
-/// interpolate beta (not c0) linearly between nodes 1 cm apart (reference: the nominal
-/// preset; the mean profile itself averages exactly, see `nominal_mean_profile`).
+/// segment's nominal c0 from the network preset. Tolerance 1e-3 relative: the mean profile
+/// itself averages exactly (see `nominal_mean_profile`, and the proximal test above to 1e-6),
+/// but the tables interpolate beta = 2 rho c0^2 / sqrt(A0), not c0, linearly between nodes
+/// 1 cm apart, and sqrt of a linear beta lies above the linear c0: measured 6.5e-4 on the
+/// 2-cm aortic arch I of network55-paper-beta, where c0 falls by 0.5 m/s from segment 1.
 #[test]
 fn kl_field_at_xi_zero_is_the_nominal_network() {
     for name in ["proximal-distal"] {
         for network in ["network55-paper-beta", "network55"] {
             let c = case::resolve_on(name, Some(network)).expect("case");
             let f = c.field.as_ref().expect("field");
-            let x0 = vec![0.0; c.inputs.len()];
+            // Every input at its mean: the nominal inflow and xi = 0 for the KL modes.
+            let x0: Vec<f64> = c.inputs.iter().map(|i| i.distribution.mean()).collect();
             let sc = pulsescope::study::sample::scenario_at(&c, &x0).expect("scenario at xi = 0");
             let rho = c.scenario.network.blood.rho;
             for &vi in &f.vessels {
@@ -96,7 +99,7 @@ fn kl_field_at_xi_zero_is_the_nominal_network() {
                     avg += w * v.c0_at(x, rho) / n as f64;
                 }
                 assert!(
-                    (avg - nominal).abs() < 2e-4 * nominal,
+                    (avg - nominal).abs() < 1e-3 * nominal,
                     "{network}: artery {} ({}) averages c0 = {avg:.5} m/s at xi = 0, nominal {nominal:.5}",
                     nominal_v.id,
                     nominal_v.name

@@ -226,7 +226,7 @@ impl Shard {
         k % self.count == self.index
     }
 
-    /// The record file name part, `K-of-N` (`samples-K-of-N.jsonl`).
+    /// The shard's tag, `K-of-N`, from which `study::store` names its record file.
     pub fn file_tag(&self) -> String {
         format!("{}-of-{}", self.index, self.count)
     }

@@ -4,8 +4,8 @@
 //!
 //! Task `K` of an `N`-task array runs `pulsescope study ... --shard K/N` into the shared study
 //! directory; shard K owns the grid points with `k % N == K` and appends to its own record
-//! file, `DIR/samples-K-of-N.jsonl`. A shard is finished when every point it owns has a record
-//! (in any file), so a resubmission's `--array` lists only the unfinished task ids.
+//! file (named by `study::store` from the shard's tag). A shard is finished when every point
+//! it owns has a record (in any file), so a resubmission's `--array` lists only the unfinished task ids.
 
 use super::runner::{Shard, Study};
 use super::stats::PointResult;
