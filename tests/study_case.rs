@@ -240,3 +240,37 @@ fn case_solver_settings_follow_the_preset_rules() {
     let c = case::parse(&ok, "s.toml", None).expect("accepted");
     assert_eq!(c.scenario.solver.lts_levels, 6);
 }
+
+/// `--network` (study, slurm, the workbench) runs a case on another network: the override is
+/// written into the case text, so the manifest hash differs and a store of the case on one
+/// network is refused for the other; the default directory names the network; naming the
+/// case's own network changes nothing. Reference: the built-in cases (network = "network55").
+#[test]
+fn a_case_runs_on_either_network() {
+    let own = case::resolve("inflow").expect("case");
+    let same = case::resolve_on("inflow", Some("network55")).expect("case");
+    assert_eq!(
+        (own.hash, own.dir_name()),
+        (same.hash, "inflow".to_string())
+    );
+    assert_eq!(own.scenario.network.name, "network55");
+    let other = case::resolve_on("inflow", Some("network55-paper-beta")).expect("case");
+    assert_eq!(other.scenario.network.name, "network55-paper-beta");
+    assert_eq!(other.network, "network55-paper-beta");
+    assert_ne!(other.hash, own.hash);
+    assert_eq!(other.dir_name(), "inflow-network55-paper-beta");
+    let reparsed = case::parse(&other.text, &other.origin, None).expect("stored text parses");
+    assert_eq!(
+        (reparsed.hash, reparsed.scenario.network.name.as_str()),
+        (other.hash, "network55-paper-beta")
+    );
+    assert_eq!(reparsed.inputs.len(), own.inputs.len());
+    let err = case::resolve_on("inflow", Some("no-such-network")).expect_err("refused");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("network")
+            && msg.contains("no-such-network")
+            && msg.contains("network55-paper-beta"),
+        "{msg}"
+    );
+}
