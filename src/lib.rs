@@ -32,7 +32,8 @@
 //! uq/                quadrature, sparse_grid, legendre, pce, sobol, kl, distribution
 //! analysis/          Qoi, wave_separation, per-artery quantities
 //! preset/            TOML presets: raw serde types, validation, topology, outlets, built-ins
-//! network, inflow    the model types; numeric: Legendre + Gauss-Legendre for solver and uq
+//! network, inflow    the model types; numeric: Legendre + Gauss-Legendre for solver and uq;
+//!                    text: the one text helper both front ends share
 //! ```
 //!
 //! The arrows point one way (measured with `grep crate::` per module):
@@ -60,6 +61,7 @@ pub mod numeric;
 pub mod preset;
 pub mod solver;
 pub mod study;
+pub mod text;
 pub mod tui;
 pub mod units;
 pub mod uq;

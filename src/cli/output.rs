@@ -31,19 +31,7 @@ pub fn truncate(s: &str, n: usize) -> String {
     s.chars().take(n).collect()
 }
 
-/// `s` cut to `w` characters, with `…` as the last one when it was longer.
-pub fn ellipsize(s: &str, w: usize) -> String {
-    let n = s.chars().count();
-    if n <= w {
-        return s.to_string();
-    }
-    if w == 0 {
-        return String::new();
-    }
-    let mut out: String = s.chars().take(w - 1).collect();
-    out.push('…');
-    out
-}
+pub use crate::text::ellipsize;
 
 /// A duration in seconds as `42s`, `3m07s` or `2h05m` (`?` when not finite).
 pub fn fmt_secs(s: f64) -> String {

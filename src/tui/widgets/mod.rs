@@ -7,18 +7,7 @@ pub mod status;
 pub mod waveform;
 
 /// Truncates `s` to `w` characters, ending with `…` when cut.
-pub fn truncate(s: &str, w: usize) -> String {
-    let n = s.chars().count();
-    if n <= w {
-        return s.to_string();
-    }
-    if w == 0 {
-        return String::new();
-    }
-    let mut out: String = s.chars().take(w - 1).collect();
-    out.push('…');
-    out
-}
+pub use crate::text::ellipsize as truncate;
 
 /// A left-aligned partial block of `eighths` (1..=8) eighths of a cell.
 pub fn left_block(eighths: usize) -> &'static str {
