@@ -54,10 +54,14 @@ pub struct StudyConfig {
 
 impl StudyConfig {
     /// The study directory of case `name`: `<root>/<case>`, or `<root>/<case>-<network>` on
-    /// another network than the case's own (the `study` command's default, [`Case::dir_name`]).
+    /// another network than the case's own (the `study` command's default,
+    /// [`crate::study::Case::dir_name`]). Resolves the case only when a network is given.
     fn dir_of(&self, name: &str) -> PathBuf {
-        let dir_name = crate::study::case::resolve_on(name, self.network.as_deref())
-            .map_or_else(|_| name.to_string(), |c| c.dir_name());
+        let dir_name = match self.network.as_deref() {
+            None => name.to_string(),
+            Some(net) => crate::study::case::resolve_on(name, Some(net))
+                .map_or_else(|_| name.to_string(), |c| c.dir_name()),
+        };
         self.root.join(dir_name)
     }
 }
@@ -84,6 +88,9 @@ pub struct Workers {
     scans: ScanJobs,
     config: StudyConfig,
     cases: Vec<String>,
+    /// Each case's study directory (computed once: resolving a case on another network loads
+    /// it whole).
+    dirs: Vec<PathBuf>,
     runs: Vec<CaseRun>,
     /// The watcher of `--watch`, if any.
     watcher: Option<(Arc<AtomicBool>, JoinHandle<()>)>,
@@ -96,11 +103,13 @@ impl Workers {
         config: StudyConfig,
         cases: &[&str],
     ) -> Workers {
+        let dirs = cases.iter().map(|c| config.dir_of(c)).collect();
         Workers {
             tx,
             scenario,
             scans: ScanJobs::default(),
             config,
+            dirs,
             cases: cases.iter().map(|c| c.to_string()).collect(),
             runs: cases.iter().map(|_| CaseRun::default()).collect(),
             watcher: None,
@@ -119,7 +128,7 @@ impl Workers {
         run.replayed = true;
         let id = run.id;
         let tx = self.tx.clone();
-        let dir = self.config.dir_of(&name);
+        let dir = self.dirs[case].clone();
         let level = self.config.level;
         let threads = self.config.threads;
         let network = self.config.network.clone();
@@ -167,7 +176,7 @@ impl Workers {
         let cancel = Arc::clone(&run.cancel);
         let id = run.id;
         let tx = self.tx.clone();
-        let dir = self.config.dir_of(&name);
+        let dir = self.dirs[case].clone();
         let (level, threads) = (self.config.level, self.config.threads);
         let network = self.config.network.clone();
         let spawned = std::thread::Builder::new()
