@@ -251,17 +251,44 @@ fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> 
     out
 }
 
-pub fn report(a: &ReportArgs) -> Result<(), CliError> {
-    let manifest = store::read_manifest(&a.dir).map_err(|e| CliError::input(e.to_string()))?;
+/// A study directory read back: its manifest, the study it holds, its samples and point results.
+pub(super) struct OpenedStudy {
+    pub manifest: store::Manifest,
+    pub study: Study,
+    pub stored: Vec<store::StoredSample>,
+    pub read: store::ReadReport,
+    pub points: Vec<crate::study::stats::PointResult>,
+}
+
+/// Reads a study directory (finished, running or stopped; no lock is taken).
+pub(super) fn open_study(dir: &Path) -> Result<OpenedStudy, CliError> {
+    let manifest = store::read_manifest(dir).map_err(|e| CliError::input(e.to_string()))?;
     let case = case::parse(
         &manifest.case_text,
         &manifest.case_origin,
         manifest.case_dir.as_deref().map(Path::new),
     )
-    .map_err(|e| CliError::failed(format!("the case stored in {}: {e}", a.dir.display())))?;
+    .map_err(|e| CliError::failed(format!("the case stored in {}: {e}", dir.display())))?;
     let study = Study::new(case, Some(manifest.level)).map_err(study_error)?;
-    let (stored, rep) = store::read_samples(&a.dir).map_err(|e| CliError::failed(e.to_string()))?;
+    let (stored, read) = store::read_samples(dir).map_err(|e| CliError::failed(e.to_string()))?;
     let points = study.points_from_store(&stored).map_err(study_error)?;
+    Ok(OpenedStudy {
+        manifest,
+        study,
+        stored,
+        read,
+        points,
+    })
+}
+
+pub fn report(a: &ReportArgs) -> Result<(), CliError> {
+    let OpenedStudy {
+        manifest,
+        study,
+        stored,
+        read: rep,
+        points,
+    } = open_study(&a.dir)?;
     let st = study.statistics(&points).map_err(study_error)?;
     let counts = SampleCounts {
         records: stored.len(),

@@ -17,6 +17,7 @@
 //! - [`id`]: [`id::StudyId`] and [`id::FailedPoint`], shared by events, statistics and runner.
 //! - [`store`]: the study directory.
 //! - [`stats`]: per-artery and per-group statistics, level by level.
+//! - [`surrogate`]: the last complete level's polynomial chaos evaluated at given inputs.
 //!
 //! Nothing here draws: the CLI and the workbench are two consumers of the events.
 
@@ -30,6 +31,7 @@ pub mod scan;
 pub mod slurm;
 pub mod stats;
 pub mod store;
+pub mod surrogate;
 
 pub use crate::analysis::Qoi;
 pub use case::{Case, CaseError, Input, Parameter};
