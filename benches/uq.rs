@@ -79,3 +79,45 @@ fn kl_gaussian_64_nodes() -> KarhunenLoeve {
     )
     .expect("valid")
 }
+
+/// The study surrogate of the proximal-distal case at level 4 (545 points, 6 inputs, order 3,
+/// 5 quantities x (55 arteries + groups)) on synthetic outputs: the fit from the point results
+/// (what the workbench does once per completed level) and one prediction (what `predict` and
+/// the scan mode do per key press).
+mod surrogate {
+    use divan::{black_box, Bencher};
+    use pulsescope::study::stats::PointResult;
+    use pulsescope::study::surrogate::Surrogate;
+    use pulsescope::study::{case, Study};
+
+    fn setup() -> (Study, Vec<PointResult>) {
+        let c = case::resolve("proximal-distal").expect("case");
+        let study = Study::new(c, Some(4)).expect("study");
+        let m = study.ctx.n_outputs();
+        let pts = (0..study.grid.len())
+            .map(|k| {
+                let x = study.grid.point(k);
+                PointResult::Ok(
+                    (0..m)
+                        .map(|j| (0.1 * x[0] + 0.01 * j as f64 * x[1]).exp() + x[3] * x[4])
+                        .collect(),
+                )
+            })
+            .collect();
+        (study, pts)
+    }
+
+    #[divan::bench]
+    fn fit_pd_l4(bencher: Bencher) {
+        let (study, pts) = setup();
+        bencher.bench_local(|| Surrogate::from_points(black_box(&study), black_box(&pts)));
+    }
+
+    #[divan::bench]
+    fn predict_pd_l4(bencher: Bencher) {
+        let (study, pts) = setup();
+        let sur = Surrogate::from_points(&study, &pts).expect("fit");
+        let given = vec![("T".to_string(), 0.8), ("xi1".to_string(), 0.5)];
+        bencher.bench_local(|| sur.predict(black_box(&given)));
+    }
+}
