@@ -43,6 +43,50 @@ impl std::fmt::Display for CliError {
     }
 }
 
+/// `--threads`, `--cpus-per-task`: a whole number >= 1. Zero is refused rather than
+/// silently taken as 1 (a researcher who typed 0 meant something else).
+pub fn count_arg(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(0) => Err("0 is not allowed: expected a whole number >= 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("`{s}` is not allowed: expected a whole number >= 1")),
+    }
+}
+
+/// `--level`: a whole number >= 1 (the case then says how large it may be).
+pub fn level_arg(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "`{s}` is not allowed: expected a grid level, a whole number from 1 up to the \
+             case's grid.max_level"
+        )),
+    }
+}
+
+/// `--time` of `slurm`: one of sbatch's time-limit forms, checked here so that a typo is
+/// reported before a script is written (sbatch would refuse the job only at submission).
+pub fn slurm_time_arg(s: &str) -> Result<String, String> {
+    let digits = |t: &str| !t.is_empty() && t.len() <= 6 && t.bytes().all(|b| b.is_ascii_digit());
+    let clock = |t: &str, max: usize| {
+        let parts: Vec<&str> = t.split(':').collect();
+        parts.len() <= max && parts.iter().all(|p| digits(p))
+    };
+    let ok = match s.split_once('-') {
+        Some((days, rest)) => digits(days) && clock(rest, 3),
+        None => clock(s, 3),
+    };
+    if ok {
+        Ok(s.to_string())
+    } else {
+        Err(format!(
+            "`{s}` is not allowed: expected a Slurm time limit: MINUTES, MINUTES:SECONDS, \
+             HOURS:MINUTES:SECONDS, DAYS-HOURS, DAYS-HOURS:MINUTES or DAYS-HOURS:MINUTES:SECONDS \
+             (e.g. 02:00:00)"
+        ))
+    }
+}
+
 /// Output format of a command.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Default)]
 pub enum Format {

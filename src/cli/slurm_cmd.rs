@@ -30,10 +30,10 @@ pub struct SlurmArgs {
     #[arg(long)]
     pub partition: Option<String>,
     /// sbatch --time (e.g. 02:00:00).
-    #[arg(long)]
+    #[arg(long, value_parser = super::slurm_time_arg)]
     pub time: Option<String>,
     /// sbatch --cpus-per-task; each task uses that many threads.
-    #[arg(long)]
+    #[arg(long, value_parser = super::count_arg)]
     pub cpus_per_task: Option<usize>,
     /// sbatch --job-name (default: pulsescope-<case name>).
     #[arg(long)]

@@ -32,7 +32,7 @@ pub struct StudyArgs {
     #[command(flatten)]
     pub target: StudyTarget,
     /// Worker threads (default: available cores).
-    #[arg(long)]
+    #[arg(long, value_parser = super::count_arg)]
     pub threads: Option<usize>,
     /// No progress line.
     #[arg(long)]
@@ -51,7 +51,7 @@ pub struct StudyTarget {
     #[arg(long)]
     pub case: String,
     /// Target level (default: the case's grid.level; at most its grid.max_level).
-    #[arg(long)]
+    #[arg(long, value_parser = super::level_arg)]
     pub level: Option<usize>,
     /// Network to run the case on: a built-in network preset (network55-paper-beta,
     /// network55) or a preset file; default: the case's `network` key.

@@ -16,10 +16,10 @@ pub struct TuiArgs {
     #[arg(long, value_name = "DIR", default_value = "studies")]
     pub studies: PathBuf,
     /// Worker threads of the visible study (default: available cores).
-    #[arg(long)]
+    #[arg(long, value_parser = super::count_arg)]
     pub threads: Option<usize>,
     /// Target level of every case (default: each case's own; for quick checks and tests).
-    #[arg(long, hide = true)]
+    #[arg(long, hide = true, value_parser = super::level_arg)]
     pub level: Option<usize>,
     /// Colours: detected from NO_COLOR, COLORTERM and TERM, or as given.
     #[arg(long, value_enum, value_name = "WHEN", default_value_t = ColorArg::Auto)]

@@ -341,11 +341,34 @@ pub fn resolve(name_or_path: &str) -> Result<Scenario, PresetError> {
 /// Reads and validates a preset file. Errors name the file as given.
 pub fn load(path: &Path) -> Result<Scenario, PresetError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| PresetError::Io {
+    let bytes = std::fs::read(path).map_err(|e| PresetError::Io {
         origin: origin.clone(),
         message: e.to_string(),
     })?;
+    let text = utf8_text(bytes, &origin)?;
     parse(&text, &origin)
+}
+
+/// The bytes of file `origin` as text; a byte sequence that is not UTF-8 is a syntax error at
+/// its line and column (TOML files are UTF-8), naming the byte.
+pub fn utf8_text(bytes: Vec<u8>, origin: &str) -> Result<String, PresetError> {
+    String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let at = e.utf8_error().valid_up_to();
+        // Everything before `at` is valid UTF-8.
+        let before = String::from_utf8_lossy(&bytes[..at]);
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        PresetError::Syntax {
+            origin: origin.to_string(),
+            line,
+            column,
+            message: format!(
+                "byte 0x{:02x} is not UTF-8 text (the file must be UTF-8 encoded TOML)",
+                bytes.get(at).copied().unwrap_or(0)
+            ),
+        }
+    })
 }
 
 /// Parses and validates preset text; `origin` is the file name shown in errors.
@@ -354,7 +377,8 @@ pub fn parse(text: &str, origin: &str) -> Result<Scenario, PresetError> {
     Validator { origin }.scenario(raw)
 }
 
-fn syntax_error(origin: &str, text: &str, e: &toml::de::Error) -> PresetError {
+/// A toml error as a [`PresetError::Syntax`]: 1-based line and column, and the offending line.
+pub(crate) fn syntax_error(origin: &str, text: &str, e: &toml::de::Error) -> PresetError {
     let (line, column, snippet) = match e.span() {
         Some(span) => {
             let start = span.start.min(text.len());

@@ -4,7 +4,9 @@
 //! workers and the scan job all send [`Event`]s on clones of one `std::sync::mpsc::Sender`.
 //! The loop blocks for the next event, drains everything pending, applies it with
 //! [`App::update`] (which returns the [`Effect`]s to carry out) and draws ([`ui::draw`], a
-//! pure function of `&App`).
+//! pure function of `&App`). Input is applied first and other events for at most
+//! [`APPLY_BUDGET`] per round, so a flood of study samples never holds a key back for more
+//! than a frame; `PULSESCOPE_FRAME_LOG=PATH` logs every frame's time and key latency.
 //!
 //! For slow links (SSH), a frame goes to the terminal only when it differs from the last one
 //! sent (the screen is rendered into a scratch buffer and compared first, so an idle
@@ -23,6 +25,7 @@ pub mod engine;
 pub mod export;
 #[doc(hidden)]
 pub mod fixture;
+mod frame_log;
 pub mod launch;
 mod running;
 pub mod scan;
@@ -40,6 +43,7 @@ use ratatui::backend::CrosstermBackend;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::Terminal;
+use std::collections::VecDeque;
 use std::io::{self, Stdout};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
@@ -125,8 +129,13 @@ impl Drop for TerminalGuard {
     }
 }
 
-/// Spawns the input thread: terminal events until `stop` is set or the receiver is gone.
-fn spawn_input(tx: Sender<Event>, stop: Arc<AtomicBool>) -> io::Result<()> {
+/// Spawns the input thread: terminal events until `stop` is set or the receiver is gone
+/// (each read stamped into `reads` for the frame log, when there is one).
+fn spawn_input(
+    tx: Sender<Event>,
+    stop: Arc<AtomicBool>,
+    reads: Option<frame_log::ReadTimes>,
+) -> io::Result<()> {
     std::thread::Builder::new()
         .name("input".into())
         .spawn(move || {
@@ -134,6 +143,11 @@ fn spawn_input(tx: Sender<Event>, stop: Arc<AtomicBool>) -> io::Result<()> {
                 match ct::poll(Duration::from_millis(100)) {
                     Ok(true) => match ct::read() {
                         Ok(e) => {
+                            if let Some(q) = &reads {
+                                if let Ok(mut q) = q.lock() {
+                                    q.push_back(Instant::now());
+                                }
+                            }
                             if tx.send(Event::Input(e)).is_err() {
                                 return;
                             }
@@ -180,21 +194,22 @@ struct Frames {
 impl Frames {
     /// Draws `app` if its screen differs from the last frame sent; `now` forces the check
     /// (input), otherwise it waits until [`FRAME`] has passed since the last frame.
+    /// Returns whether it rendered (`None`: too early) and then whether the frame was sent.
     fn draw(
         &mut self,
         terminal: &mut Terminal<CrosstermBackend<Stdout>>,
         app: &App,
         now: bool,
-    ) -> io::Result<()> {
+    ) -> io::Result<Option<bool>> {
         if !now && self.sent.is_some_and(|t| t.elapsed() < FRAME) {
-            return Ok(());
+            return Ok(None);
         }
         let size = terminal.size()?;
         let area = Rect::new(0, 0, size.width, size.height);
         let mut buf = Buffer::empty(area);
         ui::render(app, area, &mut buf);
         if self.last.as_ref() == Some(&buf) {
-            return Ok(());
+            return Ok(Some(false));
         }
         terminal.draw(|f| {
             if f.area() == area {
@@ -205,8 +220,52 @@ impl Frames {
         })?;
         self.last = Some(buf);
         self.sent = Some(Instant::now());
-        Ok(())
+        Ok(Some(true))
     }
+}
+
+/// The longest the loop applies study and scan events before it draws and looks for input
+/// again. A watched store or a fast study can deliver thousands of samples in one burst
+/// (~40 µs each with waveforms); applied in one go they would hold a key back for tens of
+/// milliseconds. The rest waits in the loop's backlog for the next round.
+const APPLY_BUDGET: Duration = Duration::from_millis(8);
+
+/// Applies `backlog`: terminal input first (in order: a key held down during a burst is
+/// answered in this frame; study messages carry their run id, so applying a key before them
+/// is safe), then the other events in order for at most [`APPLY_BUDGET`]. Returns whether
+/// input was applied.
+fn apply_backlog(
+    app: &mut App,
+    engine: &mut dyn Engine,
+    backlog: &mut VecDeque<Event>,
+    log: &mut Option<frame_log::FrameLog>,
+) -> bool {
+    let (inputs, rest): (VecDeque<Event>, VecDeque<Event>) = backlog
+        .drain(..)
+        .partition(|e| matches!(e, Event::Input(_)));
+    *backlog = rest;
+    let input = !inputs.is_empty();
+    for ev in inputs {
+        if let Some(l) = log.as_mut() {
+            l.input_applied();
+        }
+        for fx in app.update(ev) {
+            engine.apply(fx);
+        }
+        if app.quit {
+            return input;
+        }
+    }
+    let t0 = Instant::now();
+    while let Some(ev) = backlog.pop_front() {
+        for fx in app.update(ev) {
+            engine.apply(fx);
+        }
+        if app.quit || t0.elapsed() >= APPLY_BUDGET {
+            break;
+        }
+    }
+    input
 }
 
 /// Runs the workbench until the user quits (or a signal asks it to): takes over the
@@ -230,7 +289,12 @@ pub fn run(
     let stop = Arc::new(AtomicBool::new(false));
     let mut guard = TerminalGuard::enter_with(mouse)?;
     let result = (|| -> io::Result<()> {
-        spawn_input(tx.clone(), Arc::clone(&stop))?;
+        let mut log = frame_log::FrameLog::from_env();
+        spawn_input(
+            tx.clone(),
+            Arc::clone(&stop),
+            log.as_ref().map(frame_log::FrameLog::reads),
+        )?;
         spawn_ticker(tx.clone(), Arc::clone(&stop), Arc::clone(&signal))?;
         drop(tx);
         let size = guard.terminal.size()?;
@@ -243,24 +307,24 @@ pub fn run(
             sent: None,
         };
         frames.draw(&mut guard.terminal, &app, true)?;
+        // Events received but not applied yet (see `apply_backlog`).
+        let mut backlog = VecDeque::new();
         while !app.quit {
-            let Ok(first) = rx.recv() else { break };
-            // Drain the burst, apply all of it, then draw once: at once after input, at
-            // most every FRAME otherwise (the ticker wakes the loop for a late frame).
-            let mut input = false;
-            let mut next = Some(first);
-            while let Some(ev) = next.take() {
-                input |= matches!(ev, Event::Input(_));
-                for fx in app.update(ev) {
-                    engine.apply(fx);
-                }
-                if app.quit {
-                    break;
-                }
-                next = rx.try_recv().ok();
+            if backlog.is_empty() {
+                let Ok(first) = rx.recv() else { break };
+                backlog.push_back(first);
             }
+            // Take the whole burst, apply it (input first, the rest within a time budget),
+            // then draw once: at once after input, at most every FRAME otherwise (the ticker
+            // wakes the loop for a late frame).
+            backlog.extend(rx.try_iter());
+            let input = apply_backlog(&mut app, engine, &mut backlog, &mut log);
             if !app.quit {
-                frames.draw(&mut guard.terminal, &app, input)?;
+                let t0 = Instant::now();
+                let drawn = frames.draw(&mut guard.terminal, &app, input)?;
+                if let (Some(l), Some(sent)) = (log.as_mut(), drawn) {
+                    l.frame(t0.elapsed(), sent, backlog.len());
+                }
             }
         }
         Ok(())

@@ -215,13 +215,14 @@ pub fn resolve_on(name_or_path: &str, network: Option<&str>) -> Result<Case, Cas
         Some(text) => (text.to_string(), format!("builtin:{name_or_path}"), None),
         None => {
             let path = Path::new(name_or_path);
-            let text = std::fs::read_to_string(path).map_err(|e| PresetError::Io {
+            let bytes = std::fs::read(path).map_err(|e| PresetError::Io {
                 origin: name_or_path.to_string(),
                 message: format!(
                     "{e} (it is neither a built-in case — {} — nor a readable file)",
                     BUILTIN.join(", ")
                 ),
             })?;
+            let text = preset::utf8_text(bytes, name_or_path)?;
             (text, name_or_path.to_string(), path.parent())
         }
     };
@@ -508,21 +509,7 @@ fn output(v: &V<'_>, output: Option<RawOutput>) -> Res<(Vec<Qoi>, usize)> {
     Ok((q, w))
 }
 
+/// toml's error with its line, column and the offending line (as for presets).
 fn syntax_error(origin: &str, text: &str, e: &toml::de::Error) -> CaseError {
-    let (line, column) = match e.span() {
-        Some(span) => {
-            let start = span.start.min(text.len());
-            let before = &text[..start];
-            let line = before.matches('\n').count() + 1;
-            let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-            (line, text[line_start..start].chars().count() + 1)
-        }
-        None => (0, 0),
-    };
-    PresetError::Syntax {
-        origin: origin.to_string(),
-        line,
-        column,
-        message: e.message().trim().to_string(),
-    }
+    preset::syntax_error(origin, text, e)
 }

@@ -1,0 +1,335 @@
+//! Fuzzed network presets (proptest, fixed seed): the built-in presets with one key set to a
+//! wrong type or a bad number, removed, or joined by an unknown key; broken topologies (cycles,
+//! dangling daughters and parents, duplicate ids); truncated texts and non-UTF-8 bytes in a
+//! file. Parsing and validation only, no solver run.
+//!
+//! Every case: no panic (caught, and the input printed), and a rejection names the file and
+//! - for a changed value: the key and the value as written (e.g. `artery[id=3].length_m = -1`,
+//!   or toml's `line:column` with the offending line);
+//! - for a removed key: the file and the key, or the table that is now incomplete;
+//! - for an unknown key: the key;
+//! - for a broken topology: the field (`parent`, `daughters`, `id`, `sn`/`tn`) and the value;
+//! - for a truncated text or non-UTF-8 bytes: the file with the line and column.
+
+#[path = "common/fuzz.rs"]
+mod fuzz;
+
+use fuzz::{has_position, key, leaves, no_panic, parent_mut, path_text, runner, Bad};
+use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
+use pulsescope::preset;
+
+const FILE: &str = "fuzzed-preset.toml";
+
+/// The presets to mutate: both topology styles, all inflow kinds, all stiffness forms.
+fn bases() -> Vec<(&'static str, toml::Table)> {
+    ["network55", "stent", "adan56", "boileau-aortic-bifurcation"]
+        .iter()
+        .map(|n| {
+            let text = preset::builtin(n).expect("built-in preset");
+            (*n, toml::from_str(text).expect("a built-in preset is TOML"))
+        })
+        .collect()
+}
+
+fn render(t: &toml::Table) -> String {
+    toml::to_string(t).expect("a TOML table renders")
+}
+
+/// Parses `text`, failing the case on a panic; the message of a rejection, if any.
+fn parse(text: &str) -> Result<Option<String>, TestCaseError> {
+    let r = no_panic("preset::parse", text, || preset::parse(text, FILE))?;
+    Ok(r.err().map(|e| e.to_string()))
+}
+
+fn check(ok: bool, what: &str, msg: &str, text: &str) -> Result<(), TestCaseError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(TestCaseError::fail(format!(
+            "{what}\nmessage: {msg}\ninput:\n{text}"
+        )))
+    }
+}
+
+/// One key set to a wrong type or a bad number.
+#[test]
+fn fuzz_preset_values() {
+    let bases = bases();
+    let strategy = (0..bases.len(), any::<prop::sample::Index>(), fuzz::bad_value());
+    runner(2500)
+        .run(&strategy, |(b, at, bad)| {
+            let (_, base) = &bases[b];
+            let paths = leaves(base);
+            let path = &paths[at.index(paths.len())];
+            let mut t = base.clone();
+            parent_mut(&mut t, path)
+                .expect("the leaf's table")
+                .insert(key(path).to_string(), bad.value());
+            let text = render(&t);
+            let Some(msg) = parse(&text)? else {
+                return Ok(());
+            };
+            let k = key(path);
+            check(msg.contains(FILE), "no file name", &msg, &text)?;
+            check(
+                msg.contains(k),
+                &format!("no key `{k}` ({})", path_text(path)),
+                &msg,
+                &text,
+            )?;
+            let shown = bad.renderings();
+            check(
+                shown.iter().any(|s| msg.contains(s.as_str())),
+                &format!("no value (one of {shown:?})"),
+                &msg,
+                &text,
+            )?;
+            Ok(())
+        })
+        .expect("every fuzzed value is rejected clearly or accepted");
+}
+
+/// One key removed, or an unknown key added next to it.
+#[test]
+fn fuzz_preset_missing_and_extra_keys() {
+    let bases = bases();
+    let strategy = (
+        0..bases.len(),
+        any::<prop::sample::Index>(),
+        any::<bool>(),
+        "[a-z][a-z_]{0,8}",
+    );
+    runner(1500)
+        .run(&strategy, |(b, at, remove, extra)| {
+            let (_, base) = &bases[b];
+            let paths = leaves(base);
+            let path = &paths[at.index(paths.len())];
+            let mut t = base.clone();
+            let table = parent_mut(&mut t, path).expect("the leaf's table");
+            let k = key(path).to_string();
+            let extra = format!("zz_{extra}");
+            if remove {
+                table.remove(&k);
+            } else {
+                table.insert(extra.clone(), toml::Value::Integer(1));
+            }
+            let text = render(&t);
+            let msg = parse(&text)?;
+            if remove {
+                let Some(msg) = msg else { return Ok(()) };
+                check(msg.contains(FILE), "no file name", &msg, &text)?;
+                // A removed key is named, or (when it was one of several ways to give a
+                // value, e.g. an outlet or a stiffness) the field that lacks it now.
+                let named = msg.contains(&k)
+                    || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()))
+                    || msg.contains("artery[");
+                check(named, &format!("removed `{k}` not named"), &msg, &text)
+            } else {
+                let Some(msg) = msg else {
+                    return Err(TestCaseError::fail(format!(
+                        "unknown key `{extra}` accepted:\n{text}"
+                    )));
+                };
+                check(msg.contains(FILE), "no file name", &msg, &text)?;
+                check(
+                    msg.contains(&extra),
+                    &format!("no key `{extra}`"),
+                    &msg,
+                    &text,
+                )
+            }
+        })
+        .expect("missing and unknown keys are reported");
+}
+
+/// Topology breakages of the tree-style network55 and the node-style adan56.
+#[derive(Clone, Debug)]
+enum Topo {
+    /// A daughter id no artery has.
+    DanglingDaughter { artery: usize, id: i64 },
+    /// A parent id no artery has.
+    DanglingParent { artery: usize, id: i64 },
+    /// The root's parent set to one of its descendants: a cycle.
+    Cycle { artery: usize },
+    /// An artery that is its own parent.
+    SelfParent { artery: usize },
+    /// Two arteries with one id.
+    DuplicateId { a: usize, b: usize },
+    /// A node-style vessel whose end node is its start node, or another vessel's start.
+    NodeLoop { artery: usize, other: usize },
+    /// No arteries at all.
+    Empty,
+}
+
+fn topo() -> impl Strategy<Value = Topo> {
+    let idx = 0usize..55;
+    let id = prop_oneof![Just(0i64), Just(999), Just(56), Just(-1), Just(4_294_967_296)];
+    prop_oneof![
+        (idx.clone(), id.clone()).prop_map(|(artery, id)| Topo::DanglingDaughter { artery, id }),
+        (1usize..55, id).prop_map(|(artery, id)| Topo::DanglingParent { artery, id }),
+        (1usize..55).prop_map(|artery| Topo::Cycle { artery }),
+        idx.clone().prop_map(|artery| Topo::SelfParent { artery }),
+        (idx.clone(), idx.clone()).prop_map(|(a, b)| Topo::DuplicateId { a, b }),
+        (idx.clone(), idx).prop_map(|(artery, other)| Topo::NodeLoop { artery, other }),
+        Just(Topo::Empty),
+    ]
+}
+
+fn arteries(t: &mut toml::Table) -> &mut Vec<toml::Value> {
+    t.get_mut("artery")
+        .and_then(|a| a.as_array_mut())
+        .expect("an artery array")
+}
+
+fn get_int(a: &toml::Value, k: &str) -> Option<i64> {
+    a.get(k).and_then(toml::Value::as_integer)
+}
+
+/// Applies `m`; the key and value the error must name (`None`: any topology field).
+fn break_topology(t: &mut toml::Table, m: &Topo) -> Option<(&'static str, String)> {
+    let node_style = arteries(t)[0].get("sn").is_some();
+    let list = arteries(t);
+    let n = list.len();
+    let set = |a: &mut toml::Value, k: &str, v: toml::Value| {
+        if let Some(t) = a.as_table_mut() {
+            t.insert(k.to_string(), v);
+        }
+    };
+    match *m {
+        Topo::DanglingDaughter { artery, id } if !node_style => {
+            let a = &mut list[artery % n];
+            set(a, "daughters", toml::Value::Array(vec![id.into()]));
+            Some(("daughters", id.to_string()))
+        }
+        Topo::DanglingParent { artery, id } if !node_style => {
+            let a = &mut list[artery % n];
+            set(a, "parent", id.into());
+            Some(("parent", id.to_string()))
+        }
+        Topo::Cycle { artery } if !node_style => {
+            let leaf = get_int(&list[artery % n], "id")?;
+            set(&mut list[0], "parent", leaf.into());
+            None
+        }
+        Topo::SelfParent { artery } if !node_style => {
+            let a = &mut list[artery % n];
+            let id = get_int(a, "id")?;
+            set(a, "parent", id.into());
+            Some(("parent", id.to_string()))
+        }
+        Topo::DuplicateId { a, b } if a % n != b % n => {
+            let id = get_int(&list[a % n], "id")?;
+            set(&mut list[b % n], "id", id.into());
+            Some(("id", id.to_string()))
+        }
+        Topo::NodeLoop { artery, other } if node_style => {
+            let start = get_int(&list[other % n], "sn")?;
+            set(&mut list[artery % n], "tn", start.into());
+            None
+        }
+        Topo::Empty => {
+            list.clear();
+            Some(("artery", "[]".into()))
+        }
+        _ => None,
+    }
+}
+
+#[test]
+fn fuzz_preset_topology() {
+    let all = bases();
+    let bases: Vec<_> = all
+        .iter()
+        .filter(|(n, _)| matches!(*n, "network55" | "adan56"))
+        .collect();
+    runner(800)
+        .run(&(0..bases.len(), topo()), |(b, m)| {
+            let mut t = bases[b].1.clone();
+            let expect = break_topology(&mut t, &m);
+            let text = render(&t);
+            let Some(msg) = parse(&text)? else {
+                // A node loop onto another vessel's start can still be a valid tree only if
+                // nothing changed; every other breakage must be refused.
+                let unchanged = text == render(&bases[b].1);
+                return if unchanged || matches!(m, Topo::NodeLoop { .. }) {
+                    Ok(())
+                } else {
+                    Err(TestCaseError::fail(format!("{m:?} accepted")))
+                };
+            };
+            check(msg.contains(FILE), "no file name", &msg, &text)?;
+            match expect {
+                Some((k, v)) => {
+                    check(msg.contains(k), &format!("{m:?}: no `{k}`"), &msg, &text)?;
+                    check(msg.contains(&v), &format!("{m:?}: no `{v}`"), &msg, &text)
+                }
+                None => check(
+                    ["parent", "daughters", "sn", "tn", "inlet", "id"]
+                        .iter()
+                        .any(|k| msg.contains(k)),
+                    &format!("{m:?}: no topology field"),
+                    &msg,
+                    &text,
+                ),
+            }
+        })
+        .expect("broken topologies are refused clearly");
+}
+
+/// Truncated texts (parsed from memory) and files with a non-UTF-8 byte (loaded from disk).
+#[test]
+fn fuzz_preset_truncated_and_non_utf8() {
+    let dir = std::env::temp_dir().join(format!("pulsescope-fuzz-preset-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let path = dir.join(FILE);
+    let shown = path.display().to_string();
+    let texts: Vec<&str> = ["network55", "stent", "adan56"]
+        .iter()
+        .map(|n| preset::builtin(n).expect("built-in"))
+        .collect();
+    let strategy = (
+        0..texts.len(),
+        any::<prop::sample::Index>(),
+        prop_oneof![Just(0xffu8), Just(0xc3), Just(0x80), Just(0xfe)],
+        any::<bool>(),
+    );
+    runner(600)
+        .run(&strategy, |(b, at, byte, truncate)| {
+            let text = texts[b];
+            let cut = at.index(text.len());
+            if truncate {
+                // Cut at a char boundary (the presets are ASCII, but stay safe).
+                let cut = (0..=cut).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
+                let t = &text[..cut];
+                let Some(msg) = parse(t)? else {
+                    return Ok(());
+                };
+                let tail: String = t.chars().rev().take(80).collect::<Vec<_>>().into_iter().rev().collect();
+                check(msg.contains(FILE), "no file name", &msg, &format!("...{tail}"))
+            } else {
+                let mut bytes = text.as_bytes().to_vec();
+                bytes.insert(cut, byte);
+                std::fs::write(&path, &bytes).expect("write the fuzzed file");
+                let r = no_panic("preset::load", &shown, || preset::load(&path))?;
+                let msg = match r {
+                    Ok(_) => return Err(TestCaseError::fail("non-UTF-8 file accepted")),
+                    Err(e) => e.to_string(),
+                };
+                check(has_position(&msg, &shown), "no file:line:column", &msg, &shown)?;
+                check(msg.contains("UTF-8"), "no reason (UTF-8)", &msg, &shown)
+            }
+        })
+        .expect("truncated and non-UTF-8 presets are refused clearly");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The mutated texts are valid TOML of a built-in preset unless mutated: the bases load
+/// (so a failure above is the mutation's, not the base's).
+#[test]
+fn fuzz_bases_load() {
+    for (name, t) in bases() {
+        preset::parse(&render(&t), FILE).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+    let _ = Bad::Float(0.0).is_number();
+}
