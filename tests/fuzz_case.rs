@@ -10,7 +10,7 @@
 #[path = "common/fuzz.rs"]
 mod fuzz;
 
-use fuzz::{has_position, key, leaves, no_panic, parent_mut, path_text, runner};
+use fuzz::{has_position, key, leaves, no_panic, parent_mut, path_text};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use pulsescope::study::case;
@@ -36,12 +36,14 @@ fn parse(text: &str) -> Result<Option<String>, TestCaseError> {
     Ok(r.err().map(|e| e.to_string()))
 }
 
-fn check(ok: bool, what: &str, msg: &str, text: &str) -> Result<(), TestCaseError> {
+/// A failed expectation: what, the message, and the mutation (not the whole text: the
+/// bases are long; the mutation and the fixed seed reproduce it).
+fn check(ok: bool, what: &str, msg: &str, mutation: &str) -> Result<(), TestCaseError> {
     if ok {
         Ok(())
     } else {
         Err(TestCaseError::fail(format!(
-            "{what}\nmessage: {msg}\ninput:\n{text}"
+            "{what}\n  message: {msg}\n  mutation: {mutation}"
         )))
     }
 }
@@ -50,37 +52,35 @@ fn check(ok: bool, what: &str, msg: &str, text: &str) -> Result<(), TestCaseErro
 #[test]
 fn fuzz_case_values() {
     let bases = bases();
-    let strategy = (0..bases.len(), any::<prop::sample::Index>(), fuzz::bad_value());
-    runner(1500)
-        .run(&strategy, |(b, at, bad)| {
-            let (_, base) = &bases[b];
-            let paths = leaves(base);
-            let path = &paths[at.index(paths.len())];
-            let mut t = base.clone();
-            parent_mut(&mut t, path)
-                .expect("the leaf's table")
-                .insert(key(path).to_string(), bad.value());
-            let text = render(&t);
-            let Some(msg) = parse(&text)? else {
-                return Ok(());
-            };
-            let k = key(path);
-            check(msg.contains(FILE), "no file name", &msg, &text)?;
-            check(
-                msg.contains(k),
-                &format!("no key `{k}` ({})", path_text(path)),
-                &msg,
-                &text,
-            )?;
-            let shown = bad.renderings();
-            check(
-                shown.iter().any(|s| msg.contains(s.as_str())),
-                &format!("no value (one of {shown:?})"),
-                &msg,
-                &text,
-            )
-        })
-        .expect("every fuzzed value is rejected clearly or accepted");
+    let strategy = (
+        0..bases.len(),
+        any::<prop::sample::Index>(),
+        fuzz::bad_value(),
+    );
+    fuzz::run_all("case values", 1500, &strategy, |(b, at, bad)| {
+        let (name, base) = &bases[b];
+        let paths = leaves(base);
+        let path = &paths[at.index(paths.len())];
+        let mut t = base.clone();
+        parent_mut(&mut t, path)
+            .expect("the leaf's table")
+            .insert(key(path).to_string(), bad.value());
+        let text = render(&t);
+        let mutation = format!("{name}: {} = {bad:?}", path_text(path));
+        let Some(msg) = parse(&text)? else {
+            return Ok(());
+        };
+        let k = key(path);
+        check(msg.contains(FILE), "no file name", &msg, &mutation)?;
+        check(msg.contains(k), &format!("no key `{k}`"), &msg, &mutation)?;
+        let shown = bad.renderings();
+        check(
+            shown.iter().any(|s| msg.contains(s.as_str())),
+            &format!("no value (one of {shown:?})"),
+            &msg,
+            &mutation,
+        )
+    });
 }
 
 /// One key removed, or an unknown key added next to it.
@@ -93,45 +93,48 @@ fn fuzz_case_missing_and_extra_keys() {
         any::<bool>(),
         "[a-z][a-z_]{0,8}",
     );
-    runner(1000)
-        .run(&strategy, |(b, at, remove, extra)| {
-            let (_, base) = &bases[b];
-            let paths = leaves(base);
-            let path = &paths[at.index(paths.len())];
-            let mut t = base.clone();
-            let table = parent_mut(&mut t, path).expect("the leaf's table");
-            let k = key(path).to_string();
-            let extra = format!("zz_{extra}");
-            if remove {
-                table.remove(&k);
-            } else {
-                table.insert(extra.clone(), toml::Value::Integer(1));
-            }
-            let text = render(&t);
-            let msg = parse(&text)?;
-            if remove {
-                let Some(msg) = msg else { return Ok(()) };
-                check(msg.contains(FILE), "no file name", &msg, &text)?;
-                let named = msg.contains(&k)
-                    || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()))
-                    || msg.contains("input[");
-                check(named, &format!("removed `{k}` not named"), &msg, &text)
-            } else {
-                let Some(msg) = msg else {
-                    return Err(TestCaseError::fail(format!(
-                        "unknown key `{extra}` accepted:\n{text}"
-                    )));
-                };
-                check(msg.contains(FILE), "no file name", &msg, &text)?;
-                check(
-                    msg.contains(&extra),
-                    &format!("no key `{extra}`"),
-                    &msg,
-                    &text,
-                )
-            }
-        })
-        .expect("missing and unknown keys are reported");
+    fuzz::run_all("case keys", 1000, &strategy, |(b, at, remove, extra)| {
+        let (name, base) = &bases[b];
+        let paths = leaves(base);
+        let path = &paths[at.index(paths.len())];
+        let mut t = base.clone();
+        let table = parent_mut(&mut t, path).expect("the leaf's table");
+        let k = key(path).to_string();
+        let extra = format!("zz_{extra}");
+        if remove {
+            table.remove(&k);
+        } else {
+            table.insert(extra.clone(), toml::Value::Integer(1));
+        }
+        let text = render(&t);
+        let mutation = if remove {
+            format!("{name}: without {}", path_text(path))
+        } else {
+            format!("{name}: {} next to {}", extra, path_text(path))
+        };
+        let msg = parse(&text)?;
+        if remove {
+            let Some(msg) = msg else { return Ok(()) };
+            check(msg.contains(FILE), "no file name", &msg, &mutation)?;
+            let named = msg.contains(&k)
+                || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()))
+                || msg.contains("input[");
+            check(named, &format!("removed `{k}` not named"), &msg, &mutation)
+        } else {
+            let Some(msg) = msg else {
+                return Err(TestCaseError::fail(format!(
+                    "unknown key accepted\n  mutation: {mutation}"
+                )));
+            };
+            check(msg.contains(FILE), "no file name", &msg, &mutation)?;
+            check(
+                msg.contains(&extra),
+                &format!("no key `{extra}`"),
+                &msg,
+                &text,
+            )
+        }
+    });
 }
 
 /// Truncated case files and case files with a non-UTF-8 byte, loaded from disk as
@@ -152,8 +155,11 @@ fn fuzz_case_truncated_and_non_utf8() {
         prop_oneof![Just(0xffu8), Just(0xc3), Just(0x80), Just(0xfe)],
         any::<bool>(),
     );
-    runner(500)
-        .run(&strategy, |(b, at, byte, truncate)| {
+    fuzz::run_all(
+        "case truncated / non-UTF-8",
+        500,
+        &strategy,
+        |(b, at, byte, truncate)| {
             let text = texts[b];
             let cut = at.index(text.len());
             let bytes = if truncate {
@@ -167,19 +173,32 @@ fn fuzz_case_truncated_and_non_utf8() {
             let r = no_panic("case::resolve", &shown, || case::resolve(&shown))?;
             let msg = match r {
                 Ok(_) if truncate => return Ok(()),
-                Ok(_) => return Err(TestCaseError::fail("a non-UTF-8 case file was accepted")),
+                Ok(_) => {
+                    return Err(TestCaseError::fail(format!(
+                        "a non-UTF-8 case file was accepted\n  mutation: byte {byte:#x} at {cut}"
+                    )))
+                }
                 Err(e) => e.to_string(),
             };
-            let tail = String::from_utf8_lossy(&bytes[cut.saturating_sub(80)..]).into_owned();
+            let tail = if truncate {
+                format!("{}: cut at {cut}", case::BUILTIN[b])
+            } else {
+                format!("{}: byte {byte:#x} at {cut}", case::BUILTIN[b])
+            };
             check(msg.contains(&shown), "no file name", &msg, &tail)?;
             let not_utf8 = std::str::from_utf8(&bytes).is_err();
             if not_utf8 {
-                check(has_position(&msg, &shown), "no file:line:column", &msg, &tail)?;
+                check(
+                    has_position(&msg, &shown),
+                    "no file:line:column",
+                    &msg,
+                    &tail,
+                )?;
                 check(msg.contains("UTF-8"), "no reason (UTF-8)", &msg, &tail)?;
             }
             Ok(())
-        })
-        .expect("truncated and non-UTF-8 cases are refused clearly");
+        },
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -12,7 +12,7 @@
 #[path = "common/fuzz.rs"]
 mod fuzz;
 
-use fuzz::{no_panic, runner};
+use fuzz::no_panic;
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use pulsescope::cli::{run_cmd, scan_cmd, Cli, Command};
@@ -152,8 +152,8 @@ fn lines() -> impl Strategy<Value = Line> {
         .prop_map(|v| line(&["study"], "--case", v.into(), &[])),
         prop_oneof![Just("network55"), Just("nope"), Just("stent"), Just("")]
             .prop_map(move |v| line(&study, "--network", v.into(), &[])),
-        path_arg().prop_map(|v| line(&["report"], "--format", "table".into(), &[])
-            .with_positional(v)),
+        path_arg()
+            .prop_map(|v| line(&["report"], "--format", "table".into(), &[]).with_positional(v)),
         duration_text().prop_map(|v| line(
             &["slurm", "--case", "inflow", "--shards", "2", "--dry-run"],
             "--time",
@@ -168,7 +168,11 @@ fn lines() -> impl Strategy<Value = Line> {
         )),
         sweep_text().prop_map(|v| line(&["scan"], "--param", v.into(), &[])),
         (
-            prop_oneof![Just("--period-s"), Just("--q-mean-ml-s"), Just("--q-max-ml-s")],
+            prop_oneof![
+                Just("--period-s"),
+                Just("--q-mean-ml-s"),
+                Just("--q-max-ml-s")
+            ],
             float_text()
         )
             .prop_map(|(f, v)| line(&["run"], f, v.into(), &[])),
@@ -221,71 +225,90 @@ fn fail(what: &str, msg: &str, l: &Line) -> TestCaseError {
 
 #[test]
 fn fuzz_cli_values() {
-    runner(3000)
-        .run(&lines(), |l| {
-            let shown = format!("{:?}", l.args);
-            let parsed = no_panic("Cli::try_parse_from", &shown, || {
-                <Cli as clap::Parser>::try_parse_from(l.args.clone())
-            })?;
-            let value = l.value.to_string_lossy().into_owned();
-            let msg = match parsed {
-                Ok(cli) => match no_panic("validation", &shown, || validate(cli))? {
-                    Ok(()) => return Ok(()),
-                    Err(m) => m,
-                },
-                Err(e) => {
-                    let msg = e.to_string();
-                    // clap names the option (or the unknown argument) and the value.
-                    let flag = l.flag.trim_start_matches('-');
-                    if !msg.contains(flag) && !msg.contains(&value) {
-                        return Err(fail("no option or value", &msg, &l));
-                    }
-                    if matches!(
-                        e.kind(),
-                        clap::error::ErrorKind::ValueValidation
-                            | clap::error::ErrorKind::InvalidValue
-                    ) && !value.trim().is_empty()
-                        && !msg.contains(value.trim())
-                        && !msg.contains(&value)
-                    {
-                        return Err(fail("no value", &msg, &l));
-                    }
-                    if e.kind() == clap::error::ErrorKind::ValueValidation
-                        && !(msg.contains("expected") || msg.contains("allowed"))
-                    {
-                        return Err(fail("not what is allowed", &msg, &l));
-                    }
-                    return Ok(());
+    fuzz::run_all("cli", 3000, &lines(), |l| {
+        let shown = format!("{:?}", l.args);
+        let parsed = no_panic("Cli::try_parse_from", &shown, || {
+            <Cli as clap::Parser>::try_parse_from(l.args.clone())
+        })?;
+        let value = l.value.to_string_lossy().into_owned();
+        let msg = match parsed {
+            Ok(cli) => match no_panic("validation", &shown, || validate(cli))? {
+                Ok(()) => return Ok(()),
+                Err(m) => m,
+            },
+            Err(e) => {
+                let msg = e.to_string();
+                // clap names the option (or the unknown argument) and the value.
+                let flag = l.flag.trim_start_matches('-');
+                if !msg.contains(flag) && !msg.contains(&value) {
+                    return Err(fail("no option or value", &msg, &l));
                 }
-            };
-            // A command's own refusal names the option or the value and what is allowed.
-            let named = msg.contains(l.flag.trim_start_matches('-'))
-                || (!value.is_empty() && msg.contains(&value));
-            if !named {
-                return Err(fail("no option or value", &msg, &l));
+                if matches!(
+                    e.kind(),
+                    clap::error::ErrorKind::ValueValidation | clap::error::ErrorKind::InvalidValue
+                ) && !value.trim().is_empty()
+                    && !msg.contains(value.trim())
+                    && !msg.contains(&value)
+                {
+                    return Err(fail("no value", &msg, &l));
+                }
+                if e.kind() == clap::error::ErrorKind::ValueValidation
+                    && !(msg.contains("expected") || msg.contains("allowed"))
+                {
+                    return Err(fail("not what is allowed", &msg, &l));
+                }
+                return Ok(());
             }
-            let allowed = ["expected", "allowed", "must", "one of", "from", "built-in", "a "]
-                .iter()
-                .any(|w| msg.contains(w));
-            if !allowed {
-                return Err(fail("not what is allowed", &msg, &l));
-            }
-            Ok(())
-        })
-        .expect("every fuzzed command line is parsed or refused clearly");
+        };
+        // A command's own refusal names the option or the value and what is allowed.
+        let named = msg.contains(l.flag.trim_start_matches('-'))
+            || (!value.is_empty() && msg.contains(&value));
+        if !named {
+            return Err(fail("no option or value", &msg, &l));
+        }
+        let allowed = [
+            "expected", "allowed", "must", "one of", "from", "built-in", "a ",
+        ]
+        .iter()
+        .any(|w| msg.contains(w));
+        if !allowed {
+            return Err(fail("not what is allowed", &msg, &l));
+        }
+        Ok(())
+    });
 }
 
 /// `--threads 0` is refused (it used to be taken silently as 1) and says what is allowed.
 #[test]
 fn zero_threads_are_refused() {
-    let e = <Cli as clap::Parser>::try_parse_from(["pulsescope", "study", "--case", "inflow", "--threads", "0"])
-        .expect_err("0 threads refused")
-        .to_string();
-    assert!(e.contains("--threads") && e.contains("'0'") && e.contains(">= 1"), "{e}");
     let e = <Cli as clap::Parser>::try_parse_from([
-        "pulsescope", "slurm", "--case", "inflow", "--shards", "2", "--time", "2h",
+        "pulsescope",
+        "study",
+        "--case",
+        "inflow",
+        "--threads",
+        "0",
+    ])
+    .expect_err("0 threads refused")
+    .to_string();
+    assert!(
+        e.contains("--threads") && e.contains("'0'") && e.contains(">= 1"),
+        "{e}"
+    );
+    let e = <Cli as clap::Parser>::try_parse_from([
+        "pulsescope",
+        "slurm",
+        "--case",
+        "inflow",
+        "--shards",
+        "2",
+        "--time",
+        "2h",
     ])
     .expect_err("a time that sbatch would refuse")
     .to_string();
-    assert!(e.contains("--time") && e.contains("2h") && e.contains("HOURS:MINUTES:SECONDS"), "{e}");
+    assert!(
+        e.contains("--time") && e.contains("2h") && e.contains("HOURS:MINUTES:SECONDS"),
+        "{e}"
+    );
 }

@@ -84,7 +84,11 @@ fn corner_inputs_run_or_fail_as_recorded_samples() {
         drop(tx);
         drop(store);
         assert!(summary.outcome != Outcome::Cancelled, "corner {tag}");
-        assert_eq!((summary.ran, summary.total), (1, 1), "corner {tag}: {summary:?}");
+        assert_eq!(
+            (summary.ran, summary.total),
+            (1, 1),
+            "corner {tag}: {summary:?}"
+        );
         let events: Vec<StudyEvent> = rx.iter().collect();
         assert!(
             matches!(events.last(), Some(StudyEvent::Finished { .. })),

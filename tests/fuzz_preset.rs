@@ -14,12 +14,15 @@
 #[path = "common/fuzz.rs"]
 mod fuzz;
 
-use fuzz::{has_position, key, leaves, no_panic, parent_mut, path_text, runner, Bad};
+use fuzz::{has_position, key, leaves, no_panic, parent_mut, path_text, Bad};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use pulsescope::preset;
 
 const FILE: &str = "fuzzed-preset.toml";
+
+/// The keys of the topology.
+const TOPOLOGY_KEYS: &[&str] = &["id", "parent", "daughters", "sn", "tn", "inlet_node"];
 
 /// The presets to mutate: both topology styles, all inflow kinds, all stiffness forms.
 fn bases() -> Vec<(&'static str, toml::Table)> {
@@ -42,12 +45,14 @@ fn parse(text: &str) -> Result<Option<String>, TestCaseError> {
     Ok(r.err().map(|e| e.to_string()))
 }
 
-fn check(ok: bool, what: &str, msg: &str, text: &str) -> Result<(), TestCaseError> {
+/// A failed expectation: what, the message, and the mutation (not the whole text: the
+/// bases are long; the mutation and the fixed seed reproduce it).
+fn check(ok: bool, what: &str, msg: &str, mutation: &str) -> Result<(), TestCaseError> {
     if ok {
         Ok(())
     } else {
         Err(TestCaseError::fail(format!(
-            "{what}\nmessage: {msg}\ninput:\n{text}"
+            "{what}\n  message: {msg}\n  mutation: {mutation}"
         )))
     }
 }
@@ -56,38 +61,40 @@ fn check(ok: bool, what: &str, msg: &str, text: &str) -> Result<(), TestCaseErro
 #[test]
 fn fuzz_preset_values() {
     let bases = bases();
-    let strategy = (0..bases.len(), any::<prop::sample::Index>(), fuzz::bad_value());
-    runner(2500)
-        .run(&strategy, |(b, at, bad)| {
-            let (_, base) = &bases[b];
-            let paths = leaves(base);
-            let path = &paths[at.index(paths.len())];
-            let mut t = base.clone();
-            parent_mut(&mut t, path)
-                .expect("the leaf's table")
-                .insert(key(path).to_string(), bad.value());
-            let text = render(&t);
-            let Some(msg) = parse(&text)? else {
-                return Ok(());
-            };
-            let k = key(path);
-            check(msg.contains(FILE), "no file name", &msg, &text)?;
-            check(
-                msg.contains(k),
-                &format!("no key `{k}` ({})", path_text(path)),
-                &msg,
-                &text,
-            )?;
-            let shown = bad.renderings();
-            check(
-                shown.iter().any(|s| msg.contains(s.as_str())),
-                &format!("no value (one of {shown:?})"),
-                &msg,
-                &text,
-            )?;
-            Ok(())
-        })
-        .expect("every fuzzed value is rejected clearly or accepted");
+    let strategy = (
+        0..bases.len(),
+        any::<prop::sample::Index>(),
+        fuzz::bad_value(),
+    );
+    fuzz::run_all("preset values", 2500, &strategy, |(b, at, bad)| {
+        let (name, base) = &bases[b];
+        let paths = leaves(base);
+        let path = &paths[at.index(paths.len())];
+        let mut t = base.clone();
+        parent_mut(&mut t, path)
+            .expect("the leaf's table")
+            .insert(key(path).to_string(), bad.value());
+        let text = render(&t);
+        let mutation = format!("{name}: {} = {bad:?}", path_text(path));
+        let Some(msg) = parse(&text)? else {
+            return Ok(());
+        };
+        let k = key(path);
+        check(msg.contains(FILE), "no file name", &msg, &mutation)?;
+        // A changed id or node number can break another artery's reference: the error then
+        // names that reference (`artery[id=1].daughters = 2: no artery has this id`).
+        if TOPOLOGY_KEYS.contains(&k) && TOPOLOGY_KEYS.iter().any(|t| msg.contains(t)) {
+            return Ok(());
+        }
+        check(msg.contains(k), &format!("no key `{k}`"), &msg, &mutation)?;
+        let shown = bad.renderings();
+        check(
+            shown.iter().any(|s| msg.contains(s.as_str())),
+            &format!("no value (one of {shown:?})"),
+            &msg,
+            &mutation,
+        )
+    });
 }
 
 /// One key removed, or an unknown key added next to it.
@@ -100,47 +107,50 @@ fn fuzz_preset_missing_and_extra_keys() {
         any::<bool>(),
         "[a-z][a-z_]{0,8}",
     );
-    runner(1500)
-        .run(&strategy, |(b, at, remove, extra)| {
-            let (_, base) = &bases[b];
-            let paths = leaves(base);
-            let path = &paths[at.index(paths.len())];
-            let mut t = base.clone();
-            let table = parent_mut(&mut t, path).expect("the leaf's table");
-            let k = key(path).to_string();
-            let extra = format!("zz_{extra}");
-            if remove {
-                table.remove(&k);
-            } else {
-                table.insert(extra.clone(), toml::Value::Integer(1));
-            }
-            let text = render(&t);
-            let msg = parse(&text)?;
-            if remove {
-                let Some(msg) = msg else { return Ok(()) };
-                check(msg.contains(FILE), "no file name", &msg, &text)?;
-                // A removed key is named, or (when it was one of several ways to give a
-                // value, e.g. an outlet or a stiffness) the field that lacks it now.
-                let named = msg.contains(&k)
-                    || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()))
-                    || msg.contains("artery[");
-                check(named, &format!("removed `{k}` not named"), &msg, &text)
-            } else {
-                let Some(msg) = msg else {
-                    return Err(TestCaseError::fail(format!(
-                        "unknown key `{extra}` accepted:\n{text}"
-                    )));
-                };
-                check(msg.contains(FILE), "no file name", &msg, &text)?;
-                check(
-                    msg.contains(&extra),
-                    &format!("no key `{extra}`"),
-                    &msg,
-                    &text,
-                )
-            }
-        })
-        .expect("missing and unknown keys are reported");
+    fuzz::run_all("preset keys", 1500, &strategy, |(b, at, remove, extra)| {
+        let (name, base) = &bases[b];
+        let paths = leaves(base);
+        let path = &paths[at.index(paths.len())];
+        let mut t = base.clone();
+        let table = parent_mut(&mut t, path).expect("the leaf's table");
+        let k = key(path).to_string();
+        let extra = format!("zz_{extra}");
+        if remove {
+            table.remove(&k);
+        } else {
+            table.insert(extra.clone(), toml::Value::Integer(1));
+        }
+        let text = render(&t);
+        let mutation = if remove {
+            format!("{name}: without {}", path_text(path))
+        } else {
+            format!("{name}: {} next to {}", extra, path_text(path))
+        };
+        let msg = parse(&text)?;
+        if remove {
+            let Some(msg) = msg else { return Ok(()) };
+            check(msg.contains(FILE), "no file name", &msg, &mutation)?;
+            // A removed key is named, or (when it was one of several ways to give a
+            // value, e.g. an outlet or a stiffness) the field that lacks it now.
+            let named = msg.contains(&k)
+                || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()))
+                || msg.contains("artery[");
+            check(named, &format!("removed `{k}` not named"), &msg, &mutation)
+        } else {
+            let Some(msg) = msg else {
+                return Err(TestCaseError::fail(format!(
+                    "unknown key accepted\n  mutation: {mutation}"
+                )));
+            };
+            check(msg.contains(FILE), "no file name", &msg, &mutation)?;
+            check(
+                msg.contains(&extra),
+                &format!("no key `{extra}`"),
+                &msg,
+                &text,
+            )
+        }
+    });
 }
 
 /// Topology breakages of the tree-style network55 and the node-style adan56.
@@ -164,7 +174,13 @@ enum Topo {
 
 fn topo() -> impl Strategy<Value = Topo> {
     let idx = 0usize..55;
-    let id = prop_oneof![Just(0i64), Just(999), Just(56), Just(-1), Just(4_294_967_296)];
+    let id = prop_oneof![
+        Just(0i64),
+        Just(999),
+        Just(56),
+        Just(-1),
+        Just(4_294_967_296)
+    ];
     prop_oneof![
         (idx.clone(), id.clone()).prop_map(|(artery, id)| Topo::DanglingDaughter { artery, id }),
         (1usize..55, id).prop_map(|(artery, id)| Topo::DanglingParent { artery, id }),
@@ -230,7 +246,8 @@ fn break_topology(t: &mut toml::Table, m: &Topo) -> Option<(&'static str, String
         }
         Topo::Empty => {
             list.clear();
-            Some(("artery", "[]".into()))
+            // Nothing to name but the table that is now missing.
+            Some(("artery", "artery".into()))
         }
         _ => None,
     }
@@ -243,11 +260,15 @@ fn fuzz_preset_topology() {
         .iter()
         .filter(|(n, _)| matches!(*n, "network55" | "adan56"))
         .collect();
-    runner(800)
-        .run(&(0..bases.len(), topo()), |(b, m)| {
+    fuzz::run_all(
+        "preset topology",
+        800,
+        &(0..bases.len(), topo()),
+        |(b, m)| {
             let mut t = bases[b].1.clone();
             let expect = break_topology(&mut t, &m);
             let text = render(&t);
+            let mutation = format!("{}: {m:?}", bases[b].0);
             let Some(msg) = parse(&text)? else {
                 // A node loop onto another vessel's start can still be a valid tree only if
                 // nothing changed; every other breakage must be refused.
@@ -255,14 +276,26 @@ fn fuzz_preset_topology() {
                 return if unchanged || matches!(m, Topo::NodeLoop { .. }) {
                     Ok(())
                 } else {
-                    Err(TestCaseError::fail(format!("{m:?} accepted")))
+                    Err(TestCaseError::fail(format!(
+                        "accepted\n  mutation: {mutation}"
+                    )))
                 };
             };
-            check(msg.contains(FILE), "no file name", &msg, &text)?;
+            check(msg.contains(FILE), "no file name", &msg, &mutation)?;
             match expect {
                 Some((k, v)) => {
-                    check(msg.contains(k), &format!("{m:?}: no `{k}`"), &msg, &text)?;
-                    check(msg.contains(&v), &format!("{m:?}: no `{v}`"), &msg, &text)
+                    check(
+                        msg.contains(k),
+                        &format!("{m:?}: no `{k}`"),
+                        &msg,
+                        &mutation,
+                    )?;
+                    check(
+                        msg.contains(&v),
+                        &format!("{m:?}: no `{v}`"),
+                        &msg,
+                        &mutation,
+                    )
                 }
                 None => check(
                     ["parent", "daughters", "sn", "tn", "inlet", "id"]
@@ -273,8 +306,8 @@ fn fuzz_preset_topology() {
                     &text,
                 ),
             }
-        })
-        .expect("broken topologies are refused clearly");
+        },
+    );
 }
 
 /// Truncated texts (parsed from memory) and files with a non-UTF-8 byte (loaded from disk).
@@ -294,33 +327,70 @@ fn fuzz_preset_truncated_and_non_utf8() {
         prop_oneof![Just(0xffu8), Just(0xc3), Just(0x80), Just(0xfe)],
         any::<bool>(),
     );
-    runner(600)
-        .run(&strategy, |(b, at, byte, truncate)| {
+    fuzz::run_all(
+        "preset truncated / non-UTF-8",
+        600,
+        &strategy,
+        |(b, at, byte, truncate)| {
             let text = texts[b];
             let cut = at.index(text.len());
             if truncate {
                 // Cut at a char boundary (the presets are ASCII, but stay safe).
-                let cut = (0..=cut).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
+                let cut = (0..=cut)
+                    .rev()
+                    .find(|&i| text.is_char_boundary(i))
+                    .unwrap_or(0);
                 let t = &text[..cut];
                 let Some(msg) = parse(t)? else {
                     return Ok(());
                 };
-                let tail: String = t.chars().rev().take(80).collect::<Vec<_>>().into_iter().rev().collect();
-                check(msg.contains(FILE), "no file name", &msg, &format!("...{tail}"))
+                let tail: String = t
+                    .chars()
+                    .rev()
+                    .take(80)
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .rev()
+                    .collect();
+                check(
+                    msg.contains(FILE),
+                    "no file name",
+                    &msg,
+                    &format!("cut at {cut}: ...{tail}"),
+                )
             } else {
                 let mut bytes = text.as_bytes().to_vec();
                 bytes.insert(cut, byte);
                 std::fs::write(&path, &bytes).expect("write the fuzzed file");
                 let r = no_panic("preset::load", &shown, || preset::load(&path))?;
                 let msg = match r {
-                    Ok(_) => return Err(TestCaseError::fail("non-UTF-8 file accepted")),
+                    Ok(_) => {
+                        return Err(TestCaseError::fail(format!(
+                            "non-UTF-8 file accepted\n  mutation: byte {byte:#x} at {cut}"
+                        )))
+                    }
                     Err(e) => e.to_string(),
                 };
-                check(has_position(&msg, &shown), "no file:line:column", &msg, &shown)?;
-                check(msg.contains("UTF-8"), "no reason (UTF-8)", &msg, &shown)
+                // The line and column of the byte (1-based; columns count characters).
+                let before = String::from_utf8_lossy(&bytes[..cut]);
+                let line = before.matches('\n').count() + 1;
+                let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                check(
+                    has_position(&msg, &shown)
+                        && msg.contains(&format!("{shown}:{line}:{column}:")),
+                    &format!("no file:{line}:{column}"),
+                    &msg,
+                    &format!("byte {byte:#x} at {cut}"),
+                )?;
+                check(
+                    msg.contains("UTF-8"),
+                    "no reason (UTF-8)",
+                    &msg,
+                    &format!("byte {byte:#x} at {cut}"),
+                )
             }
-        })
-        .expect("truncated and non-UTF-8 presets are refused clearly");
+        },
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -49,8 +49,25 @@ pub fn count_arg(s: &str) -> Result<usize, String> {
     match s.trim().parse::<usize>() {
         Ok(0) => Err("0 is not allowed: expected a whole number >= 1".into()),
         Ok(n) => Ok(n),
-        Err(_) => Err(format!("`{s}` is not allowed: expected a whole number >= 1")),
+        Err(_) => Err(format!(
+            "`{s}` is not allowed: expected a whole number >= 1"
+        )),
     }
+}
+
+/// `--order` and other whole numbers that may be 0 (their command checks the range).
+pub fn whole_arg(s: &str) -> Result<usize, String> {
+    s.trim()
+        .parse::<usize>()
+        .map_err(|_| format!("`{s}` is not allowed: expected a whole number (0, 1, 2, ...)"))
+}
+
+/// A number option (`--period-s`, `--elements-per-m`, ...): any number the command then
+/// checks against its range; words are refused here with what is expected.
+pub fn number_arg(s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse::<f64>()
+        .map_err(|_| format!("`{s}` is not allowed: expected a number (e.g. 0.86 or 1e-3)"))
 }
 
 /// `--level`: a whole number >= 1 (the case then says how large it may be).

@@ -23,19 +23,19 @@ pub struct RunArgs {
     #[arg(long, visible_alias = "network", default_value = crate::preset::DEFAULT_NETWORK)]
     pub preset: String,
     /// Cardiac period T [s] (Stevens inflow presets only).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::number_arg)]
     pub period_s: Option<f64>,
     /// Mean cardiac output [ml/s] (Stevens inflow presets only).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::number_arg)]
     pub q_mean_ml_s: Option<f64>,
     /// Peak inflow [ml/s] (Stevens inflow presets only).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::number_arg)]
     pub q_max_ml_s: Option<f64>,
     /// Polynomial order p of the DG basis (1..=8).
-    #[arg(long)]
+    #[arg(long, value_parser = super::whole_arg)]
     pub order: Option<usize>,
     /// Mesh resolution in elements per metre (at least one element per vessel).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::number_arg)]
     pub elements_per_m: Option<f64>,
     /// Initial state.
     #[arg(long, value_enum)]
@@ -86,7 +86,18 @@ pub fn apply_overrides(sc: &mut Scenario, a: &RunArgs) -> Result<(), CliError> {
             EditError::NotStevens { preset } => CliError::input(format!(
                 "--period-s, --q-mean-ml-s and --q-max-ml-s apply to Stevens inflows; preset `{preset}` has another inflow"
             )),
-            other => CliError::input(other.to_string()),
+            // No phase for the pair (Qmean, Qmax): name the options as given.
+            other => {
+                let given: Vec<String> = [
+                    ("--period-s", a.period_s),
+                    ("--q-mean-ml-s", a.q_mean_ml_s),
+                    ("--q-max-ml-s", a.q_max_ml_s),
+                ]
+                .iter()
+                .filter_map(|(k, v)| v.map(|v| format!("{k} {v}")))
+                .collect();
+                CliError::input(format!("{}: {other}", given.join(" ")))
+            }
         })?;
     }
     let settings = SolverSettings {

@@ -30,7 +30,7 @@ pub struct SlurmArgs {
     #[arg(long)]
     pub partition: Option<String>,
     /// sbatch --time (e.g. 02:00:00).
-    #[arg(long, value_parser = super::slurm_time_arg)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::slurm_time_arg)]
     pub time: Option<String>,
     /// sbatch --cpus-per-task; each task uses that many threads.
     #[arg(long, value_parser = super::count_arg)]

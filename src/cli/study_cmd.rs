@@ -40,7 +40,7 @@ pub struct StudyArgs {
     /// Run only shard K of N (0 <= K < N): the grid points with index % N == K, at every
     /// level, appended to its own record file in DIR. Shards may run at once (e.g. a Slurm
     /// array, see `pulsescope slurm`); statistics need all of them: `pulsescope report DIR`.
-    #[arg(long, value_name = "K/N")]
+    #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
 }
 

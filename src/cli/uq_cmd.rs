@@ -50,11 +50,11 @@ impl From<RuleArg> for Rule {
 #[derive(Args, Debug)]
 pub struct DesignArgs {
     /// Number of uncertain inputs.
-    #[arg(long)]
+    #[arg(long, value_parser = super::whole_arg)]
     pub dim: usize,
     /// Gauss-Patterson: Smolyak level 1..=7 (d=3 l=5: 351 points). Gauss-Legendre: points per
     /// dimension.
-    #[arg(long)]
+    #[arg(long, value_parser = super::whole_arg)]
     pub level: usize,
     /// 1D rule family.
     #[arg(long, value_enum, default_value = "gauss-patterson")]
@@ -88,7 +88,7 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub values: PathBuf,
     /// Total order of the polynomial chaos.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser = super::whole_arg)]
     pub order: usize,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]

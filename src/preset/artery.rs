@@ -2,7 +2,7 @@
 
 use super::outlets::OutletSpec;
 use super::raw::{RawArtery, RawBetaTable, RawLogistic};
-use super::validate::{list, Res, Validator};
+use super::validate::{list, Res, Shown, Validator};
 use crate::network::{Blood, End, Start, Stiffness, Vessel};
 
 /// An artery after its own fields are checked, before the topology is built.
@@ -184,15 +184,18 @@ impl Validator<'_> {
         let fb = fld("beta_table.beta_pa_per_m");
         let x = self.req(t.x_m.clone(), &fx, "the sample positions in m")?;
         let b = self.req(t.beta_pa_per_m.clone(), &fb, "the beta samples in Pa/m")?;
-        if x.len() < 2 || x.len() != b.len() {
+        if x.len() < 2 {
+            return Err(self.invalid(fx, list(&x), "at least two sample positions in m"));
+        }
+        if x.len() != b.len() {
             return Err(self.invalid(
                 fb,
                 format!("{} values", b.len()),
-                format!(
-                    "at least two samples, one per position ({} positions)",
-                    x.len()
-                ),
+                format!("one value per position ({} positions in {fx})", x.len()),
             ));
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(self.invalid(format!("{fx}[{i}]"), x[i], "finite positions in m"));
         }
         if let Some(i) = x
             .windows(2)
@@ -201,7 +204,7 @@ impl Validator<'_> {
             return Err(self.invalid(
                 format!("{fx}[{}]", i + 1),
                 x[i + 1],
-                format!("positions increasing strictly (after {})", x[i]),
+                format!("positions increasing strictly (after {})", x[i].shown()),
             ));
         }
         let tol = 1e-9 * length;
@@ -210,7 +213,7 @@ impl Validator<'_> {
             return Err(self.invalid(
                 fx,
                 list(&[x0, xl]),
-                format!("samples covering [0, L] = [0, {length}] m"),
+                format!("samples covering [0, length_m] = [0, {}] m", length.shown()),
             ));
         }
         if let Some(i) = b.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
@@ -232,10 +235,21 @@ impl Validator<'_> {
         )?;
         let x2 = self.req(l.x2_m, &f("x2_m"), "the end of the stiffened section in m")?;
         if !(x1.is_finite() && x2.is_finite() && 0.0 <= x1 && x1 < x2 && x2 <= length) {
+            // Name the end that is out of place (x1 first: it is checked against 0 and x2).
+            let (key, value) = if !(x1.is_finite() && 0.0 <= x1 && x1 < length) {
+                ("x1_m", x1)
+            } else {
+                ("x2_m", x2)
+            };
             return Err(self.invalid(
-                f("x2_m"),
-                format!("{x2} (x1_m = {x1})"),
-                format!("0 <= x1_m < x2_m <= L = {length} m"),
+                f(key),
+                format!(
+                    "{} (x1_m = {}, x2_m = {})",
+                    value.shown(),
+                    x1.shown(),
+                    x2.shown()
+                ),
+                format!("0 <= x1_m < x2_m <= length_m = {} m", length.shown()),
             ));
         }
         let k = self.positive(l.k_per_m, &f("k_per_m"), "a positive steepness in 1/m")?;

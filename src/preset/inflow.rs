@@ -1,7 +1,7 @@
 //! The `[inflow.*]` tables.
 
 use super::raw::{RawFourier, RawInflow, RawStevens, RawTable};
-use super::validate::{Res, Validator};
+use super::validate::{list, Res, Shown, Validator};
 use super::PresetError;
 use crate::inflow::{Fourier, Inflow, InflowError, Stevens, Table};
 use crate::units::mls_to_m3s;
@@ -93,12 +93,22 @@ impl Validator<'_> {
             return Err(self.invalid(
                 format!("{p}.phase_rad"),
                 format!("{} phases", phase.len()),
-                format!("one phase per amplitude ({} amplitudes)", amp.len()),
+                format!(
+                    "one phase per amplitude ({} amplitudes in {p}.amplitude_{unit})",
+                    amp.len()
+                ),
             ));
         }
-        for (k, v) in amp.iter().chain(phase.iter()).enumerate() {
-            if !v.is_finite() {
-                return Err(self.invalid(format!("{p} coefficient #{k}"), *v, "finite numbers"));
+        if !mean.is_finite() {
+            return Err(self.invalid(format!("{p}.mean_{unit}"), mean, "a finite number"));
+        }
+        let named = [
+            (format!("amplitude_{unit}"), &amp),
+            ("phase_rad".into(), &phase),
+        ];
+        for (key, xs) in named {
+            if let Some(k) = xs.iter().position(|v| !v.is_finite()) {
+                return Err(self.invalid(format!("{p}.{key}[{k}]"), xs[k], "finite numbers"));
             }
         }
         let scale = match unit {
@@ -152,9 +162,9 @@ impl Validator<'_> {
     pub(super) fn table(&self, t: RawTable) -> Res<Inflow> {
         let p = "inflow.table";
         let ts = self.req(t.t_s, &format!("{p}.t_s"), "the sample times in s")?;
-        let q = match (t.q_m3_s, t.q_ml_s) {
-            (Some(q), None) => q,
-            (None, Some(q)) => q.into_iter().map(mls_to_m3s).collect(),
+        let (q, qkey) = match (t.q_m3_s, t.q_ml_s) {
+            (Some(q), None) => (q, "q_m3_s"),
+            (None, Some(q)) => (q.into_iter().map(mls_to_m3s).collect(), "q_ml_s"),
             (None, None) => {
                 return Err(
                     self.missing(format!("{p}.q_m3_s"), "the flow samples (q_m3_s or q_ml_s)")
@@ -168,6 +178,8 @@ impl Validator<'_> {
                 ))
             }
         };
+        self.check_table(&ts, &q, qkey, t.period_s)?;
+        // The model checks the same again (its own messages name no keys).
         Table::new(ts, q, t.period_s)
             .map(Inflow::Table)
             .map_err(|e| PresetError::Inflow {
@@ -175,5 +187,53 @@ impl Validator<'_> {
                 field: p.to_string(),
                 source: e,
             })
+    }
+
+    /// The table's arrays and period, each refusal naming its key (`inflow.table.t_s[3]`).
+    fn check_table(&self, ts: &[f64], q: &[f64], qkey: &str, period: Option<f64>) -> Res<()> {
+        let p = "inflow.table";
+        if ts.len() < 2 {
+            return Err(self.invalid(format!("{p}.t_s"), list(ts), "at least two sample times"));
+        }
+        if ts.len() != q.len() {
+            return Err(self.invalid(
+                format!("{p}.t_s"),
+                format!("{} times", ts.len()),
+                format!(
+                    "one time per flow sample ({} values in {p}.{qkey})",
+                    q.len()
+                ),
+            ));
+        }
+        if let Some(i) = ts.iter().position(|x| !x.is_finite()) {
+            return Err(self.invalid(format!("{p}.t_s[{i}]"), ts[i], "finite times in s"));
+        }
+        if let Some(i) = ts.windows(2).position(|w| !(w[1] > w[0])) {
+            return Err(self.invalid(
+                format!("{p}.t_s[{}]", i + 1),
+                ts[i + 1],
+                format!(
+                    "times increasing strictly (after t_s[{i}] = {})",
+                    ts[i].shown()
+                ),
+            ));
+        }
+        if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+            return Err(self.invalid(format!("{p}.{qkey}[{i}]"), q[i], "finite flows"));
+        }
+        let (first, last) = (ts[0], ts[ts.len() - 1]);
+        if let Some(t) = period {
+            if !(t.is_finite() && t > first && t >= last) {
+                return Err(self.invalid(
+                    format!("{p}.period_s"),
+                    t,
+                    format!(
+                        "a period in s after t_s[0] and at least the last sample time {} s",
+                        last.shown()
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }

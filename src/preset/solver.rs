@@ -39,6 +39,7 @@ pub struct SolverSettings {
     pub elements_per_m: Option<f64>,
     pub quadrature_points: Option<usize>,
     pub cfl: Option<f64>,
+    #[serde(default, deserialize_with = "init_name")]
     pub init: Option<InitialState>,
     pub periodic_tolerance: Option<f64>,
     pub max_cycles: Option<usize>,
@@ -47,6 +48,26 @@ pub struct SolverSettings {
     pub accelerate: Option<bool>,
     pub adapt_order: Option<bool>,
     pub probes: Option<Vec<ProbeSetting>>,
+}
+
+/// `init` from a string only: serde's own enum reading would take a table `{ x = 1 }` for a
+/// variant `x` and report "unknown variant `x`", naming neither `init` nor its value.
+fn init_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<InitialState>, D::Error> {
+    use serde::de::{Error, IntoDeserializer};
+    const ALLOWED: &str = "expected one of \"windkessel\", \"diastolic\", \"plain\"";
+    match toml::Value::deserialize(d)? {
+        toml::Value::String(s) => {
+            let de: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+                s.as_str().into_deserializer();
+            InitialState::deserialize(de)
+                .map(Some)
+                .map_err(|_| D::Error::custom(format!("init = \"{s}\" is not allowed: {ALLOWED}")))
+        }
+        other => Err(D::Error::custom(format!(
+            "init = {other} ({}) is not allowed: {ALLOWED}",
+            other.type_str()
+        ))),
+    }
 }
 
 /// One extra probe: an artery id and a fraction of its length.

@@ -101,7 +101,9 @@ impl Validator<'_> {
     }
 
     pub(super) fn check_positive(&self, x: f64, field: &str, what: &str) -> Res<f64> {
-        if x.is_finite() && x > 0.0 {
+        // `is_normal` also refuses subnormal numbers (< 2.2e-308): no SI quantity of a preset
+        // is that small, and derived ones (c0, Z0) would underflow to 0.
+        if x.is_normal() && x > 0.0 {
             Ok(x)
         } else {
             Err(self.invalid(field, x, what))

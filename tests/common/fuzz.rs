@@ -71,12 +71,26 @@ impl Bad {
     /// when short, in scientific notation otherwise).
     pub fn renderings(&self) -> Vec<String> {
         match self {
-            Bad::Float(x) => vec![format!("{x}"), format!("{x:e}"), format!("{x:?}")],
+            // As the validators show it, or as written in the TOML text (nan, inf, 1e308).
+            Bad::Float(x) => vec![
+                format!("{x}"),
+                format!("{x:e}"),
+                format!("{x:?}"),
+                toml::Value::Float(*x).to_string(),
+            ],
             Bad::Int(i) => vec![i.to_string(), format!("{:e}", *i as f64)],
             Bad::Str(s) => vec![s.clone()],
             Bad::Bool(b) => vec![b.to_string()],
-            Bad::EmptyArray => vec!["[]".into()],
-            Bad::Array(xs) => xs.iter().map(|x| format!("{x}")).collect(),
+            // An array is shown as written, or by its length where the length is the fault
+            // ("3 values in inflow.table.q_m3_s").
+            Bad::EmptyArray => std::iter::once("[]".to_string())
+                .chain(counted(0))
+                .collect(),
+            Bad::Array(xs) => xs
+                .iter()
+                .map(|x| format!("{x}"))
+                .chain(counted(xs.len()))
+                .collect(),
             Bad::Table => vec!["table".into(), "map".into(), "{".into()],
         }
     }
@@ -85,6 +99,14 @@ impl Bad {
     pub fn is_number(&self) -> bool {
         matches!(self, Bad::Float(_) | Bad::Int(_))
     }
+}
+
+/// How messages count an array's entries.
+fn counted(n: usize) -> Vec<String> {
+    ["values", "times", "phases", "amplitudes", "positions"]
+        .iter()
+        .map(|w| format!("{n} {w}"))
+        .collect()
 }
 
 /// Bad numbers: negative, zero, NaN, infinities, huge, tiny, and some ordinary ones.
@@ -153,7 +175,9 @@ fn walk(t: &toml::Table, path: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
         path.push(k.clone());
         match v {
             toml::Value::Table(sub) => walk(sub, path, out),
-            toml::Value::Array(items) if items.iter().all(|i| i.is_table()) && !items.is_empty() => {
+            toml::Value::Array(items)
+                if items.iter().all(|i| i.is_table()) && !items.is_empty() =>
+            {
                 for (i, item) in items.iter().enumerate() {
                     path.push(format!("#{i}"));
                     if let toml::Value::Table(sub) = item {
@@ -196,4 +220,50 @@ pub fn key(path: &[String]) -> &str {
 /// A path as text for failure messages.
 pub fn path_text(path: &[String]) -> String {
     path.join(".")
+}
+
+/// Runs `cases` cases of `strategy` through `test`, collecting every failure instead of
+/// stopping at the first (so one run lists all kinds of bad messages); fails at the end with
+/// the number of failures and the first 12, one per distinct first line.
+pub fn run_all<S: Strategy>(
+    name: &str,
+    cases: u32,
+    strategy: &S,
+    test: impl Fn(S::Value) -> Result<(), TestCaseError>,
+) where
+    S::Value: std::fmt::Debug,
+{
+    let found = std::cell::RefCell::new(Vec::<String>::new());
+    let t0 = std::time::Instant::now();
+    runner(cases)
+        .run(strategy, |v| {
+            if let Err(e) = test(v) {
+                found.borrow_mut().push(e.to_string());
+            }
+            Ok(())
+        })
+        .expect("the property only collects");
+    let found = found.into_inner();
+    eprintln!(
+        "{name}: {cases} cases in {:.2} s, {} failures",
+        t0.elapsed().as_secs_f64(),
+        found.len()
+    );
+    if !found.is_empty() {
+        let mut seen = std::collections::BTreeSet::new();
+        let shown: Vec<&String> = found
+            .iter()
+            .filter(|f| seen.insert(f.lines().next().unwrap_or("").to_string()))
+            .take(12)
+            .collect();
+        panic!(
+            "{name}: {} of {cases} cases failed; the first kinds:\n{}",
+            found.len(),
+            shown
+                .iter()
+                .map(|s| s.as_str())
+                .collect::<Vec<_>>()
+                .join("\n---\n")
+        );
+    }
 }

@@ -121,8 +121,13 @@ pub(super) fn field(v: &V<'_>, mut f: RawField, net: &Network, applied: bool) ->
         }
     };
     let (modes, nodes, spacing) = resolution(v, &f, path.length)?;
-    let kl = KarhunenLoeve::new(kernel, 0.0, path.length, nodes)
-        .map_err(|e| v.invalid("field", "the KL expansion", e.to_string()))?;
+    let kl = KarhunenLoeve::new(kernel, 0.0, path.length, nodes).map_err(|e| {
+        v.invalid(
+            "field (correlation_length_m, nystrom_nodes)",
+            format!("({} m, {nodes})", num(corr)),
+            format!("a KL expansion that can be computed: {e}"),
+        )
+    })?;
     let mut fld = C0Field {
         arteries: ids,
         vessels: path.vessels,
@@ -261,7 +266,23 @@ fn sigma_percents(v: &V<'_>, f: &RawField) -> Res<(f64, f64)> {
 fn correlation_length(v: &V<'_>, f: &RawField, length: f64) -> Res<f64> {
     match (f.correlation_length_m, f.correlation_length_fraction) {
         (Some(c), None) => v.positive(c, "field.correlation_length_m"),
-        (None, Some(fr)) => Ok(v.positive(fr, "field.correlation_length_fraction")? * length),
+        (None, Some(fr)) => {
+            let fr = v.positive(fr, "field.correlation_length_fraction")?;
+            // A tiny fraction can underflow to a zero length (5e-324 x 1 m).
+            let c = fr * length;
+            if c.is_finite() && c > 0.0 {
+                Ok(c)
+            } else {
+                Err(v.invalid(
+                    "field.correlation_length_fraction",
+                    num(fr),
+                    format!(
+                        "a fraction > 0 whose length (x {} m, the path) is a finite number > 0",
+                        num(length)
+                    ),
+                ))
+            }
+        }
         _ => Err(v.invalid(
             "field.correlation_length_m",
             "both or neither of correlation_length_m / correlation_length_fraction",

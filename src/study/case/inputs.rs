@@ -20,12 +20,13 @@ pub(super) fn inputs(
         return Err(v.missing("input", "at least one [[input]] table"));
     }
     let mut inputs: Vec<Input> = Vec::new();
+    let as_written: Vec<String> = raw.iter().map(written).collect();
     for (i, r) in raw.into_iter().enumerate() {
         let input = input(v, i, &r, &inputs, scenario, network, field)?;
         inputs.push(input);
     }
     check_modes(v, field, &inputs)?;
-    check_inflow_corner(v, scenario, &inputs)?;
+    check_inflow_corner(v, scenario, &inputs, &as_written)?;
     Ok(inputs)
 }
 
@@ -78,9 +79,18 @@ fn input(
     let distribution = input_distribution(v, i, r, &parameter, field)?;
     let (lo, _) = distribution.support();
     if !matches!(parameter, Parameter::KlMode { .. }) && !(lo > 0.0) {
+        // Name what the file says: `min` when it is written, else the fields the lower
+        // bound was derived from (mean with std or half_width_percent, or the field).
+        let (field, value) = match r.min {
+            Some(_) => (at("min"), num(lo)),
+            None => (
+                format!("input[{i}] ({})", written(r)),
+                format!("a lower bound {}", num(lo)),
+            ),
+        };
         return Err(v.invalid(
-            &at("min"),
-            num(lo),
+            &field,
+            value,
             format!(
                 "a lower bound > 0 ({} must stay positive at every grid point)",
                 pname.name()
@@ -226,9 +236,46 @@ fn check_modes(v: &V<'_>, field: Option<&C0Field>, inputs: &[Input]) -> Res<()> 
 }
 
 /// The worst inflow corner (largest Qmean with smallest Qmax) must admit a Stevens phase.
-fn check_inflow_corner(v: &V<'_>, scenario: &Scenario, inputs: &[Input]) -> Res<()> {
+/// The distribution fields of an input as written, for messages about a bound derived from
+/// them (`mean = 296, half_width_percent = 10`).
+fn written(r: &RawInput) -> String {
+    let fields = [
+        ("min", r.min),
+        ("max", r.max),
+        ("mean", r.mean),
+        ("std", r.std),
+        ("half_width_percent", r.half_width_percent),
+    ];
+    let parts: Vec<String> = fields
+        .iter()
+        .filter_map(|(k, x)| x.map(|x| format!("{k} = {}", num(x))))
+        .chain(r.match_field.map(|m| format!("match_field = {m}")))
+        .collect();
+    if parts.is_empty() {
+        "no distribution".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// The worst inflow corner (largest Qmean with smallest Qmax) must admit a Stevens phase.
+/// The message names the inputs as written (`as_written`, file order) and the corner.
+fn check_inflow_corner(
+    v: &V<'_>,
+    scenario: &Scenario,
+    inputs: &[Input],
+    as_written: &[String],
+) -> Res<()> {
     let Inflow::Stevens(b) = &scenario.inflow else {
         return Ok(());
+    };
+    let named = |p: &Parameter, key: &str, nominal: f64| {
+        inputs
+            .iter()
+            .position(|x| &x.parameter == p)
+            .map_or(format!("the network's {key} = {}", num(nominal)), |i| {
+                format!("input[{i}] ({key}: {})", as_written[i])
+            })
     };
     let range = |p: &Parameter, nominal: f64| {
         inputs
@@ -241,7 +288,11 @@ fn check_inflow_corner(v: &V<'_>, scenario: &Scenario, inputs: &[Input]) -> Res<
     match b.with_values(None, Some(mls_to_m3s(qmean_hi)), Some(mls_to_m3s(qmax_lo))) {
         Ok(_) => Ok(()),
         Err(e) => Err(v.invalid(
-            "input (q_mean_ml_s, q_max_ml_s)",
+            &format!(
+                "{} with {}",
+                named(&Parameter::QMean, "q_mean_ml_s", b.q_mean * 1e6),
+                named(&Parameter::QMax, "q_max_ml_s", b.q_max * 1e6)
+            ),
             format!(
                 "largest Qmean {} ml/s with smallest Qmax {} ml/s",
                 num(qmean_hi),
@@ -274,5 +325,17 @@ pub(super) fn distribution(v: &V<'_>, r: &RawInput, i: usize) -> Res<Distributio
             return Err(v.invalid(&at("min"), "an incomplete or over-specified distribution", "exactly one of: min + max, mean + std, mean + half_width_percent (or match_field = true for c0_m_s)"))
         }
     };
-    d.map_err(|e| v.invalid(&at("mean"), r.mean.map_or("?".into(), num), e.to_string()))
+    // The bounds come from several keys (mean with std or half_width_percent): name them all.
+    d.map_err(|e| {
+        let (lo, hi) = match (r.mean, r.std, r.half_width_percent) {
+            (Some(m), Some(s), None) => (m - 3f64.sqrt() * s, m + 3f64.sqrt() * s),
+            (Some(m), None, Some(h)) => (m - (m * h / 100.0).abs(), m + (m * h / 100.0).abs()),
+            _ => (r.min.unwrap_or(f64::NAN), r.max.unwrap_or(f64::NAN)),
+        };
+        v.invalid(
+            &format!("input[{i}] ({})", written(r)),
+            format!("bounds [{}, {}]", num(lo), num(hi)),
+            e.to_string(),
+        )
+    })
 }

@@ -321,7 +321,8 @@ impl V<'_> {
     }
 
     pub(super) fn positive(&self, x: f64, field: &str) -> Res<f64> {
-        if x.is_finite() && x > 0.0 {
+        // Not subnormal either (< 2.2e-308): products with it underflow to 0.
+        if x.is_normal() && x > 0.0 {
             Ok(x)
         } else {
             Err(self.invalid(field, num(x), "a finite number > 0"))

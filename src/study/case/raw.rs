@@ -142,11 +142,56 @@ impl RawInput {
     }
 }
 
-#[derive(Deserialize)]
-#[serde(untagged)]
+/// `[field] mean`: `"nominal"` or `{ s_m = [..], c0_m_s = [..] }`.
 pub(super) enum RawMean {
     Named(Closed<NamedMean>),
     Table { s_m: Vec<f64>, c0_m_s: Vec<f64> },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeanTable {
+    s_m: Vec<f64>,
+    c0_m_s: Vec<f64>,
+}
+
+/// By hand rather than `#[serde(untagged)]`, whose error ("data did not match any variant")
+/// names neither the value nor what is allowed.
+impl<'de> Deserialize<'de> for RawMean {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        const ALLOWED: &str =
+            "expected \"nominal\" or a table { s_m = [..], c0_m_s = [..] } (positions in m, c0 in m/s)";
+        match toml::Value::deserialize(d)? {
+            toml::Value::String(s) => {
+                let de: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+                    s.as_str().into_deserializer();
+                Ok(RawMean::Named(match NamedMean::deserialize(de) {
+                    Ok(n) => Closed::Known(n),
+                    Err(_) => Closed::Unknown(s),
+                }))
+            }
+            toml::Value::Table(t) => toml::Value::Table(t)
+                .try_into::<MeanTable>()
+                .map(|m| RawMean::Table {
+                    s_m: m.s_m,
+                    c0_m_s: m.c0_m_s,
+                })
+                .map_err(|e| {
+                    D::Error::custom(format!(
+                        "field.mean table: {}; {ALLOWED}",
+                        e.message().trim()
+                    ))
+                }),
+            toml::Value::Float(x) => Err(D::Error::custom(format!(
+                "field.mean = {x} is not allowed: {ALLOWED}"
+            ))),
+            other => Err(D::Error::custom(format!(
+                "field.mean = {other} ({}) is not allowed: {ALLOWED}",
+                other.type_str()
+            ))),
+        }
+    }
 }
 
 #[derive(Deserialize)]
