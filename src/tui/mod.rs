@@ -232,12 +232,14 @@ const APPLY_BUDGET: Duration = Duration::from_millis(8);
 
 /// Applies `backlog`: terminal input first (in order: a key held down during a burst is
 /// answered in this frame; study messages carry their run id, so applying a key before them
-/// is safe), then the other events in order for at most [`APPLY_BUDGET`]. Returns whether
-/// input was applied.
+/// is safe), then the other events in order for at most [`APPLY_BUDGET`], stopping early
+/// when new input arrives on `rx` (looked for every few events). Returns whether input was
+/// applied.
 fn apply_backlog(
     app: &mut App,
     engine: &mut dyn Engine,
     backlog: &mut VecDeque<Event>,
+    rx: &Receiver<Event>,
     log: &mut Option<frame_log::FrameLog>,
 ) -> bool {
     let (inputs, rest): (VecDeque<Event>, VecDeque<Event>) = backlog
@@ -257,12 +259,26 @@ fn apply_backlog(
         }
     }
     let t0 = Instant::now();
+    let mut applied = 0usize;
     while let Some(ev) = backlog.pop_front() {
         for fx in app.update(ev) {
             engine.apply(fx);
         }
+        applied += 1;
         if app.quit || t0.elapsed() >= APPLY_BUDGET {
             break;
+        }
+        // A key that arrives meanwhile is answered first (the next round takes it).
+        if applied.is_multiple_of(16) {
+            let before = backlog.len();
+            backlog.extend(rx.try_iter());
+            if backlog
+                .iter()
+                .skip(before)
+                .any(|e| matches!(e, Event::Input(_)))
+            {
+                break;
+            }
         }
     }
     input
@@ -318,7 +334,7 @@ pub fn run(
             // then draw once: at once after input, at most every FRAME otherwise (the ticker
             // wakes the loop for a late frame).
             backlog.extend(rx.try_iter());
-            let input = apply_backlog(&mut app, engine, &mut backlog, &mut log);
+            let input = apply_backlog(&mut app, engine, &mut backlog, &rx, &mut log);
             if !app.quit {
                 let t0 = Instant::now();
                 let drawn = frames.draw(&mut guard.terminal, &app, input)?;
