@@ -279,7 +279,10 @@ fn flood_of_samples_and_keys() {
     let mut sent = 0usize;
     let mut peak = (0.0f64, 0.0f64);
     let mut rounds = 0;
-    while !writer.is_finished() || rounds < 40 {
+    let mut all_in = None;
+    // Keys held down until every record is on screen (the follower's last polls and the
+    // level statistics included), at most 90 s.
+    while all_in.is_none() && t0.elapsed() < Duration::from_secs(90) {
         let mut args = vec!["send-keys", "-t", name.as_str()];
         args.extend_from_slice(BURST);
         tmux(&args).expect("send-keys");
@@ -289,10 +292,12 @@ fn flood_of_samples_and_keys() {
             peak = (peak.0.max(rss), peak.1.max(hwm));
         }
         std::thread::sleep(Duration::from_millis(20));
+        if writer.is_finished() && rounds % 10 == 0 {
+            all_in = tmux(&["capture-pane", "-t", &name, "-p"]).filter(|s| s.contains("2561/2561"));
+        }
     }
+    let flood_s = t0.elapsed().as_secs_f64();
     let bytes = writer.join().expect("the writer");
-    let fill_s = t0.elapsed().as_secs_f64();
-    let all_in = wait_for(&name, &|s| s.contains("2561/2561"), 60);
     // Let the last keys and records be applied, then read the figures.
     std::thread::sleep(Duration::from_millis(1500));
     let (rss_after, hwm) = memory_mb(&pid).expect("memory after");
@@ -306,7 +311,7 @@ fn flood_of_samples_and_keys() {
     let max_backlog = log_frames.iter().map(|f| f.3).max().unwrap_or(0);
     let max = |xs: &[f64]| xs.iter().copied().fold(0.0, f64::max);
     eprintln!(
-        "flood: {} records ({:.0} MB) written in {fill_s:.1} s; {sent} keys sent, {keys} applied; \
+        "flood: {} records ({:.0} MB) written and followed in {flood_s:.1} s; {sent} keys sent, {keys} applied; \
          {} frames: render median {:.2} ms, p99 {:.2} ms, max {:.2} ms; key-to-frame latency \
          median {:.2} ms, p99 {:.2} ms, max {:.2} ms; largest backlog {max_backlog} events; \
          memory: VmRSS {rss0:.0} MB before, peak {:.0} MB during, {rss_after:.0} MB after, \
