@@ -14,9 +14,12 @@
 //! - memory stays bounded: the peak resident set (VmHWM) stays below [`RSS_LIMIT_MB`], and
 //!   the last records all arrive (2561/2561 on screen).
 //!
-//! Wall times on a loaded machine are noisy; the 16 ms budget is loose for a ~1 ms frame, but
-//! a frame preempted for longer by other processes would fail it: set
-//! `PULSESCOPE_FLOOD_SLACK_MS` to widen it there (the figures are printed either way).
+//! Wall times on a loaded machine are noisy: a ~1 ms frame that waits for a core is late for
+//! reasons outside the workbench. The budget therefore grows by the scheduling delay the test
+//! measures meanwhile (how late its own 20 ms sleeps wake; ~0.1 ms on an idle machine) or by
+//! `PULSESCOPE_FLOOD_SLACK_MS`; the figures are printed either way (`--nocapture`). The old
+//! loop (every pending event applied before the frame, keys in line behind a burst) fails
+//! even so: keys waited up to 0.7 s on the machine where this was written.
 //! Skipped (with a message) without tmux; CI installs it.
 
 use pulsescope::study::record::QoiValues;
@@ -280,6 +283,8 @@ fn flood_of_samples_and_keys() {
     let mut peak = (0.0f64, 0.0f64);
     let mut rounds = 0;
     let mut all_in = None;
+    // How late this process wakes from a 20 ms sleep: the machine's scheduling delay now.
+    let mut overshoot = Vec::new();
     // Keys held down until every record is on screen (the follower's last polls and the
     // level statistics included), at most 90 s.
     while all_in.is_none() && t0.elapsed() < Duration::from_secs(90) {
@@ -291,7 +296,9 @@ fn flood_of_samples_and_keys() {
         if let Some((rss, hwm)) = memory_mb(&pid) {
             peak = (peak.0.max(rss), peak.1.max(hwm));
         }
+        let slept = Instant::now();
         std::thread::sleep(Duration::from_millis(20));
+        overshoot.push(slept.elapsed().as_secs_f64() * 1e3 - 20.0);
         if writer.is_finished() && rounds % 10 == 0 {
             all_in = tmux(&["capture-pane", "-t", &name, "-p"]).filter(|s| s.contains("2561/2561"));
         }
@@ -333,10 +340,19 @@ fn flood_of_samples_and_keys() {
         "the workbench quits cleanly after the flood"
     );
     assert_eq!(keys, sent, "every key sent was applied (none lost)");
+    // A frame cannot come sooner than the scheduler runs the workbench: on a loaded machine
+    // the budget grows by the scheduling delay measured meanwhile (p99 of the sleep
+    // overshoot; ~0.1 ms on an idle machine), or by PULSESCOPE_FLOOD_SLACK_MS if larger.
+    let sched = percentile(overshoot, 0.99).max(0.0);
     let slack: f64 = std::env::var("PULSESCOPE_FLOOD_SLACK_MS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(0.0);
+        .unwrap_or(0.0f64)
+        .max(sched);
+    eprintln!(
+        "flood: scheduling delay p99 {sched:.2} ms; budget {:.1} ms",
+        FRAME_BUDGET_MS + slack
+    );
     // 99 % of the frames and of the keys within one frame; none beyond three (a frame
     // preempted by other processes on a loaded machine; see the module doc).
     let budget = FRAME_BUDGET_MS + slack;

@@ -230,11 +230,11 @@ impl Frames {
 /// milliseconds. The rest waits in the loop's backlog for the next round.
 const APPLY_BUDGET: Duration = Duration::from_millis(8);
 
-/// Applies `backlog`: terminal input first (in order: a key held down during a burst is
-/// answered in this frame; study messages carry their run id, so applying a key before them
-/// is safe), then the other events in order for at most [`APPLY_BUDGET`], stopping early
-/// when new input arrives on `rx` (looked for every few events). Returns whether input was
-/// applied.
+/// Applies `backlog`: terminal input if there is any (in order; the frame follows at once, so
+/// a key held down during a burst is answered by the next frame; study messages carry their
+/// run id, so applying a key before them is safe), else the other events in order for at
+/// most [`APPLY_BUDGET`], stopping early when new input arrives on `rx` (looked for every
+/// few events). Returns whether input was applied.
 fn apply_backlog(
     app: &mut App,
     engine: &mut dyn Engine,
@@ -257,6 +257,10 @@ fn apply_backlog(
         if app.quit {
             return input;
         }
+    }
+    if input {
+        // Draw the keys' frame now; the study events wait for the next round.
+        return true;
     }
     let t0 = Instant::now();
     let mut applied = 0usize;
