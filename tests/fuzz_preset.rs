@@ -14,7 +14,7 @@
 #[path = "common/fuzz.rs"]
 mod fuzz;
 
-use fuzz::{has_position, key, leaves, no_panic, parent_mut, path_text, Bad};
+use fuzz::{has_position, key, leaves, no_panic, parent_mut, path_text};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use pulsescope::preset;
@@ -401,5 +401,4 @@ fn fuzz_bases_load() {
     for (name, t) in bases() {
         preset::parse(&render(&t), FILE).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
-    let _ = Bad::Float(0.0).is_number();
 }

@@ -288,13 +288,11 @@ fn check_inflow_corner(
     match b.with_values(None, Some(mls_to_m3s(qmean_hi)), Some(mls_to_m3s(qmax_lo))) {
         Ok(_) => Ok(()),
         Err(e) => Err(v.invalid(
-            &format!(
-                "{} with {}",
-                named(&Parameter::QMean, "q_mean_ml_s", b.q_mean * 1e6),
-                named(&Parameter::QMax, "q_max_ml_s", b.q_max * 1e6)
-            ),
+            "input (q_mean_ml_s, q_max_ml_s)",
             format!(
-                "largest Qmean {} ml/s with smallest Qmax {} ml/s",
+                "{} with {}: largest Qmean {} ml/s with smallest Qmax {} ml/s",
+                named(&Parameter::QMean, "q_mean_ml_s", b.q_mean * 1e6),
+                named(&Parameter::QMax, "q_max_ml_s", b.q_max * 1e6),
                 num(qmean_hi),
                 num(qmax_lo)
             ),
