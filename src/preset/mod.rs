@@ -57,6 +57,7 @@
 mod artery;
 mod benchmarks;
 mod inflow;
+mod layout;
 mod outlets;
 mod raw;
 mod solver;
@@ -74,6 +75,7 @@ use crate::solver::SolverConfig;
 use std::path::Path;
 use validate::Validator;
 
+pub use layout::{layout_for, layout_of, parse_layout, Layout, LayoutSource, JOIN_TOLERANCE};
 pub use solver::{ProbeSetting, SettingError, SolverSettings};
 
 // ---------------------------------------------------------------------------------------------
