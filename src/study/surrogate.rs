@@ -253,6 +253,26 @@ impl Surrogate {
         })
     }
 
+    /// `E[qoi at artery a | input = x]` at reference coordinates `ts` in [-1, 1] (the other
+    /// inputs averaged out: [`Pce::conditional_mean`] of that output), SI units; `None` for a
+    /// quantity the study does not keep or an index out of range.
+    pub fn conditional_mean(
+        &self,
+        qoi: Qoi,
+        artery: usize,
+        input: usize,
+        ts: &[f64],
+    ) -> Option<Vec<f64>> {
+        let q = self.quantities.iter().position(|&x| x == qoi)?;
+        if artery >= self.n_arteries || input >= self.inputs.len() {
+            return None;
+        }
+        Some(
+            self.pce
+                .conditional_mean(q * self.n_arteries + artery, input, ts),
+        )
+    }
+
     /// The inputs that correspond to a scan state: the scan's T, Qmean, Qmax go to the inputs
     /// with those parameters; a scan parameter the study has no input for must be at the
     /// study's fixed value (stiffness at 1), or there is no surrogate of that state.

@@ -130,6 +130,7 @@ pub fn level_stats(s: &LevelStatistics) -> LevelStats {
                 mean: PerQoi::from_fn(|_| f64::NAN),
                 std: PerQoi::from_fn(|_| f64::NAN),
                 sobol: Default::default(),
+                corr: Default::default(),
             };
             for q in SHOWN {
                 let Some(qs) = a.quantities.iter().find(|x| x.qoi == q) else {
@@ -145,6 +146,9 @@ pub fn level_stats(s: &LevelStatistics) -> LevelStats {
                     for (j, v) in row.iter().enumerate().skip(i + 1) {
                         second.push(((i, j), *v));
                     }
+                }
+                if let Some(c) = st.corr.get_mut(q) {
+                    c.clone_from(&o.correlation);
                 }
                 if let Some(s) = st.sobol.get_mut(q) {
                     *s = Sobol {

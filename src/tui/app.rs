@@ -4,11 +4,13 @@
 //! events, and drawing ([`super::ui::draw`]) is a pure function of `&App`.
 
 use super::data::{
-    LevelStats, MidpointWaveforms, PerQoi, Qoi, RunId, SampleResult, StudyMsg, SHOWN,
+    LevelStats, MidpointWaveforms, PerQoi, Qoi, RunId, SampleResult, StudyMsg, SurrogateFit, SHOWN,
 };
 pub use super::running::{RateMeter, Running, RunningWave};
+pub use super::scan_mode::ScanState;
 use super::theme::Theme;
-use crate::study::scan::{ScanParam, ScanParams, ScanResult, StiffnessTarget};
+pub use super::views::{NetColor, ScanSource, SurrogateAnswer, Topology, Views};
+use crate::study::scan::{ScanParam, ScanParams, ScanResult};
 use crossterm::event::{
     Event as TermEvent, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent,
     MouseEventKind,
@@ -114,6 +116,8 @@ pub struct CaseView {
     /// Statistics of each completed level, in order.
     pub levels: Vec<LevelStats>,
     pub rate: RateMeter,
+    /// The surrogate of the last complete level (from the engine).
+    pub surrogate: Option<SurrogateFit>,
 }
 
 impl CaseView {
@@ -190,22 +194,6 @@ impl CaseView {
     }
 }
 
-/// The interactive scan.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ScanState {
-    pub params: ScanParams,
-    pub nominal_params: ScanParams,
-    pub selected: ScanParam,
-    /// The generation of the newest request; results of other generations are stale.
-    pub generation: u64,
-    /// Whether the newest request is still running.
-    pub running: bool,
-    pub current: Option<Box<ScanResult>>,
-    /// The result shown before `current`, drawn faint for comparison.
-    pub previous: Option<Box<ScanResult>>,
-    pub error: Option<String>,
-}
-
 /// Screen modes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Mode {
@@ -244,6 +232,10 @@ pub struct App {
     /// The screen's size, from the terminal's resize events (the run loop sends one at
     /// start): where the mouse's clicks land ([`super::ui::hit`]).
     pub area: Option<Rect>,
+    /// Path view, network view, the network's colour statistic.
+    pub views: Views,
+    /// Parents, path distances and the schematic layout (empty without a network).
+    pub topology: Topology,
     next_id: RunId,
 }
 
@@ -290,10 +282,13 @@ impl App {
                 current: None,
                 previous: None,
                 error: None,
+                surrogate: None,
             },
             live: true,
             now: None,
             area: None,
+            views: Views::default(),
+            topology: Topology::default(),
             next_id: 1,
         }
     }
@@ -317,6 +312,7 @@ impl App {
         let groups = net.groups.iter().map(|g| g.name.clone()).collect();
         let mut app = App::new(arteries, groups, cases, nominal_params, theme);
         app.network = net.name.clone();
+        app.topology = Topology::of(net);
         app
     }
 
@@ -380,6 +376,20 @@ impl App {
 
     /// Applies one event.
     pub fn update(&mut self, ev: Event) -> Vec<Effect> {
+        // The surrogate answers at once: re-evaluated (when its inputs changed) right after
+        // the key that nudged them, or the level's fit that replaced it.
+        let refresh = matches!(
+            ev,
+            Event::Input(_) | Event::Study(_, StudyMsg::Surrogate(_))
+        );
+        let fx = self.apply(ev);
+        if refresh {
+            self.refresh_surrogate();
+        }
+        fx
+    }
+
+    fn apply(&mut self, ev: Event) -> Vec<Effect> {
         match ev {
             Event::Tick(now) => {
                 self.now = Some(now);
@@ -459,30 +469,7 @@ impl App {
                 }
             }
             StudyMsg::Error(e) => c.state = CaseState::Error(e),
-        }
-    }
-
-    fn scan_result(&mut self, generation: u64, result: Result<Box<ScanResult>, String>) {
-        if generation == 0 {
-            if let Ok(r) = &result {
-                if r.params == self.scan.nominal_params {
-                    self.nominal = Some(r.clone());
-                }
-            }
-        }
-        if generation != self.scan.generation {
-            return; // superseded
-        }
-        self.scan.running = false;
-        match result {
-            Ok(r) => {
-                self.scan.error = None;
-                if let Some(cur) = self.scan.current.take() {
-                    self.scan.previous = Some(cur);
-                }
-                self.scan.current = Some(r);
-            }
-            Err(e) => self.scan.error = Some(e),
+            StudyMsg::Surrogate(f) => c.surrogate = Some(f),
         }
     }
 
@@ -502,6 +489,9 @@ impl App {
                 self.quit = true;
                 return vec![Effect::CancelScan];
             }
+            return Vec::new();
+        }
+        if self.view_key(&k).is_some() {
             return Vec::new();
         }
         match k.code {
@@ -582,62 +572,11 @@ impl App {
                         self.toggle_fold(None);
                     }
                 }
+                super::ui::Hit::Artery(v) => self.select_artery(v),
                 super::ui::Hit::Tree | super::ui::Hit::Elsewhere => {}
             },
         }
         Vec::new()
-    }
-
-    fn scan_key(&mut self, k: KeyEvent) -> Vec<Effect> {
-        let all = ScanParam::ALL;
-        let pos = all
-            .iter()
-            .position(|p| *p == self.scan.selected)
-            .unwrap_or(0);
-        match k.code {
-            KeyCode::Left | KeyCode::Char('h') => {
-                self.scan.selected = all[(pos + all.len() - 1) % all.len()]
-            }
-            KeyCode::Right | KeyCode::Char('l') => self.scan.selected = all[(pos + 1) % all.len()],
-            KeyCode::Char('+') | KeyCode::Char('=') | KeyCode::Char(']') => return self.nudge(1),
-            KeyCode::Char('-') | KeyCode::Char('_') | KeyCode::Char('[') => return self.nudge(-1),
-            KeyCode::Char('g') => {
-                self.scan.params.target = match self.scan.params.target {
-                    StiffnessTarget::Aorta => match self.selected_artery() {
-                        Some(v) => StiffnessTarget::Artery(v),
-                        None => StiffnessTarget::Aorta,
-                    },
-                    StiffnessTarget::Artery(_) => StiffnessTarget::Aorta,
-                };
-                if self.scan.params.stiffness != 1.0 {
-                    return self.rescan();
-                }
-            }
-            KeyCode::Char('0') => {
-                self.scan.params = self.scan.nominal_params;
-                return self.rescan();
-            }
-            _ => {}
-        }
-        Vec::new()
-    }
-
-    fn nudge(&mut self, steps: i32) -> Vec<Effect> {
-        let before = self.scan.params;
-        self.scan.params.nudge(self.scan.selected, steps);
-        if self.scan.params == before {
-            return Vec::new();
-        }
-        self.rescan()
-    }
-
-    fn rescan(&mut self) -> Vec<Effect> {
-        self.scan.generation += 1;
-        self.scan.running = true;
-        vec![Effect::StartScan {
-            generation: self.scan.generation,
-            params: self.scan.params,
-        }]
     }
 
     fn move_cursor(&mut self, d: isize) {
@@ -749,8 +688,7 @@ impl App {
     pub fn figure(&self, v: usize) -> Option<(f64, Option<f64>)> {
         let q = self.quantity;
         if self.mode == Mode::Scan {
-            let r = self.scan.current.as_ref().or(self.nominal.as_ref())?;
-            return r.value(v, q).map(|x| (x, None));
+            return self.scan_value(v, q).map(|(x, _)| (x, None));
         }
         let c = self.visible();
         if let (Some(l), _) = c.last_levels() {
@@ -770,7 +708,7 @@ impl App {
     /// Where [`App::figure`] comes from, for the tree's title.
     pub fn figure_source(&self) -> String {
         if self.mode == Mode::Scan {
-            return "scan".into();
+            return self.scan_source().label();
         }
         let c = self.visible();
         if let (Some(l), _) = c.last_levels() {

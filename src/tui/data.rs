@@ -132,6 +132,8 @@ pub struct ArteryStats {
     pub mean: PerQoi<f64>,
     pub std: PerQoi<f64>,
     pub sobol: PerQoi<Sobol>,
+    /// Correlation of each quantity with each input (the study's order of inputs).
+    pub corr: PerQoi<Vec<f64>>,
 }
 
 /// The statistics a study has after completing a level.
@@ -168,6 +170,20 @@ pub enum StudyMsg {
     Finished,
     /// The study cannot go on (bad directory, corrupt store, ...).
     Error(String),
+    /// The polynomial-chaos surrogate of the last complete level (fitted once per level by
+    /// the engine, right after its `LevelDone`).
+    Surrogate(SurrogateFit),
+}
+
+/// A shared, fitted surrogate ([`crate::study::surrogate::Surrogate`]). Two handles are equal
+/// when they are the same fit (the surrogate itself has no meaningful equality).
+#[derive(Clone, Debug)]
+pub struct SurrogateFit(pub std::sync::Arc<crate::study::surrogate::Surrogate>);
+
+impl PartialEq for SurrogateFit {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 /// The workbench's id of one study run (one start or resume of one case; not the engine's

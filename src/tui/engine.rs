@@ -7,7 +7,7 @@
 
 use super::adapter::{level_stats, sample_msg_at, Adapter};
 use super::app::{Effect, Event};
-use super::data::{RunId, StudyMsg};
+use super::data::{RunId, StudyMsg, SurrogateFit};
 use super::scan::ScanJobs;
 use super::Engine;
 use crate::preset::Scenario;
@@ -325,25 +325,60 @@ impl CaseJob<'_> {
         }
         let prior = study.points_from_store(&stored)?;
         let (etx, erx) = std::sync::mpsc::channel::<StudyEvent>();
-        let ftx = tx.clone();
-        let forward = std::thread::Builder::new()
-            .name("study-events".into())
-            .spawn(move || {
-                let mut adapter = Adapter::default();
-                for ev in erx {
-                    for m in adapter.convert(&ev) {
-                        if ftx.send(Event::Study(id, m)).is_err() {
-                            return;
+        let mut known = prior.clone();
+        let study = &study;
+        // The forwarder keeps every point's result, so that a completed level's surrogate is
+        // fitted here, once (1-3 ms), and never in the UI loop.
+        std::thread::scope(|s| {
+            let forward = std::thread::Builder::new()
+                .name("study-events".into())
+                .spawn_scoped(s, move || {
+                    let keys = key_index(study);
+                    let mut adapter = Adapter::default();
+                    for ev in erx {
+                        let mut msgs = adapter.convert(&ev);
+                        track_point(study, &keys, &ev, &mut known);
+                        if matches!(ev, StudyEvent::LevelCompleted { .. }) {
+                            msgs.extend(surrogate_msg(study, &known));
+                        }
+                        for m in msgs {
+                            if tx.send(Event::Study(id, m)).is_err() {
+                                return;
+                            }
                         }
                     }
-                }
-            })
-            .map_err(EngineError::Thread)?;
-        let result = crate::study::run(&study, prior, &mut store, self.threads, &etx, cancel);
-        drop(etx);
-        let _ = forward.join();
-        result.map(|_| ()).map_err(EngineError::from)
+                })
+                .map_err(EngineError::Thread)?;
+            let result = crate::study::run(study, prior, &mut store, self.threads, &etx, cancel);
+            drop(etx);
+            let _ = forward.join();
+            result.map(|_| ()).map_err(EngineError::from)
+        })
     }
+}
+
+/// Records a streamed sample's result in `points` (matched by its key).
+fn track_point(
+    study: &Study,
+    keys: &HashMap<String, usize>,
+    ev: &StudyEvent,
+    points: &mut [PointResult],
+) {
+    let rec = match ev {
+        StudyEvent::SampleFinished { sample, .. } => sample,
+        _ => return,
+    };
+    if let Some(p) = keys.get(&rec.key).and_then(|&k| points.get_mut(k)) {
+        *p = study.point_from_record(rec);
+    }
+}
+
+/// The surrogate of the last complete level of `points`, as a message (none before a level is
+/// complete: the scan pane then says why there is no surrogate).
+fn surrogate_msg(study: &Study, points: &[PointResult]) -> Option<StudyMsg> {
+    crate::study::surrogate::Surrogate::from_points(study, points)
+        .ok()
+        .map(|s| StudyMsg::Surrogate(SurrogateFit(Arc::new(s))))
 }
 
 /// Starts `pulsescope study --case NAME --out DIR` as a process of its own session (through
@@ -489,6 +524,9 @@ fn send_complete_levels(
     if let Ok(st) = study.statistics(points) {
         if let Some(ls) = &st.statistics {
             send(StudyMsg::LevelDone(level_stats(ls)));
+            if let Some(m) = surrogate_msg(study, points) {
+                send(m);
+            }
         }
         if st.finished {
             send(StudyMsg::Finished);

@@ -143,7 +143,20 @@ pub fn level(n: usize, d: usize, level: usize, runs: usize) -> LevelStats {
                 total,
             };
             let nom = nominal_values(v);
+            // Signed correlations: the square roots of the first-order indices, the second
+            // input's negative (a larger mean flow, a lower reflection, say).
+            let corr: Vec<f64> = sobol
+                .first
+                .iter()
+                .enumerate()
+                .map(|(i, f)| if i == 1 { -f.sqrt() } else { f.sqrt() })
+                .collect();
             ArteryStats {
+                corr: PerQoi {
+                    pp: corr.clone(),
+                    ad: corr.clone(),
+                    rm: corr,
+                },
                 mean: nom,
                 std: PerQoi {
                     pp: 0.12 * nom.pp,
@@ -229,4 +242,49 @@ pub fn load_study(
         }
     }
     id
+}
+
+/// The surrogate of a synthetic study of the built-in case `case` at `level`: every output
+/// a smooth function of the reference inputs around the fixture's nominal values
+/// (`base * (1 + 0.12 xi_1 - 0.04 xi_2 + 0.05 xi_3^2 + 0.02 xi_1 xi_3)`, the remaining inputs
+/// weaker), so the surrogate, its conditional means and its fit are real, without any model
+/// run.
+pub fn surrogate(case: &str, level: usize) -> super::data::SurrogateFit {
+    use crate::study::stats::PointResult;
+    let study = crate::study::Study::new(
+        crate::study::case::resolve(case).expect("a built-in case"),
+        Some(level),
+    )
+    .expect("the fixture's study plans");
+    let n = study.ctx.arteries.len();
+    let nq = study.ctx.quantities.len();
+    let m = study.ctx.n_outputs();
+    let points = (0..study.grid.len())
+        .map(|k| {
+            let xi = study.grid.point(k);
+            let x = |i: usize| xi.get(i).copied().unwrap_or(0.0);
+            let rest: f64 = xi.iter().skip(3).map(|v| 0.01 * v).sum();
+            let f = 1.0 + 0.12 * x(0) - 0.04 * x(1) + 0.05 * x(2) * x(2) + 0.02 * x(0) * x(2);
+            let row = (0..m)
+                .map(|j| {
+                    let base = if j < nq * n {
+                        let v = nominal_values(j % n);
+                        match study.ctx.quantities[j / n] {
+                            crate::study::Qoi::Pp => v.pp,
+                            crate::study::Qoi::Ad => v.ad,
+                            crate::study::Qoi::Rm => v.rm,
+                            _ => 1.0,
+                        }
+                    } else {
+                        1.0
+                    };
+                    base * (f + rest)
+                })
+                .collect();
+            PointResult::Ok(row)
+        })
+        .collect::<Vec<_>>();
+    let s = crate::study::surrogate::Surrogate::from_points(&study, &points)
+        .expect("the synthetic study's surrogate fits");
+    super::data::SurrogateFit(std::sync::Arc::new(s))
 }

@@ -26,8 +26,10 @@ pub mod fixture;
 pub mod launch;
 mod running;
 pub mod scan;
+mod scan_mode;
 pub mod theme;
 pub mod ui;
+pub mod views;
 pub mod widgets;
 
 pub use app::{App, Effect, Event};

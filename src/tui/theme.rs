@@ -110,6 +110,10 @@ const TAB_FG: Tone = tone((30, 30, 30), 234, Color::Black); // #1c1c1c
 const TAB_BG: Tone = tone((86, 156, 214), 74, Color::Cyan); // #5fafd7
 const BAND: Tone = tone((33, 66, 60), 23, Color::Reset); // #005f5f; a ░ fill at 16
 const BAR_TOTAL: Tone = tone((45, 80, 110), 24, Color::Blue); // #005f87
+const HIGHLIGHT: Tone = tone((255, 255, 255), 231, Color::White); // #ffffff
+                                                                  // Negative correlations: orange against the blue of positive ones (a colour-blind-safe pair).
+const NEGATIVE: Tone = tone((233, 140, 60), 208, Color::LightRed); // #ff8700
+const BAND_EDGE: Tone = tone((60, 130, 118), 66, Color::Cyan); // #5f8787
 
 /// Stops of the value scale, low to high (a perceptually ordered blue-green-yellow-red ramp),
 /// with their 16-colour counterparts (five different ANSI colours).
@@ -299,6 +303,25 @@ impl Theme {
         } else {
             Style::default().add_modifier(Modifier::DIM)
         }
+    }
+
+    /// The selected artery in the network view (drawn thick, so it shows without colour).
+    pub fn highlight(&self) -> Color {
+        self.color(HIGHLIGHT)
+    }
+
+    /// A negative bar (correlations): positive ones use [`Theme::bar_first`].
+    pub fn bar_negative(&self) -> Style {
+        if self.has_color() {
+            self.fg(NEGATIVE)
+        } else {
+            Style::default().add_modifier(Modifier::DIM)
+        }
+    }
+
+    /// The lines of mean ± std in the path view (a chart has no cell band).
+    pub fn band_edge(&self) -> Color {
+        self.color(BAND_EDGE)
     }
 
     /// The colour of a value at `frac` in [0, 1] of the range shown: interpolated along the

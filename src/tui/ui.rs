@@ -18,14 +18,13 @@
 //! Below [`MIN_WIDTH`] x [`MIN_HEIGHT`] only a message that says so is drawn.
 
 use super::app::{App, CaseState, Mode, RunningWave};
-use super::data::{QoiDisplay, SHOWN};
+use super::data::QoiDisplay;
 use super::theme::Theme;
 use super::widgets::artery_tree::ArteryTree;
 use super::widgets::sobol::SobolChart;
 use super::widgets::status::StatusBar;
 use super::widgets::truncate;
 use super::widgets::waveform::{Curve, Waveform};
-use crate::study::scan::{ScanParam, StiffnessTarget};
 use crate::units::{m3s_to_mls, pa_to_mmhg};
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
@@ -33,6 +32,8 @@ use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, BorderType, Borders, Clear, Paragraph, Widget, Wrap};
 use ratatui::Frame;
+
+mod panes;
 
 pub const MIN_WIDTH: u16 = 80;
 pub const MIN_HEIGHT: u16 = 24;
@@ -91,11 +92,15 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         return;
     };
     render_tabs(app, a.tabs, buf);
-    render_tree(app, a.tree, a.tree_rows, buf);
+    if app.views.network {
+        panes::render_network(app, a.tree, buf);
+    } else {
+        render_tree(app, a.tree, a.tree_rows, buf);
+    }
     render_waves(app, a.waves, buf);
     match app.mode {
         Mode::Study => render_sobol(app, a.lower, buf),
-        Mode::Scan => render_scan(app, a.lower, buf),
+        Mode::Scan => panes::render_scan(app, a.lower, buf),
     }
     StatusBar { app }.render(a.status, buf);
     if app.help {
@@ -110,8 +115,11 @@ pub enum Hit {
     Tab(usize),
     /// Row `i` of [`App::rows`] in the tree.
     TreeRow(usize),
-    /// The tree's pane, but no row (its border, or below the last row).
+    /// The tree's pane, but no row (its border, or below the last row; in the network view,
+    /// away from every artery).
     Tree,
+    /// Artery `v` in the network view.
+    Artery(usize),
     Elsewhere,
 }
 
@@ -126,6 +134,16 @@ pub fn hit(app: &App, area: Rect, x: u16, y: u16) -> Hit {
             .into_iter()
             .find(|(_, r)| r.contains(pos))
             .map_or(Hit::Elsewhere, |(i, _)| Hit::Tab(i));
+    }
+    if app.views.network && a.tree_rows.contains(pos) {
+        let ids = panes::artery_ids(app);
+        let plot = super::widgets::network::plot_area(a.tree_rows);
+        let v = app
+            .topology
+            .layout
+            .as_ref()
+            .and_then(|l| super::widgets::network::artery_at(l, &ids, plot, x, y));
+        return v.map_or(Hit::Tree, Hit::Artery);
     }
     if a.tree_rows.contains(pos) {
         let n = app.rows().len();
@@ -284,11 +302,19 @@ fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
         ]),
         None => Line::styled(" Waveforms ", t.title()),
     };
+    let title = match v {
+        Some(v) if app.views.path => panes::path_title(app, v),
+        _ => title,
+    };
     let b = block(t, title);
     let inner = b.inner(area);
     b.render(area, buf);
     let Some(v) = v else { return };
     if inner.height < 4 {
+        return;
+    }
+    if app.views.path {
+        panes::render_path(app, v, inner, buf);
         return;
     }
     let c = app.visible();
@@ -479,12 +505,12 @@ fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
         .zip(v)
         .and_then(|(p, v)| p.arteries.get(v))
         .and_then(|a| a.sobol.get(q));
-    let chart = Rect::new(
-        inner.x,
-        inner.y + 1,
-        inner.width,
-        inner.height.saturating_sub(1),
-    );
+    // The bars take one row per input and one for the pairs; the rest (when there are at
+    // least three rows left) shows the correlations and E[q | input].
+    let rows = inner.height.saturating_sub(1);
+    let bars = (c.inputs.len() as u16 + 1).min(rows);
+    let lower = rows - bars;
+    let chart = Rect::new(inner.x, inner.y + 1, inner.width, bars);
     let Some(sobol) = s.sobol.get(q) else {
         return;
     };
@@ -495,67 +521,12 @@ fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
         theme: t,
     }
     .render(chart, buf);
-}
-
-fn render_scan(app: &App, area: Rect, buf: &mut Buffer) {
-    let t = app.theme;
-    let s = &app.scan;
-    let b = block(t, Line::styled(" Scan · deterministic model ", t.title()));
-    let inner = b.inner(area);
-    b.render(area, buf);
-    let mut lines = Vec::new();
-    for p in ScanParam::ALL {
-        let val = s.params.get(p);
-        let nominal = s.nominal_params.get(p);
-        let text = match p {
-            ScanParam::Period => format!("{val:.2} s"),
-            ScanParam::QMean | ScanParam::QMax => format!("{val:.0} ml/s"),
-            ScanParam::Stiffness => {
-                let target = match s.params.target {
-                    StiffnessTarget::Aorta => "aorta".to_string(),
-                    StiffnessTarget::Artery(v) => {
-                        app.arteries.get(v).map_or("?".into(), |a| a.name.clone())
-                    }
-                };
-                format!("×{val:.2} {target}")
-            }
-        };
-        let nom = match p {
-            ScanParam::Period => format!("{nominal:.2}"),
-            ScanParam::Stiffness => format!("{nominal:.2}"),
-            _ => format!("{nominal:.0}"),
-        };
-        let sel = p == s.selected;
-        let style = if sel { t.selected() } else { t.text() };
-        lines.push(Line::from(vec![
-            Span::styled(if sel { "▸ " } else { "  " }, style),
-            Span::styled(format!("{:<6}{:<20}", p.label(), text), style),
-            Span::styled(format!(" nominal {nom}"), t.dim()),
-        ]));
-    }
-    if let Some(e) = &s.error {
-        lines.push(Line::styled(format!("✗ {e}"), t.bad()));
-    }
-    if let Some(v) = app.selected_artery() {
-        for q in SHOWN {
-            let cur = s.current.as_ref().and_then(|r| r.value(v, q));
-            let prev = s.previous.as_ref().and_then(|r| r.value(v, q));
-            let nom = app.nominal.as_ref().and_then(|r| r.value(v, q));
-            let f = |x: Option<f64>| x.map_or("–".to_string(), |x| q.format(x));
-            let style = if q == app.quantity {
-                t.title()
-            } else {
-                t.text()
-            };
-            lines.push(Line::from(vec![
-                Span::styled(format!("  {:<3}", q.label()), style),
-                Span::styled(format!("{:>7} {:<5}", f(cur), q.unit()), t.value(0.6)),
-                Span::styled(format!(" previous {:>6}", f(prev)), t.dim()),
-                Span::styled(format!("  nominal {:>6}", f(nom)), t.dim()),
-            ]));
+    if lower >= 3 {
+        let r = Rect::new(inner.x, inner.y + 1 + bars + 1, inner.width, lower - 1);
+        if let Some(v) = v {
+            panes::render_sobol_lower(app, v, r, buf);
         }
     }
-    Paragraph::new(lines).render(inner, buf);
 }
 
 /// The help text: key, what it does.
@@ -569,9 +540,18 @@ pub const HELP: &[(&str, &str)] = &[
     ),
     ("space", "pause or resume the visible study"),
     ("D", "detach: run on in the background and follow it"),
+    ("v", "waveforms / the quantity along the path from the root"),
+    (
+        "n",
+        "artery tree / network map (click an artery to select it)",
+    ),
+    ("c", "network colour: mean, std, S1 of each input"),
     ("s", "scan mode: re-run the model with nudged parameters"),
     ("  ←→ h l", "  pick T, Qmean, Qmax or the stiffness factor"),
-    ("  + -", "  nudge it (the run re-starts at once)"),
+    (
+        "  + -",
+        "  nudge it: the surrogate answers at once, then the run",
+    ),
     ("  g", "  stiffness of the aorta / of the selected artery"),
     ("  0", "  back to the nominal parameters"),
     ("?", "this help (any key closes it)"),

@@ -2,7 +2,10 @@
 //! else, so each is tested on a [`ratatui::buffer::Buffer`].
 
 pub mod artery_tree;
+pub mod network;
+pub mod path;
 pub mod sobol;
+pub mod sobol_lower;
 pub mod status;
 pub mod waveform;
 
