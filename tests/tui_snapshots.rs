@@ -224,3 +224,49 @@ fn no_color_means_no_colour_anywhere() {
     let (_, buf) = screen(&app, 100, 30);
     assert!(buf.content().iter().any(|c| c.bg != Color::Reset));
 }
+
+/// The inflow study at level 3 with its (synthetic) surrogate, R. Radial selected.
+fn with_surrogate(theme: Theme) -> App {
+    let mut app = fixture::app(theme);
+    app.start();
+    let id = fixture::load_study(&mut app, 0, &INFLOW, &INFLOW_LEVELS, 31, &[]);
+    app.update(Event::Study(
+        id,
+        StudyMsg::Surrogate(fixture::surrogate("inflow", 3)),
+    ));
+    for _ in 0..24 {
+        key(&mut app, KeyCode::Down);
+    }
+    app
+}
+
+#[test]
+fn path_view_and_sobol_lower_half() {
+    let mut app = with_surrogate(Theme::plain());
+    key(&mut app, KeyCode::Char('v'));
+    insta::assert_snapshot!("path_view_and_sobol_lower_half", screen(&app, 120, 40).0);
+}
+
+#[test]
+fn network_view_coloured_by_a_sobol_index() {
+    let mut app = with_surrogate(Theme::plain());
+    key(&mut app, KeyCode::Char('n'));
+    key(&mut app, KeyCode::Char('c'));
+    key(&mut app, KeyCode::Char('c'));
+    insta::assert_snapshot!("network_view_s1_t", screen(&app, 120, 40).0);
+}
+
+#[test]
+fn scan_mode_surrogate_then_run() {
+    let mut app = with_surrogate(Theme::plain());
+    key(&mut app, KeyCode::Char('s'));
+    key(&mut app, KeyCode::Char('+'));
+    insta::assert_snapshot!("scan_surrogate_first", screen(&app, 120, 40).0);
+    let n = app.arteries.len();
+    let g = app.scan.generation;
+    app.update(Event::Scan(
+        g,
+        Ok(Box::new(fixture::scan_result(n, app.scan.params, 1.05))),
+    ));
+    insta::assert_snapshot!("scan_surrogate_then_run", screen(&app, 120, 40).0);
+}

@@ -245,7 +245,7 @@ pub fn render_scan(app: &App, area: Rect, buf: &mut Buffer) {
                 (Some(r), Some(g)) => signed(q, r - g),
                 _ => "     –".into(),
             };
-            lines.push(Line::from(vec![
+            let mut spans = vec![
                 Span::styled(format!("  {:<3}", q.label()), style),
                 Span::styled(format!("run {run_text:>6} {:<5}", q.unit()), t.value(0.6)),
                 Span::styled(
@@ -254,7 +254,12 @@ pub fn render_scan(app: &App, area: Rect, buf: &mut Buffer) {
                 ),
                 Span::styled(format!("  Δ {diff}"), t.dim()),
                 Span::styled(format!("  nominal {:>6}", f(nom)), t.dim()),
-            ]));
+            ];
+            // Narrow panes drop the nominal value (it is in the tree's scan-off view).
+            if Line::from(spans.clone()).width() > inner.width as usize {
+                spans.pop();
+            }
+            lines.push(Line::from(spans));
         }
     }
     lines.push(surrogate_line(app, level));
@@ -296,15 +301,16 @@ fn surrogate_line(app: &App, level: usize) -> Line<'static> {
             Err(e) => Line::styled(format!("surrogate not shown: {e}"), t.warn()),
             Ok(_) => Line::styled("surrogate: updating", t.dim()),
         },
-        (None, _) => Line::styled(
+        (None, _) if c.levels.is_empty() => Line::styled(
             format!(
                 "surrogate: after the first complete level of {} ({}/{} runs)",
                 c.name,
-                c.done,
+                c.done.min(c.level_runs.first().copied().unwrap_or(0)),
                 c.level_runs.first().copied().unwrap_or(0)
             ),
             t.dim(),
         ),
+        (None, _) => Line::styled(format!("surrogate: none for {}", c.name), t.dim()),
     }
 }
 

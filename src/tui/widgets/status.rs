@@ -100,6 +100,8 @@ pub fn keys(app: &App) -> Vec<(&'static str, &'static str)> {
             ("s", "back"),
             ("g", "target"),
             ("0", "reset"),
+            ("v", "path"),
+            ("n", "network"),
         ]);
     } else {
         k.extend([
@@ -107,8 +109,13 @@ pub fn keys(app: &App) -> Vec<(&'static str, &'static str)> {
             ("p/a/r", "qty"),
             ("s", "scan"),
             ("␣", "pause"),
+            ("v", "path"),
+            ("n", "network"),
             ("⏎", "fold"),
         ]);
+    }
+    if app.views.network {
+        k.push(("c", "colour"));
     }
     k
 }
