@@ -463,3 +463,60 @@ fn a_detached_study_outlives_the_workbench_and_is_followed_on_reopening() {
     drop(_guard);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The new views end to end: `v` the path view, `n` the network map, a click on an artery of
+/// the map selects it, `c` cycles its colours, and in scan mode (`s`, `+`) the real study's
+/// surrogate answers once the first level is complete (level 1 of the inflow case: one run).
+#[test]
+fn path_and_network_views_click_and_the_surrogate_in_scan_mode() {
+    let Some((session, dir)) = start("views") else {
+        return;
+    };
+    let name = session.0.clone();
+    wait_for(
+        &name,
+        &|s| s.contains("Arteries") && s.contains("aorta"),
+        20,
+    )
+    .expect("the workbench starts");
+    tmux(&["send-keys", "-t", &name, "v"]).expect("send v");
+    wait_for(&name, &|s| s.contains("along the path"), 10).expect("the path view");
+    tmux(&["send-keys", "-t", &name, "n"]).expect("send n");
+    let screen = wait_for(&name, &|s| s.contains("Network ·"), 10).expect("the network view");
+    assert!(screen.contains("Ascending Aorta"), "{screen}");
+    // A braille cell in the lower third of the map (the legs) belongs to an artery.
+    let lines: Vec<&str> = screen.lines().collect();
+    let (x, y) = (18..26)
+        .rev()
+        .find_map(|y| {
+            let l = lines.get(y)?;
+            l.chars()
+                .take(40)
+                .position(|c| ('\u{2801}'..='\u{28ff}').contains(&c))
+                .map(|x| (x, y))
+        })
+        .expect("the map draws the legs");
+    sgr_click(&name, x, y);
+    wait_for(
+        &name,
+        &|s| {
+            // The map's title (the left pane's 40 columns) names the selected artery.
+            s.lines().nth(1).is_some_and(|l| {
+                let left: String = l.chars().take(40).collect();
+                left.contains("Network ·") && !left.contains("Ascending Aorta")
+            })
+        },
+        10,
+    )
+    .expect("a click on the map selects another artery");
+    tmux(&["send-keys", "-t", &name, "c"]).expect("send c");
+    wait_for(&name, &|s| s.contains("PP std"), 10).expect("coloured by the std");
+    tmux(&["send-keys", "-t", &name, "s"]).expect("send s");
+    tmux(&["send-keys", "-t", &name, "+"]).expect("send +");
+    wait_for(&name, &|s| s.contains("surrogate L"), 90)
+        .expect("the surrogate answers in scan mode once level 1 is complete");
+    tmux(&["send-keys", "-t", &name, "q"]).expect("send q");
+    wait_for(&name, &|s| s.contains("workbench exited: 0"), 10).expect("quits");
+    drop(session);
+    let _ = std::fs::remove_dir_all(&dir);
+}
