@@ -307,6 +307,15 @@ fn the_network_view_colours_selects_and_cycles() {
         modifiers: KeyModifiers::NONE,
     })));
     assert_eq!(app.selected_artery(), Some(v), "clicked at ({col}, {row})");
+    // The wheel over the map moves the tree's cursor, as over the tree.
+    let before = app.cursor;
+    app.update(Event::Input(TermEvent::Mouse(MouseEvent {
+        kind: MouseEventKind::ScrollDown,
+        column: col,
+        row,
+        modifiers: KeyModifiers::NONE,
+    })));
+    assert_eq!(app.cursor, before + 3);
     let mut labels = Vec::new();
     for _ in 0..5 {
         key(&mut app, KeyCode::Char('c'));

@@ -559,7 +559,10 @@ impl App {
             return Vec::new();
         }
         let hit = super::ui::hit(self, area, m.column, m.row);
-        let in_tree = matches!(hit, super::ui::Hit::Tree | super::ui::Hit::TreeRow(_));
+        let in_tree = matches!(
+            hit,
+            super::ui::Hit::Tree | super::ui::Hit::TreeRow(_) | super::ui::Hit::Artery(_)
+        );
         match m.kind {
             MouseEventKind::ScrollDown if in_tree => self.move_cursor(WHEEL_ROWS),
             MouseEventKind::ScrollUp if in_tree => self.move_cursor(-WHEEL_ROWS),

@@ -164,16 +164,19 @@ impl NetworkMap<'_> {
             return;
         };
         put(buf, &mut x, &format!("{} ", (self.format)(lo)), t.text());
+        if !t.has_color() {
+            // Without colour the map cannot show values: say so rather than draw a ramp.
+            put(
+                buf,
+                &mut x,
+                &format!("… {} (no colours)", (self.format)(hi)),
+                t.text(),
+            );
+            return;
+        }
         const STEPS: usize = 10;
         for k in 0..STEPS {
-            let st = t.value(k as f64 / (STEPS - 1) as f64);
-            // Without colour the ramp is a row of shades, light to dark.
-            let sym = if t.has_color() {
-                "▇"
-            } else {
-                ["░", "▒", "▓", "█"][k * 4 / STEPS]
-            };
-            put(buf, &mut x, sym, st);
+            put(buf, &mut x, "▇", t.value(k as f64 / (STEPS - 1) as f64));
         }
         put(buf, &mut x, &format!(" {}", (self.format)(hi)), t.text());
     }
