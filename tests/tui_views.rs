@@ -362,3 +362,48 @@ fn the_new_views_use_the_theme_at_every_depth() {
         }
     }
 }
+
+/// Issue 11's budget: a frame under 16 ms at 120×40 in every view, with the 2561-run
+/// proximal-distal study loaded (the benchmark `cargo bench --bench tui` measures the same
+/// frames precisely; this guards against a view that is orders of magnitude off). Median of
+/// 9 frames, on a machine shared with other builds.
+#[test]
+fn every_view_draws_a_frame_in_under_16_ms() {
+    let mut app = fixture::app(Theme::default());
+    app.start();
+    key(&mut app, KeyCode::Char('3'));
+    let id = fixture::load_study(
+        &mut app,
+        2,
+        &["T", "Qmean", "Qmax", "xi1", "xi2", "xi3"],
+        &[1, 13, 97, 545, 2561],
+        2561,
+        &[],
+    );
+    app.update(Event::Study(
+        id,
+        StudyMsg::Surrogate(fixture::surrogate("proximal-distal", 3)),
+    ));
+    for (keys, view) in [
+        ("", "main"),
+        ("v", "path"),
+        ("vn", "network"),
+        ("ccc", "network S1"),
+        ("nvs+", "scan + surrogate"),
+        ("nv", "scan, network, path"),
+    ] {
+        for c in keys.chars() {
+            key(&mut app, KeyCode::Char(c));
+        }
+        let mut t: Vec<f64> = (0..9)
+            .map(|_| {
+                let t0 = Instant::now();
+                let _ = render(&app, 120, 40);
+                t0.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        t.sort_by(f64::total_cmp);
+        println!("{view}: median {:.3} ms", t[4]);
+        assert!(t[4] < 16.0, "{view}: {:.2} ms a frame", t[4]);
+    }
+}
