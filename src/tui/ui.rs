@@ -15,6 +15,11 @@
 //!  inflow · L3/5 · 212/351 runs · ✗ 2 failed · 41.3/s · ETA 0:03    keys ... q quit  1 row
 //! ```
 //!
+//! The views ([`super::views`]) swap a pane's content: `n` the tree for the network map, `v`
+//! the waveforms for the path view; the Sobol' pane's rows below the bars show the
+//! correlations and E[q | input]; scan mode's pane shows the run, the surrogate and their
+//! difference. Their drawing is in `ui/panes.rs`.
+//!
 //! Below [`MIN_WIDTH`] x [`MIN_HEIGHT`] only a message that says so is drawn.
 
 use super::app::{App, CaseState, Mode, RunningWave};
