@@ -62,6 +62,21 @@ fn run_resume_and_watch_a_one_point_study() {
         .as_ref()
         .is_some_and(|w| !w[0].p.is_empty()));
     assert!(matches!(kinds[2], StudyMsg::LevelDone(l) if l.level == 1 && l.arteries.len() == 55));
+    // The level's surrogate, fitted once by the engine right after it. Reference: a one-point
+    // level projects on the constant (order 0), so the surrogate is that run everywhere.
+    let StudyMsg::Surrogate(fit) = kinds[3] else {
+        panic!("the level's surrogate: {:?}", kinds[3]);
+    };
+    assert_eq!((fit.0.level, fit.0.points, fit.0.order), (1, 1, 0));
+    let p = fit.0.predict(&[]).expect("a prediction at the means");
+    let sur_pp = p
+        .value(&fit.0.quantities, 0, pulsescope::study::Qoi::Pp)
+        .expect("PP kept");
+    let run_pp = result.values[0].pp;
+    assert!(
+        (sur_pp - run_pp).abs() <= 1e-9 * run_pp.abs(),
+        "surrogate {sur_pp} vs run {run_pp}"
+    );
     assert!(matches!(kinds.last(), Some(StudyMsg::Finished)));
     w.shutdown();
     assert!(root.join("inflow").join("manifest.json").is_file());
@@ -77,6 +92,11 @@ fn run_resume_and_watch_a_one_point_study() {
         "{msgs:?}"
     );
     assert!(matches!(&msgs[1].1, StudyMsg::Planned { resumed: 1, .. }));
+    assert!(
+        msgs.iter()
+            .any(|(_, m)| matches!(m, StudyMsg::Surrogate(_))),
+        "a resumed complete level brings its surrogate: {msgs:?}"
+    );
     w.shutdown();
 
     // A watcher of the directory sees the same.
@@ -95,7 +115,8 @@ fn run_resume_and_watch_a_one_point_study() {
     assert!(matches!(kinds[0], StudyMsg::Planned { .. }), "{kinds:?}");
     assert!(matches!(kinds[1], StudyMsg::SampleDone { index: 0, .. }));
     assert!(matches!(kinds[2], StudyMsg::LevelDone(l) if l.level == 1));
-    assert!(matches!(kinds[3], StudyMsg::Finished));
+    assert!(matches!(kinds[3], StudyMsg::Surrogate(f) if f.0.level == 1));
+    assert!(matches!(kinds[4], StudyMsg::Finished));
     w.shutdown();
     let _ = std::fs::remove_dir_all(&root);
 }
