@@ -29,8 +29,10 @@ mod frame_log;
 pub mod launch;
 mod running;
 pub mod scan;
+mod scan_mode;
 pub mod theme;
 pub mod ui;
+pub mod views;
 pub mod widgets;
 
 pub use app::{App, Effect, Event};
