@@ -20,7 +20,9 @@
 //! main.rs            parse arguments, hand over to cli (or tui::launch); nothing else
 //! cli/               headless commands, one file each (run, study, report, scan, slurm, design/
 //!                    analyze, tui = argument conversion only); output.rs: tables, truncation,
-//!                    durations; progress.rs: the study's progress bar
+//!                    durations; progress.rs: the study's progress bar; figures_cmd.rs
+//! figures/           the paper's figures from a study store (plotters, SVG/PNG): paths, sobol,
+//!                    conditional, groups, network (the schematic of preset::layout), style
 //! tui/               the workbench: launch (its own Options), engine (effects), adapter (study
 //!                    events -> messages), app (state + update), ui + widgets (drawing), theme
 //! study/             case/ (case presets, KL field), sample (grid point -> scenario -> record),
@@ -31,7 +33,8 @@
 //!                    stepper (schedule / history / scratch), simulate (pure: no I/O)
 //! uq/                quadrature, sparse_grid, legendre, pce, sobol, kl, distribution
 //! analysis/          Qoi, wave_separation, per-artery quantities
-//! preset/            TOML presets: raw serde types, validation, topology, outlets, built-ins
+//! preset/            TOML presets: raw serde types, validation, topology, outlets, built-ins,
+//!                    layout (the network schematic, presets/network55-layout.toml)
 //! network, inflow    the model types; numeric: Legendre + Gauss-Legendre for solver and uq;
 //!                    text: the one text helper both front ends share
 //! ```
@@ -39,7 +42,7 @@
 //! The arrows point one way (measured with `grep crate::` per module):
 //!
 //! ```text
-//! cli -> tui (launch only) -> study -> preset, analysis, uq, validation -> solver
+//! cli -> tui (launch only), figures -> study -> preset, analysis, uq, validation -> solver
 //!     -> inflow -> network;   solver, uq -> numeric;   units everywhere
 //! ```
 //!
@@ -55,6 +58,7 @@
 
 pub mod analysis;
 pub mod cli;
+pub mod figures;
 pub mod inflow;
 pub mod network;
 pub mod numeric;

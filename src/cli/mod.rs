@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod figures_cmd;
 pub mod output;
 mod progress;
 pub mod report_cmd;
@@ -75,6 +76,8 @@ pub enum Command {
     Slurm(slurm_cmd::SlurmArgs),
     /// Statistics of a study directory: per artery and group mean, std, Sobol' indices.
     Report(report_cmd::ReportArgs),
+    /// The paper's figures of a study directory (SVG or PNG) with an index of captions.
+    Figures(figures_cmd::FiguresArgs),
     /// The terminal workbench (also what `pulsescope` with no command opens).
     Tui(tui_cmd::TuiArgs),
     /// Sweep one or two parameters of the deterministic model.
@@ -94,6 +97,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Study(a)) => study_cmd::study(&a),
         Some(Command::Slurm(a)) => slurm_cmd::slurm(&a),
         Some(Command::Report(a)) => report_cmd::report(&a),
+        Some(Command::Figures(a)) => figures_cmd::figures(&a),
         Some(Command::Tui(a)) => tui_cmd::tui(&a),
         Some(Command::Scan(a)) => scan_cmd::scan(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),

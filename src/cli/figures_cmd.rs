@@ -1,0 +1,92 @@
+//! `pulsescope figures`: the paper's figures from a study directory (argument conversion only;
+//! the drawing is [`crate::figures`]).
+//!
+//! ```text
+//! pulsescope figures studies/inflow [--out FIGDIR] [--format svg|png] [--qoi pp|ad|rm]
+//!                    [--arteries 1,18,37,41] [--compare studies/proximal,studies/proximal-distal]
+//! ```
+
+use super::CliError;
+use crate::figures::{self, FigureOptions, FiguresError, ImageFormat};
+use crate::study::Qoi;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Image format of the figure files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Default)]
+pub enum FormatArg {
+    #[default]
+    Svg,
+    Png,
+}
+
+/// Quantity of the per-artery figures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Default)]
+pub enum FigQoi {
+    #[default]
+    Pp,
+    Ad,
+    Rm,
+}
+
+/// Write the paper's figure set of a study directory (finished or not: the last complete
+/// level), each figure a file, with an index FIGDIR/README.md of one-line captions.
+///
+/// Figures: mean ± std along the main paths from the root against generation × distance, with
+/// the nominal run in grey (the quantity and AF); first-order and total Sobol' indices of every
+/// artery by group; group pies; E[q | input] with the runs projected for the chosen arteries;
+/// the correlation with each input along aorta → right leg; group means ± std of PP, AD and RM
+/// (side by side with the --compare studies); the network schematic coloured by mean, std,
+/// each input's first-order index and the dominant input.
+#[derive(Args, Debug)]
+pub struct FiguresArgs {
+    /// Study directory.
+    pub dir: PathBuf,
+    /// Output directory [default: DIR/figures].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[arg(long, value_enum, default_value = "svg")]
+    pub format: FormatArg,
+    /// Quantity of the path, Sobol', E[q | input], correlation and network figures.
+    #[arg(long, value_enum, default_value = "pp")]
+    pub qoi: FigQoi,
+    /// Artery ids of the E[q | input] panels (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "1,18,37,41")]
+    pub arteries: Vec<u32>,
+    /// Other study directories for the side-by-side group figure (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub compare: Vec<PathBuf>,
+}
+
+pub fn figures(a: &FiguresArgs) -> Result<(), CliError> {
+    let opts = FigureOptions {
+        out: a.out.clone(),
+        format: match a.format {
+            FormatArg::Svg => ImageFormat::Svg,
+            FormatArg::Png => ImageFormat::Png,
+        },
+        qoi: match a.qoi {
+            FigQoi::Pp => Qoi::Pp,
+            FigQoi::Ad => Qoi::Ad,
+            FigQoi::Rm => Qoi::Rm,
+        },
+        arteries: a.arteries.clone(),
+        compare: a.compare.clone(),
+    };
+    let t0 = Instant::now();
+    let w = figures::write_figures(&a.dir, &opts).map_err(|e| match e {
+        FiguresError::Study { .. } | FiguresError::Argument { .. } => {
+            CliError::input(e.to_string())
+        }
+        _ => CliError::failed(e.to_string()),
+    })?;
+    eprintln!(
+        "{} figures in {} ({:.2} s); index: {}",
+        w.figures.len(),
+        w.dir.display(),
+        t0.elapsed().as_secs_f64(),
+        w.index.display()
+    );
+    Ok(())
+}

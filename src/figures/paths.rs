@@ -1,0 +1,421 @@
+//! Statistics along the main arterial paths from the root, against generation × distance, as
+//! Brault et al. (2017) draw PP amplification (their AF figure) and the input correlations
+//! (their rho_PP,T / rho_PP,Qmax figure).
+//!
+//! x of an artery = its bifurcation generation × the tree distance from the aortic root to its
+//! midpoint [m] ([`crate::study::ArteryInfo`]), the paper's "number of bifurcations times the
+//! metric distance from the heart" (0 for the ascending aorta). Paths (decision): for the
+//! 55-artery networks, aorta → right leg (to 54 R. posterior tibial), → left arm (22 L. radial),
+//! → right arm (8 R. radial), → head (12 R. internal carotid, through the AF reference artery
+//! 5); for other networks, the (up to four) longest root-to-outlet paths. The correlation
+//! figure follows the aorta → right leg path, as the paper's RM correlation figure does.
+
+use super::data::StudyData;
+use super::style::{self, colour, font, DrawResult, Figure, NOMINAL_GREY};
+use super::{FigureFile, FiguresError, Sink};
+use crate::network::{End, Network, Start};
+use crate::preset::LayoutSource;
+use crate::study::Qoi;
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    /// Solid line of this width.
+    Line(u32),
+    /// Dashed thin line.
+    Dashed,
+    /// Line with markers (marker shape k: circle, cross, triangle, square).
+    LineMarkers(usize),
+}
+
+/// One series of a line chart; an empty label keeps it out of the legend.
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub label: String,
+    pub colour: RGBColor,
+    pub kind: Kind,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// A line chart with a legend.
+pub struct LineChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    /// Fixed y range (e.g. [-1, 1] for correlations), else from the data.
+    pub y_range: Option<(f64, f64)>,
+}
+
+fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !(lo < hi) {
+        let c = if lo.is_finite() { lo } else { 0.0 };
+        let h = if c == 0.0 { 1.0 } else { 0.05 * c.abs() };
+        return (c - h, c + h);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+impl Figure for LineChart {
+    fn size(&self) -> (u32, u32) {
+        (1100, 750)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
+        let all = || self.series.iter().flat_map(|s| s.points.iter());
+        let (x0, x1) = padded_range(all().map(|p| p.0));
+        let (y0, y1) = self
+            .y_range
+            .unwrap_or_else(|| padded_range(all().map(|p| p.1)));
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, font(style::TITLE))
+            .margin(20)
+            .x_label_area_size(60)
+            .y_label_area_size(90)
+            .build_cartesian_2d(x0.min(0.0)..x1, y0..y1)
+            .de()?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .axis_desc_style(font(style::LABEL))
+            .label_style(font(style::TICK))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .de()?;
+        for s in &self.series {
+            let c = s.colour;
+            let label = s.label.clone();
+            match s.kind {
+                Kind::Line(w) => {
+                    let a = chart
+                        .draw_series(LineSeries::new(s.points.clone(), c.stroke_width(w)))
+                        .de()?;
+                    if !label.is_empty() {
+                        a.label(label).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(w))
+                        });
+                    }
+                }
+                Kind::Dashed => {
+                    let a = chart
+                        .draw_series(DashedLineSeries::new(
+                            s.points.clone(),
+                            8,
+                            6,
+                            c.stroke_width(2),
+                        ))
+                        .de()?;
+                    if !label.is_empty() {
+                        a.label(label).legend(move |(x, y)| {
+                            EmptyElement::at((x, y))
+                                + PathElement::new(vec![(0, 0), (8, 0)], c.stroke_width(2))
+                                + PathElement::new(vec![(14, 0), (22, 0)], c.stroke_width(2))
+                        });
+                    }
+                }
+                Kind::LineMarkers(m) => {
+                    chart
+                        .draw_series(LineSeries::new(s.points.clone(), c.stroke_width(2)))
+                        .de()?;
+                    draw_markers(&mut chart, &s.points, m, c, &label)?;
+                }
+            }
+        }
+        chart
+            .configure_series_labels()
+            .label_font(font(style::LEGEND))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .de()?;
+        Ok(())
+    }
+}
+
+/// The chart type of the line and bar figures.
+pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Markers of shape `m` (circle, cross, triangle, square, cycling) at `pts`, with a legend
+/// entry of the same shape when `label` is not empty.
+pub fn draw_markers<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    pts: &[(f64, f64)],
+    m: usize,
+    c: RGBColor,
+    label: &str,
+) -> Result<(), FiguresError> {
+    let st = c.stroke_width(2);
+    let label = label.to_string();
+    let named = !label.is_empty();
+    match m % 4 {
+        0 => {
+            let a = chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 5, st)))
+                .de()?;
+            if named {
+                a.label(label)
+                    .legend(move |(x, y)| Circle::new((x + 11, y), 5, st));
+            }
+        }
+        1 => {
+            let a = chart
+                .draw_series(pts.iter().map(|&p| Cross::new(p, 6, st)))
+                .de()?;
+            if named {
+                a.label(label)
+                    .legend(move |(x, y)| Cross::new((x + 11, y), 6, st));
+            }
+        }
+        2 => {
+            let a = chart
+                .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 7, st)))
+                .de()?;
+            if named {
+                a.label(label)
+                    .legend(move |(x, y)| TriangleMarker::new((x + 11, y), 7, st));
+            }
+        }
+        _ => {
+            let sq = |p| EmptyElement::at(p) + Rectangle::new([(-5, -5), (5, 5)], st);
+            let a = chart.draw_series(pts.iter().map(|&p| sq(p))).de()?;
+            if named {
+                a.label(label).legend(move |(x, y)| {
+                    EmptyElement::at((x + 11, y)) + Rectangle::new([(-5, -5), (5, 5)], st)
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The vessel a vessel starts from (its start junction's first incoming vessel).
+pub fn parent(net: &Network, v: usize) -> Option<usize> {
+    match net.vessels[v].start {
+        Start::Inlet => None,
+        Start::Junction(j) => net.junctions.get(j)?.incoming.first().copied(),
+    }
+}
+
+/// The vessels from the root to `v`, in order.
+pub fn path_to(net: &Network, v: usize) -> Vec<usize> {
+    let mut p = vec![v];
+    while let Some(u) = parent(net, *p.last().unwrap_or(&v)) {
+        p.push(u);
+    }
+    p.reverse();
+    p
+}
+
+/// The main paths (label, vessels from the root).
+pub fn main_paths(data: &StudyData) -> Vec<(String, Vec<usize>)> {
+    let net = &data.network;
+    let named: [(&str, u32); 4] = [
+        ("aorta → right leg", 54),
+        ("→ left arm", 22),
+        ("→ right arm", 8),
+        ("→ head", 12),
+    ];
+    if matches!(data.layout.source, LayoutSource::Fixed(_))
+        && named.iter().all(|(_, id)| net.index_of(*id).is_some())
+    {
+        return named
+            .iter()
+            .filter_map(|(l, id)| {
+                let v = net.index_of(*id)?;
+                Some((format!("{l} (A{id})"), path_to(net, v)))
+            })
+            .collect();
+    }
+    // Longest root-to-outlet paths by distance.
+    let info = &data.stats.arteries;
+    let mut outlets: Vec<usize> = (0..net.vessels.len())
+        .filter(|&v| matches!(net.vessels[v].end, End::Outlet(_)))
+        .collect();
+    outlets.sort_by(|&a, &b| {
+        let da = info[a].info.path_distance_m;
+        let db = info[b].info.path_distance_m;
+        db.total_cmp(&da)
+    });
+    outlets
+        .into_iter()
+        .take(4)
+        .map(|v| {
+            let id = net.vessels[v].id;
+            (format!("root → {id}"), path_to(net, v))
+        })
+        .collect()
+}
+
+/// x of vessel v: generation × path distance [m].
+pub fn x_of(data: &StudyData, v: usize) -> f64 {
+    let i = &data.stats.arteries[v].info;
+    i.generation as f64 * i.path_distance_m
+}
+
+pub const X_LABEL: &str = "bifurcation generation × distance from the aortic root [m]";
+
+fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
+    let qoi = data.study.case.quantities[q];
+    let (unit, f) = qoi.report_unit();
+    let mut series = Vec::new();
+    for (k, (label, path)) in main_paths(data).into_iter().enumerate() {
+        let c = colour(k);
+        let st = |v: usize| &data.stats.arteries[v].quantities[q].stats;
+        let pts = |g: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
+            path.iter().map(|&v| (x_of(data, v), g(v) * f)).collect()
+        };
+        series.push(Series {
+            label,
+            colour: c,
+            kind: Kind::Line(3),
+            points: pts(&|v| st(v).mean),
+        });
+        for sign in [1.0, -1.0] {
+            series.push(Series {
+                label: String::new(),
+                colour: c,
+                kind: Kind::Dashed,
+                points: pts(&|v| st(v).mean + sign * st(v).std),
+            });
+        }
+        if data.nominal.is_some() {
+            series.push(Series {
+                label: if k == 0 {
+                    "nominal run (xi = 0)".into()
+                } else {
+                    String::new()
+                },
+                colour: NOMINAL_GREY,
+                kind: Kind::Line(2),
+                points: pts(&|v| data.nominal_at(data.column(q, v)).unwrap_or(f64::NAN)),
+            });
+        }
+    }
+    series.push(Series {
+        label: "mean ± 1 std".into(),
+        colour: BLACK,
+        kind: Kind::Dashed,
+        points: Vec::new(),
+    });
+    let unit = if unit == "1" {
+        String::new()
+    } else {
+        format!(" [{unit}]")
+    };
+    LineChart {
+        title,
+        x_label: X_LABEL.into(),
+        y_label: format!("{}{unit}", display_name(qoi)),
+        series,
+        y_range: None,
+    }
+}
+
+/// How a quantity is named on axes.
+pub fn display_name(q: Qoi) -> &'static str {
+    match q {
+        Qoi::PMean => "mean pressure",
+        Qoi::Pp => "PP",
+        Qoi::Ad => "AD",
+        Qoi::Rm => "RM = Pb/Pf",
+        Qoi::Af => "AF = PP/PP(A5)",
+    }
+}
+
+/// `path_<qoi>` and, when the study keeps AF, `path_af`.
+pub fn write(sink: &Sink, data: &StudyData, q: usize) -> Result<Vec<FigureFile>, FiguresError> {
+    let mut out = Vec::new();
+    let mut qs = vec![q];
+    if let Some(af) = data.qoi_index(Qoi::Af) {
+        if af != q {
+            qs.push(af);
+        }
+    }
+    for q in qs {
+        let qoi = data.study.case.quantities[q];
+        let title = format!(
+            "{} along the main paths: {}",
+            display_name(qoi),
+            data.title_tail()
+        );
+        let caption = format!(
+            "Mean (solid) ± 1 std (dashed) of {} at each artery's midpoint along the main paths \
+             from the aortic root, against generation × distance; grey: the nominal run (every \
+             input at its mean){}.",
+            display_name(qoi),
+            if qoi == Qoi::Af {
+                "; AF is relative to the right common carotid (A5), as in the paper"
+            } else {
+                ""
+            }
+        );
+        let chart = path_chart(data, q, title.clone());
+        out.push(sink.put(&format!("path_{}", qoi.name()), &chart, title, caption)?);
+    }
+    Ok(out)
+}
+
+/// `correlation_<qoi>`: correlation with each input along aorta → right leg.
+pub fn write_correlation(
+    sink: &Sink,
+    data: &StudyData,
+    q: usize,
+) -> Result<Vec<FigureFile>, FiguresError> {
+    let qoi = data.study.case.quantities[q];
+    let paths = main_paths(data);
+    let Some((label, path)) = paths.first() else {
+        return Ok(Vec::new());
+    };
+    let series = data
+        .stats
+        .inputs
+        .iter()
+        .enumerate()
+        .map(|(i, name)| Series {
+            label: format!("ρ({}, {name})", qoi.name().to_uppercase()),
+            colour: colour(i),
+            kind: Kind::LineMarkers(i),
+            points: path
+                .iter()
+                .map(|&v| {
+                    let c = data.stats.arteries[v].quantities[q].stats.correlation[i];
+                    (x_of(data, v), c)
+                })
+                .collect(),
+        })
+        .collect();
+    let title = format!(
+        "Correlation of {} with each input, {label}: {}",
+        qoi.name().to_uppercase(),
+        data.title_tail()
+    );
+    let caption = format!(
+        "Correlation coefficient of {} with each input at the arteries of the path {label}, \
+         from the chaos (rho = c_(e_i) / std); markers at each artery's midpoint.",
+        display_name(qoi)
+    );
+    let chart = LineChart {
+        title: title.clone(),
+        x_label: X_LABEL.into(),
+        y_label: "correlation coefficient [1]".into(),
+        series,
+        y_range: Some((-1.05, 1.05)),
+    };
+    Ok(vec![sink.put(
+        &format!("correlation_{}", qoi.name()),
+        &chart,
+        title,
+        caption,
+    )?])
+}
