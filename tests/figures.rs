@@ -1,6 +1,13 @@
 //! `pulsescope figures` and the network schematic layout (`preset::layout_for`).
 
+mod common;
+
+use pulsescope::figures::{self, FigureOptions, ImageFormat};
 use pulsescope::preset::{self, LayoutSource, PresetError, JOIN_TOLERANCE};
+use pulsescope::study::Qoi;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
 
 // ---------------------------------------------------------------------------------------------
 // Layout
@@ -136,4 +143,322 @@ fn layout_errors_name_field_and_value() {
         msg.contains("artery[id=55]") && msg.contains("missing"),
         "{msg}"
     );
+}
+
+// ---------------------------------------------------------------------------------------------
+// `pulsescope figures` on small real studies
+// ---------------------------------------------------------------------------------------------
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("figures");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// Runs a small coarse inflow study (tests/common: 5 elements/m) once per test binary.
+fn study(name: &str, level: usize, quantities: &str) -> PathBuf {
+    let dir = tmp(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let case = tmp(&format!("{name}.toml"));
+    let text_case = common::small_inflow_case(name, level, 3, 3, quantities, 16);
+    std::fs::write(&case, text_case).expect("write case");
+    let o = run(&[
+        "study",
+        "--case",
+        &case.display().to_string(),
+        "--out",
+        &dir.display().to_string(),
+        "--threads",
+        "2",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "study failed: {}", text(&o.stderr));
+    dir
+}
+
+/// Level 2 (7 runs), every quantity the figures use.
+fn level2() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| study("fig-level2", 2, r#""pp", "ad", "rm", "af""#))
+}
+
+/// Level 1 (the centre point only), PP and AF only.
+fn level1() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| study("fig-level1", 1, r#""pp", "af""#))
+}
+
+fn svg_texts(doc: &roxmltree::Document) -> Vec<String> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.descendants().filter_map(|t| t.text()).collect::<String>())
+        .collect()
+}
+
+/// Polylines of a colour (`#rrggbb`, as plotters writes strokes) and their point counts.
+fn polylines(doc: &roxmltree::Document, colour: &str) -> Vec<usize> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .filter(|n| {
+            n.attribute("stroke")
+                .is_some_and(|s| s.eq_ignore_ascii_case(colour))
+        })
+        .map(|n| {
+            n.attribute("points")
+                .unwrap_or("")
+                .split_whitespace()
+                .count()
+        })
+        .collect()
+}
+
+fn hex(c: plotters::style::RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+/// Arteries on the path from the root to `id` in the network's own topology (the reference
+/// the figure's series must follow).
+fn path_len(net: &pulsescope::network::Network, id: u32) -> usize {
+    let mut v = net.index_of(id).expect("artery");
+    let mut n = 1;
+    while let pulsescope::network::Start::Junction(j) = net.vessels[v].start {
+        v = net.junctions[j].incoming[0];
+        n += 1;
+    }
+    n
+}
+
+/// The SVG set of a 7-run study: every file exists and parses as XML, carries its title with
+/// the case, network, level and run count; the path figure has one mean polyline per main
+/// path with one point per artery of that path, the network map one polyline per artery.
+#[test]
+fn svg_figure_set_of_a_level2_study() {
+    let out = tmp("fig-level2-svg");
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = FigureOptions {
+        out: Some(out.clone()),
+        ..FigureOptions::default()
+    };
+    let w = figures::write_figures(level2(), &opts).expect("figures");
+    let stems: Vec<&str> = w.figures.iter().map(|f| f.file.as_str()).collect();
+    for want in [
+        "path_pp.svg",
+        "path_af.svg",
+        "sobol_pp.svg",
+        "pies_pp.svg",
+        "conditional_pp_T.svg",
+        "conditional_pp_Qmean.svg",
+        "conditional_pp_Qmax.svg",
+        "correlation_pp.svg",
+        "groups.svg",
+        "network_pp_mean.svg",
+        "network_pp_std.svg",
+        "network_pp_S_T.svg",
+        "network_pp_dominant.svg",
+    ] {
+        assert!(stems.contains(&want), "{want} missing from {stems:?}");
+    }
+    let index = std::fs::read_to_string(out.join("README.md")).expect("index");
+    for f in &w.figures {
+        let body = std::fs::read_to_string(out.join(&f.file)).expect("figure file");
+        let doc = roxmltree::Document::parse(&body).unwrap_or_else(|e| panic!("{}: {e}", f.file));
+        let texts = svg_texts(&doc);
+        assert!(
+            texts.iter().any(|t| t == &f.title),
+            "{}: no title {:?}",
+            f.file,
+            f.title
+        );
+        if f.file != "groups.svg" {
+            assert!(
+                f.title.contains("fig-level2, network55, level 2 (7 runs)"),
+                "{}",
+                f.title
+            );
+        }
+        assert!(
+            index.contains(&format!("]({})", f.file)),
+            "index lacks {}",
+            f.file
+        );
+    }
+    let net = pulsescope::preset::load_builtin("network55")
+        .unwrap()
+        .network;
+    let path = std::fs::read_to_string(out.join("path_pp.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&path).unwrap();
+    for (k, id) in [54u32, 22, 8, 12].into_iter().enumerate() {
+        let lines = polylines(&doc, &hex(figures::OKABE_ITO[k]));
+        let n = path_len(&net, id);
+        assert_eq!(
+            lines.iter().filter(|&&c| c == n).count(),
+            1,
+            "path to {id}: {lines:?}"
+        );
+    }
+    // The nominal run: four grey polylines along the same paths.
+    let grey: Vec<usize> = polylines(&doc, "#8C8C8C");
+    let mut want: Vec<usize> = [54u32, 22, 8, 12]
+        .iter()
+        .map(|&id| path_len(&net, id))
+        .collect();
+    want.sort();
+    let mut got: Vec<usize> = grey.into_iter().filter(|&c| c > 2).collect();
+    got.sort();
+    assert_eq!(got, want, "nominal polylines");
+    let map = std::fs::read_to_string(out.join("network_pp_mean.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&map).unwrap();
+    let n_lines = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .count();
+    assert_eq!(n_lines, net.vessels.len());
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let b = std::fs::read(path).expect("png");
+    assert_eq!(
+        &b[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{}: PNG signature",
+        path.display()
+    );
+    assert_eq!(&b[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    (be(16), be(20))
+}
+
+/// PNG: the signature and the figure's pixel size (path chart 1100 × 750, network map
+/// 1000 × 1100, as the figures declare them).
+#[test]
+fn png_figures_have_signature_and_size() {
+    let out = tmp("fig-level2-png");
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = FigureOptions {
+        out: Some(out.clone()),
+        format: ImageFormat::Png,
+        qoi: Qoi::Rm,
+        ..FigureOptions::default()
+    };
+    let w = figures::write_figures(level2(), &opts).expect("figures");
+    assert!(w.figures.iter().all(|f| f.file.ends_with(".png")));
+    assert_eq!(png_size(&out.join("path_rm.png")), (1100, 750));
+    assert_eq!(png_size(&out.join("network_rm_mean.png")), (1000, 1100));
+    for f in &w.figures {
+        png_size(&out.join(&f.file));
+    }
+}
+
+/// A one-run study still renders: titles say level 1, the Sobol' figures say why they are
+/// empty, and the group figure shows PP only (the one quantity of the three it keeps).
+#[test]
+fn level1_study_renders_with_a_note() {
+    let out = tmp("fig-level1-svg");
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = FigureOptions {
+        out: Some(out.clone()),
+        ..FigureOptions::default()
+    };
+    let w = figures::write_figures(level1(), &opts).expect("figures");
+    for f in &w.figures {
+        assert!(f.title.contains("level 1 (1 runs)"), "{}", f.title);
+    }
+    let sobol = std::fs::read_to_string(out.join("sobol_pp.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&sobol).unwrap();
+    assert!(svg_texts(&doc)
+        .iter()
+        .any(|t| t.contains("not enough levels")));
+    let pies = std::fs::read_to_string(out.join("pies_pp.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&pies).unwrap();
+    let notes = svg_texts(&doc)
+        .iter()
+        .filter(|t| t.contains("not enough levels"))
+        .count();
+    assert_eq!(notes, 7, "one note per group of network55");
+}
+
+/// `--compare`: the group figure shows both studies (legend names them).
+#[test]
+fn compare_puts_studies_side_by_side() {
+    let out = tmp("fig-compare");
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = FigureOptions {
+        out: Some(out.clone()),
+        compare: vec![level1().to_path_buf()],
+        ..FigureOptions::default()
+    };
+    figures::write_figures(level2(), &opts).expect("figures");
+    let g = std::fs::read_to_string(out.join("groups.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&g).unwrap();
+    let texts = svg_texts(&doc);
+    assert!(
+        texts.iter().any(|t| t == "fig-level2 (level 2)"),
+        "{texts:?}"
+    );
+    assert!(
+        texts.iter().any(|t| t == "fig-level1 (level 1)"),
+        "{texts:?}"
+    );
+}
+
+/// Bad arguments give clear errors (exit code 2) naming the field, the value and what is
+/// allowed.
+#[test]
+fn bad_arguments_are_refused_clearly() {
+    let dir = level2().display().to_string();
+    let o = run(&["figures", &dir, "--qoi", "xx"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("xx") && e.contains("pp") && e.contains("ad") && e.contains("rm"),
+        "{e}"
+    );
+
+    let missing = tmp("no-such-study").display().to_string();
+    let o = run(&["figures", &missing]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains(&missing) && e.contains("no such directory"),
+        "{e}"
+    );
+
+    let o = run(&[
+        "figures",
+        &dir,
+        "--arteries",
+        "1,99",
+        "--out",
+        &tmp("bad").display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("--arteries = 99") && e.contains("network55") && e.contains("55"),
+        "{e}"
+    );
+
+    let l1 = level1().display().to_string();
+    let o = run(&[
+        "figures",
+        &l1,
+        "--qoi",
+        "rm",
+        "--out",
+        &tmp("bad").display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(e.contains("--qoi = rm") && e.contains("pp, af"), "{e}");
 }

@@ -48,6 +48,8 @@ pub struct LineChart {
     pub series: Vec<Series>,
     /// Fixed y range (e.g. [-1, 1] for correlations), else from the data.
     pub y_range: Option<(f64, f64)>,
+    /// Where the legend goes (where the data leave room).
+    pub legend: SeriesLabelPosition,
 }
 
 fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -83,10 +85,17 @@ impl Figure for LineChart {
             .y_label_area_size(90)
             .build_cartesian_2d(x0.min(0.0)..x1, y0..y1)
             .de()?;
+        // Ticks with two decimals at most, and never "-0.0".
+        let y_tick = |v: &f64| {
+            let s = format!("{:.2}", v);
+            let s = if s == "-0.00" { "0.00".to_string() } else { s };
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        };
         chart
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
+            .y_label_formatter(&y_tick)
             .axis_desc_style(font(style::LABEL))
             .label_style(font(style::TICK))
             .light_line_style(WHITE.mix(0.0))
@@ -136,7 +145,7 @@ impl Figure for LineChart {
             .label_font(font(style::LEGEND))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(self.legend.clone())
             .draw()
             .de()?;
         Ok(())
@@ -319,6 +328,7 @@ fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
         y_label: format!("{}{unit}", display_name(qoi)),
         series,
         y_range: None,
+        legend: SeriesLabelPosition::LowerRight,
     }
 }
 
@@ -411,6 +421,7 @@ pub fn write_correlation(
         y_label: "correlation coefficient [1]".into(),
         series,
         y_range: Some((-1.05, 1.05)),
+        legend: SeriesLabelPosition::LowerRight,
     };
     Ok(vec![sink.put(
         &format!("correlation_{}", qoi.name()),

@@ -57,6 +57,8 @@ impl Bars<'_> {
         first: bool,
     ) -> Result<(), FiguresError> {
         let data = self.data;
+        let (strip, area) = area.split_vertically(34);
+        self.legend_strip(&strip, first)?;
         let (order, groups) = group_order(data);
         let n = order.len() as f64;
         let ids: Vec<u32> = order.iter().map(|&v| data.network.vessels[v].id).collect();
@@ -68,7 +70,7 @@ impl Bars<'_> {
                 String::new()
             }
         };
-        let mut chart = ChartBuilder::on(area)
+        let mut chart = ChartBuilder::on(&area)
             .margin(15)
             .x_label_area_size(55)
             .y_label_area_size(80)
@@ -121,7 +123,7 @@ impl Bars<'_> {
             return Ok(());
         }
         if first {
-            for (i, name) in inputs.iter().enumerate() {
+            for i in 0..inputs.len() {
                 let c = colour(i);
                 let rects = order.iter().enumerate().map(|(k, &v)| {
                     let base: f64 = st(v).first[..i].iter().sum();
@@ -131,13 +133,7 @@ impl Bars<'_> {
                         c.filled(),
                     )
                 });
-                chart
-                    .draw_series(rects)
-                    .de()?
-                    .label(format!("S_{name}"))
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 14, y + 6)], c.filled())
-                    });
+                chart.draw_series(rects).de()?;
             }
             let rest = order.iter().enumerate().map(|(k, &v)| {
                 let s: f64 = st(v).first.iter().sum();
@@ -147,35 +143,75 @@ impl Bars<'_> {
                     RGBColor(180, 180, 180).filled(),
                 )
             });
-            chart
-                .draw_series(rest)
-                .de()?
-                .label("interactions: 1 − Σ S_i")
-                .legend(|(x, y)| {
-                    Rectangle::new(
-                        [(x, y - 6), (x + 14, y + 6)],
-                        RGBColor(180, 180, 180).filled(),
-                    )
-                });
+            chart.draw_series(rest).de()?;
         } else {
-            for (i, name) in inputs.iter().enumerate() {
+            for i in 0..inputs.len() {
                 let c = colour(i);
                 let pts: Vec<(f64, f64)> = order
                     .iter()
                     .enumerate()
                     .map(|(k, &v)| (k as f64, st(v).total[i]))
                     .collect();
-                draw_markers(&mut chart, &pts, i, c, &format!("S_T{name}"))?;
+                draw_markers(&mut chart, &pts, i, c, "")?;
             }
         }
-        chart
-            .configure_series_labels()
-            .label_font(font(style::LEGEND))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .de()?;
+        Ok(())
+    }
+
+    /// The legend as one row above the panel: a box per input (and the interaction share) for
+    /// the first-order panel, a marker per input for the total-index panel.
+    fn legend_strip<DB: DrawingBackend>(
+        &self,
+        strip: &DrawingArea<DB, Shift>,
+        first: bool,
+    ) -> Result<(), FiguresError> {
+        let mut x = 100;
+        let y = 20;
+        let mut items: Vec<(String, usize)> = Vec::new();
+        for (i, name) in self.data.stats.inputs.iter().enumerate() {
+            items.push((
+                if first {
+                    format!("S_{name}")
+                } else {
+                    format!("ST_{name}")
+                },
+                i,
+            ));
+        }
+        if first {
+            items.push(("interactions 1 − Σ S_i".into(), usize::MAX));
+        }
+        let left = Pos::new(HPos::Left, VPos::Center);
+        for (label, i) in items {
+            if i == usize::MAX {
+                let g = RGBColor(180, 180, 180);
+                strip
+                    .draw(&Rectangle::new([(x, y - 8), (x + 16, y + 8)], g.filled()))
+                    .de()?;
+            } else if first {
+                strip
+                    .draw(&Rectangle::new(
+                        [(x, y - 8), (x + 16, y + 8)],
+                        colour(i).filled(),
+                    ))
+                    .de()?;
+            } else {
+                let st = colour(i).stroke_width(2);
+                let p = (x + 8, y);
+                match i % 4 {
+                    0 => strip.draw(&Circle::new(p, 5, st)).de()?,
+                    1 => strip.draw(&Cross::new(p, 6, st)).de()?,
+                    2 => strip.draw(&TriangleMarker::new(p, 7, st)).de()?,
+                    _ => strip
+                        .draw(&Rectangle::new([(x + 3, y - 5), (x + 13, y + 5)], st))
+                        .de()?,
+                }
+            }
+            strip
+                .draw_text(&label, &font(style::LEGEND).pos(left), (x + 24, y))
+                .de()?;
+            x += 50 + 11 * label.chars().count() as i32;
+        }
         Ok(())
     }
 }
