@@ -683,16 +683,68 @@ fn mark(ok: Option<bool>) -> &'static str {
     }
 }
 
-/// Every finding with its verdict, for one set of cases.
-fn verdict_table(w: &mut String, c: &Cases) {
+/// The figure of `tools/make_figures.sh` (docs/figures/, the default network's full-size
+/// studies) that shows a finding, as a link relative to docs/.
+fn figure_link(code: &str) -> Option<&'static str> {
+    const LINKS: &[(&str, &str)] = &[
+        ("PP growth", "figures/inflow/path_pp.svg"),
+        ("brachial AF", "figures/inflow/path_af.svg"),
+        ("PP Sobol'", "figures/inflow/pies_pp.svg"),
+        ("PP additive", "figures/inflow/pies_pp.svg"),
+        ("PP std distal", "figures/inflow/network_pp_std.svg"),
+        ("PP aorta ~ head", "figures/inflow/groups.svg"),
+        ("AD aorta largest", "figures/inflow/groups.svg"),
+        ("RM legs < aorta", "figures/inflow/groups.svg"),
+        ("PP vs HR", "figures/inflow/conditional_pp_T.svg"),
+        ("RM std at root", "figures/inflow/rm/network_rm_std.svg"),
+        ("RM Sobol'", "figures/inflow/rm/sobol_rm.svg"),
+        ("RM corr", "figures/inflow/rm/correlation_rm.svg"),
+        ("PP corr along aorta", "figures/inflow/correlation_pp.svg"),
+        ("PP corr legs", "figures/inflow/correlation_pp.svg"),
+        ("arm asymmetry", "figures/inflow/network_pp_mean.svg"),
+        (
+            "case 2: RM corr",
+            "figures/proximal-distal/rm/correlation_rm.svg",
+        ),
+        (
+            "case 2: Q flushed",
+            "figures/proximal-distal/rm/sobol_rm.svg",
+        ),
+        ("case 2", "figures/proximal-distal/groups.svg"),
+        (
+            "KL mode 1",
+            "figures/proximal-distal/rm/network_rm_S_xi1.svg",
+        ),
+        (
+            "KL mode 2",
+            "figures/proximal-distal/rm/network_rm_S_xi2.svg",
+        ),
+        (
+            "KL mode 3",
+            "figures/proximal-distal/rm/network_rm_S_xi3.svg",
+        ),
+    ];
+    LINKS
+        .iter()
+        .find(|(p, _)| code.starts_with(p))
+        .map(|(_, l)| *l)
+}
+
+/// Every finding with its verdict, for one set of cases (with a link to its figure when
+/// `figures`: the default network, whose figure sets docs/figures/ holds).
+fn verdict_table(w: &mut String, c: &Cases, figures: bool) {
     let _ = writeln!(
         w,
         "| # | finding (the paper) | criterion | ours | reproduced |\n|---|---|---|---|---|"
     );
     for (k, f) in findings(c).iter().enumerate() {
+        let fig = match figure_link(f.code) {
+            Some(l) if figures => format!(" ([figure]({l}))"),
+            _ => String::new(),
+        };
         let _ = writeln!(
             w,
-            "| {} | **{}**: {} | {} | {} | {} |",
+            "| {} | **{}**: {}{fig} | {} | {} | {} |",
             k + 1,
             f.code,
             f.paper,
@@ -1141,7 +1193,8 @@ fn full_size_section(w: &mut String, root: &Path, title: &str) -> Res<()> {
         inflow: Some(&inf),
         pd: Some(&pd4),
     };
-    verdict_table(w, &c4);
+    let figures = inf.study.case.scenario.network.name == pulsescope::preset::DEFAULT_NETWORK;
+    verdict_table(w, &c4, figures);
     let n4 = findings(&c4).iter().filter(|f| f.ok == Some(true)).count();
     let c5 = Cases {
         inflow: Some(&inf),

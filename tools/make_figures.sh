@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The figure sets of the three full-size studies in docs/figures/<case>/ (SVG, with an index
-# README.md each), as linked from the README's "Figures" section.
+# The figure sets of the three full-size studies in docs/figures/<case>/ (PP) and
+# docs/figures/<case>/rm/ (RM), SVG, with an index README.md each, as linked from the README's
+# "Figures" section and docs/paper_comparison.md.
 #
 #   tools/make_figures.sh [STUDIES] [PULSESCOPE]
 #
@@ -24,5 +25,6 @@ for c in "${cases[@]}"; do
   compare=$(IFS=,; echo "${others[*]}")
   rm -rf "docs/figures/$c"
   "$ps" figures "$studies/$c" --out "docs/figures/$c" --format svg --compare "$compare"
+  "$ps" figures "$studies/$c" --out "docs/figures/$c/rm" --format svg --qoi rm --compare "$compare"
 done
 du -sh docs/figures

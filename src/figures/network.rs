@@ -101,7 +101,7 @@ impl NetworkMap<'_> {
             ))
             .de()?;
             // The id beside the segment's middle point.
-            let (mx, my) = px[px.len() / 2 - usize::from(px.len() % 2 == 0)];
+            let (mx, my) = px[px.len() / 2 - usize::from(px.len().is_multiple_of(2))];
             let (ex, ey) = px[px.len() / 2];
             let m = ((mx + ex) / 2 + 6, (my + ey) / 2 - 6);
             area.draw_text(

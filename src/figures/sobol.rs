@@ -93,26 +93,7 @@ impl Bars<'_> {
             .y_label_style(font(style::TICK))
             .draw()
             .de()?;
-        // Group bands and names.
-        for (g, (name, a, b)) in groups.iter().enumerate() {
-            let (x0, x1) = (*a as f64 - 0.5, *b as f64 - 0.5);
-            if g % 2 == 1 {
-                chart
-                    .draw_series([Rectangle::new(
-                        [(x0, 0.0), (x1, 1.12)],
-                        LIGHT_GREY.mix(0.5).filled(),
-                    )])
-                    .de()?;
-            }
-            let anchor = Pos::new(HPos::Center, VPos::Top);
-            chart
-                .draw_series([Text::new(
-                    name.clone(),
-                    (0.5 * (x0 + x1), 1.11),
-                    font(13).pos(anchor),
-                )])
-                .de()?;
-        }
+        group_bands(&mut chart, &groups)?;
         let st =
             |v: usize| -> &OutputStatistics { &data.stats.arteries[v].quantities[self.q].stats };
         let inputs = &data.stats.inputs;
@@ -214,6 +195,33 @@ impl Bars<'_> {
         }
         Ok(())
     }
+}
+
+/// Alternate grey bands behind the groups' arteries, each group's name on top.
+fn group_bands<'a, DB: DrawingBackend + 'a>(
+    chart: &mut super::paths::Chart<'a, DB>,
+    groups: &[(String, usize, usize)],
+) -> Result<(), FiguresError> {
+    for (g, (name, a, b)) in groups.iter().enumerate() {
+        let (x0, x1) = (*a as f64 - 0.5, *b as f64 - 0.5);
+        if g % 2 == 1 {
+            chart
+                .draw_series([Rectangle::new(
+                    [(x0, 0.0), (x1, 1.12)],
+                    LIGHT_GREY.mix(0.5).filled(),
+                )])
+                .de()?;
+        }
+        let anchor = Pos::new(HPos::Center, VPos::Top);
+        chart
+            .draw_series([Text::new(
+                name.clone(),
+                (0.5 * (x0 + x1), 1.11),
+                font(13).pos(anchor),
+            )])
+            .de()?;
+    }
+    Ok(())
 }
 
 /// Slices of a pie: first order per input, second-order interactions, higher order.

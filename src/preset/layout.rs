@@ -91,7 +91,7 @@ pub fn layout_for(network_name: &str) -> Result<Layout, PresetError> {
 /// is written for (validated against this network's topology), else a generated tree layout.
 pub fn layout_of(network: &Network) -> Result<Layout, PresetError> {
     let raw = parse_raw(NETWORK55_LAYOUT, NETWORK55_ORIGIN)?;
-    if raw.networks.iter().any(|n| *n == network.name) {
+    if raw.networks.contains(&network.name) {
         validate(raw, network, NETWORK55_ORIGIN)
     } else {
         Ok(generated(network))
