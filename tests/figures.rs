@@ -202,7 +202,14 @@ fn level1() -> &'static Path {
 fn svg_texts(doc: &roxmltree::Document) -> Vec<String> {
     doc.descendants()
         .filter(|n| n.has_tag_name("text"))
-        .map(|n| n.descendants().filter_map(|t| t.text()).collect::<String>())
+        .map(|n| {
+            let t: String = n
+                .descendants()
+                .filter(|t| t.is_text())
+                .filter_map(|t| t.text())
+                .collect();
+            t.trim().to_string()
+        })
         .collect()
 }
 

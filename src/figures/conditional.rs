@@ -4,7 +4,7 @@
 //!
 //! The curve is [`crate::uq::Pce::conditional_mean`] of the level's chaos at 101 points of the
 //! input's range (the other inputs marginalised); the dots are the level's grid points (the
-//! runs), the grey cross the nominal run.
+//! runs; one dot per 2-px cell), the grey cross the nominal run.
 
 use super::data::StudyData;
 use super::paths::display_name;
@@ -87,11 +87,23 @@ impl Conditional {
             .de()?;
         let dots = colour(5);
         let line = colour(1);
+        // One dot per 2-px cell: sparse-grid runs share input values, so many dots coincide
+        // on screen; drawing them once keeps the SVGs small (docs/figures) and looks the same.
+        let mut seen = std::collections::HashSet::new();
+        let shown: Vec<(f64, f64)> = p
+            .samples
+            .iter()
+            .copied()
+            .filter(|s| {
+                let (x, y) = chart.backend_coord(s);
+                seen.insert((x.div_euclid(2), y.div_euclid(2)))
+            })
+            .collect();
         chart
             .draw_series(
-                p.samples
-                    .iter()
-                    .map(|&s| Circle::new(s, 3, dots.mix(0.7).filled())),
+                shown
+                    .into_iter()
+                    .map(|s| Circle::new(s, 3, dots.mix(0.7).filled())),
             )
             .de()?
             .label("runs (projected)")
