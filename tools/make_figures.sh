@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The figure sets of the three full-size studies in docs/figures/<case>/ (PP) and
-# docs/figures/<case>/rm/ (RM), SVG, with an index README.md each, as linked from the README's
-# "Figures" section and docs/paper_comparison.md.
+# The figure sets of the three full-size studies in docs/figures/<case>/ (PP) and, for inflow
+# and proximal-distal, docs/figures/<case>/rm/ (RM): SVG, with an index README.md each, as
+# linked from the README's "Figures" section and docs/paper_comparison.md.
 #
 #   tools/make_figures.sh [STUDIES] [PULSESCOPE]
 #
@@ -25,6 +25,10 @@ for c in "${cases[@]}"; do
   compare=$(IFS=,; echo "${others[*]}")
   rm -rf "docs/figures/$c"
   "$ps" figures "$studies/$c" --out "docs/figures/$c" --format svg --compare "$compare"
-  "$ps" figures "$studies/$c" --out "docs/figures/$c/rm" --format svg --qoi rm --compare "$compare"
+  # RM: the paper's RM findings are about the inflow and proximal-distal cases (and the sets
+  # stay under 5 MB in all).
+  if [ "$c" != proximal ]; then
+    "$ps" figures "$studies/$c" --out "docs/figures/$c/rm" --format svg --qoi rm --compare "$compare"
+  fi
 done
 du -sh docs/figures
