@@ -326,9 +326,15 @@ fn svg_figure_set_of_a_level2_study() {
     assert_eq!(got, want, "nominal polylines");
     let map = std::fs::read_to_string(out.join("network_pp_mean.svg")).unwrap();
     let doc = roxmltree::Document::parse(&map).unwrap();
+    // Arteries are drawn at least 2 px wide; the colour bar's tick marks are 1 px.
     let n_lines = doc
         .descendants()
         .filter(|n| n.has_tag_name("polyline"))
+        .filter(|n| {
+            n.attribute("stroke-width")
+                .and_then(|w| w.parse::<f64>().ok())
+                > Some(1.0)
+        })
         .count();
     assert_eq!(n_lines, net.vessels.len());
 }
