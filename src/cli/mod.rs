@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod figures_cmd;
 pub mod output;
 pub mod predict_cmd;
 mod progress;
@@ -139,6 +140,8 @@ pub enum Command {
     Report(report_cmd::ReportArgs),
     /// The study's polynomial-chaos surrogate at given inputs: every artery's PP, AD, RM, ...
     Predict(predict_cmd::PredictArgs),
+    /// The paper's figures of a study directory (SVG or PNG) with an index of captions.
+    Figures(figures_cmd::FiguresArgs),
     /// The terminal workbench (also what `pulsescope` with no command opens).
     Tui(tui_cmd::TuiArgs),
     /// Sweep one or two parameters of the deterministic model.
@@ -159,6 +162,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Slurm(a)) => slurm_cmd::slurm(&a),
         Some(Command::Report(a)) => report_cmd::report(&a),
         Some(Command::Predict(a)) => predict_cmd::predict(&a),
+        Some(Command::Figures(a)) => figures_cmd::figures(&a),
         Some(Command::Tui(a)) => tui_cmd::tui(&a),
         Some(Command::Scan(a)) => scan_cmd::scan(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),
