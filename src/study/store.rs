@@ -679,32 +679,57 @@ pub fn detached_log(dir: &Path) -> Result<(PathBuf, File), StoreError> {
 ///
 /// Only complete lines are read: a line being written is read at the next poll, from where the
 /// last read ended. A line that is not a record (torn by a kill, or foreign) is skipped.
+///
+/// A poll reads at most [`Follower::POLL_BYTES`] of each file (more only when one line is
+/// longer), so following a large store that is already on disk (a 2561-run store is ~160 MB)
+/// holds one bounded batch of records in memory at a time, not the whole store;
+/// [`Follower::caught_up`] says whether the last poll reached the end of every file.
 #[derive(Debug)]
 pub struct Follower {
     dir: PathBuf,
     offsets: std::collections::HashMap<PathBuf, u64>,
+    caught_up: bool,
 }
 
 impl Follower {
+    /// The most bytes of one file a poll reads (unless a single line is longer).
+    pub const POLL_BYTES: u64 = 8 << 20;
+
     /// A follower of `dir` that has read nothing yet.
     pub fn new(dir: &Path) -> Follower {
         Follower {
             dir: dir.to_path_buf(),
             offsets: std::collections::HashMap::new(),
+            caught_up: false,
         }
     }
 
-    /// The records completed since the last poll, file by file in name order; a file that
-    /// cannot be read now is read next time.
+    /// Whether the last poll read every file to its end (poll again at once if not).
+    pub fn caught_up(&self) -> bool {
+        self.caught_up
+    }
+
+    /// The records completed since the last poll, file by file in name order, at most
+    /// [`Follower::POLL_BYTES`] of each file; a file that cannot be read now is read next time.
     pub fn poll(&mut self) -> Result<Vec<SampleRecord>, StoreError> {
         let files = record_files(&self.dir)?;
         let mut out = Vec::new();
+        self.caught_up = true;
         for path in files {
             let from = self.offsets.get(&path).copied().unwrap_or(0);
-            let Ok(bytes) = read_from(&path, from) else {
-                continue;
+            let mut cap = Self::POLL_BYTES;
+            let (bytes, end, at_eof) = loop {
+                let Ok((bytes, at_eof)) = read_from(&path, from, cap) else {
+                    break (Vec::new(), None, true);
+                };
+                match bytes.iter().rposition(|&b| b == b'\n') {
+                    // One line longer than the cap: read more of it.
+                    None if !at_eof => cap = cap.saturating_mul(2),
+                    end => break (bytes, end, at_eof),
+                }
             };
-            let Some(end) = bytes.iter().rposition(|&b| b == b'\n') else {
+            self.caught_up &= at_eof;
+            let Some(end) = end else {
                 continue;
             };
             self.offsets.insert(path, from + end as u64 + 1);
@@ -718,10 +743,12 @@ impl Follower {
     }
 }
 
-fn read_from(path: &Path, offset: u64) -> std::io::Result<Vec<u8>> {
+/// At most `cap` bytes of `path` from `offset`, and whether they reach the end of the file.
+fn read_from(path: &Path, offset: u64, cap: u64) -> std::io::Result<(Vec<u8>, bool)> {
     let mut f = File::open(path)?;
     f.seek(SeekFrom::Start(offset))?;
     let mut buf = Vec::new();
-    f.read_to_end(&mut buf)?;
-    Ok(buf)
+    f.by_ref().take(cap).read_to_end(&mut buf)?;
+    let at_eof = (buf.len() as u64) < cap || f.read(&mut [0u8; 1])? == 0;
+    Ok((buf, at_eof))
 }

@@ -496,7 +496,10 @@ fn watch_dir(
         if fresh {
             stats_level = send_complete_levels(&study, &points, &level_runs, stats_level, &send);
         }
-        std::thread::sleep(Duration::from_millis(300));
+        // A store larger than one poll's batch is read batch after batch without waiting.
+        if follower.caught_up() {
+            std::thread::sleep(Duration::from_millis(300));
+        }
     }
     Ok(())
 }
