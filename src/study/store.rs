@@ -748,7 +748,7 @@ fn read_from(path: &Path, offset: u64, cap: u64) -> std::io::Result<(Vec<u8>, bo
     let mut f = File::open(path)?;
     f.seek(SeekFrom::Start(offset))?;
     let mut buf = Vec::new();
-    f.by_ref().take(cap).read_to_end(&mut buf)?;
+    Read::by_ref(&mut f).take(cap).read_to_end(&mut buf)?;
     let at_eof = (buf.len() as u64) < cap || f.read(&mut [0u8; 1])? == 0;
     Ok((buf, at_eof))
 }
