@@ -33,6 +33,10 @@ pub enum SolverError {
     },
     #[error("invalid set-up: {0}")]
     Setup(String),
+    /// The state a warm start was given does not fit this run (another mesh, wrong length,
+    /// non-finite values or a non-positive area): the caller may start cold instead.
+    #[error("the warm-start state does not fit this run: {0}")]
+    StartState(String),
     #[error("cancelled")]
     Cancelled,
 }

@@ -15,6 +15,7 @@
 //! `p_w` is the pressure of the inlet node. The same solve gives each terminal's mean flow Q_k,
 //! from which the capacitor pressures start at `p_C = p_v + Q_k R2`.
 
+use super::dg::Discretization;
 pub use crate::network::MeanFlow;
 use crate::network::Network;
 
@@ -26,11 +27,17 @@ pub enum InitError {
     /// explanation.
     #[error("{reason}")]
     MeanFlow { q_mean_m3s: f64, reason: String },
+    /// A warm-start state that does not fit the run's discretisation or is not a state.
+    #[error("{reason}")]
+    StartState { reason: String },
 }
 
 impl From<InitError> for super::SolverError {
     fn from(e: InitError) -> Self {
-        super::SolverError::Setup(e.to_string())
+        match e {
+            InitError::StartState { reason } => super::SolverError::StartState(reason),
+            e => super::SolverError::Setup(e.to_string()),
+        }
     }
 }
 
@@ -79,4 +86,84 @@ pub fn windkessel_cycle_start(
     }
     let a = (-period / tau).exp();
     p_venous + p / (1.0 - a)
+}
+
+/// The state of a finished run at the end of its last cycle, `t = 0 (mod T)`: the start of a
+/// cycle, where a warm start ([`super::simulate::simulate_from`]) picks it up.
+///
+/// The state is that of one discretisation (the DG coefficients of every element, then the
+/// capacitor pressures, in [`Discretization`] order); `layout` is the fingerprint of that
+/// discretisation ([`layout_fingerprint`]), so that a state is never read into another mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PeriodicState {
+    /// Cardiac period of the run that produced the state [s].
+    pub period_s: f64,
+    /// The windkessel cycle-start pressure estimate of that run [Pa] (the `Diastolic` start
+    /// pressure, [`windkessel_cycle_start`]): a warm start moves the state by the difference of
+    /// its own estimate and this one (see `simulate_from`).
+    pub p_estimate_pa: f64,
+    /// [`layout_fingerprint`] of the discretisation.
+    pub layout: u64,
+    /// The state vector: DG coefficients (A then u per element), then capacitor pressures [Pa].
+    pub y: Vec<f64>,
+}
+
+/// FNV-1a 64 of the discretisation's layout: state length, element count, every element's
+/// offset and length (bits), every vessel's mode count. Two networks with the same mesh and
+/// orders (e.g. differing only in stiffness or inflow) have the same fingerprint.
+pub fn layout_fingerprint(disc: &Discretization) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    eat(disc.n_state as u64);
+    eat(disc.n_el as u64);
+    disc.el_off.iter().for_each(|&o| eat(o as u64));
+    disc.h.iter().for_each(|&x| eat(x.to_bits()));
+    disc.nm_v.iter().for_each(|&n| eat(n as u64));
+    h
+}
+
+/// Checks that `s` can start a run on `disc`: same layout and unknown count, finite values,
+/// a positive period, and a positive area at both ends of every element (the area trace is
+/// `sum a_i` at xi = +1 and `sum (-1)^i a_i` at xi = -1).
+pub fn check_start_state(disc: &Discretization, s: &PeriodicState) -> Result<(), InitError> {
+    let bad = |reason: String| Err(InitError::StartState { reason });
+    if s.y.len() != disc.n_state {
+        return bad(format!(
+            "{} unknowns, the discretisation has {}",
+            s.y.len(),
+            disc.n_state
+        ));
+    }
+    let layout = layout_fingerprint(disc);
+    if s.layout != layout {
+        return bad(format!(
+            "mesh fingerprint {:016x}, the discretisation's is {layout:016x}",
+            s.layout
+        ));
+    }
+    if !(s.period_s.is_finite() && s.period_s > 0.0) || !s.p_estimate_pa.is_finite() {
+        return bad(format!(
+            "period {} s / pressure estimate {} Pa not finite and positive",
+            s.period_s, s.p_estimate_pa
+        ));
+    }
+    if let Some(i) = s.y.iter().position(|v| !v.is_finite()) {
+        return bad(format!("unknown {i} is {}", s.y[i]));
+    }
+    for el in 0..disc.n_el {
+        let (o, nm) = (disc.offset(el), disc.nm_of(el));
+        let right: f64 = s.y[o..o + nm].iter().sum();
+        let left: f64 = (0..nm).map(|i| s.y[o + i] * if i % 2 == 0 { 1.0 } else { -1.0 }).sum();
+        if !(right > 0.0 && left > 0.0) {
+            return bad(format!(
+                "element {el}: area {left:.3e} / {right:.3e} m^2 at its ends, not positive"
+            ));
+        }
+    }
+    Ok(())
 }

@@ -108,4 +108,5 @@ pub mod stepper;
 pub mod tube_law;
 
 pub use error::SolverError;
-pub use simulate::{simulate, Simulation, Waveform};
+pub use init::PeriodicState;
+pub use simulate::{simulate, simulate_from, Simulation, Waveform};

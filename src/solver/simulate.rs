@@ -24,7 +24,10 @@
 
 use super::dg::{Discretization, OutletKind, Workspace};
 use super::error::SolverError;
-use super::init::{mean_flow, total_compliance, windkessel_cycle_start, MeanFlow};
+use super::init::{
+    check_start_state, layout_fingerprint, mean_flow, total_compliance, windkessel_cycle_start,
+    MeanFlow, PeriodicState,
+};
 use super::stepper::Stepper;
 use super::tube_law::Wall;
 use super::{InitialState, SolverConfig};
@@ -137,6 +140,10 @@ pub struct Simulation {
     pub volume_end: f64,
     pub volume_in: f64,
     pub volume_out: f64,
+    /// The state at the end of the last cycle (a cycle start), for a warm start of another run.
+    pub end_state: PeriodicState,
+    /// Whether the run started from a given state ([`simulate_from`]) rather than cold.
+    pub warm_start: bool,
 }
 
 /// What it takes to sample the state at one recorded point: the element holding the point,
@@ -336,25 +343,14 @@ fn check_config(cfg: &SolverConfig) -> Result<(), SolverError> {
 fn initial_state(
     disc: &Discretization,
     net: &Network,
-    inflow: &Inflow,
     cfg: &SolverConfig,
     mf: &MeanFlow,
+    (pv0, p_diastolic): (f64, f64),
 ) -> Vec<f64> {
-    let period = inflow.period();
     let p_start = match cfg.init {
         InitialState::Windkessel | InitialState::Plain => mf.inlet_pressure,
-        InitialState::Diastolic => {
-            let pv = mf.inlet_pressure - mf.total_resistance * inflow.mean();
-            windkessel_cycle_start(
-                period,
-                |t| inflow.flow(t),
-                mf.total_resistance,
-                total_compliance(net),
-                pv,
-            )
-        }
+        InitialState::Diastolic => p_diastolic,
     };
-    let pv0 = mf.inlet_pressure - mf.total_resistance * inflow.mean();
     let start_scale = if mf.inlet_pressure > pv0 {
         (p_start - pv0) / (mf.inlet_pressure - pv0)
     } else {
@@ -389,6 +385,46 @@ fn initial_state(
         }
     }
     y
+}
+
+/// The venous pressure of the mean-flow problem, `p_v = p_w - R_T mean(Q)`, and the whole
+/// network's two-element windkessel pressure at the cycle start (end-diastole) [Pa]: the
+/// `Diastolic` start, and the scale of a warm start's pressure offset.
+fn start_pressures(net: &Network, inflow: &Inflow, mf: &MeanFlow) -> (f64, f64) {
+    let pv = mf.inlet_pressure - mf.total_resistance * inflow.mean();
+    let p0 = windkessel_cycle_start(
+        inflow.period(),
+        |t| inflow.flow(t),
+        mf.total_resistance,
+        total_compliance(net),
+        pv,
+    );
+    (pv, p0)
+}
+
+/// Phase 1, a warm start: the given state `s` (checked against the discretisation), moved by
+/// the uniform pressure offset `p0 - s.p_estimate_pa` (see [`shift_pressure`]), the change of
+/// the whole-network windkessel's cycle-start pressure between the donor's inputs and these.
+///
+/// The state is taken as it is at its cycle start (t = 0 mod T_donor) and used as this run's
+/// state at t = 0, whatever the two periods: both are the state at the same phase, the start
+/// of systole after the diastolic run-off, when the network is closest to rest at its
+/// diastolic pressure. Stretching the state's time would mean nothing (a state has no time
+/// axis); what the period changes first is the diastolic pressure level (a longer diastole
+/// drains more), and that is what the offset corrects.
+fn warm_state(
+    disc: &Discretization,
+    net: &Network,
+    s: &PeriodicState,
+    p0: f64,
+) -> Result<Vec<f64>, SolverError> {
+    check_start_state(disc, s)?;
+    let mut y = s.y.clone();
+    let delta = p0 - s.p_estimate_pa;
+    if delta != 0.0 {
+        shift_pressure(disc, net, &mut y, delta);
+    }
+    Ok(y)
 }
 
 /// Phase 3, the periodicity check: the smallest pulse pressure `max - min` over the midpoint
@@ -432,6 +468,9 @@ struct Run<'a> {
     disc: Discretization,
     period: f64,
     mf: MeanFlow,
+    /// Windkessel cycle-start pressure estimate of this run [Pa] ([`start_pressures`]).
+    p_estimate: f64,
+    warm: bool,
     y: Vec<f64>,
     ws: Workspace,
     stepper: Stepper,
@@ -449,11 +488,16 @@ impl<'a> Run<'a> {
         net: &'a Network,
         inflow: &'a Inflow,
         cfg: &'a SolverConfig,
+        warm: Option<&PeriodicState>,
     ) -> Result<Self, SolverError> {
         let disc = Discretization::new(net, cfg)?;
         let period = inflow.period();
         let mf = mean_flow(net, inflow.mean())?;
-        let y = initial_state(&disc, net, inflow, cfg, &mf);
+        let (pv, p_estimate) = start_pressures(net, inflow, &mf);
+        let y = match warm {
+            Some(s) => warm_state(&disc, net, s, p_estimate)?,
+            None => initial_state(&disc, net, cfg, &mf, (pv, p_estimate)),
+        };
         let mut record = CycleRecord::new(&disc, net, cfg)?;
         let mut ws = disc.workspace();
         // One evaluation of every vessel fills the element time scales for the strides.
@@ -470,6 +514,8 @@ impl<'a> Run<'a> {
             disc,
             period,
             mf,
+            p_estimate,
+            warm: warm.is_some(),
             y,
             ws,
             stepper,
@@ -557,6 +603,12 @@ impl Run<'_> {
     /// The result of the run after its last cycle.
     fn finish(self, out: Outcome) -> Simulation {
         let volume_end = volume(&self.disc, &self.y);
+        let end_state = PeriodicState {
+            period_s: self.period,
+            p_estimate_pa: self.p_estimate,
+            layout: layout_fingerprint(&self.disc),
+            y: self.y,
+        };
         let mut rec = self.record;
         let probes = rec.series.split_off(rec.n_mid);
         Simulation {
@@ -580,6 +632,8 @@ impl Run<'_> {
             volume_end,
             volume_in: self.stepper.vol_in,
             volume_out: self.stepper.vol_out,
+            end_state,
+            warm_start: self.warm,
         }
     }
 }
@@ -606,8 +660,24 @@ pub fn simulate_with(
     cfg: &SolverConfig,
     cancelled: &dyn Fn() -> bool,
 ) -> Result<Simulation, SolverError> {
+    simulate_from(net, inflow, cfg, None, cancelled)
+}
+
+/// [`simulate_with`] from a given start: `Some(state)` starts from the periodic state of
+/// another run (a warm start, see `warm_state`), `None` from `cfg.init` (cold). The cycle
+/// loop, the periodicity check and its tolerance are the same either way: a warm-started run
+/// stops only when two of its own consecutive cycles agree, so it needs at least two cycles.
+/// A state that does not fit this run's discretisation is [`SolverError::StartState`], before
+/// any step is taken.
+pub fn simulate_from(
+    net: &Network,
+    inflow: &Inflow,
+    cfg: &SolverConfig,
+    start: Option<&PeriodicState>,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Simulation, SolverError> {
     check_config(cfg)?;
-    let mut run = Run::start(net, inflow, cfg)?;
+    let mut run = Run::start(net, inflow, cfg, start)?;
     let mut out = Outcome {
         cycles: 0,
         converged: false,

@@ -6,10 +6,17 @@
 //! phases and stored as little-endian f32, base64-encoded (RFC 4648 standard alphabet, padded;
 //! the `base64` crate): about 55 x 3 x 64 x 4 x 4/3 = 56 kB a sample at 64 phases, so a
 //! 2561-sample store is ~150 MB.
+//!
+//! A record also keeps the run's state at the end of its last cycle ([`StoredState`]: every
+//! unknown as an exact little-endian f64, base64), the warm start of the points of higher
+//! levels (see [`super::runner`]): 8 x 4/3 bytes an unknown, ~12 kB a sample for the
+//! 55-artery network's ~1100 unknowns. Records written before warm starts have no state
+//! (their points are never donors) and still load.
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::analysis::Qoi;
+use crate::solver::PeriodicState;
 
 /// One finished sample (ok or failed).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -71,6 +78,71 @@ pub struct SampleOutput {
     pub quantities: Vec<QoiValues>,
     /// Last-cycle midpoint waveforms.
     pub waveforms: Waveforms,
+    /// The state at the end of the last cycle (absent in records written before warm starts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub state: Option<StoredState>,
+    /// Key of the point whose stored state this run started from (`None`: a cold start).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warm_from: Option<String>,
+    /// Why the nearest donor's state was not used (the run then started cold), if it was not.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warm_refused: Option<String>,
+}
+
+/// A run's end-of-cycle state as a record keeps it: [`PeriodicState`] with the unknowns as
+/// base64 text of their little-endian f64 bytes (exact), decoded only when a run starts from
+/// it ([`StoredState::decode`]), so that a damaged state spoils that warm start only, not the
+/// record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StoredState {
+    pub period_s: f64,
+    pub p_estimate_pa: f64,
+    /// The discretisation's fingerprint, 16 hex digits.
+    pub layout: String,
+    /// The unknowns: RFC 4648 standard base64 of little-endian f64.
+    pub y: String,
+}
+
+impl StoredState {
+    /// The stored form of `s` (exact: decoding gives `s` back bit for bit).
+    pub fn encode(s: &PeriodicState) -> StoredState {
+        use base64::engine::general_purpose::STANDARD;
+        use base64::Engine;
+        let bytes: Vec<u8> = s.y.iter().flat_map(|x| x.to_le_bytes()).collect();
+        StoredState {
+            period_s: s.period_s,
+            p_estimate_pa: s.p_estimate_pa,
+            layout: format!("{:016x}", s.layout),
+            y: STANDARD.encode(&bytes),
+        }
+    }
+
+    /// The state, or why the text is not one.
+    pub fn decode(&self) -> Result<PeriodicState, String> {
+        use base64::engine::general_purpose::STANDARD;
+        use base64::Engine;
+        let layout = u64::from_str_radix(&self.layout, 16)
+            .map_err(|e| format!("state layout `{}` is not 16 hex digits: {e}", self.layout))?;
+        let bytes = STANDARD
+            .decode(self.y.as_bytes())
+            .map_err(|e| format!("state is not padded standard base64 (RFC 4648): {e}"))?;
+        if bytes.len() % 8 != 0 {
+            return Err(format!(
+                "state has {} bytes, not a multiple of 8 (one little-endian f64 each)",
+                bytes.len()
+            ));
+        }
+        let y = bytes
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+            .collect();
+        Ok(PeriodicState {
+            period_s: self.period_s,
+            p_estimate_pa: self.p_estimate_pa,
+            layout,
+            y,
+        })
+    }
 }
 
 impl SampleOutput {
@@ -199,6 +271,33 @@ mod f32_base64 {
                 assert_eq!(STANDARD.encode(plain.as_bytes()), enc);
                 assert_eq!(STANDARD.decode(enc).ok().as_deref(), Some(plain.as_bytes()));
             }
+        }
+
+        /// A state survives its text bit for bit (NaN payloads and signed zeros included);
+        /// damaged text is an error naming what is wrong.
+        #[test]
+        fn states_round_trip_exactly() {
+            use crate::study::record::StoredState;
+            let s = crate::solver::PeriodicState {
+                period_s: 0.86,
+                p_estimate_pa: 1.2e4,
+                layout: 0xdead_beef_0123_4567,
+                y: vec![1.0e-4, -0.0, f64::MIN_POSITIVE, 1.0 / 3.0, f64::from_bits(0x7ff8_0000_0000_0001)],
+            };
+            let enc = StoredState::encode(&s);
+            assert_eq!(enc.layout, "deadbeef01234567");
+            let back = enc.decode().expect("a state");
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&back.y), bits(&s.y));
+            assert_eq!((back.period_s, back.layout), (s.period_s, s.layout));
+            let mut bad = enc.clone();
+            bad.y.truncate(8);
+            assert!(bad.decode().is_err_and(|e| e.contains("multiple of 8")));
+            bad.y = "AA*A".into();
+            assert!(bad.decode().is_err_and(|e| e.contains("RFC 4648")));
+            bad = enc;
+            bad.layout = "xyz".into();
+            assert!(bad.decode().is_err_and(|e| e.contains("16 hex digits")));
         }
 
         /// f32 values as little-endian bytes: 1.0 = 00 00 80 3f, -2.5 = 00 00 20 c0.

@@ -8,19 +8,40 @@
 //! Results are kept by point index and reduced in index order, so the statistics are
 //! bit-identical for any thread count and any completion order.
 //!
+//! Warm starts: a point of level l > 1 starts from the stored end-of-cycle state of its donor,
+//! the nearest point of the levels below l (Euclidean distance of the reference coordinates
+//! xi in [-1, 1]^d, i.e. every input scaled to [-1, 1] by its range; ties to the smallest key
+//! text) that has a stored state; the point of level 1, and any point without such a donor,
+//! starts cold. Every lower level is complete before level l starts, so the donor of a point
+//! is the same for any thread count and completion order, and after a resume (the state is
+//! read back from the record, [`SampleSink::stored_states`], and a fresh record's state is
+//! used in its decoded form too, so a fresh and a resumed run start from the same bits).
+//!
+//! Sharded runs: the donors of a shard are the lower-level points *it owns*. The alternative,
+//! every shard's lower-level records, would make a shard wait for the slowest shard at every
+//! level (and never finish if the shards of an array run one after the other), or else depend
+//! on which records happen to be on disk when it gets there. Owning its donors keeps a shard's
+//! results a function of the shard count alone (bit-identical for any thread count, timing and
+//! resume); the price is that a sharded study's samples differ from an unsharded one's within
+//! the periodic tolerance (different starts converge to the same periodic state within the
+//! tolerance, not bit for bit), and that with many shards a shard has fewer, farther donors
+//! (at level 2 only shard 0 holds the level-1 point; the others' level-2 points start cold).
+//!
 //! Cancel: set the `AtomicBool`; running samples stop at their next poll (their partial run is
 //! not recorded), no new one starts, and `Finished` reports `Cancelled`.
 
 use super::case::Case;
 use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::{FailedPoint, StudyId};
-use super::record::SampleRecord;
-use super::sample::run_point;
+use super::record::{SampleRecord, StoredState};
+use super::sample::{run_point, Donor};
 use super::stats::{study_statistics, PointResult, StatsContext, StudyStatistics};
 use super::store::{SampleSink, StoredSample};
 use crate::uq::{Rule, SparseGrid, UqError};
 use rayon::prelude::*;
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::sync::mpsc::{self, Sender};
 use std::time::Instant;
 
@@ -276,6 +297,11 @@ pub fn run_shard(
         .build()
         .map_err(|e| StudyError::Pool(e.to_string()))?;
     let mut run = ShardRun::new(study, prior, shard, events);
+    run.states = sink
+        .stored_states()?
+        .into_iter()
+        .map(|(k, s)| (k, Arc::new(s)))
+        .collect();
     run.send(StudyEvent::Planned(Box::new(run.plan(threads))));
     for level in 1..=study.level {
         run.run_level(level, &pool, sink, cancel)?;
@@ -321,6 +347,9 @@ struct ShardRun<'a> {
     ran: usize,
     /// Last level whose every point finished without failure.
     last_complete: Option<usize>,
+    /// End-of-cycle states by key: the stored ones and those of this run's points (of levels
+    /// below the target, the only possible donors).
+    states: HashMap<String, Arc<StoredState>>,
 }
 
 impl<'a> ShardRun<'a> {
@@ -353,7 +382,40 @@ impl<'a> ShardRun<'a> {
             failed: resumed_failed,
             ran: 0,
             last_complete: None,
+            states: HashMap::new(),
         }
+    }
+
+    /// The donor of point `k` of level `level`: the nearest point of a lower level that the
+    /// shard owns and that has a state (see the module docs), with its key.
+    fn donor(&self, k: usize, level: usize) -> Option<(String, Arc<StoredState>)> {
+        if level <= 1 {
+            return None;
+        }
+        let grid = &self.study.grid;
+        let x = grid.point(k);
+        let lower = 0..self.study.ctx.points_at(level - 1);
+        let mut best: Option<(f64, String, &Arc<StoredState>)> = None;
+        for j in lower.filter(|&j| self.mine(j)) {
+            let key = self.study.key_text(j);
+            let Some(st) = self.states.get(&key) else {
+                continue;
+            };
+            let d2: f64 = grid
+                .point(j)
+                .iter()
+                .zip(x)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
+            let better = match &best {
+                None => true,
+                Some((bd, bk, _)) => d2 < *bd || (d2 == *bd && key < *bk),
+            };
+            if better {
+                best = Some((d2, key, st));
+            }
+        }
+        best.map(|(_, key, st)| (key, Arc::clone(st)))
     }
 
     /// Whether grid point `k` is the shard's.
@@ -411,21 +473,28 @@ impl<'a> ShardRun<'a> {
             return Ok(());
         }
         let mut sink_error = None;
+        let donors: Vec<_> = todo.iter().map(|&k| self.donor(k, level)).collect();
         let (tx, rx) = mpsc::channel::<SampleRecord>();
         std::thread::scope(|s| {
-            let (todo, stop) = (&todo, &stop);
+            let (todo, stop, donors) = (&todo, &stop, &donors);
             s.spawn(move || {
                 pool.install(|| {
-                    todo.par_iter().with_max_len(1).for_each_with(tx, |tx, &k| {
+                    let jobs = todo.par_iter().zip(donors.par_iter());
+                    jobs.with_max_len(1).for_each_with(tx, |tx, (&k, d)| {
                         if stop() {
                             return;
                         }
+                        let donor = d.as_ref().map(|(key, st)| Donor {
+                            key,
+                            state: st.as_ref(),
+                        });
                         let rec = run_point(
                             &study.case,
                             k,
                             study.key_text(k),
                             study.first_level(k),
                             study.grid.point(k),
+                            donor,
                             stop,
                         );
                         if let Some(r) = rec {
@@ -456,6 +525,11 @@ impl<'a> ShardRun<'a> {
     /// Takes in a record the sink has kept, and announces it.
     fn record(&mut self, level: usize, rec: SampleRecord) {
         let k = rec.index;
+        if let Some(st) = rec.output().and_then(|o| o.state.as_ref()) {
+            if rec.level < self.study.level {
+                self.states.insert(rec.key.clone(), Arc::new(st.clone()));
+            }
+        }
         self.points[k] = self.study.point_from_record(&rec);
         self.done += 1;
         self.ran += 1;

@@ -12,12 +12,15 @@
 //! sample with the reason; a run that hits the cycle cap is kept (flagged `converged: false`).
 
 use super::case::{C0Field, Case, Parameter};
-use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, Waveforms};
+use super::record::{
+    QoiValues, SampleOutcome, SampleOutput, SampleRecord, StoredState, Waveforms,
+};
 use crate::analysis::network_quantities;
 use crate::analysis::Qoi;
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
-use crate::solver::simulate::{resample, simulate_with};
+use crate::solver::simulate::{resample, simulate_from};
+use crate::solver::{Simulation, SolverError};
 use crate::units::mls_to_m3s;
 use std::time::Instant;
 
@@ -90,14 +93,25 @@ fn apply_field(sc: &mut Scenario, f: &C0Field, xi: &[f64]) -> Result<(), SampleE
     Ok(())
 }
 
-/// Runs point `index` of `grid` (reference coordinates `xi`, first level `level`, `key`).
-/// Returns `None` if cancelled (nothing is recorded then).
+/// A warm start offered to [`run_point`]: the donor point's key and its stored state.
+#[derive(Clone, Copy, Debug)]
+pub struct Donor<'a> {
+    pub key: &'a str,
+    pub state: &'a StoredState,
+}
+
+/// Runs point `index` of `grid` (reference coordinates `xi`, first level `level`, `key`),
+/// from `donor`'s state if one is given (a warm start), else cold. A donor state that cannot
+/// be decoded or does not fit this run's discretisation is not used: the run starts cold and
+/// the record says why (`warm_refused`). Returns `None` if cancelled (nothing is recorded
+/// then).
 pub fn run_point(
     case: &Case,
     index: usize,
     key: String,
     level: usize,
     xi: &[f64],
+    donor: Option<Donor<'_>>,
     cancelled: &dyn Fn() -> bool,
 ) -> Option<SampleRecord> {
     let x: Vec<f64> = case
@@ -112,56 +126,17 @@ pub fn run_point(
         },
         Ok(sc) => {
             let start = Instant::now();
-            match simulate_with(&sc.network, &sc.inflow, &sc.solver, cancelled) {
-                Err(crate::solver::SolverError::Cancelled) => return None,
+            match run_warm(&sc, donor, cancelled) {
+                Err(SolverError::Cancelled) => return None,
                 Err(e) => SampleOutcome::Failed {
                     reason: e.to_string(),
                 },
-                Ok(sim) => {
+                Ok((sim, warm_from, warm_refused)) => {
                     let elapsed_s = start.elapsed().as_secs_f64();
-                    let aq = network_quantities(&sim, &sc.network);
-                    let quantities = case
-                        .quantities
-                        .iter()
-                        .map(|&q| QoiValues {
-                            qoi: q,
-                            values: aq
-                                .iter()
-                                .map(|a| match q {
-                                    Qoi::PMean => a.midpoint.p_mean,
-                                    Qoi::Pp => a.midpoint.pp,
-                                    Qoi::Ad => a.midpoint.ad,
-                                    Qoi::Rm => a.midpoint.rm,
-                                    Qoi::Af => a.af_pp.unwrap_or(f64::NAN),
-                                })
-                                .collect(),
-                        })
-                        .collect();
-                    let n = case.waveform_samples;
-                    let period = sim.period_s;
-                    let mut w = Waveforms {
-                        samples_per_cycle: n,
-                        period_s: period,
-                        p: Vec::new(),
-                        q: Vec::new(),
-                        a: Vec::new(),
-                    };
-                    if n > 0 && !sim.t.is_empty() {
-                        for s in &sim.midpoints {
-                            let f = |v: &[f64]| resample(&sim.t, v, sim.t[0], period, n);
-                            w.p.extend(f(&s.p).into_iter().map(|v| v as f32));
-                            w.q.extend(f(&s.q()).into_iter().map(|v| v as f32));
-                            w.a.extend(f(&s.a).into_iter().map(|v| v as f32));
-                        }
-                    }
-                    SampleOutcome::Ok(SampleOutput {
-                        cycles: sim.cycles,
-                        converged: sim.converged,
-                        periodic_error: sim.periodic_error,
-                        elapsed_s,
-                        quantities,
-                        waveforms: w,
-                    })
+                    let mut out = output_of(case, &sc, &sim, elapsed_s);
+                    out.warm_from = warm_from;
+                    out.warm_refused = warm_refused;
+                    SampleOutcome::Ok(out)
                 }
             }
         }
@@ -174,4 +149,78 @@ pub fn run_point(
         inputs: x,
         outcome,
     })
+}
+
+/// The run of a scenario from `donor`'s state, or cold when there is none or it is refused;
+/// with the donor's key if its state was used, and why it was refused if it was.
+fn run_warm(
+    sc: &Scenario,
+    donor: Option<Donor<'_>>,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<(Simulation, Option<String>, Option<String>), SolverError> {
+    let cold = || simulate_from(&sc.network, &sc.inflow, &sc.solver, None, cancelled);
+    let Some(d) = donor else {
+        return Ok((cold()?, None, None));
+    };
+    let refused = |why: String| format!("donor {}: {why}; started cold", d.key);
+    let state = match d.state.decode() {
+        Ok(s) => s,
+        Err(e) => return Ok((cold()?, None, Some(refused(e)))),
+    };
+    match simulate_from(&sc.network, &sc.inflow, &sc.solver, Some(&state), cancelled) {
+        Ok(sim) => Ok((sim, Some(d.key.to_string()), None)),
+        Err(SolverError::StartState(e)) => Ok((cold()?, None, Some(refused(e)))),
+        Err(e) => Err(e),
+    }
+}
+
+/// The record's output of a finished run: the case's quantities, the resampled midpoint
+/// waveforms and the end-of-cycle state (no warm-start provenance yet).
+fn output_of(case: &Case, sc: &Scenario, sim: &Simulation, elapsed_s: f64) -> SampleOutput {
+    let aq = network_quantities(sim, &sc.network);
+    let quantities = case
+        .quantities
+        .iter()
+        .map(|&q| QoiValues {
+            qoi: q,
+            values: aq
+                .iter()
+                .map(|a| match q {
+                    Qoi::PMean => a.midpoint.p_mean,
+                    Qoi::Pp => a.midpoint.pp,
+                    Qoi::Ad => a.midpoint.ad,
+                    Qoi::Rm => a.midpoint.rm,
+                    Qoi::Af => a.af_pp.unwrap_or(f64::NAN),
+                })
+                .collect(),
+        })
+        .collect();
+    let n = case.waveform_samples;
+    let period = sim.period_s;
+    let mut w = Waveforms {
+        samples_per_cycle: n,
+        period_s: period,
+        p: Vec::new(),
+        q: Vec::new(),
+        a: Vec::new(),
+    };
+    if n > 0 && !sim.t.is_empty() {
+        for s in &sim.midpoints {
+            let f = |v: &[f64]| resample(&sim.t, v, sim.t[0], period, n);
+            w.p.extend(f(&s.p).into_iter().map(|v| v as f32));
+            w.q.extend(f(&s.q()).into_iter().map(|v| v as f32));
+            w.a.extend(f(&s.a).into_iter().map(|v| v as f32));
+        }
+    }
+    SampleOutput {
+        cycles: sim.cycles,
+        converged: sim.converged,
+        periodic_error: sim.periodic_error,
+        elapsed_s,
+        quantities,
+        waveforms: w,
+        state: Some(StoredState::encode(&sim.end_state)),
+        warm_from: None,
+        warm_refused: None,
+    }
 }

@@ -39,7 +39,7 @@
 
 use super::case::Case;
 use super::event::Outcome;
-use super::record::{QoiValues, SampleRecord};
+use super::record::{QoiValues, SampleRecord, StoredState};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
@@ -378,6 +378,34 @@ pub fn init(dir: &Path, case: &Case, level: usize, points: usize) -> Result<Mani
 pub trait SampleSink {
     /// Records one finished sample; an error stops the study.
     fn record(&mut self, rec: &SampleRecord) -> Result<(), StoreError>;
+
+    /// The end-of-cycle states of the samples the sink already holds, by key (the warm
+    /// starts of a resumed study); none by default.
+    fn stored_states(&self) -> Result<Vec<(String, StoredState)>, StoreError> {
+        Ok(Vec::new())
+    }
+}
+
+/// A record line's key and state, nothing else (the waveforms are skipped undecoded).
+#[derive(Deserialize)]
+struct KeyState {
+    key: String,
+    #[serde(default)]
+    state: Option<StoredState>,
+}
+
+/// The states of every record of a directory that has one, by key (the first record of a
+/// key counts, as for [`read_samples`]). Records written before warm starts have none.
+pub fn read_states(dir: &Path) -> Result<Vec<(String, StoredState)>, StoreError> {
+    let (rows, _) = read_with(
+        dir,
+        |l| serde_json::from_slice::<KeyState>(l).map_err(|e| e.to_string()),
+        |r| &r.key,
+    )?;
+    Ok(rows
+        .into_iter()
+        .filter_map(|r| r.state.map(|s| (r.key, s)))
+        .collect())
 }
 
 /// A sink that keeps nothing.
@@ -615,6 +643,10 @@ impl<W: Write> Store<W> {
 impl<W: Write> SampleSink for Store<W> {
     fn record(&mut self, rec: &SampleRecord) -> Result<(), StoreError> {
         self.append(rec)
+    }
+
+    fn stored_states(&self) -> Result<Vec<(String, StoredState)>, StoreError> {
+        read_states(&self.dir)
     }
 }
 
