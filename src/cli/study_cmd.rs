@@ -42,6 +42,11 @@ pub struct StudyArgs {
     /// array, see `pulsescope slurm`); statistics need all of them: `pulsescope report DIR`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
+    /// Start every run from the windkessel estimate instead of the periodic state of the
+    /// nearest finished point of a lower level (for comparisons: a warm start needs fewer
+    /// cycles and reaches the same periodic tolerance).
+    #[arg(long)]
+    pub cold: bool,
 }
 
 /// Which study: its case, target level and directory (shared by `study` and `slurm`).
@@ -90,7 +95,8 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .as_deref()
         .map(|s| Shard::parse(s).map_err(|e| CliError::input(format!("--shard: {e}"))))
         .transpose()?;
-    let (study, dir) = a.target.resolve()?;
+    let (mut study, dir) = a.target.resolve()?;
+    study.warm_start = !a.cold;
     let threads = a.threads.unwrap_or_else(default_threads).max(1);
     let (mut store, stored, rep) = Store::open(
         &dir,
@@ -219,6 +225,14 @@ fn print_summary(
             "wall time {:.1} s, {:.2} samples/s",
             summary.wall_s,
             summary.ran as f64 / summary.wall_s
+        );
+        let _ = writeln!(
+            out,
+            "cycles {} ({:.2} a sample), {} of {} samples warm-started",
+            summary.cycles,
+            summary.cycles as f64 / summary.ran.max(1) as f64,
+            summary.warm_started,
+            summary.ran
         );
     }
     let _ = write_status(&mut out, st);

@@ -158,7 +158,9 @@ pub fn check_start_state(disc: &Discretization, s: &PeriodicState) -> Result<(),
     for el in 0..disc.n_el {
         let (o, nm) = (disc.offset(el), disc.nm_of(el));
         let right: f64 = s.y[o..o + nm].iter().sum();
-        let left: f64 = (0..nm).map(|i| s.y[o + i] * if i % 2 == 0 { 1.0 } else { -1.0 }).sum();
+        let left: f64 = (0..nm)
+            .map(|i| s.y[o + i] * if i % 2 == 0 { 1.0 } else { -1.0 })
+            .sum();
         if !(right > 0.0 && left > 0.0) {
             return bad(format!(
                 "element {el}: area {left:.3e} / {right:.3e} m^2 at its ends, not positive"

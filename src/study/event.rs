@@ -105,6 +105,10 @@ pub struct Summary {
     pub total: usize,
     /// Wall time of this runner [s].
     pub wall_s: f64,
+    /// Cycles computed by the samples this runner ran (ok ones), and how many of those
+    /// samples started warm (from a donor's state).
+    pub cycles: usize,
+    pub warm_started: usize,
 }
 
 /// An event of a running study.

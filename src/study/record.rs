@@ -282,7 +282,13 @@ mod f32_base64 {
                 period_s: 0.86,
                 p_estimate_pa: 1.2e4,
                 layout: 0xdead_beef_0123_4567,
-                y: vec![1.0e-4, -0.0, f64::MIN_POSITIVE, 1.0 / 3.0, f64::from_bits(0x7ff8_0000_0000_0001)],
+                y: vec![
+                    1.0e-4,
+                    -0.0,
+                    f64::MIN_POSITIVE,
+                    1.0 / 3.0,
+                    f64::from_bits(0x7ff8_0000_0000_0001),
+                ],
             };
             let enc = StoredState::encode(&s);
             assert_eq!(enc.layout, "deadbeef01234567");

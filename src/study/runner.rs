@@ -41,8 +41,8 @@ use crate::uq::{Rule, SparseGrid, UqError};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::sync::mpsc::{self, Sender};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Why a study could not run.
@@ -73,6 +73,9 @@ pub struct Study {
     pub id: StudyId,
     pub grid: SparseGrid,
     pub ctx: StatsContext,
+    /// Whether points of levels above 1 start from a donor's state (see the module docs;
+    /// on by default, off for `study --cold`).
+    pub warm_start: bool,
 }
 
 impl Study {
@@ -97,6 +100,7 @@ impl Study {
             id,
             grid,
             ctx,
+            warm_start: true,
         })
     }
 
@@ -350,6 +354,9 @@ struct ShardRun<'a> {
     /// End-of-cycle states by key: the stored ones and those of this run's points (of levels
     /// below the target, the only possible donors).
     states: HashMap<String, Arc<StoredState>>,
+    /// Cycles of the ok samples this runner ran, and how many of them started warm.
+    cycles: usize,
+    warm_started: usize,
 }
 
 impl<'a> ShardRun<'a> {
@@ -383,13 +390,15 @@ impl<'a> ShardRun<'a> {
             ran: 0,
             last_complete: None,
             states: HashMap::new(),
+            cycles: 0,
+            warm_started: 0,
         }
     }
 
     /// The donor of point `k` of level `level`: the nearest point of a lower level that the
     /// shard owns and that has a state (see the module docs), with its key.
     fn donor(&self, k: usize, level: usize) -> Option<(String, Arc<StoredState>)> {
-        if level <= 1 {
+        if level <= 1 || !self.study.warm_start {
             return None;
         }
         let grid = &self.study.grid;
@@ -525,8 +534,10 @@ impl<'a> ShardRun<'a> {
     /// Takes in a record the sink has kept, and announces it.
     fn record(&mut self, level: usize, rec: SampleRecord) {
         let k = rec.index;
-        if let Some(st) = rec.output().and_then(|o| o.state.as_ref()) {
-            if rec.level < self.study.level {
+        if let Some(o) = rec.output() {
+            self.cycles += o.cycles;
+            self.warm_started += usize::from(o.warm_from.is_some());
+            if let Some(st) = o.state.as_ref().filter(|_| rec.level < self.study.level) {
                 self.states.insert(rec.key.clone(), Arc::new(st.clone()));
             }
         }
@@ -606,6 +617,8 @@ impl<'a> ShardRun<'a> {
             failed: self.failed,
             total: self.total,
             wall_s: self.start.elapsed().as_secs_f64(),
+            cycles: self.cycles,
+            warm_started: self.warm_started,
         }
     }
 }

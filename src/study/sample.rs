@@ -12,9 +12,7 @@
 //! sample with the reason; a run that hits the cycle cap is kept (flagged `converged: false`).
 
 use super::case::{C0Field, Case, Parameter};
-use super::record::{
-    QoiValues, SampleOutcome, SampleOutput, SampleRecord, StoredState, Waveforms,
-};
+use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, StoredState, Waveforms};
 use crate::analysis::network_quantities;
 use crate::analysis::Qoi;
 use crate::inflow::{Inflow, InflowError};

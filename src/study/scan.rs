@@ -15,7 +15,7 @@
 use crate::analysis::qoi::{network_quantities, ArteryQuantities};
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
-use crate::solver::{simulate::simulate_with, SolverError};
+use crate::solver::{simulate::simulate_from, PeriodicState, SolverError};
 use crate::study::Qoi;
 use crate::units::{m3s_to_mls, mls_to_m3s};
 use rayon::prelude::*;
@@ -328,19 +328,38 @@ pub enum ScanFailure {
     Solver(SolverError),
 }
 
-/// Runs the model for `params`; `cancelled` is polled by the solver.
+/// Runs the model for `params` from a cold start; `cancelled` is polled by the solver.
 pub fn run_scan_point(
     base: &Scenario,
     params: &ScanParams,
     cancelled: &dyn Fn() -> bool,
 ) -> Result<ScanResult, ScanFailure> {
-    let start = Instant::now();
+    run_scan_point_from(base, params, None, cancelled).map(|(r, _)| r)
+}
+
+/// Runs the model for `params` from `start`, the end-of-cycle state of an earlier scan run
+/// (the last finished one: a key press moves the parameters a step, so its periodic state is
+/// close), or cold without one. A state of another discretisation (e.g. the scan switched to
+/// another network, or a preset with another mesh) is not used: the run starts cold. Returns
+/// the result and this run's end-of-cycle state, the start of the next run.
+pub fn run_scan_point_from(
+    base: &Scenario,
+    params: &ScanParams,
+    start: Option<&PeriodicState>,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<(ScanResult, PeriodicState), ScanFailure> {
+    let t0 = Instant::now();
     let sc = params.apply(base)?;
-    let sim =
-        simulate_with(&sc.network, &sc.inflow, &sc.solver, cancelled).map_err(|e| match e {
-            SolverError::Cancelled => ScanFailure::Cancelled,
-            e => ScanFailure::Solver(e),
-        })?;
+    let failure = |e| match e {
+        SolverError::Cancelled => ScanFailure::Cancelled,
+        e => ScanFailure::Solver(e),
+    };
+    let (net, inflow, cfg) = (&sc.network, &sc.inflow, &sc.solver);
+    let sim = match simulate_from(net, inflow, cfg, start, cancelled) {
+        Err(SolverError::StartState(_)) => simulate_from(net, inflow, cfg, None, cancelled),
+        r => r,
+    }
+    .map_err(failure)?;
     let quantities = network_quantities(&sim, &sc.network);
     let waveforms = sim
         .midpoints
@@ -351,14 +370,15 @@ pub fn run_scan_point(
             a: s.a.clone(),
         })
         .collect();
-    Ok(ScanResult {
+    let result = ScanResult {
         params: *params,
         quantities,
         waveforms,
         cycles: sim.cycles,
         converged: sim.converged,
-        elapsed: start.elapsed(),
-    })
+        elapsed: t0.elapsed(),
+    };
+    Ok((result, sim.end_state))
 }
 
 /// The values one parameter of a sweep takes.
@@ -418,10 +438,19 @@ pub fn sweep_grid(base: ScanParams, sweeps: &[Sweep]) -> Result<Vec<ScanParams>,
     Ok(points)
 }
 
-/// Runs every point of a grid on the rayon pool, in the grid's order.
+/// Runs every point of a grid on the rayon pool, in the grid's order: the first point cold,
+/// then every other one from the first one's end-of-cycle state (warm starts from one fixed
+/// donor, so the results do not depend on the thread count or on which run finishes first;
+/// if the first point fails, the others start cold).
 pub fn run_sweep(base: &Scenario, points: &[ScanParams]) -> Vec<Result<ScanResult, ScanFailure>> {
-    points
+    let Some((first, rest)) = points.split_first() else {
+        return Vec::new();
+    };
+    let head = run_scan_point_from(base, first, None, &|| false);
+    let donor = head.as_ref().ok().map(|(_, s)| s);
+    let tail: Vec<_> = rest
         .par_iter()
-        .map(|pt| run_scan_point(base, pt, &|| false))
-        .collect()
+        .map(|pt| run_scan_point_from(base, pt, donor, &|| false).map(|(r, _)| r))
+        .collect();
+    std::iter::once(head.map(|(r, _)| r)).chain(tail).collect()
 }

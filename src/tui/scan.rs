@@ -3,9 +3,10 @@
 //! parameters, their ranges and the model runs are in [`crate::study::scan`].
 
 use crate::preset::Scenario;
-use crate::study::scan::{run_scan_point, ScanFailure, ScanParams, ScanResult};
+use crate::solver::PeriodicState;
+use crate::study::scan::{run_scan_point_from, ScanFailure, ScanParams, ScanResult};
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// The interactive scan's single job slot: starting a job supersedes (cancels) the one before.
 ///
@@ -13,12 +14,15 @@ use std::sync::Arc;
 /// on, and its result is tagged with its generation so a late result is recognised as stale.
 pub struct ScanJobs {
     generation: Arc<AtomicU64>,
+    /// The end-of-cycle state of the last finished run: the warm start of the next one.
+    last: Arc<Mutex<Option<Arc<PeriodicState>>>>,
 }
 
 impl Default for ScanJobs {
     fn default() -> Self {
         ScanJobs {
             generation: Arc::new(AtomicU64::new(0)),
+            last: Arc::new(Mutex::new(None)),
         }
     }
 }
@@ -39,11 +43,20 @@ impl ScanJobs {
     {
         self.generation.store(gen, Ordering::SeqCst);
         let current = Arc::clone(&self.generation);
+        let last = Arc::clone(&self.last);
         let spawned = std::thread::Builder::new()
             .name("scan".into())
             .spawn(move || {
                 let cancelled = || current.load(Ordering::Relaxed) != gen;
-                match run_scan_point(&base, &params, &cancelled) {
+                let start = last.lock().ok().and_then(|g| g.clone());
+                let r = run_scan_point_from(&base, &params, start.as_deref(), &cancelled);
+                let r = r.map(|(res, state)| {
+                    if let Ok(mut g) = last.lock() {
+                        *g = Some(Arc::new(state));
+                    }
+                    res
+                });
+                match r {
                     Err(ScanFailure::Cancelled) => {}
                     _ if cancelled() => {}
                     r => done(gen, r),

@@ -1,0 +1,319 @@
+//! Warm starts (issue 10): a study run starts from the stored periodic state of the nearest
+//! point of a lower level. Checked here: the warm-started samples agree with cold-started ones
+//! within a bound derived from the periodic tolerance; the donors, hence the bits, do not
+//! depend on the thread count, on a resume from the store, or (for a sharded run) on the order
+//! the shards run in; a damaged or mismatched donor state starts the run cold with a reason.
+//! Coarse meshes (5 elements/m), release mode.
+
+mod common;
+
+use pulsescope::solver::simulate::simulate_from;
+use pulsescope::solver::{PeriodicState, SolverError};
+use pulsescope::study::case;
+use pulsescope::study::store::{NullSink, SampleSink, Store};
+use pulsescope::study::{run_shard, Qoi, SampleRecord, Shard, Study, StudyEvent};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::mpsc;
+
+/// The periodic tolerance of the cases here.
+const TOL: f64 = 1e-3;
+
+fn solver_table() -> String {
+    format!("\n[solver]\nelements_per_m = 5.0\nperiodic_tolerance = {TOL}\nmax_cycles = 30\n")
+}
+
+/// The inflow case (3 inputs, paper ranges) at `level`, coarse mesh, tolerance [`TOL`].
+fn inflow(level: usize) -> case::Case {
+    let text = common::small_inflow_case("warm-inflow", level, 5, 1, r#""pp", "ad", "rm""#, 8);
+    let text = text.replace(
+        "periodic_tolerance = 1e-2\nmax_cycles = 8",
+        &format!("periodic_tolerance = {TOL}\nmax_cycles = 30"),
+    );
+    case::parse(&text, "warm-inflow.toml", None).expect("case")
+}
+
+/// The built-in proximal-distal case (inflow + 3 KL modes of the aortic c0 field) with a
+/// coarse mesh and tolerance [`TOL`].
+fn proximal_distal() -> case::Case {
+    let text = case::builtin("proximal-distal")
+        .expect("built-in")
+        .to_string()
+        + &solver_table();
+    case::parse(&text, "proximal-distal-coarse.toml", None).expect("case")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("warm_start");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let p = dir.join(name);
+    let _ = std::fs::remove_dir_all(&p);
+    p
+}
+
+/// Runs `study` (optionally one shard) into `sink` on `threads` threads; the fresh records,
+/// sorted by key.
+fn run_into(
+    study: &Study,
+    sink: &mut dyn SampleSink,
+    threads: usize,
+    shard: Option<Shard>,
+    prior: Vec<pulsescope::study::stats::PointResult>,
+) -> Vec<SampleRecord> {
+    let (tx, rx) = mpsc::channel();
+    let cancel = AtomicBool::new(false);
+    run_shard(study, prior, sink, threads, &tx, &cancel, shard).expect("study runs");
+    drop(tx);
+    let mut recs: Vec<SampleRecord> = rx
+        .iter()
+        .filter_map(|e| match e {
+            StudyEvent::SampleFinished { sample, .. } => Some(*sample),
+            _ => None,
+        })
+        .collect();
+    recs.sort_by(|a, b| a.key.cmp(&b.key));
+    recs
+}
+
+fn run_mem(study: &Study, threads: usize) -> Vec<SampleRecord> {
+    run_into(study, &mut NullSink, threads, None, Vec::new())
+}
+
+/// Runs `study` into the store at `dir` (resuming what is there); the fresh records.
+fn run_store(study: &Study, dir: &Path, shard: Option<Shard>) -> Vec<SampleRecord> {
+    let tag = shard.map(|s| s.file_tag());
+    let (mut store, stored, _) = Store::open(
+        dir,
+        &study.case,
+        study.level,
+        study.grid.len(),
+        tag.as_deref(),
+    )
+    .expect("store");
+    let prior = study.points_from_store(&stored).expect("prior");
+    run_into(study, &mut store, 1, shard, prior)
+}
+
+fn mean_cycles(recs: &[SampleRecord]) -> f64 {
+    let c: usize = recs
+        .iter()
+        .filter_map(|r| r.output())
+        .map(|o| o.cycles)
+        .sum();
+    c as f64 / recs.len() as f64
+}
+
+/// The records without their wall times (the only field that may differ between two runs).
+fn timeless(recs: &[SampleRecord]) -> Vec<SampleRecord> {
+    let mut v = recs.to_vec();
+    for r in &mut v {
+        if let pulsescope::study::SampleOutcome::Ok(o) = &mut r.outcome {
+            o.elapsed_s = 0.0;
+        }
+    }
+    v
+}
+
+/// Warm vs cold, every artery, PP, AD and RM. The bound, from the periodic criterion: a run
+/// stops when its midpoint pressures change by less than `TOL * PP_v` from one cycle to the
+/// next. The transient decays by a factor r <= 0.3 a cycle (measured: the cycle-to-cycle
+/// changes of these runs fall by 0.14-0.3 a cycle), so what remains after the last cycle is at
+/// most `r / (1 - r) < 0.43` of the last change, `0.43 TOL PP_v` pointwise. A maximum and a
+/// minimum each move by that much: PP by `0.86 TOL PP_v`, for each of the two runs; so
+/// `|PP_warm - PP_cold| <= 1.7 TOL PP`, and we allow `2 TOL` relative. AD = (A_max - A_min) /
+/// A_min moves with the pressure extremes through the tube law, dA/A = dp / (2 rho c^2)
+/// [small against 1] times the same PP bound: `2 TOL` relative as well. RM = |P_b| / |P_f|
+/// (backward over forward wave amplitudes, both built from p and q over the cycle): each
+/// amplitude moves by at most the PP bound relative, so the ratio by twice that: `4 TOL`
+/// relative.
+fn assert_agree(warm: &[SampleRecord], cold: &[SampleRecord], what: &str) {
+    assert_eq!(warm.len(), cold.len());
+    let mut worst = [0.0f64; 3];
+    for (w, c) in warm.iter().zip(cold) {
+        assert_eq!(w.key, c.key);
+        let (ow, oc) = (w.output().expect("ok"), c.output().expect("ok"));
+        assert!(ow.converged && oc.converged, "{what} {}: converged", w.key);
+        for (i, (q, rel)) in [
+            (Qoi::Pp, 2.0 * TOL),
+            (Qoi::Ad, 2.0 * TOL),
+            (Qoi::Rm, 4.0 * TOL),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let (vw, vc) = (ow.values(q).expect("kept"), oc.values(q).expect("kept"));
+            for (a, (x, y)) in vw.iter().zip(vc).enumerate() {
+                let d = (x - y).abs() / y.abs();
+                worst[i] = worst[i].max(d);
+                assert!(
+                    d <= rel,
+                    "{what} point {} artery {a} {q:?}: warm {x} cold {y} (rel {d:.2e} > {rel:.1e})",
+                    w.key
+                );
+            }
+        }
+    }
+    eprintln!(
+        "{what}: worst relative differences PP {:.2e} AD {:.2e} RM {:.2e}",
+        worst[0], worst[1], worst[2]
+    );
+}
+
+#[test]
+fn warm_started_runs_agree_with_cold_runs() {
+    for (name, case, level) in [
+        ("inflow", inflow(3), 3),
+        ("proximal-distal", proximal_distal(), 2),
+    ] {
+        let mut study = Study::new(case, Some(level)).expect("study");
+        let warm = run_mem(&study, 2);
+        study.warm_start = false;
+        let cold = run_mem(&study, 2);
+        let lvl1 = warm.iter().filter(|r| r.level == 1).count();
+        let started_warm = warm
+            .iter()
+            .filter(|r| r.output().is_some_and(|o| o.warm_from.is_some()))
+            .count();
+        assert_eq!(lvl1, 1);
+        assert_eq!(
+            started_warm,
+            warm.len() - 1,
+            "{name}: every point above level 1 warm"
+        );
+        assert!(cold
+            .iter()
+            .all(|r| r.output().is_some_and(|o| o.warm_from.is_none())));
+        let (mw, mc) = (mean_cycles(&warm), mean_cycles(&cold));
+        eprintln!("{name} level {level}: mean cycles warm {mw:.2}, cold {mc:.2}");
+        assert!(
+            mw < mc,
+            "{name}: warm starts need fewer cycles ({mw} vs {mc})"
+        );
+        assert_agree(&warm, &cold, name);
+    }
+}
+
+/// 1 vs 2 threads: the same donors, so the same bits (every field but the wall time); a study
+/// run to level 2 and resumed to level 3 from its store (donor states decoded from the record
+/// text) gives the very records of a fresh level-3 run.
+#[test]
+fn warm_starts_are_independent_of_threads_and_resume() {
+    let study = Study::new(inflow(3), Some(3)).expect("study");
+    let one = run_mem(&study, 1);
+    let two = run_mem(&study, 2);
+    assert_eq!(timeless(&one), timeless(&two), "1 vs 2 threads");
+
+    let dir = tmp("resume");
+    let low = Study::new(inflow(3), Some(2)).expect("study");
+    let first = run_store(&low, &dir, None);
+    let rest = run_store(&study, &dir, None);
+    assert_eq!(first.len() + rest.len(), one.len());
+    let mut all = [first, rest].concat();
+    all.sort_by(|a, b| a.key.cmp(&b.key));
+    // The grid index is that of the target level's grid (informative only).
+    for (a, b) in all.iter_mut().zip(&one) {
+        a.index = b.index;
+    }
+    assert_eq!(
+        timeless(&all),
+        timeless(&one),
+        "resumed from the store vs fresh"
+    );
+}
+
+/// Sharded: a shard's donors are its own lower-level points, so two shards give the same
+/// records whichever runs first, and a shard without a donor of its own starts cold.
+#[test]
+fn sharded_warm_starts_do_not_depend_on_the_shard_order() {
+    let study = Study::new(inflow(2), Some(2)).expect("study");
+    let (s0, s1) = (
+        Shard::new(0, 2).expect("shard"),
+        Shard::new(1, 2).expect("shard"),
+    );
+    let (a, b) = (tmp("shards-a"), tmp("shards-b"));
+    let mut ra = [
+        run_store(&study, &a, Some(s0)),
+        run_store(&study, &a, Some(s1)),
+    ]
+    .concat();
+    let mut rb = [
+        run_store(&study, &b, Some(s1)),
+        run_store(&study, &b, Some(s0)),
+    ]
+    .concat();
+    ra.sort_by(|x, y| x.key.cmp(&y.key));
+    rb.sort_by(|x, y| x.key.cmp(&y.key));
+    assert_eq!(ra.len(), 7);
+    assert_eq!(
+        timeless(&ra),
+        timeless(&rb),
+        "shard order changed the records"
+    );
+    for r in &ra {
+        let warm = r.output().is_some_and(|o| o.warm_from.is_some());
+        // Level 1 is point 0 (shard 0); shard 1's level-2 points have no own donor.
+        assert_eq!(
+            warm,
+            r.level == 2 && r.index % 2 == 0,
+            "point {} ({})",
+            r.key,
+            r.index
+        );
+    }
+}
+
+/// A damaged donor state in the store: the runs that would start from it start cold and say
+/// why; nothing panics. The solver itself refuses states that do not fit.
+#[test]
+fn a_bad_donor_state_is_refused_with_a_reason() {
+    let dir = tmp("corrupt");
+    let low = Study::new(inflow(2), Some(1)).expect("study");
+    let first = run_store(&low, &dir, None);
+    assert_eq!(first.len(), 1);
+    let path = dir.join("samples.jsonl");
+    let text = std::fs::read_to_string(&path).expect("records");
+    let mut v: serde_json::Value = serde_json::from_str(text.trim()).expect("record");
+    let y = v["state"]["y"].as_str().expect("a state").to_string();
+    v["state"]["y"] = serde_json::Value::String(y[..y.len() - 12].to_string() + "====");
+    std::fs::write(&path, serde_json::to_string(&v).expect("json") + "\n").expect("write");
+    let study = Study::new(inflow(2), Some(2)).expect("study");
+    let rest = run_store(&study, &dir, None);
+    assert_eq!(rest.len(), 6);
+    for r in &rest {
+        let o = r.output().expect("ok");
+        assert!(o.warm_from.is_none() && o.converged, "{}", r.key);
+        let why = o.warm_refused.as_deref().unwrap_or("");
+        assert!(
+            why.contains("donor") && why.contains("started cold"),
+            "{why}"
+        );
+    }
+
+    // The solver: wrong length, another mesh, NaN, negative area.
+    let sc = study.case.scenario.clone();
+    let (net, inflow, cfg) = (&sc.network, &sc.inflow, &sc.solver);
+    let good = first[0]
+        .output()
+        .and_then(|o| o.state.clone())
+        .expect("state");
+    let good: PeriodicState = good.decode().expect("decodes");
+    let mut bad = Vec::new();
+    let mut s = good.clone();
+    s.y.pop();
+    bad.push((s, "unknowns"));
+    let mut s = good.clone();
+    s.layout ^= 1;
+    bad.push((s, "fingerprint"));
+    let mut s = good.clone();
+    s.y[3] = f64::NAN;
+    bad.push((s, "NaN"));
+    let mut s = good.clone();
+    s.y[0] = -1.0;
+    bad.push((s, "not positive"));
+    for (s, want) in bad {
+        match simulate_from(net, inflow, cfg, Some(&s), &|| false) {
+            Err(SolverError::StartState(why)) => assert!(why.contains(want), "{why}"),
+            other => panic!("{want}: {:?}", other.map(|s| s.cycles)),
+        }
+    }
+}
