@@ -1,6 +1,7 @@
 //! A study as a job array on a real single-node Slurm (started by tests/slurm/setup.sh: munged,
 //! slurmctld and slurmd as root, node on 127.0.0.1): submit 4 tasks, cancel one while it
-//! runs, resubmit (only that shard), and check that the merged statistics equal a local run's.
+//! runs, resubmit (only that shard), and check that the merged statistics equal a local run's
+//! of the same shards.
 //!
 //! Skipped (with a printed `SKIPPED:` line) without sbatch/slurmctld/slurmd/munged or root,
 //! unless `PULSESCOPE_REQUIRE_SLURM=1` (set by .ci/run after it installed Slurm): then a skip
@@ -405,18 +406,26 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
         text(&o.stdout)
     );
 
-    // The same study on this machine, unsharded.
+    // The same study on this machine, as the same 4 shards run one after the other (a shard's
+    // warm starts come from its own lower-level points, see `study::runner`: the records are
+    // a function of the shard count, not of when or where the shards ran; an unsharded run
+    // agrees with them within the periodic tolerance only).
     let local = root.join("local");
-    cluster.pulsescope(&[
-        "study",
-        "--case",
-        &case,
-        "--out",
-        &local.display().to_string(),
-        "--threads",
-        "2",
-        "--quiet",
-    ]);
+    for k in 0..4 {
+        let shard = format!("{k}/4");
+        cluster.pulsescope(&[
+            "study",
+            "--case",
+            &case,
+            "--out",
+            &local.display().to_string(),
+            "--threads",
+            "2",
+            "--quiet",
+            "--shard",
+            &shard,
+        ]);
+    }
     let (merged, mv) = report_stats(&dir, &cluster);
     let (single, lv) = report_stats(&local, &cluster);
     assert!(
@@ -431,7 +440,7 @@ fn a_study_as_a_job_array_killed_resubmitted_and_merged() {
     );
     eprintln!("slurm test done in {:.1} s", t0.elapsed().as_secs_f64());
     status.set(format!(
-        "RAN: 4-task array, cancel and resubmit, merged statistics equal a local run's ({:.0} s)",
+        "RAN: 4-task array, cancel and resubmit, merged statistics equal a local run's of the same 4 shards ({:.0} s)",
         t0.elapsed().as_secs_f64()
     ));
 }

@@ -94,6 +94,15 @@ fn report_json(dir: &Path) -> serde_json::Value {
     serde_json::from_slice(&o.stdout).expect("report JSON")
 }
 
+/// `N` of the summary's `ran N samples`.
+fn resumed_ran(out: &str) -> usize {
+    out.split("ran ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(usize::MAX)
+}
+
 fn lines(path: &Path) -> usize {
     std::fs::read(path)
         .map(|b| b.iter().filter(|&&c| c == b'\n').count())
@@ -110,6 +119,12 @@ fn statistics_do_not_depend_on_the_thread_count() {
     study(&case, &d1, 1);
     let o = study(&case, &d2, 2);
     assert!(text(&o.stdout).contains("Complete"), "{}", text(&o.stdout));
+    // Level 2's six points start from the level-1 point's state (warm starts are exercised).
+    assert!(
+        text(&o.stdout).contains("6 of 7 samples warm-started"),
+        "{}",
+        text(&o.stdout)
+    );
     let (r1, r2) = (report_json(&d1), report_json(&d2));
     let s1 = serde_json::to_string(&r1["statistics"]).expect("json");
     let s2 = serde_json::to_string(&r2["statistics"]).expect("json");
@@ -204,7 +219,17 @@ fn kill_resume_equals_an_uninterrupted_run() {
         31,
         "every sample exactly once after the resume"
     );
-    study(&case, &clean, 1);
+    let o = study(&case, &clean, 1);
+    // Every point above level 1 starts warm, in the resumed run from donors read back from
+    // the store.
+    let out = text(&o.stdout);
+    assert!(out.contains("30 of 31 samples warm-started"), "{out}");
+    let ran = resumed_ran(&text(&resumed.stdout));
+    let resumed_out = text(&resumed.stdout);
+    assert!(
+        resumed_out.contains(&format!("{ran} of {ran} samples warm-started")),
+        "{resumed_out}"
+    );
     let (a, b) = (report_json(&killed), report_json(&clean));
     assert_eq!(
         serde_json::to_string(&a["statistics"]).expect("json"),

@@ -57,6 +57,36 @@ fn stats(v: &serde_json::Value) -> String {
     serde_json::to_string(&v["statistics"]).expect("json")
 }
 
+/// The per-artery means of two reports agree to `rel` relative.
+fn assert_means_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64) {
+    let rows = |v: &serde_json::Value| {
+        v["statistics"]["rows"]
+            .as_array()
+            .cloned()
+            .unwrap_or_default()
+    };
+    let (ra, rb) = (rows(a), rows(b));
+    assert!(
+        !ra.is_empty() && ra.len() == rb.len(),
+        "{} vs {} rows",
+        ra.len(),
+        rb.len()
+    );
+    for (x, y) in ra.iter().zip(&rb) {
+        assert_eq!((&x["id"], &x["qoi"]), (&y["id"], &y["qoi"]));
+        let (m, n) = (
+            x["mean"].as_f64().unwrap_or(f64::NAN),
+            y["mean"].as_f64().unwrap_or(0.0),
+        );
+        assert!(
+            (m - n).abs() <= rel * n.abs(),
+            "artery {} {}: {m} vs {n}",
+            x["id"],
+            x["qoi"]
+        );
+    }
+}
+
 fn lines(path: &Path) -> usize {
     std::fs::read(path)
         .map(|b| b.iter().filter(|&&c| c == b'\n').count())
@@ -88,8 +118,9 @@ fn bad_shards_are_refused_naming_the_value() {
     );
 }
 
-/// Two shards run one after the other into one directory give the statistics of one
-/// unsharded run; a duplicate record across shard files counts once and a torn last line is
+/// Two shards run one after the other into one directory give the statistics of the same two
+/// shards run in the other order, and of one unsharded run within the periodic tolerance (warm
+/// starts differ); a duplicate record across shard files counts once and a torn last line is
 /// discarded; a shard run again runs nothing; `slurm --dry-run` lists only unfinished shards.
 #[test]
 fn shards_merge_into_the_unsharded_statistics() {
@@ -167,9 +198,23 @@ fn shards_merge_into_the_unsharded_statistics() {
 
     study(&case, &sharded, Some("1/2"));
     assert_eq!(lines(&sharded.join("samples-1-of-2.jsonl")), 3);
+    // The same shards in the other order: byte-identical statistics (a shard's warm starts
+    // come from its own lower-level points, so its records do not depend on the other's).
+    let reversed = tmp("reversed");
+    study(&case, &reversed, Some("1/2"));
+    study(&case, &reversed, Some("0/2"));
+    let a = report_json(&sharded);
+    assert_eq!(
+        stats(&a),
+        stats(&report_json(&reversed)),
+        "shard order matters"
+    );
+    // Unsharded, every level-2 point starts from the level-1 point's state, in the sharded
+    // run only shard 0's do: the samples, hence the means, agree within the periodic
+    // tolerance (1e-2 here; 2 tol relative, see tests/warm_start.rs for the bound).
     study(&case, &whole, None);
-    let (a, b) = (report_json(&sharded), report_json(&whole));
-    assert_eq!(stats(&a), stats(&b), "sharded statistics differ");
+    let b = report_json(&whole);
+    assert_means_close(&a, &b, 2e-2);
     assert!(a["status"].as_str().unwrap_or("").starts_with("finished"));
     assert_eq!(a["samples"]["records"], 7);
 
@@ -185,7 +230,7 @@ fn shards_merge_into_the_unsharded_statistics() {
     let c = report_json(&sharded);
     assert_eq!(
         stats(&c),
-        stats(&b),
+        stats(&a),
         "a duplicate or torn record changed the statistics"
     );
     assert_eq!(c["samples"]["records"], 7);

@@ -149,7 +149,9 @@ fn the_old_store_reports_the_recorded_statistics() {
 }
 
 /// A fresh run of the same case gives the old store's statistics, and its waveforms decode to
-/// the old store's (same base64 text format; the values agree to f32 rounding).
+/// the old store's (same base64 text format; the values agree to f32 rounding). The old store
+/// was run cold (before warm starts), so the fresh run is too (`--cold`): warm-started samples
+/// would agree only within the periodic tolerance.
 #[test]
 fn a_fresh_run_matches_the_old_store() {
     let old = old_store("fresh-old");
@@ -163,6 +165,7 @@ fn a_fresh_run_matches_the_old_store() {
         "--threads",
         "2",
         "--quiet",
+        "--cold",
     ]);
     assert!(o.status.success(), "study failed: {}", text(&o.stderr));
     let (a, b) = (report_json(&old), report_json(&fresh));
@@ -216,6 +219,44 @@ fn the_old_store_resumes() {
     );
     assert!(out.contains("ran 0 samples"), "{out}");
     assert!(out.contains("(7 resumed)"), "{out}");
+}
+
+/// The old store resumed to a higher level: its records have no state, so they are no donors
+/// and the new points start cold (without a refusal: there is nothing to refuse); the new
+/// records carry states.
+#[test]
+fn the_old_store_resumes_to_a_higher_level_cold() {
+    let dir = old_store("resume-higher");
+    let o = run(&[
+        "study",
+        "--case",
+        CASE,
+        "--out",
+        &dir.display().to_string(),
+        "--level",
+        "3",
+        "--threads",
+        "2",
+        "--quiet",
+    ]);
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{out}\n{}", text(&o.stderr));
+    assert!(
+        out.contains("ran 24 samples") && out.contains("(7 resumed)"),
+        "{out}"
+    );
+    assert!(out.contains("0 of 24 samples warm-started"), "{out}");
+    let (recs, _) = store::read_records(&dir).expect("records");
+    assert_eq!(recs.len(), 31);
+    for r in &recs {
+        let o = r.output().expect("ok");
+        assert!(
+            o.warm_from.is_none() && o.warm_refused.is_none(),
+            "{}",
+            r.key
+        );
+        assert_eq!(o.state.is_some(), r.level == 3, "{}", r.key);
+    }
 }
 
 /// FNV-1a 64 (the case and study hashes) against the published test vectors of the FNV
