@@ -146,7 +146,7 @@ pub fn check_start_state(disc: &Discretization, s: &PeriodicState) -> Result<(),
             s.layout
         ));
     }
-    if !(s.period_s.is_finite() && s.period_s > 0.0) || !s.p_estimate_pa.is_finite() {
+    if !(s.period_s.is_finite() && s.period_s > 0.0 && s.p_estimate_pa.is_finite()) {
         return bad(format!(
             "period {} s / pressure estimate {} Pa not finite and positive",
             s.period_s, s.p_estimate_pa

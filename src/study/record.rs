@@ -80,7 +80,7 @@ pub struct SampleOutput {
     pub waveforms: Waveforms,
     /// The state at the end of the last cycle (absent in records written before warm starts).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub state: Option<StoredState>,
+    pub state: Option<Box<StoredState>>,
     /// Key of the point whose stored state this run started from (`None`: a cold start).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warm_from: Option<String>,

@@ -217,7 +217,7 @@ fn output_of(case: &Case, sc: &Scenario, sim: &Simulation, elapsed_s: f64) -> Sa
         elapsed_s,
         quantities,
         waveforms: w,
-        state: Some(StoredState::encode(&sim.end_state)),
+        state: Some(Box::new(StoredState::encode(&sim.end_state))),
         warm_from: None,
         warm_refused: None,
     }
