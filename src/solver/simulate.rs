@@ -710,7 +710,7 @@ pub fn simulate_from(
         }
         prev_cycle = Some(cur);
         stored.push(stored_volume(&run.disc, &run.y));
-        if cfg.accelerate && cycle >= 2 {
+        if cfg.accelerate && (cycle >= 2 || run.warm) {
             run.remove_slow_mode(&mut stored, pulse_scale);
         }
         // Start the next cycle's record from the current state.
