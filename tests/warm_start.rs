@@ -317,3 +317,39 @@ fn a_bad_donor_state_is_refused_with_a_reason() {
         }
     }
 }
+
+/// A scan run from the last run's state (one key step of Qmax away) needs fewer cycles and
+/// gives the cold run's PP within the bound above; a state of another mesh (the same network
+/// at another resolution) is not used: the run starts cold and succeeds.
+#[test]
+fn scan_runs_start_from_the_last_run() {
+    use pulsescope::study::scan::{run_scan_point_from, ScanParam, ScanParams};
+    let base = inflow(1).scenario;
+    let p0 = ScanParams::nominal(&base);
+    let (_, s0) = run_scan_point_from(&base, &p0, None, &|| false).expect("first run");
+    let mut p1 = p0;
+    p1.nudge(ScanParam::QMax, 1);
+    let (cold, _) = run_scan_point_from(&base, &p1, None, &|| false).expect("cold");
+    let (warm, _) = run_scan_point_from(&base, &p1, Some(&s0), &|| false).expect("warm");
+    eprintln!("scan: cycles warm {} cold {}", warm.cycles, cold.cycles);
+    assert!(
+        warm.cycles < cold.cycles,
+        "{} vs {}",
+        warm.cycles,
+        cold.cycles
+    );
+    for v in 0..base.network.vessels.len() {
+        let (a, b) = (warm.value(v, Qoi::Pp), cold.value(v, Qoi::Pp));
+        let (a, b) = (a.expect("pp"), b.expect("pp"));
+        assert!((a - b).abs() <= 2.0 * TOL * b, "artery {v}: {a} vs {b}");
+    }
+    let mut finer = base.clone();
+    finer.solver.elements_per_m = 8.0;
+    let (other, _) = run_scan_point_from(&finer, &p1, Some(&s0), &|| false).expect("cold");
+    let (other_cold, _) = run_scan_point_from(&finer, &p1, None, &|| false).expect("cold");
+    assert_eq!(
+        other.cycles, other_cold.cycles,
+        "another mesh: a cold start"
+    );
+    assert_eq!(other.quantities, other_cold.quantities);
+}

@@ -21,6 +21,11 @@
 //! (every vessel's area re-projected at `p + delta`, every capacitor at `p_C + delta`), with C_T
 //! the compliance of the current state. It changes only the transient, not the periodic state
 //! (the fixed point), and convergence is still judged by two consecutive cycles.
+//!
+//! Warm starts ([`simulate_from`]) begin at another run's periodic state, moved by the change
+//! of the windkessel cycle-start pressure: no fast start-up waves then, and what is left is
+//! mostly the slow mode, so the acceleration acts from the first cycle on (a cold start waits
+//! for its second cycle, when the start-up waves have gone).
 
 use super::dg::{Discretization, OutletKind, Workspace};
 use super::error::SolverError;

@@ -538,7 +538,8 @@ impl<'a> ShardRun<'a> {
             self.cycles += o.cycles;
             self.warm_started += usize::from(o.warm_from.is_some());
             if let Some(st) = o.state.as_ref().filter(|_| rec.level < self.study.level) {
-                self.states.insert(rec.key.clone(), Arc::new(st.as_ref().clone()));
+                self.states
+                    .insert(rec.key.clone(), Arc::new(st.as_ref().clone()));
             }
         }
         self.points[k] = self.study.point_from_record(&rec);
