@@ -9,8 +9,8 @@
 //!
 //! A record also keeps the run's state at the end of its last cycle ([`StoredState`]: every
 //! unknown as an exact little-endian f64, base64), the warm start of the points of higher
-//! levels (see [`super::runner`]): 8 x 4/3 bytes an unknown, ~12 kB a sample for the
-//! 55-artery network's ~1100 unknowns. Records written before warm starts have no state
+//! levels (see [`super::runner`]): 8 x 4/3 bytes an unknown, 8.8 kB a sample for the
+//! 55-artery network's 816 unknowns (a record is then ~71 kB at 64 phases, ~181 MB for 2561). Records written before warm starts have no state
 //! (their points are never donors) and still load.
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};

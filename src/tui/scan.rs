@@ -1,6 +1,8 @@
 //! The interactive scan's job slot: one cancellable background run of
-//! [`crate::study::scan::run_scan_point`], superseded by the next key press. The scan's
-//! parameters, their ranges and the model runs are in [`crate::study::scan`].
+//! [`crate::study::scan::run_scan_point_from`], superseded by the next key press, started from
+//! the end-of-cycle state of the last finished run (a warm start; cold for the first run, or
+//! when the mesh differs). The scan's parameters, their ranges and the model runs are in
+//! [`crate::study::scan`].
 
 use crate::preset::Scenario;
 use crate::solver::PeriodicState;
