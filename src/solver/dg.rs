@@ -94,8 +94,12 @@ pub struct Discretization {
     pub(crate) h: Vec<f64>,
     pub(crate) x_left: Vec<f64>,
     pub(crate) vessel_of: Vec<usize>,
-    /// Walls at quadrature points [q_off[el] + k].
-    pub(crate) wall_q: Vec<Wall>,
+    /// The tube law at quadrature point [q_off[el] + k] as `p/rho = p0_q + bp_q sqrt(A)`:
+    /// `p0_q = (p_ext - beta sqrt(A0)) / rho`, `bp_q = beta / rho`.
+    pub(crate) p0_q: Vec<f64>,
+    pub(crate) bp_q: Vec<f64>,
+    /// 1 / h per element.
+    pub(crate) inv_h: Vec<f64>,
     /// Walls at the element ends.
     pub(crate) wall_l: Vec<Wall>,
     pub(crate) wall_r: Vec<Wall>,
@@ -158,6 +162,7 @@ impl Discretization {
         let (outlets, n_state) = mesh::outlet_specs(net, &m.first_el, &m.n_el_v, m.el_off[n_el]);
         mesh::check_topology(net)?;
         let rho = net.blood.rho;
+        let inv_h = m.h.iter().map(|h| 1.0 / h).collect();
         Ok(Discretization {
             order: cfg.order,
             n_el,
@@ -174,7 +179,13 @@ impl Discretization {
             h: m.h,
             x_left: m.x_left,
             vessel_of: m.vessel_of,
-            wall_q: m.wall_q,
+            p0_q: m
+                .wall_q
+                .iter()
+                .map(|w| (w.p_ext - w.beta * w.sqrt_a0) / rho)
+                .collect(),
+            bp_q: m.wall_q.iter().map(|w| w.beta / rho).collect(),
+            inv_h,
             wall_l: m.wall_l,
             wall_r: m.wall_r,
             first_el: m.first_el,
@@ -523,7 +534,7 @@ impl Discretization {
     pub fn lift(&self, el: usize, side: f64, f: (f64, f64), scale: f64, dy: &mut [f64]) {
         let o = self.offset(el);
         let nm = self.nm_of(el);
-        let base = scale / self.h[el];
+        let base = scale * self.inv_h[el];
         let mut s = 1.0;
         for i in 0..nm {
             let m = (2.0 * i as f64 + 1.0) * base;
@@ -535,6 +546,11 @@ impl Discretization {
     }
 
     /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points.
+    ///
+    /// Laid out for the vectoriser: the interpolation runs over the points innermost, the
+    /// projections over the modes, on fixed-size arrays (no bounds checks); the inverse mass
+    /// matrix is folded into the tables (see `solver::operators`) and the tube law at the
+    /// points is `p/rho = p0_q + bp_q sqrt(A)`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn volume_fixed<const NM: usize, const NQ: usize>(
@@ -548,50 +564,64 @@ impl Discretization {
         ws: &Workspace,
     ) -> Result<(), SolverError> {
         let op = &self.ops[self.op_v[v]];
-        let bq = fixed::<NM, NQ>(&op.bq);
-        let dq = fixed::<NM, NQ>(&op.dq_w);
-        let bw = fixed::<NM, NQ>(&op.bq_w);
-        let inv_rho = self.inv_rho;
-        let fric = self.friction * inv_rho;
+        let bt = fixed::<NQ, NM>(&op.bt);
+        let dm = fixed::<NM, NQ>(&op.dm);
+        let sm = fixed::<NM, NQ>(&op.sm);
+        let fric = self.friction * self.inv_rho;
+        let mut mi = [0.0; NM];
+        let mut ms = [0.0; NM];
+        for i in 0..NM {
+            mi[i] = 2.0 * i as f64 + 1.0;
+            ms[i] = if i % 2 == 0 { mi[i] } else { -mi[i] };
+        }
         for el in e0..e1 {
-            let o = self.offset(el);
-            let a: &[f64; NM] = y[o..o + NM].try_into().expect("NM coefficients");
-            let u: &[f64; NM] = y[o + NM..o + 2 * NM].try_into().expect("NM coefficients");
+            let o = self.el_off[el];
+            let (a, u) = y[o..o + 2 * NM].split_at(NM);
+            let a: &[f64; NM] = a.try_into().expect("NM coefficients");
+            let u: &[f64; NM] = u.try_into().expect("NM coefficients");
             let q0 = self.q_off[el];
-            let walls: &[Wall; NQ] = self.wall_q[q0..q0 + NQ].try_into().expect("NQ walls");
+            let p0: &[f64; NQ] = self.p0_q[q0..q0 + NQ].try_into().expect("NQ points");
+            let bp: &[f64; NQ] = self.bp_q[q0..q0 + NQ].try_into().expect("NQ points");
+            let mut aq = [0.0; NQ];
+            let mut uq = [0.0; NQ];
+            for i in 0..NM {
+                for k in 0..NQ {
+                    aq[k] += a[i] * bt[i][k];
+                    uq[k] += u[i] * bt[i][k];
+                }
+            }
+            // One comparison per point; NaN fails it.
+            let mut positive = true;
+            for k in 0..NQ {
+                positive &= aq[k] > 0.0;
+            }
+            if !positive {
+                return Err(self.volume_error(el, t, y));
+            }
             let mut fa = [0.0; NQ];
             let mut fu = [0.0; NQ];
             let mut su = [0.0; NQ];
-            let mut amin = f64::INFINITY;
             for k in 0..NQ {
-                let (mut aq, mut uq) = (0.0, 0.0);
+                fa[k] = aq[k] * uq[k];
+                fu[k] = 0.5 * uq[k] * uq[k] + p0[k] + bp[k] * aq[k].sqrt();
+                su[k] = -fric * uq[k] / aq[k];
+            }
+            let mut ia = [0.0; NM];
+            let mut iu = [0.0; NM];
+            let mut is = [0.0; NM];
+            for k in 0..NQ {
                 for i in 0..NM {
-                    aq += a[i] * bq[k][i];
-                    uq += u[i] * bq[k][i];
+                    ia[i] += fa[k] * dm[k][i];
+                    iu[i] += fu[k] * dm[k][i];
+                    is[i] += su[k] * sm[k][i];
                 }
-                amin = amin.min(aq);
-                let w = &walls[k];
-                fa[k] = aq * uq;
-                fu[k] = 0.5 * uq * uq + (w.p_ext + w.beta * (aq.sqrt() - w.sqrt_a0)) * inv_rho;
-                su[k] = -fric * uq / aq;
             }
-            if !(amin > 0.0) {
-                return Err(self.volume_error(el, t, y));
-            }
-            let hj = 0.5 * self.h[el];
-            let scale = 2.0 / self.h[el];
+            let inv_h = self.inv_h[el];
             let (fl, fr) = (ws.fl[el], ws.fr[el]);
             let (da, du) = dy[o..o + 2 * NM].split_at_mut(NM);
             for i in 0..NM {
-                let (mut ia, mut iu) = (0.0, 0.0);
-                for k in 0..NQ {
-                    ia += fa[k] * dq[k][i];
-                    iu += fu[k] * dq[k][i] + hj * su[k] * bw[k][i];
-                }
-                let sgn = if i % 2 == 0 { 1.0 } else { -1.0 };
-                let m = (2.0 * i as f64 + 1.0) * 0.5 * scale;
-                da[i] = m * (ia - fr.0 + sgn * fl.0);
-                du[i] = m * (iu - fr.1 + sgn * fl.1);
+                da[i] = inv_h * (ia[i] - mi[i] * fr.0 + ms[i] * fl.0);
+                du[i] = inv_h * (iu[i] - mi[i] * fr.1 + ms[i] * fl.1) + is[i];
             }
         }
         Ok(())

@@ -3,12 +3,15 @@
 //! the quadrature weights where the volume integrals need them:
 //!
 //! ```text
-//! bq[k][i]   = P_i(xi_k)                 (values at the points)
-//! dq_w[k][i] = w_k P_i'(xi_k)            (int F P_i' dxi = sum_k F(xi_k) dq_w[k][i])
-//! bq_w[k][i] = w_k P_i(xi_k)             (int S P_i dxi  = sum_k S(xi_k) bq_w[k][i])
+//! bq[k][i]  = P_i(xi_k)                  (values at the points)
+//! bt[i][k]  = P_i(xi_k)                  (the same, transposed: loop over points inside)
+//! dm[k][i]  = (2i+1) w_k P_i'(xi_k)      ((2i+1)/h int F P_i' dxi = sum_k F(xi_k) dm[k][i] / h)
+//! sm[k][i]  = (2i+1)/2 w_k P_i(xi_k)     ((2i+1)/h (h/2) int S P_i dxi = sum_k S(xi_k) sm[k][i])
 //! ```
-//! (dimensionless; the element Jacobian h/2 is applied by the caller). One table per
-//! (modes, points) pair in use. Reference: Karniadakis & Sherwin (2005), §2.3 and §4.1.
+//! (dimensionless): the inverse mass matrix `(2i+1)/h` of the modal basis is folded in up to
+//! the factor 1/h, and each table is laid out so that the loop the right-hand side vectorises
+//! runs over its contiguous index. One table per (modes, points) pair in use.
+//! Reference: Karniadakis & Sherwin (2005), §2.3 and §4.1.
 
 use crate::numeric::{gauss_legendre, legendre_all};
 
@@ -19,8 +22,8 @@ pub(crate) fn fixed<const NM: usize, const NQ: usize>(v: &[f64]) -> &[[f64; NM];
     rows.try_into().expect("NQ x NM operator")
 }
 
-/// Basis values, weighted derivatives and weighted values of the modal basis at the Gauss
-/// points of the reference element, row-major `[k * nm + i]`.
+/// The modal basis at the Gauss points of the reference element in the layouts of the module
+/// docs (row-major: `bq`, `dm`, `sm` as `[k * nm + i]`, `bt` as `[i * nq + k]`).
 #[derive(Clone, Debug)]
 pub(crate) struct RefOp {
     pub nm: usize,
@@ -29,24 +32,31 @@ pub(crate) struct RefOp {
     pub xi: Vec<f64>,
     pub wq: Vec<f64>,
     pub bq: Vec<f64>,
-    pub dq_w: Vec<f64>,
-    pub bq_w: Vec<f64>,
+    /// `bt[i * nq + k] = P_i(xi_k)`.
+    pub bt: Vec<f64>,
+    /// `dm[k * nm + i] = (2i+1) w_k P_i'(xi_k)`.
+    pub dm: Vec<f64>,
+    /// `sm[k * nm + i] = (2i+1)/2 w_k P_i(xi_k)`.
+    pub sm: Vec<f64>,
 }
 
 impl RefOp {
     pub(crate) fn new(nm: usize, nq: usize) -> Self {
         let (xi, wq) = gauss_legendre(nq);
         let mut bq = vec![0.0; nq * nm];
-        let mut dq_w = vec![0.0; nq * nm];
-        let mut bq_w = vec![0.0; nq * nm];
+        let mut bt = vec![0.0; nq * nm];
+        let mut dm = vec![0.0; nq * nm];
+        let mut sm = vec![0.0; nq * nm];
         let mut v = vec![0.0; nm];
         let mut d = vec![0.0; nm];
         for k in 0..nq {
             legendre_all(xi[k], &mut v, &mut d);
             for i in 0..nm {
                 bq[k * nm + i] = v[i];
-                dq_w[k * nm + i] = d[i] * wq[k];
-                bq_w[k * nm + i] = v[i] * wq[k];
+                let m = 2.0 * i as f64 + 1.0;
+                bt[i * nq + k] = v[i];
+                dm[k * nm + i] = m * d[i] * wq[k];
+                sm[k * nm + i] = 0.5 * m * v[i] * wq[k];
             }
         }
         RefOp {
@@ -55,8 +65,9 @@ impl RefOp {
             xi,
             wq,
             bq,
-            dq_w,
-            bq_w,
+            bt,
+            dm,
+            sm,
         }
     }
 }
