@@ -32,7 +32,7 @@ use super::error::SolverError;
 use super::junction::{self, MAX_JUNCTION_VESSELS};
 use super::mesh;
 use super::operators::{fixed, RefOp};
-use super::riemann::flux;
+use super::riemann::{flux, flux_at_wave_speed};
 use super::tube_law::Wall;
 use super::SolverConfig;
 use crate::inflow::Inflow;
@@ -321,7 +321,7 @@ impl Discretization {
             let w2 = ws.ul[el + 1] - 4.0 * ws.cl[el + 1];
             let us = 0.5 * (w1 + w2);
             let cs = 0.125 * (w1 - w2);
-            let f = flux(wall, self.inv_rho, wall.area_from_wave_speed(cs), us);
+            let f = flux_at_wave_speed(wall, self.inv_rho, cs, us);
             ws.fr[el] = f;
             ws.fl[el + 1] = f;
         }
@@ -493,6 +493,7 @@ impl Discretization {
         let spec = &self.junctions[j];
         let n = spec.ends.len();
         let ends = &mut ws.junction_ends[..n];
+        let mut w = [0.0; MAX_JUNCTION_VESSELS];
         for (i, &(_, el, sign)) in spec.ends.iter().enumerate() {
             let (a, u) = states[i];
             let xi = if sign > 0.0 { 1.0 } else { -1.0 };
@@ -506,11 +507,21 @@ impl Discretization {
             if u.abs() >= c {
                 return Err(self.supercritical(el, xi, t, u, c));
             }
+            w[i] = u + 4.0 * sign * c;
             ends[i] = junction::End { wall, sign, a, u };
         }
         let mut ju = [0.0; MAX_JUNCTION_VESSELS];
+        let mut sa = [0.0; MAX_JUNCTION_VESSELS];
         let ja = guess;
-        junction::solve(ends, self.rho, &mut ja[..n], &mut ju[..n]).ok_or_else(|| {
+        junction::solve_invariants(
+            ends,
+            &w[..n],
+            self.rho,
+            &mut ja[..n],
+            &mut ju[..n],
+            &mut sa[..n],
+        )
+        .ok_or_else(|| {
             let ids: Vec<String> = spec
                 .ends
                 .iter()
@@ -523,7 +534,12 @@ impl Discretization {
             )
         })?;
         for i in 0..n {
-            fluxes[i] = flux(&ends[i].wall, self.inv_rho, ja[i], ju[i]);
+            let wl = &ends[i].wall;
+            let (a, u) = (ja[i], ju[i]);
+            fluxes[i] = (
+                a * u,
+                0.5 * u * u + (wl.p_ext + wl.beta * (sa[i] - wl.sqrt_a0)) * self.inv_rho,
+            );
         }
         Ok(())
     }

@@ -25,6 +25,15 @@ pub fn upwind(wall: &Wall, al: f64, ul: f64, ar: f64, ur: f64) -> (f64, f64) {
     (wall.area_from_wave_speed(c), u)
 }
 
+/// The physical flux at the area whose wave speed is `c` (the upwind state's), without the
+/// square root of the pressure: `sqrt(A) = c^2 / k^2`.
+#[inline]
+pub fn flux_at_wave_speed(wall: &Wall, inv_rho: f64, c: f64, u: f64) -> (f64, f64) {
+    let s = c * c / (wall.k * wall.k);
+    let p = wall.p_ext + wall.beta * (s - wall.sqrt_a0);
+    (s * s * u, 0.5 * u * u + p * inv_rho)
+}
+
 /// The physical flux `(A u, u^2/2 + p/rho)` at `(a, u)`.
 #[inline]
 pub fn flux(wall: &Wall, inv_rho: f64, a: f64, u: f64) -> (f64, f64) {
