@@ -467,13 +467,15 @@ impl Discretization {
     pub fn end_state(&self, el: usize, side: f64, y: &[f64], r: &[f64], tau: f64) -> (f64, f64) {
         let o = self.offset(el);
         let nm = self.nm_of(el);
+        let (ya, yu) = y[o..o + 2 * nm].split_at(nm);
+        let (ra, ru) = r[o..o + 2 * nm].split_at(nm);
+        let flip = if side > 0.0 { 1.0 } else { -1.0 };
         let (mut a, mut u) = (0.0, 0.0);
         let mut s = 1.0;
         for i in 0..nm {
-            let sgn = if side > 0.0 { 1.0 } else { s };
-            a += sgn * (y[o + i] + tau * r[o + i]);
-            u += sgn * (y[o + nm + i] + tau * r[o + nm + i]);
-            s = -s;
+            a += s * (ya[i] + tau * ra[i]);
+            u += s * (yu[i] + tau * ru[i]);
+            s *= flip;
         }
         (a, u)
     }
@@ -551,13 +553,20 @@ impl Discretization {
         let o = self.offset(el);
         let nm = self.nm_of(el);
         let base = scale * self.inv_h[el];
+        let (da, du) = dy[o..o + 2 * nm].split_at_mut(nm);
+        // (2i+1) base, negated at xi = +1 and alternating in sign at xi = -1.
+        let (mut m, step, flip) = if side > 0.0 {
+            (-base, -2.0 * base, 1.0)
+        } else {
+            (base, 2.0 * base, -1.0)
+        };
         let mut s = 1.0;
         for i in 0..nm {
-            let m = (2.0 * i as f64 + 1.0) * base;
-            let c = if side > 0.0 { -m } else { m * s };
-            dy[o + i] += c * f.0;
-            dy[o + nm + i] += c * f.1;
-            s = -s;
+            let c = m * s;
+            da[i] += c * f.0;
+            du[i] += c * f.1;
+            m += step;
+            s *= flip;
         }
     }
 
