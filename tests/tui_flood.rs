@@ -3,7 +3,7 @@
 //! synthetic records as fast as it can, while keys are held down (`tmux send-keys` in a loop:
 //! j/k, arrows, Tab, case and quantity keys). A real 2561-run study takes hours; the records
 //! here have the real layout (`SampleRecord`, 55 arteries, the case's five quantities, 64
-//! waveform phases, ~56 kB a line, ~150 MB in all) and go through the same path as a study
+//! waveform phases and a stored end state, ~71 kB a line, ~180 MB in all) and go through the same path as a study
 //! another process writes: `Follower` -> `watch_dir` -> the channel -> `App`.
 //!
 //! The workbench logs every frame (`PULSESCOPE_FRAME_LOG`, see src/tui/frame_log.rs). Checked:
@@ -22,7 +22,8 @@
 //! even so: keys waited up to 0.7 s on the machine where this was written.
 //! Skipped (with a message) without tmux; CI installs it.
 
-use pulsescope::study::record::QoiValues;
+use pulsescope::solver::PeriodicState;
+use pulsescope::study::record::{QoiValues, StoredState};
 use pulsescope::study::{case, store, SampleOutcome, SampleOutput, SampleRecord, Study, Waveforms};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -31,11 +32,12 @@ use std::time::{Duration, Instant};
 
 /// One frame at 60 Hz.
 const FRAME_BUDGET_MS: f64 = 16.0;
-/// The bound on the workbench's peak memory [MB]. Measured: ~280 MB when the whole 159 MB
-/// store arrives within one or two polls of the follower, which reads all new bytes at once
-/// and parses them before the workbench applies them (`study::store::Follower::poll`); the
-/// App itself keeps ~1.3 kB a sample. A leak per event or per frame would exceed it.
-const RSS_LIMIT_MB: f64 = 400.0;
+/// The bound on the workbench's peak memory [MB]. Measured: 47 MB for the 181 MB store (with
+/// warm-start end states), because the follower reads at most `Follower::POLL_BYTES` (8 MiB)
+/// of a file per poll (`study::store::Follower::poll`) and the App keeps ~1.3 kB a sample.
+/// Before that bound the follower read and parsed the whole store at once: ~280 MB, which
+/// fails here; so would a leak per event or per frame.
+const RSS_LIMIT_MB: f64 = 120.0;
 
 // The tmux helpers of tests/tui_tmux.rs (a test file cannot import another's).
 
@@ -156,6 +158,15 @@ fn record(study: &Study, k: usize) -> SampleRecord {
                 q,
                 a: ar,
             },
+            // An end state of the real size (816 unknowns of network55), as warm starts store.
+            state: Some(Box::new(StoredState::encode(&PeriodicState {
+                period_s: 0.86,
+                p_estimate_pa: 1.2e4,
+                layout: 0x5eed,
+                y: (0..816).map(|i| 1e-4 + i as f64 * 1e-7).collect(),
+            }))),
+            warm_from: Some(study.key_text(0)),
+            warm_refused: None,
         }),
     }
 }
