@@ -343,3 +343,53 @@ fn bad_input_is_refused_clearly() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("not a study directory"));
 }
+
+/// A study started with `--cold` is not resumed warm (nor a warm one cold): the resume is
+/// refused with the directory, both start modes and what to do, and nothing is appended;
+/// resumed as it was started, it goes on.
+#[test]
+fn a_resume_keeps_the_start_mode() {
+    let case = write_case("startmode.toml", &inflow3("startmode", 2));
+    let dir = tmp("startmode");
+    let d = dir.display().to_string();
+    let args = |extra: &[&str]| {
+        let mut v = vec![
+            "study",
+            "--case",
+            &case,
+            "--out",
+            &d,
+            "--threads",
+            "2",
+            "--quiet",
+        ];
+        v.extend_from_slice(extra);
+        v.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let o = bin().args(args(&["--cold"])).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let before = lines(&dir.join("samples.jsonl"));
+    assert_eq!(before, 7, "level 2 of a 3-input grid");
+    let o = bin().args(args(&["--level", "3"])).output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "a warm resume of a cold study is refused"
+    );
+    let e = text(&o.stderr);
+    assert!(
+        e.contains(&d) && e.contains("cold (`--cold`)") && e.contains("would start them warm"),
+        "{e}"
+    );
+    assert_eq!(
+        lines(&dir.join("samples.jsonl")),
+        before,
+        "nothing appended"
+    );
+    let o = bin()
+        .args(args(&["--level", "3", "--cold"]))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(lines(&dir.join("samples.jsonl")), 31);
+}

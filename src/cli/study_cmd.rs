@@ -97,7 +97,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .transpose()?;
     let (mut study, dir) = a.target.resolve()?;
     study.warm_start = !a.cold;
-    let threads = a.threads.unwrap_or_else(default_threads).max(1);
+    let threads = a.threads.unwrap_or_else(default_threads);
     let (mut store, stored, rep) = Store::open(
         &dir,
         &study.case,
@@ -109,6 +109,8 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         StoreError::DifferentCase(_) => CliError::input(e.to_string()),
         _ => CliError::failed(e.to_string()),
     })?;
+    store::check_start_mode(&dir, &stored, study.warm_start)
+        .map_err(|e| CliError::input(e.to_string()))?;
     let prior = study.points_from_store(&stored).map_err(study_error)?;
     let already = prior
         .iter()

@@ -23,6 +23,7 @@
 
 pub mod case;
 pub mod event;
+mod follow;
 pub mod id;
 pub mod record;
 pub mod runner;

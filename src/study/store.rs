@@ -39,6 +39,7 @@
 
 use super::case::Case;
 use super::event::Outcome;
+pub use super::follow::Follower;
 use super::record::{QoiValues, SampleRecord, StoredState};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
@@ -115,6 +116,16 @@ pub enum StoreError {
          disk, then run the same command again to resume"
     )]
     Append { path: String, message: String },
+    #[error(
+        "{dir}: its runs were started {stored}, this resume would start them {asked}: a study \
+         mixing both matches neither. Resume it as it was started (`pulsescope study` with or \
+         without `--cold`, as before), or use another `--out` directory"
+    )]
+    StartMode {
+        dir: String,
+        stored: &'static str,
+        asked: &'static str,
+    },
 }
 
 /// The two cases of a refused directory.
@@ -198,12 +209,47 @@ pub struct StoredSample {
     pub cycles: Option<usize>,
     #[serde(default)]
     pub quantities: Option<Vec<QoiValues>>,
+    /// Whether the record carries an end state (records written before warm starts do not).
+    #[serde(default, rename = "state")]
+    has_state: Option<serde::de::IgnoredAny>,
+    /// The donor's key of a warm-started run, and why a donor was not used.
+    #[serde(default)]
+    pub warm_from: Option<String>,
+    #[serde(default)]
+    pub warm_refused: Option<String>,
 }
 
 impl StoredSample {
     /// Whether the sample ran to the end.
     pub fn is_ok(&self) -> bool {
         self.status == "ok"
+    }
+}
+
+/// How the stored runs of levels above 1 started: `Some(true)` warm (a run with a donor, or
+/// whose donor was refused), `Some(false)` cold (`study --cold`: end states stored, no donor
+/// sought), `None` unknown (no such run yet, or records written before warm starts).
+pub fn start_mode(stored: &[StoredSample]) -> Option<bool> {
+    let above = || stored.iter().filter(|s| s.is_ok() && s.level > 1);
+    if above().any(|s| s.warm_from.is_some() || s.warm_refused.is_some()) {
+        Some(true)
+    } else if above().any(|s| s.has_state.is_some()) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// Refuses to resume a study with another start mode than its stored runs had: a study mixing
+/// cold and warm starts would match neither an uninterrupted cold nor a warm one.
+pub fn check_start_mode(dir: &Path, stored: &[StoredSample], warm: bool) -> Result<(), StoreError> {
+    match start_mode(stored) {
+        Some(was) if was != warm => Err(StoreError::StartMode {
+            dir: dir.display().to_string(),
+            stored: if was { "warm" } else { "cold (`--cold`)" },
+            asked: if warm { "warm" } else { "cold" },
+        }),
+        _ => Ok(()),
     }
 }
 
@@ -704,83 +750,4 @@ pub fn detached_log(dir: &Path) -> Result<(PathBuf, File), StoreError> {
         .open(&path)
         .map_err(|e| io_err(&path, e))?;
     Ok((path, file))
-}
-
-/// Follows a directory that another process fills: each [`Follower::poll`] returns the
-/// records completed since the last one, from every record file (new shard files included).
-///
-/// Only complete lines are read: a line being written is read at the next poll, from where the
-/// last read ended. A line that is not a record (torn by a kill, or foreign) is skipped.
-///
-/// A poll reads at most [`Follower::POLL_BYTES`] of each file (more only when one line is
-/// longer), so following a large store that is already on disk (a 2561-run store is ~160 MB)
-/// holds one bounded batch of records in memory at a time, not the whole store;
-/// [`Follower::caught_up`] says whether the last poll reached the end of every file.
-#[derive(Debug)]
-pub struct Follower {
-    dir: PathBuf,
-    offsets: std::collections::HashMap<PathBuf, u64>,
-    caught_up: bool,
-}
-
-impl Follower {
-    /// The most bytes of one file a poll reads (unless a single line is longer).
-    pub const POLL_BYTES: u64 = 8 << 20;
-
-    /// A follower of `dir` that has read nothing yet.
-    pub fn new(dir: &Path) -> Follower {
-        Follower {
-            dir: dir.to_path_buf(),
-            offsets: std::collections::HashMap::new(),
-            caught_up: false,
-        }
-    }
-
-    /// Whether the last poll read every file to its end (poll again at once if not).
-    pub fn caught_up(&self) -> bool {
-        self.caught_up
-    }
-
-    /// The records completed since the last poll, file by file in name order, at most
-    /// [`Follower::POLL_BYTES`] of each file; a file that cannot be read now is read next time.
-    pub fn poll(&mut self) -> Result<Vec<SampleRecord>, StoreError> {
-        let files = record_files(&self.dir)?;
-        let mut out = Vec::new();
-        self.caught_up = true;
-        for path in files {
-            let from = self.offsets.get(&path).copied().unwrap_or(0);
-            let mut cap = Self::POLL_BYTES;
-            let (bytes, end, at_eof) = loop {
-                let Ok((bytes, at_eof)) = read_from(&path, from, cap) else {
-                    break (Vec::new(), None, true);
-                };
-                match bytes.iter().rposition(|&b| b == b'\n') {
-                    // One line longer than the cap: read more of it.
-                    None if !at_eof => cap = cap.saturating_mul(2),
-                    end => break (bytes, end, at_eof),
-                }
-            };
-            self.caught_up &= at_eof;
-            let Some(end) = end else {
-                continue;
-            };
-            self.offsets.insert(path, from + end as u64 + 1);
-            out.extend(
-                bytes[..end]
-                    .split(|&b| b == b'\n')
-                    .filter_map(|line| serde_json::from_slice::<SampleRecord>(line).ok()),
-            );
-        }
-        Ok(out)
-    }
-}
-
-/// At most `cap` bytes of `path` from `offset`, and whether they reach the end of the file.
-fn read_from(path: &Path, offset: u64, cap: u64) -> std::io::Result<(Vec<u8>, bool)> {
-    let mut f = File::open(path)?;
-    f.seek(SeekFrom::Start(offset))?;
-    let mut buf = Vec::new();
-    Read::by_ref(&mut f).take(cap).read_to_end(&mut buf)?;
-    let at_eof = (buf.len() as u64) < cap || f.read(&mut [0u8; 1])? == 0;
-    Ok((buf, at_eof))
 }

@@ -311,6 +311,7 @@ impl CaseJob<'_> {
             Err(StoreError::Locked { .. }) => return watch_dir(self.dir, cancel, tx, id),
             r => r?,
         };
+        store::check_start_mode(self.dir, &stored, study.warm_start)?;
         if self.replay && !stored.is_empty() {
             let (records, _) = read_records(self.dir)?;
             let keys = key_index(&study);
