@@ -9,7 +9,7 @@
 use pulsescope::study::case;
 use pulsescope::study::stats::PointResult;
 use pulsescope::study::surrogate::{Surrogate, SurrogateError};
-use pulsescope::study::Study;
+use pulsescope::study::{FailedPoint, Study};
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -118,6 +118,30 @@ fn bad_inputs_are_refused_with_what_is_allowed() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("no level of the study is complete"), "{e}");
+    // A failed point of level 1: no level can ever be complete, and the message says why.
+    let mut pts = synthetic_points(&study);
+    pts[0] = PointResult::Failed(FailedPoint {
+        index: 0,
+        key: study.key_text(0),
+        level: 1,
+        inputs: vec![0.86, 100.0, 650.0],
+        reason: "did not converge".into(),
+    });
+    let e = Surrogate::from_points(&study, &pts)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("none can be") && e.contains("did not converge"),
+        "{e}"
+    );
+    let e = sur
+        .predict_physical(&[0.86, 100.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("2 input values given, the study has 3 inputs (T, Qmean, Qmax)"),
+        "{e}"
+    );
     // Level 1 is complete when only level-2 points are missing: the surrogate is the level-1 one.
     let mut pts = synthetic_points(&study);
     pts[3] = PointResult::Missing;
@@ -212,6 +236,12 @@ fn the_surrogate_of_a_real_study_is_close_to_a_run() {
     assert!(
         e.contains(&d) && e.contains("Qmean = 150") && e.contains("[90, 110]"),
         "{e}"
+    );
+    let o = run(&["predict", &d, "--param", "T=1e400"]);
+    assert!(
+        text(&o.stderr).contains("\"1e400\" is not a finite number"),
+        "{}",
+        text(&o.stderr)
     );
     let o = run(&["predict", &d, "--param", "Qmean"]);
     assert!(

@@ -47,6 +47,11 @@ fn parse_param(s: &str) -> Result<(String, f64), CliError> {
             "--param {s:?}: the value {value:?} is not a number"
         ))
     })?;
+    if !v.is_finite() {
+        return Err(CliError::input(format!(
+            "--param {s:?}: the value {value:?} is not a finite number"
+        )));
+    }
     Ok((name.trim().to_string(), v))
 }
 

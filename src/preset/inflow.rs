@@ -111,10 +111,32 @@ impl Validator<'_> {
                 return Err(self.invalid(format!("{p}.{key}[{k}]"), xs[k], "finite numbers"));
             }
         }
-        let scale = match unit {
+        let scale = self.fourier_scale((f.inlet_area_m2, f.inlet_radius_m), p, unit)?;
+        if unit != "velocity_m_s" && (f.inlet_area_m2.is_some() || f.inlet_radius_m.is_some()) {
+            return Err(self.invalid(
+                format!("{p}.inlet_area_m2"),
+                "given",
+                "an inlet area only with a velocity series (mean_velocity_m_s)",
+            ));
+        }
+        Ok(Inflow::Fourier(Fourier {
+            period_s: period,
+            mean: mean * scale,
+            harmonics: amp
+                .iter()
+                .zip(phase.iter())
+                .map(|(a, ph)| (a * scale, *ph))
+                .collect(),
+        }))
+    }
+
+    /// The factor from a Fourier series' unit to m^3/s: 1, ml/s -> m^3/s, or the inlet area
+    /// (`inlet_area_m2` or `inlet_radius_m`) for a velocity series.
+    fn fourier_scale(&self, inlet: (Option<f64>, Option<f64>), p: &str, unit: &str) -> Res<f64> {
+        Ok(match unit {
             "m3_s" => 1.0,
             "ml_s" => mls_to_m3s(1.0),
-            _ => match (f.inlet_area_m2, f.inlet_radius_m) {
+            _ => match inlet {
                 (Some(a), None) => {
                     self.check_positive(a, &format!("{p}.inlet_area_m2"), "a positive area in m^2")?
                 }
@@ -140,23 +162,7 @@ impl Validator<'_> {
                     ))
                 }
             },
-        };
-        if unit != "velocity_m_s" && (f.inlet_area_m2.is_some() || f.inlet_radius_m.is_some()) {
-            return Err(self.invalid(
-                format!("{p}.inlet_area_m2"),
-                "given",
-                "an inlet area only with a velocity series (mean_velocity_m_s)",
-            ));
-        }
-        Ok(Inflow::Fourier(Fourier {
-            period_s: period,
-            mean: mean * scale,
-            harmonics: amp
-                .iter()
-                .zip(phase.iter())
-                .map(|(a, ph)| (a * scale, *ph))
-                .collect(),
-        }))
+        })
     }
 
     pub(super) fn table(&self, t: RawTable) -> Res<Inflow> {

@@ -28,6 +28,17 @@ pub enum SurrogateError {
          surrogate needs every point of a level"
     )]
     NoCompleteLevel { ok: usize, needed: usize },
+    #[error(
+        "no level of the study is complete, and none can be: point {key} of level 1 failed \
+         ({reason}); the surrogate needs every point of a level"
+    )]
+    FailedLevel { key: String, reason: String },
+    #[error("{found} input values given, the study has {expected} inputs ({names})")]
+    InputCount {
+        found: usize,
+        expected: usize,
+        names: String,
+    },
     #[error("unknown input `{name}`: the study's inputs are {allowed}")]
     UnknownInput { name: String, allowed: String },
     #[error("input `{name}` is given twice")]
@@ -122,15 +133,27 @@ impl Surrogate {
         let complete = |n: usize| {
             points.len() >= n && points[..n].iter().all(|p| matches!(p, PointResult::Ok(_)))
         };
+        let failed_first = points[..ctx.points_at(1).min(points.len())]
+            .iter()
+            .find_map(|p| match p {
+                PointResult::Failed(f) => Some(f),
+                _ => None,
+            });
         let level = (1..=study.level)
             .rev()
             .find(|&l| complete(ctx.points_at(l)))
-            .ok_or_else(|| SurrogateError::NoCompleteLevel {
-                ok: points[..ctx.points_at(1).min(points.len())]
-                    .iter()
-                    .filter(|p| matches!(p, PointResult::Ok(_)))
-                    .count(),
-                needed: ctx.points_at(1),
+            .ok_or_else(|| match failed_first {
+                Some(f) => SurrogateError::FailedLevel {
+                    key: f.key.clone(),
+                    reason: f.reason.clone(),
+                },
+                None => SurrogateError::NoCompleteLevel {
+                    ok: points[..ctx.points_at(1).min(points.len())]
+                        .iter()
+                        .filter(|p| matches!(p, PointResult::Ok(_)))
+                        .count(),
+                    needed: ctx.points_at(1),
+                },
             })?;
         let rows: Vec<&[f64]> = points[..ctx.points_at(level)]
             .iter()
@@ -217,6 +240,18 @@ impl Surrogate {
 
     /// The prediction at every input's value, in order and in the inputs' units.
     pub fn predict_physical(&self, x: &[f64]) -> Result<Prediction, SurrogateError> {
+        if x.len() != self.inputs.len() {
+            return Err(SurrogateError::InputCount {
+                found: x.len(),
+                expected: self.inputs.len(),
+                names: self
+                    .inputs
+                    .iter()
+                    .map(|i| i.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
         let mut xi = Vec::with_capacity(x.len());
         for (&v, i) in x.iter().zip(&self.inputs) {
             if !v.is_finite() {
