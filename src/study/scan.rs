@@ -339,9 +339,13 @@ pub fn run_scan_point(
 
 /// Runs the model for `params` from `start`, the end-of-cycle state of an earlier scan run
 /// (the last finished one: a key press moves the parameters a step, so its periodic state is
-/// close), or cold without one. A state of another discretisation (e.g. the scan switched to
-/// another network, or a preset with another mesh) is not used: the run starts cold. Returns
-/// the result and this run's end-of-cycle state, the start of the next run.
+/// close), or cold without one. A state of another discretisation (another mesh: element
+/// count, offsets, orders) is not used: the run starts cold. The fingerprint holds no material
+/// data, so a state of another network with the same mesh (`network55` and
+/// `network55-paper-beta`) is used; it is only a start, and the run converges to its own
+/// periodic state within the tolerance either way (so a scan's answer depends on the order of
+/// the nudges only within that tolerance). Returns the result and this run's end-of-cycle
+/// state, the start of the next run.
 pub fn run_scan_point_from(
     base: &Scenario,
     params: &ScanParams,

@@ -488,6 +488,11 @@ fn watch_dir(
             let Some(&k) = keys.get(&rec.key) else {
                 continue;
             };
+            // The first record of a point wins, as in `store::read_samples` (a duplicate from
+            // another shard file may arrive in another poll batch).
+            if !matches!(points[k], PointResult::Missing) {
+                continue;
+            }
             points[k] = study.point_from_record(&rec);
             if !send(sample_msg_at(&rec, k)) {
                 return Ok(());

@@ -232,9 +232,13 @@ impl Frames {
 /// milliseconds. The rest waits in the loop's backlog for the next round.
 const APPLY_BUDGET: Duration = Duration::from_millis(8);
 
+/// Study events applied in a round that has input (see [`apply_backlog`]).
+const EVENTS_WITH_INPUT: usize = 16;
+
 /// Applies `backlog`: terminal input if there is any (in order; the frame follows at once, so
-/// a key held down during a burst is answered by the next frame; study messages carry their
-/// run id, so applying a key before them is safe), else the other events in order for at
+/// a key held down during a burst is answered by the next frame, with at most
+/// [`EVENTS_WITH_INPUT`] study events; study messages carry their run id, so applying a key
+/// before them is safe), else the other events in order for at
 /// most [`APPLY_BUDGET`], stopping early when new input arrives on `rx` (looked for every
 /// few events). Returns whether input was applied.
 fn apply_backlog(
@@ -261,7 +265,13 @@ fn apply_backlog(
         }
     }
     if input {
-        // Draw the keys' frame now; the study events wait for the next round.
+        // Draw the keys' frame now; a few study events go along (each takes microseconds),
+        // so that unbroken input (a held key, a wheel burst, a paste) cannot starve the study.
+        for ev in backlog.drain(..backlog.len().min(EVENTS_WITH_INPUT)) {
+            for fx in app.update(ev) {
+                engine.apply(fx);
+            }
+        }
         return true;
     }
     let t0 = Instant::now();
