@@ -266,11 +266,9 @@ fn fuzz_cli_values() {
         if !named {
             return Err(fail("no option or value", &msg, &l));
         }
-        let allowed = [
-            "expected", "allowed", "must", "one of", "from", "built-in", "a ",
-        ]
-        .iter()
-        .any(|w| msg.contains(w));
+        let allowed = ["expected", "allowed", "must", "one of", "built-in"]
+            .iter()
+            .any(|w| msg.contains(w));
         if !allowed {
             return Err(fail("not what is allowed", &msg, &l));
         }

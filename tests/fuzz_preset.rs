@@ -132,9 +132,8 @@ fn fuzz_preset_missing_and_extra_keys() {
             check(msg.contains(FILE), "no file name", &msg, &mutation)?;
             // A removed key is named, or (when it was one of several ways to give a
             // value, e.g. an outlet or a stiffness) the field that lacks it now.
-            let named = msg.contains(&k)
-                || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()))
-                || msg.contains("artery[");
+            let named =
+                msg.contains(&k) || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()));
             check(named, &format!("removed `{k}` not named"), &msg, &mutation)
         } else {
             let Some(msg) = msg else {

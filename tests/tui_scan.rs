@@ -26,7 +26,7 @@ fn bad_parameters_are_named() {
         (&["--param", "period-s"], "expected NAME=LO:HI:N"),
         (
             &["--param", "period-s=0.6:1.1"],
-            "a range is LO:HI:N (three fields), got 2 fields",
+            "expected a range LO:HI:N (three fields) or values V1,V2,..., got 2 fields",
         ),
         (&["--param", "period-s=0.6:x:3"], "`x` is not a number"),
         (

@@ -57,13 +57,13 @@ pub fn parse_sweep(s: &str) -> Result<Sweep, CliError> {
             .parse::<f64>()
             .ok()
             .filter(|v| v.is_finite())
-            .ok_or_else(|| bad(format!("`{t}` is not a number")))
+            .ok_or_else(|| bad(format!("`{t}` is not a number: expected a finite number")))
     };
     let values = if spec.contains(':') {
         let parts: Vec<&str> = spec.split(':').collect();
         let [lo, hi, n] = parts[..] else {
             return Err(bad(format!(
-                "a range is LO:HI:N (three fields), got {} fields",
+                "expected a range LO:HI:N (three fields) or values V1,V2,..., got {} fields",
                 parts.len()
             )));
         };
