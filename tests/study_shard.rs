@@ -57,8 +57,9 @@ fn stats(v: &serde_json::Value) -> String {
     serde_json::to_string(&v["statistics"]).expect("json")
 }
 
-/// The per-artery means of two reports agree to `rel` relative.
-fn assert_means_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64) {
+/// The per-artery means of two reports agree to `rel` relative (`rel_rm` for RM, a ratio of
+/// two wave amplitudes, whose bound is twice that of PP and AD: tests/warm_start.rs).
+fn assert_means_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64, rel_rm: f64) {
     let rows = |v: &serde_json::Value| {
         v["statistics"]["rows"]
             .as_array()
@@ -78,6 +79,7 @@ fn assert_means_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64) {
             x["mean"].as_f64().unwrap_or(f64::NAN),
             y["mean"].as_f64().unwrap_or(0.0),
         );
+        let rel = if x["qoi"] == "rm" { rel_rm } else { rel };
         assert!(
             (m - n).abs() <= rel * n.abs(),
             "artery {} {}: {m} vs {n}",
@@ -211,10 +213,10 @@ fn shards_merge_into_the_unsharded_statistics() {
     );
     // Unsharded, every level-2 point starts from the level-1 point's state, in the sharded
     // run only shard 0's do: the samples, hence the means, agree within the periodic
-    // tolerance (1e-2 here; 2 tol relative, see tests/warm_start.rs for the bound).
+    // tolerance (1e-2 here; 2 tol relative, 4 tol for RM, see tests/warm_start.rs).
     study(&case, &whole, None);
     let b = report_json(&whole);
-    assert_means_close(&a, &b, 2e-2);
+    assert_means_close(&a, &b, 2e-2, 4e-2);
     assert!(a["status"].as_str().unwrap_or("").starts_with("finished"));
     assert_eq!(a["samples"]["records"], 7);
 

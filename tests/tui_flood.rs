@@ -237,6 +237,11 @@ const BURST: &[&str] = &[
 #[test]
 fn flood_of_samples_and_keys() {
     if tmux(&["-V"]).is_none() {
+        // `.ci/run` sets PULSESCOPE_REQUIRE_TMUX=1 once tmux is installed: a skip then fails.
+        assert!(
+            std::env::var_os("PULSESCOPE_REQUIRE_TMUX").is_none(),
+            "tmux is required (PULSESCOPE_REQUIRE_TMUX is set) but `tmux -V` does not run"
+        );
         eprintln!("SKIPPED: tmux is not installed (CI installs it: apt-get install tmux)");
         return;
     }

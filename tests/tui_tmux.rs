@@ -41,6 +41,11 @@ impl Drop for Session {
 /// Starts the workbench in a new session `tag`; None (after saying so) without tmux.
 fn start(tag: &str) -> Option<(Session, PathBuf)> {
     if tmux(&["-V"]).is_none() {
+        // `.ci/run` sets PULSESCOPE_REQUIRE_TMUX=1 once tmux is installed: a skip then fails.
+        assert!(
+            std::env::var_os("PULSESCOPE_REQUIRE_TMUX").is_none(),
+            "tmux is required (PULSESCOPE_REQUIRE_TMUX is set) but `tmux -V` does not run"
+        );
         eprintln!("SKIPPED: tmux is not installed (CI installs it: apt-get install tmux)");
         return None;
     }
