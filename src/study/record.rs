@@ -84,9 +84,14 @@ pub struct SampleOutput {
     /// Key of the point whose stored state this run started from (`None`: a cold start).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warm_from: Option<String>,
-    /// Why the nearest donor's state was not used (the run then started cold), if it was not.
+    /// Why the nearest donor's state was not used (the run then started cold), or why the
+    /// linear prediction from several donors was not (it then started from the nearest one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warm_refused: Option<String>,
+    /// The donors and weights of the linear prediction this run started from (empty: the
+    /// nearest donor alone, or a cold start).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warm_weights: Vec<(String, f64)>,
 }
 
 /// A run's end-of-cycle state as a record keeps it: [`PeriodicState`] with the unknowns as

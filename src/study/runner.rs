@@ -34,7 +34,7 @@ use super::case::Case;
 use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::{FailedPoint, StudyId};
 use super::record::{SampleRecord, StoredState};
-use super::sample::{run_point, Donor};
+use super::sample::{prediction_weights, run_point, Donor, WarmStart};
 use super::stats::{study_statistics, PointResult, StatsContext, StudyStatistics};
 use super::store::{SampleSink, StoredSample};
 use crate::uq::{Rule, SparseGrid, UqError};
@@ -332,6 +332,13 @@ enum LevelEnd {
     Projected,
 }
 
+/// The donors of a point, nearest first (key and state), and the weights of the linear
+/// prediction from them or why there is none ([`prediction_weights`]).
+struct Donors {
+    states: Vec<(String, Arc<StoredState>)>,
+    weights: Result<Vec<f64>, String>,
+}
+
 /// The state of one runner: what is known of every point, and the shard's counters.
 struct ShardRun<'a> {
     study: &'a Study,
@@ -395,36 +402,46 @@ impl<'a> ShardRun<'a> {
         }
     }
 
-    /// The donor of point `k` of level `level`: the nearest point of a lower level that the
-    /// shard owns and that has a state (see the module docs), with its key.
-    fn donor(&self, k: usize, level: usize) -> Option<(String, Arc<StoredState>)> {
+    /// The donors of point `k` of level `level`: the `2 d + 1` nearest points of the lower
+    /// levels that the shard owns and that have a state (see the module docs), nearest first,
+    /// with their keys, and the weights of the linear prediction from them.
+    fn donors(&self, k: usize, level: usize) -> Option<Donors> {
         if level <= 1 || !self.study.warm_start {
             return None;
         }
         let grid = &self.study.grid;
         let x = grid.point(k);
         let lower = 0..self.study.ctx.points_at(level - 1);
-        let mut best: Option<(f64, String, &Arc<StoredState>)> = None;
+        let mut all: Vec<(f64, String, usize)> = Vec::new();
         for j in lower.filter(|&j| self.mine(j)) {
             let key = self.study.key_text(j);
-            let Some(st) = self.states.get(&key) else {
+            if !self.states.contains_key(&key) {
                 continue;
-            };
+            }
             let d2: f64 = grid
                 .point(j)
                 .iter()
                 .zip(x)
                 .map(|(a, b)| (a - b) * (a - b))
                 .sum();
-            let better = match &best {
-                None => true,
-                Some((bd, bk, _)) => d2 < *bd || (d2 == *bd && key < *bk),
-            };
-            if better {
-                best = Some((d2, key, st));
-            }
+            all.push((d2, key, j));
         }
-        best.map(|(_, key, st)| (key, Arc::clone(st)))
+        // Nearest first, ties to the smallest key text: the same order for any thread count.
+        all.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
+        all.truncate(2 * x.len() + 1);
+        if all.is_empty() {
+            return None;
+        }
+        let xs: Vec<&[f64]> = all.iter().map(|(_, _, j)| grid.point(*j)).collect();
+        let weights = prediction_weights(x, &xs);
+        let states = all
+            .into_iter()
+            .map(|(_, key, _)| {
+                let st = Arc::clone(&self.states[&key]);
+                (key, st)
+            })
+            .collect();
+        Some(Donors { states, weights })
     }
 
     /// Whether grid point `k` is the shard's.
@@ -482,7 +499,7 @@ impl<'a> ShardRun<'a> {
             return Ok(());
         }
         let mut sink_error = None;
-        let donors: Vec<_> = todo.iter().map(|&k| self.donor(k, level)).collect();
+        let donors: Vec<_> = todo.iter().map(|&k| self.donors(k, level)).collect();
         let (tx, rx) = mpsc::channel::<SampleRecord>();
         std::thread::scope(|s| {
             let (todo, stop, donors) = (&todo, &stop, &donors);
@@ -493,9 +510,16 @@ impl<'a> ShardRun<'a> {
                         if stop() {
                             return;
                         }
-                        let donor = d.as_ref().map(|(key, st)| Donor {
-                            key,
-                            state: st.as_ref(),
+                        let warm = d.as_ref().map(|d| WarmStart {
+                            donors: d
+                                .states
+                                .iter()
+                                .map(|(key, st)| Donor {
+                                    key,
+                                    state: st.as_ref(),
+                                })
+                                .collect(),
+                            weights: d.weights.clone(),
                         });
                         let rec = run_point(
                             &study.case,
@@ -503,7 +527,7 @@ impl<'a> ShardRun<'a> {
                             study.key_text(k),
                             study.first_level(k),
                             study.grid.point(k),
-                            donor,
+                            warm.as_ref(),
                             stop,
                         );
                         if let Some(r) = rec {

@@ -18,7 +18,7 @@ use crate::analysis::Qoi;
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::simulate::{resample, simulate_from};
-use crate::solver::{Simulation, SolverError};
+use crate::solver::{PeriodicState, Simulation, SolverError};
 use crate::units::mls_to_m3s;
 use std::time::Instant;
 
@@ -91,17 +91,147 @@ fn apply_field(sc: &mut Scenario, f: &C0Field, xi: &[f64]) -> Result<(), SampleE
     Ok(())
 }
 
-/// A warm start offered to [`run_point`]: the donor point's key and its stored state.
+/// A donor offered to [`run_point`]: the donor point's key and its stored state.
 #[derive(Clone, Copy, Debug)]
 pub struct Donor<'a> {
     pub key: &'a str,
     pub state: &'a StoredState,
 }
 
+/// A warm start offered to [`run_point`]: the donors, nearest first, and the weights of the
+/// linear prediction from them ([`prediction_weights`], one per donor), or why there is none
+/// (then the run starts from the nearest donor alone).
+#[derive(Clone, Debug)]
+pub struct WarmStart<'a> {
+    pub donors: Vec<Donor<'a>>,
+    pub weights: Result<Vec<f64>, String>,
+}
+
+/// Largest sum of |weights| of a linear prediction that is used (an affine combination with
+/// weights of 1, 1, -1, the corner of a parallelogram, has 3); beyond that the prediction
+/// extrapolates too far and the nearest donor is used instead.
+const MAX_WEIGHT_SUM: f64 = 4.0;
+
+/// Weights `w_j` of the first-order prediction `f(x) ~ sum_j w_j f(x_j)` of a function at `x`
+/// from its values at the donor points `xs` (nearest first), exact for every affine `f`
+/// whenever the donors span the directions in which they differ from `x`.
+///
+/// ```text
+/// min_{c, g} sum_j om_j (f_j - c - g . (x_j - x))^2 + lambda |g|^2,   f(x) ~ c = sum_j w_j f_j
+/// om_j = |x_0 - x|^2 / |x_j - x|^2   (the nearest donor weighs most)
+/// ```
+/// with a tiny ridge `lambda` (1e-9 of `sum om`) so that a direction the donors do not span
+/// gets no slope rather than a singular system. Refused (with the reason) when there are
+/// fewer than two donors, the weights are not finite, or `sum |w_j| > 4` (extrapolation).
+pub fn prediction_weights(x: &[f64], xs: &[&[f64]]) -> Result<Vec<f64>, String> {
+    let d2 = |p: &[f64]| -> f64 { p.iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum() };
+    if xs.len() < 2 {
+        return Err(format!("{} donor(s), a linear prediction needs 2", xs.len()));
+    }
+    let d0 = d2(xs[0]);
+    if d0 == 0.0 {
+        let mut w = vec![0.0; xs.len()];
+        w[0] = 1.0;
+        return Ok(w);
+    }
+    let n = x.len() + 1;
+    let row = |p: &[f64]| -> Vec<f64> {
+        std::iter::once(1.0)
+            .chain(p.iter().zip(x).map(|(a, b)| a - b))
+            .collect()
+    };
+    let om: Vec<f64> = xs.iter().map(|p| d0 / d2(p)).collect();
+    let mut m = vec![vec![0.0; n]; n];
+    for (p, &o) in xs.iter().zip(&om) {
+        let a = row(p);
+        for r in 0..n {
+            for c in 0..n {
+                m[r][c] += o * a[r] * a[c];
+            }
+        }
+    }
+    let lambda = 1e-9 * m[0][0];
+    for (r, mr) in m.iter_mut().enumerate().skip(1) {
+        mr[r] += lambda;
+    }
+    let mut e1 = vec![0.0; n];
+    e1[0] = 1.0;
+    let z = solve(m, e1).ok_or("singular least-squares system")?;
+    let w: Vec<f64> = xs
+        .iter()
+        .zip(&om)
+        .map(|(p, &o)| o * row(p).iter().zip(&z).map(|(a, b)| a * b).sum::<f64>())
+        .collect();
+    let sum_abs: f64 = w.iter().map(|v| v.abs()).sum();
+    if !sum_abs.is_finite() || sum_abs > MAX_WEIGHT_SUM {
+        return Err(format!(
+            "weights sum |w| = {sum_abs:.3e} > {MAX_WEIGHT_SUM} (extrapolation)"
+        ));
+    }
+    Ok(w)
+}
+
+/// Solves `m z = b` by Gaussian elimination with partial pivoting (`None` if singular).
+fn solve(mut m: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))?;
+        if m[p][k] == 0.0 || !m[p][k].is_finite() {
+            return None;
+        }
+        m.swap(k, p);
+        b.swap(k, p);
+        for i in k + 1..n {
+            let f = m[i][k] / m[k][k];
+            for j in k..n {
+                m[i][j] -= f * m[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    let mut z = vec![0.0; n];
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|j| m[k][j] * z[j]).sum();
+        z[k] = (b[k] - s) / m[k][k];
+    }
+    Some(z)
+}
+
+/// The predicted start state `sum_j w_j s_j` of every unknown, of the period and of the
+/// windkessel pressure estimate (the warm start then moves it by the difference of its own
+/// estimate and the predicted one); the donors' states must share one layout.
+pub fn blend_states(states: &[PeriodicState], w: &[f64]) -> Result<PeriodicState, String> {
+    let first = &states[0];
+    if let Some(s) = states
+        .iter()
+        .find(|s| s.layout != first.layout || s.y.len() != first.y.len())
+    {
+        return Err(format!(
+            "donor layouts differ ({:016x} with {} unknowns vs {:016x} with {})",
+            s.layout,
+            s.y.len(),
+            first.layout,
+            first.y.len()
+        ));
+    }
+    let sum = |f: &dyn Fn(&PeriodicState) -> f64| -> f64 {
+        states.iter().zip(w).map(|(s, &wj)| wj * f(s)).sum()
+    };
+    let y = (0..first.y.len()).map(|i| sum(&|s| s.y[i])).collect();
+    Ok(PeriodicState {
+        period_s: sum(&|s| s.period_s),
+        p_estimate_pa: sum(&|s| s.p_estimate_pa),
+        layout: first.layout,
+        y,
+    })
+}
+
 /// Runs point `index` of `grid` (reference coordinates `xi`, first level `level`, `key`),
-/// from `donor`'s state if one is given (a warm start), else cold. A donor state that cannot
-/// be decoded or does not fit this run's discretisation is not used: the run starts cold and
-/// the record says why (`warm_refused`). Returns `None` if cancelled (nothing is recorded
+/// warm from `warm`'s prediction if one is given, else cold. The run starts from the linear
+/// prediction of the donors' states when it has weights and the solver accepts it
+/// (positive areas, finite values), else from the nearest donor alone (the record says why,
+/// `warm_refused`), else cold when that state cannot be decoded or does not fit this run's
+/// discretisation (the record says why). Returns `None` if cancelled (nothing is recorded
 /// then).
 pub fn run_point(
     case: &Case,
@@ -109,7 +239,7 @@ pub fn run_point(
     key: String,
     level: usize,
     xi: &[f64],
-    donor: Option<Donor<'_>>,
+    warm: Option<&WarmStart<'_>>,
     cancelled: &dyn Fn() -> bool,
 ) -> Option<SampleRecord> {
     let x: Vec<f64> = case
@@ -124,16 +254,17 @@ pub fn run_point(
         },
         Ok(sc) => {
             let start = Instant::now();
-            match run_warm(&sc, donor, cancelled) {
+            match run_warm(&sc, warm, cancelled) {
                 Err(SolverError::Cancelled) => return None,
                 Err(e) => SampleOutcome::Failed {
                     reason: e.to_string(),
                 },
-                Ok((sim, warm_from, warm_refused)) => {
+                Ok((sim, prov)) => {
                     let elapsed_s = start.elapsed().as_secs_f64();
                     let mut out = output_of(case, &sc, &sim, elapsed_s);
-                    out.warm_from = warm_from;
-                    out.warm_refused = warm_refused;
+                    out.warm_from = prov.from;
+                    out.warm_refused = prov.refused;
+                    out.warm_weights = prov.weights;
                     SampleOutcome::Ok(out)
                 }
             }
@@ -149,27 +280,90 @@ pub fn run_point(
     })
 }
 
-/// The run of a scenario from `donor`'s state, or cold when there is none or it is refused;
-/// with the donor's key if its state was used, and why it was refused if it was.
+/// Where a run's start came from: the nearest donor's key (`None`: cold), why the prediction
+/// or the donor was not used, and the prediction's donors and weights if it was used.
+#[derive(Default)]
+struct Provenance {
+    from: Option<String>,
+    refused: Option<String>,
+    weights: Vec<(String, f64)>,
+}
+
+/// The run of a scenario from `warm`'s linear prediction, else its nearest donor's state,
+/// else cold (see [`run_point`]), with where its start came from.
 fn run_warm(
     sc: &Scenario,
-    donor: Option<Donor<'_>>,
+    warm: Option<&WarmStart<'_>>,
     cancelled: &dyn Fn() -> bool,
-) -> Result<(Simulation, Option<String>, Option<String>), SolverError> {
-    let cold = || simulate_from(&sc.network, &sc.inflow, &sc.solver, None, cancelled);
-    let Some(d) = donor else {
-        return Ok((cold()?, None, None));
+) -> Result<(Simulation, Provenance), SolverError> {
+    let go = |s: Option<&PeriodicState>| {
+        simulate_from(&sc.network, &sc.inflow, &sc.solver, s, cancelled)
     };
-    let refused = |why: String| format!("donor {}: {why}; started cold", d.key);
-    let state = match d.state.decode() {
+    let Some(d) = warm.and_then(|w| w.donors.first().map(|d0| (w, d0))) else {
+        return Ok((go(None)?, Provenance::default()));
+    };
+    let (warm, d0) = d;
+    let mut prov = Provenance::default();
+    let refused = |why: String| format!("donor {}: {why}; started cold", d0.key);
+    let nearest = match d0.state.decode() {
         Ok(s) => s,
-        Err(e) => return Ok((cold()?, None, Some(refused(e)))),
+        Err(e) => {
+            prov.refused = Some(refused(e));
+            return Ok((go(None)?, prov));
+        }
     };
-    match simulate_from(&sc.network, &sc.inflow, &sc.solver, Some(&state), cancelled) {
-        Ok(sim) => Ok((sim, Some(d.key.to_string()), None)),
-        Err(SolverError::StartState(e)) => Ok((cold()?, None, Some(refused(e)))),
+    match predicted(warm, &nearest) {
+        Ok((state, weights)) => match go(Some(&state)) {
+            Ok(sim) => {
+                prov.from = Some(d0.key.to_string());
+                prov.weights = weights;
+                return Ok((sim, prov));
+            }
+            Err(SolverError::StartState(e)) => prov.refused = Some(fallback(&e)),
+            Err(e) => return Err(e),
+        },
+        Err(Some(e)) => prov.refused = Some(fallback(&e)),
+        Err(None) => {}
+    }
+    match go(Some(&nearest)) {
+        Ok(sim) => {
+            prov.from = Some(d0.key.to_string());
+            Ok((sim, prov))
+        }
+        Err(SolverError::StartState(e)) => {
+            prov.refused = Some(refused(e));
+            Ok((go(None)?, prov))
+        }
         Err(e) => Err(e),
     }
+}
+
+/// The record's note when the linear prediction is not used.
+fn fallback(why: &str) -> String {
+    format!("linear prediction: {why}; started from the nearest donor")
+}
+
+/// The linear prediction of `warm` and its donors' weights; `Err(None)` when there is only
+/// the nearest donor (nothing to predict from), `Err(Some(why))` when it is refused.
+fn predicted(
+    warm: &WarmStart<'_>,
+    nearest: &PeriodicState,
+) -> Result<(PeriodicState, Vec<(String, f64)>), Option<String>> {
+    if warm.donors.len() < 2 {
+        return Err(None);
+    }
+    let w = warm.weights.as_ref().map_err(|e| Some(e.clone()))?;
+    let mut states = vec![nearest.clone()];
+    for d in &warm.donors[1..] {
+        let s = d
+            .state
+            .decode()
+            .map_err(|e| Some(format!("donor {}: {e}", d.key)))?;
+        states.push(s);
+    }
+    let state = blend_states(&states, w).map_err(Some)?;
+    let keys = warm.donors.iter().map(|d| d.key.to_string());
+    Ok((state, keys.zip(w.iter().copied()).collect()))
 }
 
 /// The record's output of a finished run: the case's quantities, the resampled midpoint
@@ -220,5 +414,6 @@ fn output_of(case: &Case, sc: &Scenario, sim: &Simulation, elapsed_s: f64) -> Sa
         state: Some(Box::new(StoredState::encode(&sim.end_state))),
         warm_from: None,
         warm_refused: None,
+        warm_weights: Vec::new(),
     }
 }
