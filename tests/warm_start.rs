@@ -353,3 +353,104 @@ fn scan_runs_start_from_the_last_run() {
     );
     assert_eq!(other.quantities, other_cold.quantities);
 }
+
+/// The linear prediction (reference: exactness of a least-squares affine fit for affine data):
+/// on a synthetic state whose every unknown, period and pressure estimate are affine in xi,
+/// the prediction from seven donors around the point (one of them extrapolating) equals the
+/// state at the point to 1e-9 relative (the fit's 1e-12 ridge, times the conditioning); the weights sum to 1 and one donor alone
+/// gives no prediction.
+#[test]
+fn the_linear_prediction_is_exact_for_an_affine_state() {
+    use pulsescope::study::sample::{blend_states, prediction_weights};
+    let x = [0.43, -0.2, 0.1];
+    let xs: Vec<[f64; 3]> = vec![
+        [0.77, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [0.0, -0.77, 0.0],
+        [0.0, 0.0, 0.77],
+        [0.77, -0.77, 0.0],
+        [-0.77, 0.0, 0.0],
+        [0.0, 0.77, -0.77],
+    ];
+    let refs: Vec<&[f64]> = xs.iter().map(|p| &p[..]).collect();
+    let w = prediction_weights(&x, &refs).expect("weights");
+    let sum: f64 = w.iter().sum();
+    assert!((sum - 1.0).abs() < 1e-12, "weights sum to {sum}");
+    let state = |p: &[f64]| PeriodicState {
+        period_s: 0.86 + 0.17 * p[0],
+        p_estimate_pa: 1.1e4 - 800.0 * p[0] + 300.0 * p[1] - 50.0 * p[2],
+        layout: 7,
+        y: (0..40)
+            .map(|i| {
+                let i = i as f64;
+                1e-4 * (1.0 + 0.01 * i) + 1e-6 * (i * p[0] - 2.0 * p[1] + (3.0 - i) * p[2])
+            })
+            .collect(),
+    };
+    let states: Vec<PeriodicState> = refs.iter().map(|p| state(p)).collect();
+    let got = blend_states(&states, &w).expect("one layout");
+    let want = state(&x);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+    assert!(close(got.period_s, want.period_s), "{got:?}");
+    assert!(close(got.p_estimate_pa, want.p_estimate_pa), "{got:?}");
+    for (i, (a, b)) in got.y.iter().zip(&want.y).enumerate() {
+        assert!(close(*a, *b), "unknown {i}: {a} vs {b}");
+    }
+    let one = prediction_weights(&x, &refs[..1]);
+    assert!(one.is_err_and(|e| e.contains("1 donor")));
+    // Far outside the donors: refused as an extrapolation.
+    let far = prediction_weights(&[9.0, 9.0, 9.0], &refs);
+    assert!(far.is_err_and(|e| e.contains("extrapolation")));
+}
+
+/// A prediction the solver refuses (negative areas: 3 s - 2 (2 s) = -s) or weights that
+/// were refused: the run starts from the nearest donor and the record says why.
+#[test]
+fn a_refused_prediction_falls_back_to_the_nearest_donor() {
+    use pulsescope::study::record::StoredState;
+    use pulsescope::study::sample::{run_point, Donor, WarmStart};
+    let dir = tmp("fallback");
+    let low = Study::new(inflow(2), Some(1)).expect("study");
+    let first = run_store(&low, &dir, None);
+    let good: PeriodicState = first[0]
+        .output()
+        .and_then(|o| o.state.clone())
+        .expect("state")
+        .decode()
+        .expect("decodes");
+    let mut double = good.clone();
+    double.y.iter_mut().for_each(|v| *v *= 2.0);
+    let (a, b) = (StoredState::encode(&good), StoredState::encode(&double));
+    let study = Study::new(inflow(2), Some(2)).expect("study");
+    let k = 1;
+    let xi = study.grid.point(k);
+    let donors = vec![
+        Donor {
+            key: "a",
+            state: &a,
+        },
+        Donor {
+            key: "b",
+            state: &b,
+        },
+    ];
+    for (weights, want) in [
+        (Ok(vec![3.0, -2.0]), "not positive"),
+        (Err("weights refused here".to_string()), "weights refused here"),
+    ] {
+        let warm = WarmStart {
+            donors: donors.clone(),
+            weights,
+        };
+        let rec = run_point(&study.case, k, "p".into(), 2, xi, Some(&warm), &|| false)
+            .expect("not cancelled");
+        let o = rec.output().expect("ok");
+        assert_eq!(o.warm_from.as_deref(), Some("a"));
+        assert!(o.warm_weights.is_empty());
+        let why = o.warm_refused.as_deref().unwrap_or("");
+        assert!(
+            why.contains("linear prediction") && why.contains(want) && why.contains("nearest"),
+            "{why}"
+        );
+    }
+}

@@ -120,7 +120,7 @@ const MAX_WEIGHT_SUM: f64 = 4.0;
 /// min_{c, g} sum_j om_j (f_j - c - g . (x_j - x))^2 + lambda |g|^2,   f(x) ~ c = sum_j w_j f_j
 /// om_j = |x_0 - x|^2 / |x_j - x|^2   (the nearest donor weighs most)
 /// ```
-/// with a tiny ridge `lambda` (1e-9 of `sum om`) so that a direction the donors do not span
+/// with a tiny ridge `lambda` (1e-12 of `sum om`) so that a direction the donors do not span
 /// gets no slope rather than a singular system. Refused (with the reason) when there are
 /// fewer than two donors, the weights are not finite, or `sum |w_j| > 4` (extrapolation).
 pub fn prediction_weights(x: &[f64], xs: &[&[f64]]) -> Result<Vec<f64>, String> {
@@ -150,7 +150,7 @@ pub fn prediction_weights(x: &[f64], xs: &[&[f64]]) -> Result<Vec<f64>, String> 
             }
         }
     }
-    let lambda = 1e-9 * m[0][0];
+    let lambda = 1e-12 * m[0][0];
     for (r, mr) in m.iter_mut().enumerate().skip(1) {
         mr[r] += lambda;
     }
