@@ -1,5 +1,5 @@
-//! Warm starts (issue 10): a study run starts from the stored periodic state of the nearest
-//! point of a lower level. Checked here: the warm-started samples agree with cold-started ones
+//! Warm starts (issue 10): a study run starts from the linear prediction of the stored periodic
+//! states of the nearest points of a lower level. Checked here: the warm-started samples agree with cold-started ones
 //! within a bound derived from the periodic tolerance; the donors, hence the bits, do not
 //! depend on the thread count, on a resume from the store, or (for a sharded run) on the order
 //! the shards run in; a damaged or mismatched donor state starts the run cold with a reason.
@@ -436,7 +436,10 @@ fn a_refused_prediction_falls_back_to_the_nearest_donor() {
     ];
     for (weights, want) in [
         (Ok(vec![3.0, -2.0]), "not positive"),
-        (Err("weights refused here".to_string()), "weights refused here"),
+        (
+            Err("weights refused here".to_string()),
+            "weights refused here",
+        ),
     ] {
         let warm = WarmStart {
             donors: donors.clone(),

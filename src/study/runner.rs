@@ -12,8 +12,14 @@
 //! the nearest point of the levels below l (Euclidean distance of the reference coordinates
 //! xi in [-1, 1]^d, i.e. every input scaled to [-1, 1] by its range; ties to the smallest key
 //! text) that has a stored state; the point of level 1, and any point without such a donor,
-//! starts cold. Every lower level is complete before level l starts, so the donor of a point
-//! is the same for any thread count and completion order, and after a resume (the state is
+//! starts cold. The start is the first-order (linear) prediction from the d + 1 nearest such
+//! points (d inputs; [`super::sample::prediction_weights`], weights fixed by the xi alone)
+//! applied to every unknown and to the windkessel pressure estimate, the nearest donor's own
+//! state when the prediction is refused (extrapolation, non-positive area; the record says
+//! why), and cold when that fails too. The record lists the donors and weights used. The
+//! convergence criterion is unchanged: a run stops when two of its own cycles agree. Every
+//! lower level is complete before level l starts, so the donors of a point
+//! are the same for any thread count and completion order, and after a resume (the state is
 //! read back from the record, [`SampleSink::stored_states`], and a fresh record's state is
 //! used in its decoded form too, so a fresh and a resumed run start from the same bits).
 //!
@@ -402,9 +408,15 @@ impl<'a> ShardRun<'a> {
         }
     }
 
-    /// The donors of point `k` of level `level`: the `2 d + 1` nearest points of the lower
+    /// The donors of point `k` of level `level`: the `d + 1` nearest points of the lower
     /// levels that the shard owns and that have a state (see the module docs), nearest first,
     /// with their keys, and the weights of the linear prediction from them.
+    ///
+    /// `d + 1` donors determine an affine function of the d inputs (an interpolant when they
+    /// are in general position). Measured with `study_bench` (cycles a run, proximal-distal
+    /// level 3 / inflow level 4): the nearest donor alone 5.01 / 4.28; 2 donors 4.78 / 3.64;
+    /// 3 to d + 1 donors 4.10 / 3.34-3.37; 2d + 1 donors 4.57 / 3.71 (a least-squares fit over
+    /// farther points blurs the local slope).
     fn donors(&self, k: usize, level: usize) -> Option<Donors> {
         if level <= 1 || !self.study.warm_start {
             return None;
@@ -428,7 +440,7 @@ impl<'a> ShardRun<'a> {
         }
         // Nearest first, ties to the smallest key text: the same order for any thread count.
         all.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
-        all.truncate(2 * x.len() + 1);
+        all.truncate(x.len() + 1);
         if all.is_empty() {
             return None;
         }

@@ -126,7 +126,10 @@ const MAX_WEIGHT_SUM: f64 = 4.0;
 pub fn prediction_weights(x: &[f64], xs: &[&[f64]]) -> Result<Vec<f64>, String> {
     let d2 = |p: &[f64]| -> f64 { p.iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum() };
     if xs.len() < 2 {
-        return Err(format!("{} donor(s), a linear prediction needs 2", xs.len()));
+        return Err(format!(
+            "{} donor(s), a linear prediction needs 2",
+            xs.len()
+        ));
     }
     let d0 = d2(xs[0]);
     if d0 == 0.0 {
@@ -338,6 +341,9 @@ fn run_warm(
     }
 }
 
+/// The donors' keys and weights of a linear prediction, as the record keeps them.
+type DonorWeights = Vec<(String, f64)>;
+
 /// The record's note when the linear prediction is not used.
 fn fallback(why: &str) -> String {
     format!("linear prediction: {why}; started from the nearest donor")
@@ -348,7 +354,7 @@ fn fallback(why: &str) -> String {
 fn predicted(
     warm: &WarmStart<'_>,
     nearest: &PeriodicState,
-) -> Result<(PeriodicState, Vec<(String, f64)>), Option<String>> {
+) -> Result<(PeriodicState, DonorWeights), Option<String>> {
     if warm.donors.len() < 2 {
         return Err(None);
     }
