@@ -167,6 +167,7 @@ fn record(study: &Study, k: usize) -> SampleRecord {
             }))),
             warm_from: Some(study.key_text(0)),
             warm_refused: None,
+            warm_weights: Vec::new(),
         }),
     }
 }
