@@ -19,16 +19,19 @@
 //! ```text
 //! main.rs            parse arguments, hand over to cli (or tui::launch); nothing else
 //! cli/               headless commands, one file each (run, study, report, scan, slurm, design/
-//!                    analyze, tui = argument conversion only); output.rs: tables, truncation,
-//!                    durations; progress.rs: the study's progress bar; figures_cmd.rs
+//!                    analyze, report, predict, figures, tui = argument conversion only);
+//!                    output.rs: tables, truncation, durations; progress.rs: the progress bar
 //! figures/           the paper's figures from a study store (plotters, SVG/PNG): paths, sobol,
 //!                    conditional, groups, network (the schematic of preset::layout), style
 //! tui/               the workbench: launch (its own Options), engine (effects), adapter (study
-//!                    events -> messages), app (state + update), ui + widgets (drawing), theme
+//!                    events -> messages, the surrogate fitted once per level), app (state +
+//!                    update; views: path, network; scan_mode), ui + widgets (drawing), theme,
+//!                    frame_log (PULSESCOPE_FRAME_LOG)
 //! study/             case/ (case presets, KL field), sample (grid point -> scenario -> record),
-//!                    scan (deterministic sweeps), runner (rayon pool, levels), event, id,
-//!                    record, stats, store (the only module that knows the study directory's
-//!                    files), slurm
+//!                    scan (deterministic sweeps), runner (rayon pool, levels, warm-start
+//!                    donors), event, id, record, stats, surrogate (the last complete level's
+//!                    chaos at given inputs), store + follow (the only modules that know the
+//!                    study directory's files), slurm
 //! solver/            tube_law, dg + operators + mesh, riemann, junction, boundary, init,
 //!                    stepper (schedule / history / scratch), simulate (pure: no I/O)
 //! uq/                quadrature, sparse_grid, legendre, pce, sobol, kl, distribution
