@@ -14,7 +14,7 @@
 #[path = "common/fuzz.rs"]
 mod fuzz;
 
-use fuzz::{has_position, key, leaves, no_panic, parent_mut, path_text};
+use fuzz::{check, has_position, no_panic, render};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use pulsescope::preset;
@@ -23,6 +23,12 @@ const FILE: &str = "fuzzed-preset.toml";
 
 /// The keys of the topology.
 const TOPOLOGY_KEYS: &[&str] = &["id", "parent", "daughters", "sn", "tn", "inlet_node"];
+
+/// A changed id or node number can break another artery's reference: the error then names
+/// that reference (`artery[id=1].daughters = 2: no artery has this id`).
+fn topology_excuse(k: &str, msg: &str) -> bool {
+    TOPOLOGY_KEYS.contains(&k) && TOPOLOGY_KEYS.iter().any(|t| msg.contains(t))
+}
 
 /// The presets to mutate: both topology styles, all inflow kinds, all stiffness forms.
 fn bases() -> Vec<(&'static str, toml::Table)> {
@@ -35,121 +41,31 @@ fn bases() -> Vec<(&'static str, toml::Table)> {
         .collect()
 }
 
-fn render(t: &toml::Table) -> String {
-    toml::to_string(t).expect("a TOML table renders")
-}
-
 /// Parses `text`, failing the case on a panic; the message of a rejection, if any.
 fn parse(text: &str) -> Result<Option<String>, TestCaseError> {
     let r = no_panic("preset::parse", text, || preset::parse(text, FILE))?;
     Ok(r.err().map(|e| e.to_string()))
 }
 
-/// A failed expectation: what, the message, and the mutation (not the whole text: the
-/// bases are long; the mutation and the fixed seed reproduce it).
-fn check(ok: bool, what: &str, msg: &str, mutation: &str) -> Result<(), TestCaseError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(TestCaseError::fail(format!(
-            "{what}\n  message: {msg}\n  mutation: {mutation}"
-        )))
+/// The preset files to mutate, with their parser.
+fn target() -> fuzz::Target<'static> {
+    fuzz::Target {
+        file: FILE,
+        bases: bases(),
+        parse: &parse,
     }
 }
 
 /// One key set to a wrong type or a bad number.
 #[test]
 fn fuzz_preset_values() {
-    let bases = bases();
-    let strategy = (
-        0..bases.len(),
-        any::<prop::sample::Index>(),
-        fuzz::bad_value(),
-    );
-    fuzz::run_all("preset values", 2500, &strategy, |(b, at, bad)| {
-        let (name, base) = &bases[b];
-        let paths = leaves(base);
-        let path = &paths[at.index(paths.len())];
-        let mut t = base.clone();
-        parent_mut(&mut t, path)
-            .expect("the leaf's table")
-            .insert(key(path).to_string(), bad.value());
-        let text = render(&t);
-        let mutation = format!("{name}: {} = {bad:?}", path_text(path));
-        let Some(msg) = parse(&text)? else {
-            return Ok(());
-        };
-        let k = key(path);
-        check(msg.contains(FILE), "no file name", &msg, &mutation)?;
-        // A changed id or node number can break another artery's reference: the error then
-        // names that reference (`artery[id=1].daughters = 2: no artery has this id`).
-        if TOPOLOGY_KEYS.contains(&k) && TOPOLOGY_KEYS.iter().any(|t| msg.contains(t)) {
-            return Ok(());
-        }
-        check(msg.contains(k), &format!("no key `{k}`"), &msg, &mutation)?;
-        let shown = bad.renderings();
-        check(
-            shown.iter().any(|s| msg.contains(s.as_str())),
-            &format!("no value (one of {shown:?})"),
-            &msg,
-            &mutation,
-        )
-    });
+    fuzz::fuzz_values(&target(), "preset values", 2500, &topology_excuse);
 }
 
 /// One key removed, or an unknown key added next to it.
 #[test]
 fn fuzz_preset_missing_and_extra_keys() {
-    let bases = bases();
-    let strategy = (
-        0..bases.len(),
-        any::<prop::sample::Index>(),
-        any::<bool>(),
-        "[a-z][a-z_]{0,8}",
-    );
-    fuzz::run_all("preset keys", 1500, &strategy, |(b, at, remove, extra)| {
-        let (name, base) = &bases[b];
-        let paths = leaves(base);
-        let path = &paths[at.index(paths.len())];
-        let mut t = base.clone();
-        let table = parent_mut(&mut t, path).expect("the leaf's table");
-        let k = key(path).to_string();
-        let extra = format!("zz_{extra}");
-        if remove {
-            table.remove(&k);
-        } else {
-            table.insert(extra.clone(), toml::Value::Integer(1));
-        }
-        let text = render(&t);
-        let mutation = if remove {
-            format!("{name}: without {}", path_text(path))
-        } else {
-            format!("{name}: {} next to {}", extra, path_text(path))
-        };
-        let msg = parse(&text)?;
-        if remove {
-            let Some(msg) = msg else { return Ok(()) };
-            check(msg.contains(FILE), "no file name", &msg, &mutation)?;
-            // A removed key is named, or (when it was one of several ways to give a
-            // value, e.g. an outlet or a stiffness) the field that lacks it now.
-            let named =
-                msg.contains(&k) || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()));
-            check(named, &format!("removed `{k}` not named"), &msg, &mutation)
-        } else {
-            let Some(msg) = msg else {
-                return Err(TestCaseError::fail(format!(
-                    "unknown key accepted\n  mutation: {mutation}"
-                )));
-            };
-            check(msg.contains(FILE), "no file name", &msg, &mutation)?;
-            check(
-                msg.contains(&extra),
-                &format!("no key `{extra}`"),
-                &msg,
-                &text,
-            )
-        }
-    });
+    fuzz::fuzz_keys(&target(), "preset keys", 1500);
 }
 
 /// Topology breakages of the tree-style network55 and the node-style adan56.

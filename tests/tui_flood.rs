@@ -27,7 +27,6 @@ use pulsescope::study::record::{QoiValues, StoredState};
 use pulsescope::study::{case, store, SampleOutcome, SampleOutput, SampleRecord, Study, Waveforms};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::{Duration, Instant};
 
 /// One frame at 60 Hz.
@@ -39,38 +38,9 @@ const FRAME_BUDGET_MS: f64 = 16.0;
 /// fails here; so would a leak per event or per frame.
 const RSS_LIMIT_MB: f64 = 120.0;
 
-// The tmux helpers of tests/tui_tmux.rs (a test file cannot import another's).
-
-fn tmux(args: &[&str]) -> Option<String> {
-    let out = Command::new("tmux").args(args).output().ok()?;
-    out.status
-        .success()
-        .then(|| String::from_utf8_lossy(&out.stdout).into_owned())
-}
-
-fn wait_for(session: &str, what: &dyn Fn(&str) -> bool, secs: u64) -> Option<String> {
-    let t0 = Instant::now();
-    let mut last = String::new();
-    while t0.elapsed() < Duration::from_secs(secs) {
-        if let Some(s) = tmux(&["capture-pane", "-t", session, "-p"]) {
-            if what(&s) {
-                return Some(s);
-            }
-            last = s;
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    }
-    eprintln!("pane after {secs} s:\n{last}");
-    None
-}
-
-struct Session(String);
-
-impl Drop for Session {
-    fn drop(&mut self) {
-        let _ = tmux(&["kill-session", "-t", &self.0]);
-    }
-}
+#[path = "common/tmux.rs"]
+mod tmux_util;
+use tmux_util::{tmux, wait_for, Session};
 
 /// The workbench's pid: the child of the pane's shell.
 fn workbench_pid(name: &str) -> Option<String> {
@@ -237,13 +207,7 @@ const BURST: &[&str] = &[
 
 #[test]
 fn flood_of_samples_and_keys() {
-    if tmux(&["-V"]).is_none() {
-        // `.ci/run` sets PULSESCOPE_REQUIRE_TMUX=1 once tmux is installed: a skip then fails.
-        assert!(
-            std::env::var_os("PULSESCOPE_REQUIRE_TMUX").is_none(),
-            "tmux is required (PULSESCOPE_REQUIRE_TMUX is set) but `tmux -V` does not run"
-        );
-        eprintln!("SKIPPED: tmux is not installed (CI installs it: apt-get install tmux)");
+    if !tmux_util::available() {
         return;
     }
     let root: PathBuf =

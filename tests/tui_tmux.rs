@@ -7,46 +7,13 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn tmux(args: &[&str]) -> Option<String> {
-    let out = Command::new("tmux").args(args).output().ok()?;
-    out.status
-        .success()
-        .then(|| String::from_utf8_lossy(&out.stdout).into_owned())
-}
-
-fn wait_for(session: &str, what: &dyn Fn(&str) -> bool, secs: u64) -> Option<String> {
-    let t0 = Instant::now();
-    let mut last = String::new();
-    while t0.elapsed() < Duration::from_secs(secs) {
-        if let Some(s) = tmux(&["capture-pane", "-t", session, "-p"]) {
-            if what(&s) {
-                return Some(s);
-            }
-            last = s;
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    }
-    eprintln!("pane after {secs} s:\n{last}");
-    None
-}
-
-struct Session(String);
-
-impl Drop for Session {
-    fn drop(&mut self) {
-        let _ = tmux(&["kill-session", "-t", &self.0]);
-    }
-}
+#[path = "common/tmux.rs"]
+mod tmux_util;
+use tmux_util::{tmux, wait_for, Session};
 
 /// Starts the workbench in a new session `tag`; None (after saying so) without tmux.
 fn start(tag: &str) -> Option<(Session, PathBuf)> {
-    if tmux(&["-V"]).is_none() {
-        // `.ci/run` sets PULSESCOPE_REQUIRE_TMUX=1 once tmux is installed: a skip then fails.
-        assert!(
-            std::env::var_os("PULSESCOPE_REQUIRE_TMUX").is_none(),
-            "tmux is required (PULSESCOPE_REQUIRE_TMUX is set) but `tmux -V` does not run"
-        );
-        eprintln!("SKIPPED: tmux is not installed (CI installs it: apt-get install tmux)");
+    if !tmux_util::available() {
         return None;
     }
     let bin = env!("CARGO_BIN_EXE_pulsescope");
@@ -487,20 +454,22 @@ fn path_and_network_views_click_and_the_surrogate_in_scan_mode() {
     tmux(&["send-keys", "-t", &name, "v"]).expect("send v");
     wait_for(&name, &|s| s.contains("along the path"), 10).expect("the path view");
     tmux(&["send-keys", "-t", &name, "n"]).expect("send n");
-    let screen = wait_for(&name, &|s| s.contains("Network ·"), 10).expect("the network view");
-    assert!(screen.contains("Ascending Aorta"), "{screen}");
-    // A braille cell in the lower third of the map (the legs) belongs to an artery.
-    let lines: Vec<&str> = screen.lines().collect();
-    let (x, y) = (18..26)
-        .rev()
-        .find_map(|y| {
+    // A braille cell in the lower third of the map (the legs) belongs to an artery; the pane
+    // is read once the map is drawn there (a capture may catch a frame being written).
+    let legs = |screen: &str| {
+        let lines: Vec<&str> = screen.lines().collect();
+        (18..26).rev().find_map(|y| {
             let l = lines.get(y)?;
             l.chars()
                 .take(40)
                 .position(|c| ('\u{2801}'..='\u{28ff}').contains(&c))
                 .map(|x| (x, y))
         })
-        .expect("the map draws the legs");
+    };
+    let screen = wait_for(&name, &|s| s.contains("Network ·") && legs(s).is_some(), 10)
+        .expect("the network view draws the legs");
+    assert!(screen.contains("Ascending Aorta"), "{screen}");
+    let (x, y) = legs(&screen).expect("the map draws the legs");
     sgr_click(&name, x, y);
     wait_for(
         &name,

@@ -94,6 +94,10 @@ pub struct SampleOutput {
     pub warm_weights: Vec<(String, f64)>,
 }
 
+/// The `warm_refused` of a run of level > 1 of a study started with `study --cold`: it marks
+/// the study's start mode in its records (a resume keeps it, see `store::check_start_mode`).
+pub const COLD_BY_REQUEST: &str = "cold start asked for (`study --cold`)";
+
 /// A run's end-of-cycle state as a record keeps it: [`PeriodicState`] with the unknowns as
 /// base64 text of their little-endian f64 bytes (exact), decoded only when a run starts from
 /// it ([`StoredState::decode`]), so that a damaged state spoils that warm start only, not the

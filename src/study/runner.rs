@@ -39,7 +39,7 @@
 use super::case::Case;
 use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::{FailedPoint, StudyId};
-use super::record::{SampleRecord, StoredState};
+use super::record::{SampleOutcome, SampleRecord, StoredState, COLD_BY_REQUEST};
 use super::sample::{prediction_weights, run_point, Donor, WarmStart};
 use super::stats::{study_statistics, PointResult, StatsContext, StudyStatistics};
 use super::store::{SampleSink, StoredSample};
@@ -548,10 +548,15 @@ impl<'a> ShardRun<'a> {
                     });
                 });
             });
-            for rec in rx {
+            for mut rec in rx {
                 // After a failed write nothing more is written: the first error is the one.
                 if sink_error.is_some() {
                     continue;
+                }
+                if !study.warm_start && level > 1 {
+                    if let SampleOutcome::Ok(o) = &mut rec.outcome {
+                        o.warm_refused = Some(COLD_BY_REQUEST.into());
+                    }
                 }
                 if let Err(e) = sink.record(&rec) {
                     sink_error = Some(e);

@@ -40,7 +40,7 @@
 use super::case::Case;
 use super::event::Outcome;
 pub use super::follow::Follower;
-use super::record::{QoiValues, SampleRecord, StoredState};
+use super::record::{QoiValues, SampleRecord, StoredState, COLD_BY_REQUEST};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
@@ -209,9 +209,6 @@ pub struct StoredSample {
     pub cycles: Option<usize>,
     #[serde(default)]
     pub quantities: Option<Vec<QoiValues>>,
-    /// Whether the record carries an end state (records written before warm starts do not).
-    #[serde(default, rename = "state")]
-    has_state: Option<serde::de::IgnoredAny>,
     /// The donor's key of a warm-started run, and why a donor was not used.
     #[serde(default)]
     pub warm_from: Option<String>,
@@ -227,13 +224,16 @@ impl StoredSample {
 }
 
 /// How the stored runs of levels above 1 started: `Some(true)` warm (a run with a donor, or
-/// whose donor was refused), `Some(false)` cold (`study --cold`: end states stored, no donor
-/// sought), `None` unknown (no such run yet, or records written before warm starts).
+/// whose donor was refused), `Some(false)` cold (`study --cold`, marked in each run's
+/// `warm_refused` by [`COLD_BY_REQUEST`]), `None` unknown (no such run yet, only runs that
+/// had no donor to start from — e.g. a shard's level-2 points —, or records written before
+/// warm starts).
 pub fn start_mode(stored: &[StoredSample]) -> Option<bool> {
     let above = || stored.iter().filter(|s| s.is_ok() && s.level > 1);
-    if above().any(|s| s.warm_from.is_some() || s.warm_refused.is_some()) {
+    let by_request = |s: &StoredSample| s.warm_refused.as_deref() == Some(COLD_BY_REQUEST);
+    if above().any(|s| s.warm_from.is_some() || (s.warm_refused.is_some() && !by_request(s))) {
         Some(true)
-    } else if above().any(|s| s.has_state.is_some()) {
+    } else if above().any(by_request) {
         Some(false)
     } else {
         None

@@ -267,3 +267,111 @@ pub fn run_all<S: Strategy>(
         );
     }
 }
+
+/// A failed expectation: what, the message, and the mutation (not the whole text: the bases
+/// are long; the mutation and the fixed seed reproduce it).
+pub fn check(ok: bool, what: &str, msg: &str, mutation: &str) -> Result<(), TestCaseError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(TestCaseError::fail(format!(
+            "{what}\n  message: {msg}\n  mutation: {mutation}"
+        )))
+    }
+}
+
+/// A TOML table as text.
+pub fn render(t: &toml::Table) -> String {
+    toml::to_string(t).expect("a TOML table renders")
+}
+
+/// A kind of file to mutate: its name in messages, the files to start from, and its parser
+/// (the message of a refusal, if any; a panic fails the case).
+pub struct Target<'a> {
+    pub file: &'static str,
+    pub bases: Vec<(&'static str, toml::Table)>,
+    pub parse: &'a dyn Fn(&str) -> Result<Option<String>, TestCaseError>,
+}
+
+/// `cases` mutations of one key set to a wrong type or a bad number: a refusal names the
+/// file, the key and the value as written, unless `excused(key, message)` (a documented
+/// exception, e.g. a broken reference named at the referring field).
+pub fn fuzz_values(t: &Target, label: &str, cases: u32, excused: &dyn Fn(&str, &str) -> bool) {
+    let strategy = (0..t.bases.len(), any::<prop::sample::Index>(), bad_value());
+    run_all(label, cases, &strategy, |(b, at, bad)| {
+        let (name, base) = &t.bases[b];
+        let paths = leaves(base);
+        let path = &paths[at.index(paths.len())];
+        let mut table = base.clone();
+        parent_mut(&mut table, path)
+            .expect("the leaf's table")
+            .insert(key(path).to_string(), bad.value());
+        let mutation = format!("{name}: {} = {bad:?}", path_text(path));
+        let Some(msg) = (t.parse)(&render(&table))? else {
+            return Ok(());
+        };
+        let k = key(path);
+        check(msg.contains(t.file), "no file name", &msg, &mutation)?;
+        if excused(k, &msg) {
+            return Ok(());
+        }
+        check(msg.contains(k), &format!("no key `{k}`"), &msg, &mutation)?;
+        let shown = bad.renderings();
+        check(
+            shown.iter().any(|s| msg.contains(s.as_str())),
+            &format!("no value (one of {shown:?})"),
+            &msg,
+            &mutation,
+        )
+    });
+}
+
+/// `cases` mutations of one key removed, or an unknown key added next to it: a removed key
+/// is named (or, when it was one of several ways to give a value, e.g. an outlet or a
+/// stiffness, the field that lacks it now); an unknown key is refused by its name.
+pub fn fuzz_keys(t: &Target, label: &str, cases: u32) {
+    let strategy = (
+        0..t.bases.len(),
+        any::<prop::sample::Index>(),
+        any::<bool>(),
+        "[a-z][a-z_]{0,8}",
+    );
+    run_all(label, cases, &strategy, |(b, at, remove, extra)| {
+        let (name, base) = &t.bases[b];
+        let paths = leaves(base);
+        let path = &paths[at.index(paths.len())];
+        let mut table = base.clone();
+        let parent = parent_mut(&mut table, path).expect("the leaf's table");
+        let k = key(path).to_string();
+        let extra = format!("zz_{extra}");
+        if remove {
+            parent.remove(&k);
+        } else {
+            parent.insert(extra.clone(), toml::Value::Integer(1));
+        }
+        let text = render(&table);
+        let msg = (t.parse)(&text)?;
+        if remove {
+            let mutation = format!("{name}: without {}", path_text(path));
+            let Some(msg) = msg else { return Ok(()) };
+            check(msg.contains(t.file), "no file name", &msg, &mutation)?;
+            let named =
+                msg.contains(&k) || path.iter().rev().skip(1).any(|p| msg.contains(p.as_str()));
+            check(named, &format!("removed `{k}` not named"), &msg, &mutation)
+        } else {
+            let mutation = format!("{name}: {} next to {}", extra, path_text(path));
+            let Some(msg) = msg else {
+                return Err(TestCaseError::fail(format!(
+                    "unknown key accepted\n  mutation: {mutation}"
+                )));
+            };
+            check(msg.contains(t.file), "no file name", &msg, &mutation)?;
+            check(
+                msg.contains(&extra),
+                &format!("no key `{extra}`"),
+                &msg,
+                &text,
+            )
+        }
+    });
+}
