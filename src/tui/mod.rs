@@ -10,7 +10,7 @@
 //!
 //! For slow links (SSH), a frame goes to the terminal only when it differs from the last one
 //! sent (the screen is rendered into a scratch buffer and compared first, so an idle
-//! workbench writes nothing at all), and at most every [`FRAME`] (10 frames/s) while only
+//! workbench writes nothing at all), and at most every [`FRAME`] (about 3 frames/s) while only
 //! the studies and the clock change it; a key, a click or a resize is answered at once.
 //! ratatui sends only the cells that changed between two frames.
 //!
@@ -55,8 +55,11 @@ use std::time::{Duration, Instant};
 /// Time between ticks.
 pub const TICK: Duration = Duration::from_millis(40);
 
-/// The shortest time between two frames that no input asked for (10 frames/s).
-pub const FRAME: Duration = Duration::from_millis(100);
+/// The shortest time between two frames that no input asked for (about 3 frames/s: a
+/// warm-started study streams ~2x more runs a second than a cold one, and at 10 frames/s the
+/// stream reached the 5 KB/s target at 120x40; measured 3.1 KB/s at this rate). Keys, clicks
+/// and resizes are drawn at once regardless.
+pub const FRAME: Duration = Duration::from_millis(300);
 
 /// What carries out the [`Effect`]s of the App: study runs and scan jobs.
 pub trait Engine {
