@@ -151,15 +151,7 @@ impl Workers {
                     let _ = tx.send(Event::Study(id, StudyMsg::Error(e.to_string())));
                 }
             });
-        match spawned {
-            Ok(h) => self.runs[case].thread = Some(h),
-            Err(e) => {
-                let _ = self.tx.send(Event::Study(
-                    id,
-                    StudyMsg::Error(format!("cannot start a thread: {e}")),
-                ));
-            }
-        }
+        self.keep_thread(case, id, spawned);
     }
 
     /// Stops this process's runner of `case`, starts the case's study as a detached
@@ -192,6 +184,11 @@ impl Workers {
                     let _ = tx.send(Event::Study(id, StudyMsg::Error(e.to_string())));
                 }
             });
+        self.keep_thread(case, id, spawned);
+    }
+
+    /// Keeps the runner thread of `case`, or tells study `id` why it could not start.
+    fn keep_thread(&mut self, case: usize, id: RunId, spawned: std::io::Result<JoinHandle<()>>) {
         match spawned {
             Ok(h) => self.runs[case].thread = Some(h),
             Err(e) => {
