@@ -10,6 +10,9 @@
 //! options: --threads N (default 2), --cold (no warm starts), --keep (keep the directories)
 //! ```
 //!
+//! Below each line: the histogram of cycles per run, by level (`L4:3c x110`: 110 runs of
+//! level 4 took 3 cycles).
+//!
 //! Wall times depend on the machine's load (the solver is single-threaded per run, runs share
 //! the pool); the cycle counts do not, they are a function of the case and level alone.
 
@@ -78,10 +81,18 @@ fn main() -> Result<(), Box<dyn Error>> {
         let cancel = AtomicBool::new(false);
         let (summary, _) = run(&study, Vec::new(), &mut st, o.threads, &tx, &cancel)?;
         drop(tx);
-        let failed = rx
-            .iter()
-            .filter(|e| matches!(e, StudyEvent::SampleFailed { .. }))
-            .count();
+        let (mut failed, mut hist) = (0, std::collections::BTreeMap::new());
+        for e in rx.iter() {
+            match e {
+                StudyEvent::SampleFailed { .. } => failed += 1,
+                StudyEvent::SampleFinished { sample, .. } => {
+                    if let Some(o) = sample.output() {
+                        *hist.entry((sample.level, o.cycles)).or_insert(0usize) += 1;
+                    }
+                }
+                _ => {}
+            }
+        }
         drop(st);
         let (_, rep) = store::read_samples(&dir)?;
         let n = summary.ran.max(1) as f64;
@@ -101,6 +112,11 @@ fn main() -> Result<(), Box<dyn Error>> {
                 String::new()
             }
         );
+        let mut line = String::new();
+        for ((level, cycles), n) in &hist {
+            line += &format!(" L{level}:{cycles}c x{n}");
+        }
+        println!("  cycles (level:cycles x runs):{line}");
         if o.keep {
             println!("  kept {}", dir.display());
         } else {

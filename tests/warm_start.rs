@@ -403,7 +403,9 @@ fn the_linear_prediction_is_exact_for_an_affine_state() {
     assert!(far.is_err_and(|e| e.contains("extrapolation")));
 }
 
-/// A prediction the solver refuses (negative areas: 3 s - 2 (2 s) = -s) or weights that
+/// A prediction the solver refuses (no area: the prediction blends pressures, and with
+/// `p - p_ext + beta sqrt(A0) = beta sqrt(A)` the blend 4 s - 3 (2 s) of a state s and its
+/// double gives `beta (4 - 3 sqrt 2) sqrt(A) < 0`, below the collapse pressure) or weights that
 /// were refused: the run starts from the nearest donor and the record says why.
 #[test]
 fn a_refused_prediction_falls_back_to_the_nearest_donor() {
@@ -427,15 +429,17 @@ fn a_refused_prediction_falls_back_to_the_nearest_donor() {
     let donors = vec![
         Donor {
             key: "a",
+            xi: low.grid.point(0),
             state: &a,
         },
         Donor {
             key: "b",
+            xi: low.grid.point(0),
             state: &b,
         },
     ];
     for (weights, want) in [
-        (Ok(vec![3.0, -2.0]), "not positive"),
+        (Ok(vec![4.0, -3.0]), "not positive"),
         (
             Err("weights refused here".to_string()),
             "weights refused here",

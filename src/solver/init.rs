@@ -16,8 +16,10 @@
 //! from which the capacitor pressures start at `p_C = p_v + Q_k R2`.
 
 use super::dg::Discretization;
+use super::tube_law::Wall;
 pub use crate::network::MeanFlow;
 use crate::network::Network;
+use crate::numeric::legendre_all;
 
 /// Why the initial state cannot be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -168,4 +170,98 @@ pub fn check_start_state(disc: &Discretization, s: &PeriodicState) -> Result<(),
         }
     }
     Ok(())
+}
+
+/// One donor of [`predict_state`]: a periodic state, the network that produced it (its walls
+/// convert the donor's areas to pressures) and its weight.
+#[derive(Clone, Copy, Debug)]
+pub struct WeightedState<'a> {
+    pub state: &'a PeriodicState,
+    pub network: &'a Network,
+    pub weight: f64,
+}
+
+/// The predicted start state of `net` on `disc` from weighted donor states, in pressure:
+///
+/// ```text
+/// p(x) = sum_j w_j p_j(A_j(x); beta_j(x))        u(x) = sum_j w_j u_j(x)
+/// A(x) = A(p(x); beta(x))    (this network's tube law),   p_C,k = sum_j w_j p_C,k,j
+/// ```
+/// projected on every element's modes (L2, as the cold start is), with the period and the
+/// windkessel pressure estimate blended by the same weights.
+///
+/// Why pressure rather than area: where the inputs change the walls (the c0 field of the
+/// proximal-distal case), the areas of two donors at the same pressure differ through their
+/// walls, `A = (sqrt(A0) + (p - p_ext) / beta)^2`, so that a blend of areas read with this
+/// network's wall is off in pressure by `beta dA / (2 sqrt(A))` — measured with
+/// `examples/warm_diag.rs` at proximal-distal level 3, a start 10-70 % of the pulse pressure
+/// away for points that move two KL modes. The cycle-start pressure (the end of diastole) is
+/// a smooth, weak function of the walls, the area a strong one. With equal walls the two
+/// blends differ only by the curvature of the tube law.
+///
+/// Errors ([`InitError::StartState`]): no donor, a donor of another layout, or a predicted
+/// pressure below a wall's collapse pressure (no area exists there).
+pub fn predict_state(
+    disc: &Discretization,
+    net: &Network,
+    donors: &[WeightedState<'_>],
+) -> Result<PeriodicState, InitError> {
+    let bad = |reason: String| InitError::StartState { reason };
+    let first = donors.first().ok_or_else(|| bad("no donor state".into()))?;
+    for d in donors {
+        check_start_state(disc, d.state).map_err(|e| bad(format!("donor: {e}")))?;
+        if d.network.vessels.len() != net.vessels.len() {
+            return Err(bad("a donor network has another vessel count".into()));
+        }
+    }
+    let rho = net.blood.rho;
+    let mut y = vec![0.0; disc.n_state];
+    let collapsed = std::cell::Cell::new(None);
+    for (v, ves) in net.vessels.iter().enumerate() {
+        disc.project(v, &mut y, |x| {
+            let (el, xi) = disc.locate(v, x);
+            let nm = disc.nm_of(el);
+            let (mut b, mut db) = (vec![0.0; nm], vec![0.0; nm]);
+            legendre_all(xi, &mut b, &mut db);
+            let (mut p, mut u) = (0.0, 0.0);
+            for d in donors {
+                let (a_j, u_j) = disc.eval(&d.state.y, el, &b);
+                let dv = &d.network.vessels[v];
+                let wall = Wall::new(dv.stiffness.beta_at(x), dv.a0_at(x), dv.p_ext_pa, rho);
+                p += d.weight * wall.pressure(a_j);
+                u += d.weight * u_j;
+            }
+            let wall = Wall::new(ves.stiffness.beta_at(x), ves.a0_at(x), ves.p_ext_pa, rho);
+            let a = wall.area(p);
+            if !(a > 0.0) {
+                collapsed.set(Some((v, x, p)));
+            }
+            (a, u)
+        });
+    }
+    if let Some((v, x, p)) = collapsed.get() {
+        return Err(bad(format!(
+            "predicted pressure {p:.1} Pa at x = {x:.3} m of vessel {v} is below its wall's \
+             collapse pressure (area not positive)"
+        )));
+    }
+    for i in capacitor_range(disc) {
+        y[i] = donors.iter().map(|d| d.weight * d.state.y[i]).sum();
+    }
+    let blend = |f: &dyn Fn(&PeriodicState) -> f64| -> f64 {
+        donors.iter().map(|d| d.weight * f(d.state)).sum()
+    };
+    Ok(PeriodicState {
+        period_s: blend(&|s| s.period_s),
+        p_estimate_pa: blend(&|s| s.p_estimate_pa),
+        layout: first.state.layout,
+        y,
+    })
+}
+
+/// The indices of the capacitor pressures in the state: after the last element's DG
+/// coefficients.
+fn capacitor_range(disc: &Discretization) -> std::ops::Range<usize> {
+    let last = disc.n_el - 1;
+    disc.offset(last) + 2 * disc.nm_of(last)..disc.n_state
 }

@@ -12,6 +12,7 @@
 //!
 //! - [`case`]: case presets (inputs, grid, order, kept quantities, the aortic c0 field).
 //! - [`sample`]: a grid point -> a scenario; a run -> a [`record::SampleRecord`].
+//! - [`interpolant`]: the sparse-grid interpolant of a completed level (warm starts).
 //! - [`runner`]: the pool, the cancel flag, events; results identical for any thread count.
 //! - [`event`]: [`event::StudyEvent`] and what it carries.
 //! - [`id`]: [`id::StudyId`] and [`id::FailedPoint`], shared by events, statistics and runner.
@@ -25,6 +26,7 @@ pub mod case;
 pub mod event;
 mod follow;
 pub mod id;
+pub mod interpolant;
 pub mod record;
 pub mod runner;
 pub mod sample;

@@ -40,10 +40,11 @@ use super::case::Case;
 use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::{FailedPoint, StudyId};
 use super::record::{SampleOutcome, SampleRecord, StoredState, COLD_BY_REQUEST};
+use super::interpolant::smolyak_weights;
 use super::sample::{prediction_weights, run_point, Donor, WarmStart};
 use super::stats::{study_statistics, PointResult, StatsContext, StudyStatistics};
 use super::store::{SampleSink, StoredSample};
-use crate::uq::{Rule, SparseGrid, UqError};
+use crate::uq::{PointKey, Rule, SparseGrid, UqError};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -341,8 +342,28 @@ enum LevelEnd {
 /// The donors of a point, nearest first (key and state), and the weights of the linear
 /// prediction from them or why there is none ([`prediction_weights`]).
 struct Donors {
-    states: Vec<(String, Arc<StoredState>)>,
+    /// Key, grid index and state of each donor.
+    states: Vec<(String, usize, Arc<StoredState>)>,
     weights: Result<Vec<f64>, String>,
+    /// Why the sparse-grid interpolant was not used (the weights are then the linear ones).
+    note: Option<String>,
+}
+
+/// Notes in a warm-started record why its start was the linear prediction rather than the
+/// sparse-grid interpolant (before any reason the linear prediction was refused for).
+fn note_linear(rec: &mut SampleRecord, d: Option<&Donors>) {
+    let (SampleOutcome::Ok(o), Some(why)) = (&mut rec.outcome, d.and_then(|d| d.note.as_ref()))
+    else {
+        return;
+    };
+    if o.warm_from.is_none() {
+        return;
+    }
+    let head = format!("sparse-grid interpolant: {why}");
+    o.warm_refused = Some(match o.warm_refused.take() {
+        Some(r) => format!("{head}; {r}"),
+        None => format!("{head}; started from the linear prediction"),
+    });
 }
 
 /// The state of one runner: what is known of every point, and the shard's counters.
@@ -408,9 +429,13 @@ impl<'a> ShardRun<'a> {
         }
     }
 
-    /// The donors of point `k` of level `level`: the `d + 1` nearest points of the lower
-    /// levels that the shard owns and that have a state (see the module docs), nearest first,
-    /// with their keys, and the weights of the linear prediction from them.
+    /// The donors of point `k` of level `level`, nearest first (key and state), and the
+    /// weights of the prediction from them: the sparse-grid interpolant of the level below
+    /// ([`smolyak_weights`]: every point of that grid, of which those with a nonzero weight
+    /// are kept, and the nearest point in any case) when the runner holds a state of every one
+    /// of its points, else the linear prediction from the `d + 1` nearest points of the lower
+    /// levels that the shard owns and that have a state (see the module docs), with the reason
+    /// the interpolant was not used.
     ///
     /// `d + 1` donors determine an affine function of the d inputs (an interpolant when they
     /// are in general position). Measured with `study_bench` (cycles a run, proximal-distal
@@ -440,20 +465,53 @@ impl<'a> ShardRun<'a> {
         }
         // Nearest first, ties to the smallest key text: the same order for any thread count.
         all.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
-        all.truncate(x.len() + 1);
         if all.is_empty() {
             return None;
         }
-        let xs: Vec<&[f64]> = all.iter().map(|(_, _, j)| grid.point(*j)).collect();
-        let weights = prediction_weights(x, &xs);
-        let states = all
+        let (chosen, weights, note) = match self.interpolant(x, level - 1, &all) {
+            Ok((chosen, w)) => (chosen, Ok(w), None),
+            Err(why) => {
+                all.truncate(x.len() + 1);
+                let xs: Vec<&[f64]> = all.iter().map(|(_, _, j)| grid.point(*j)).collect();
+                (all, prediction_weights(x, &xs), Some(why))
+            }
+        };
+        let states = chosen
             .into_iter()
-            .map(|(_, key, _)| {
+            .map(|(_, key, j)| {
                 let st = Arc::clone(&self.states[&key]);
-                (key, st)
+                (key, j, st)
             })
             .collect();
-        Some(Donors { states, weights })
+        Some(Donors {
+            states,
+            weights,
+            note,
+        })
+    }
+
+    /// The sparse-grid interpolant of level `below` at `x` from the candidates `all`
+    /// (nearest first): the candidates with a nonzero weight and the nearest one, in the
+    /// same order, with their weights; or why it cannot be used (a sharded run, a point of
+    /// the level without a state).
+    #[allow(clippy::type_complexity)]
+    fn interpolant(
+        &self,
+        x: &[f64],
+        below: usize,
+        all: &[(f64, String, usize)],
+    ) -> Result<(Vec<(f64, String, usize)>, Vec<f64>), String> {
+        if self.shard.is_some_and(|s| s.count > 1) {
+            return Err("a shard holds only its own points".into());
+        }
+        let grid = &self.study.grid;
+        let keys: Vec<PointKey> = all.iter().map(|(_, _, j)| grid.keys()[*j].clone()).collect();
+        let w = smolyak_weights(x, below, &keys)?;
+        let keep: Vec<usize> = (0..all.len()).filter(|&i| i == 0 || w[i] != 0.0).collect();
+        Ok((
+            keep.iter().map(|&i| all[i].clone()).collect(),
+            keep.iter().map(|&i| w[i]).collect(),
+        ))
     }
 
     /// Whether grid point `k` is the shard's.
@@ -526,8 +584,9 @@ impl<'a> ShardRun<'a> {
                             donors: d
                                 .states
                                 .iter()
-                                .map(|(key, st)| Donor {
+                                .map(|(key, j, st)| Donor {
                                     key,
+                                    xi: study.grid.point(*j),
                                     state: st.as_ref(),
                                 })
                                 .collect(),
@@ -542,7 +601,8 @@ impl<'a> ShardRun<'a> {
                             warm.as_ref(),
                             stop,
                         );
-                        if let Some(r) = rec {
+                        if let Some(mut r) = rec {
+                            note_linear(&mut r, d.as_ref());
                             let _ = tx.send(r);
                         }
                     });

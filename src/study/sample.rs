@@ -17,6 +17,8 @@ use crate::analysis::network_quantities;
 use crate::analysis::Qoi;
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
+use crate::solver::dg::Discretization;
+use crate::solver::init::{predict_state, WeightedState};
 use crate::solver::simulate::{resample, simulate_from};
 use crate::solver::{PeriodicState, Simulation, SolverError};
 use crate::units::mls_to_m3s;
@@ -91,16 +93,19 @@ fn apply_field(sc: &mut Scenario, f: &C0Field, xi: &[f64]) -> Result<(), SampleE
     Ok(())
 }
 
-/// A donor offered to [`run_point`]: the donor point's key and its stored state.
+/// A donor offered to [`run_point`]: the donor point's key, its reference coordinates (from
+/// which its walls are rebuilt, see [`predict_state`]) and its stored state.
 #[derive(Clone, Copy, Debug)]
 pub struct Donor<'a> {
     pub key: &'a str,
+    pub xi: &'a [f64],
     pub state: &'a StoredState,
 }
 
 /// A warm start offered to [`run_point`]: the donors, nearest first, and the weights of the
-/// linear prediction from them ([`prediction_weights`], one per donor), or why there is none
-/// (then the run starts from the nearest donor alone).
+/// prediction from them (the sparse-grid interpolant, [`super::interpolant::smolyak_weights`],
+/// or the linear [`prediction_weights`]; one per donor), or why there is none (then the run
+/// starts from the nearest donor alone).
 #[derive(Clone, Debug)]
 pub struct WarmStart<'a> {
     pub donors: Vec<Donor<'a>>,
@@ -257,7 +262,7 @@ pub fn run_point(
         },
         Ok(sc) => {
             let start = Instant::now();
-            match run_warm(&sc, warm, cancelled) {
+            match run_warm(case, &sc, warm, cancelled) {
                 Err(SolverError::Cancelled) => return None,
                 Err(e) => SampleOutcome::Failed {
                     reason: e.to_string(),
@@ -295,6 +300,7 @@ struct Provenance {
 /// The run of a scenario from `warm`'s linear prediction, else its nearest donor's state,
 /// else cold (see [`run_point`]), with where its start came from.
 fn run_warm(
+    case: &Case,
     sc: &Scenario,
     warm: Option<&WarmStart<'_>>,
     cancelled: &dyn Fn() -> bool,
@@ -315,7 +321,7 @@ fn run_warm(
             return Ok((go(None)?, prov));
         }
     };
-    match predicted(warm, &nearest) {
+    match predicted(case, sc, warm, &nearest) {
         Ok((state, weights)) => match go(Some(&state)) {
             Ok(sim) => {
                 prov.from = Some(d0.key.to_string());
@@ -349,9 +355,12 @@ fn fallback(why: &str) -> String {
     format!("linear prediction: {why}; started from the nearest donor")
 }
 
-/// The linear prediction of `warm` and its donors' weights; `Err(None)` when there is only
-/// the nearest donor (nothing to predict from), `Err(Some(why))` when it is refused.
+/// The prediction of `warm` ([`predict_state`]: the donors' pressures blended with its weights,
+/// read back through this scenario's walls) and its donors' weights; `Err(None)` when there is
+/// only the nearest donor (nothing to predict from), `Err(Some(why))` when it is refused.
 fn predicted(
+    case: &Case,
+    sc: &Scenario,
     warm: &WarmStart<'_>,
     nearest: &PeriodicState,
 ) -> Result<(PeriodicState, DonorWeights), Option<String>> {
@@ -367,7 +376,29 @@ fn predicted(
             .map_err(|e| Some(format!("donor {}: {e}", d.key)))?;
         states.push(s);
     }
-    let state = blend_states(&states, w).map_err(Some)?;
+    let mut networks = Vec::with_capacity(warm.donors.len());
+    for d in &warm.donors {
+        let x: Vec<f64> = case
+            .inputs
+            .iter()
+            .zip(d.xi)
+            .map(|(i, &z)| i.distribution.to_physical(z))
+            .collect();
+        let donor = scenario_at(case, &x).map_err(|e| Some(format!("donor {}: {e}", d.key)))?;
+        networks.push(donor.network);
+    }
+    let disc = Discretization::new(&sc.network, &sc.solver).map_err(|e| Some(e.to_string()))?;
+    let weighted: Vec<WeightedState> = states
+        .iter()
+        .zip(&networks)
+        .zip(w)
+        .map(|((state, network), &weight)| WeightedState {
+            state,
+            network,
+            weight,
+        })
+        .collect();
+    let state = predict_state(&disc, &sc.network, &weighted).map_err(|e| Some(e.to_string()))?;
     let keys = warm.donors.iter().map(|d| d.key.to_string());
     Ok((state, keys.zip(w.iter().copied()).collect()))
 }
