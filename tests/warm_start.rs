@@ -461,3 +461,101 @@ fn a_refused_prediction_falls_back_to_the_nearest_donor() {
         );
     }
 }
+
+/// The prediction blends pressures, not areas (reference: the tube law
+/// `A = (sqrt(A0) + (p - p_ext) / beta)^2`, Sherwin et al. 2003 §2). Three donors of the
+/// proximal-distal case with different KL modes (different aortic walls), each holding the
+/// area of its own wall at the pressure `p*(x) + c_j` (a common field plus a donor offset) and
+/// the velocity `u*(x) + c_j / (rho c)`: with weights w summing to 1 the prediction is the
+/// target wall's area at `p* + sum w_j c_j`, i.e. equal to the state built that way on the
+/// target, to 1e-3 of each element's mean area (the donors' areas are L2 projections of a
+/// non-polynomial field where the c0 table varies inside an element, and are read back at the
+/// projection's points: measured 2e-4). The plain blend of the areas is off by more than
+/// 1e-2 there (measured 2.6e-2) (it reads the donors' areas through the wrong
+/// wall), so the check can tell the two apart. The capacitors, period and estimate are the
+/// weighted sums.
+#[test]
+fn the_prediction_blends_pressures_through_each_donors_wall() {
+    use pulsescope::solver::dg::Discretization;
+    use pulsescope::solver::init::{predict_state, WeightedState};
+    use pulsescope::solver::tube_law::Wall;
+    use pulsescope::study::sample::{blend_states, scenario_at};
+    let case = proximal_distal();
+    let at = |xi: [f64; 6]| {
+        let x: Vec<f64> = case
+            .inputs
+            .iter()
+            .zip(xi)
+            .map(|(i, z)| i.distribution.to_physical(z))
+            .collect();
+        scenario_at(&case, &x).expect("scenario").network
+    };
+    let target = at([0.0, 0.0, 0.0, 0.3, -0.4, 0.2]);
+    let donors = [
+        at([0.0, 0.0, 0.0, 0.9, 0.0, 0.0]),
+        at([0.0, 0.0, 0.0, 0.0, -0.9, 0.0]),
+        at([0.0, 0.0, 0.0, -0.5, 0.5, 0.9]),
+    ];
+    let cfg = &case.scenario.solver;
+    let disc = Discretization::new(&target, cfg).expect("mesh");
+    let rho = target.blood.rho;
+    // p* rises along each vessel; u* is a small forward flow.
+    let state_of = |net: &pulsescope::network::Network, c: f64| -> PeriodicState {
+        let mut y = vec![0.0; disc.n_state];
+        for (v, ves) in net.vessels.iter().enumerate() {
+            disc.project(v, &mut y, |x| {
+                let wall = Wall::new(ves.stiffness.beta_at(x), ves.a0_at(x), ves.p_ext_pa, rho);
+                let p = 1.05e4 + 400.0 * x + c;
+                (wall.area(p), 0.05 + c / (rho * 5.0))
+            });
+        }
+        let n = y.len();
+        y[n - 1] = 9.0e3 + c;
+        PeriodicState {
+            period_s: 0.86 + 1e-5 * c,
+            p_estimate_pa: 1.0e4 + c,
+            layout: pulsescope::solver::init::layout_fingerprint(&disc),
+            y,
+        }
+    };
+    let offsets = [300.0, -200.0, 50.0];
+    let w = [0.5, 0.3, 0.2];
+    let states: Vec<PeriodicState> = donors
+        .iter()
+        .zip(offsets)
+        .map(|(n, c)| state_of(n, c))
+        .collect();
+    let weighted: Vec<WeightedState> = states
+        .iter()
+        .zip(&donors)
+        .zip(w)
+        .map(|((state, network), weight)| WeightedState {
+            state,
+            network,
+            weight,
+        })
+        .collect();
+    let got = predict_state(&disc, &target, &weighted).expect("prediction");
+    let areas = blend_states(&states, &w).expect("one layout");
+    let c: f64 = offsets.iter().zip(w).map(|(c, w)| c * w).sum();
+    let want = state_of(&target, c);
+    // Area coefficients relative to their element's mean area; velocities and capacitors
+    // relative to 1 m/s and 1 Pa.
+    let worst = |s: &PeriodicState| {
+        let mut w = 0.0f64;
+        for el in 0..disc.n_el {
+            let (o, nm) = (disc.offset(el), disc.nm_of(el));
+            for i in 0..nm {
+                w = w.max((s.y[o + i] - want.y[o + i]).abs() / want.y[o]);
+                w = w.max((s.y[o + nm + i] - want.y[o + nm + i]).abs());
+            }
+        }
+        let n = s.y.len();
+        w.max((s.y[n - 1] - want.y[n - 1]).abs() * 1e-6)
+    };
+    eprintln!("pressure blend {:.2e}, area blend {:.2e}", worst(&got), worst(&areas));
+    assert!(worst(&got) < 1e-3, "pressure blend off by {:.2e}", worst(&got));
+    assert!(worst(&areas) > 1e-2, "area blend off by only {:.2e}", worst(&areas));
+    assert!((got.p_estimate_pa - (1.0e4 + c)).abs() < 1e-8);
+    assert!((got.period_s - (0.86 + 1e-5 * c)).abs() < 1e-14);
+}

@@ -362,6 +362,7 @@ fn note_linear(rec: &mut SampleRecord, d: Option<&Donors>) {
     let head = format!("sparse-grid interpolant: {why}");
     o.warm_refused = Some(match o.warm_refused.take() {
         Some(r) => format!("{head}; {r}"),
+        None if o.warm_weights.is_empty() => format!("{head}; started from the nearest donor"),
         None => format!("{head}; started from the linear prediction"),
     });
 }
