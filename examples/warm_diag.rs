@@ -42,7 +42,14 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     let low = Study::new(case::resolve(&name)?, Some(level - 1))?;
     let (tx, rx) = mpsc::channel();
-    run(&low, Vec::new(), &mut NullSink, 2, &tx, &AtomicBool::new(false))?;
+    run(
+        &low,
+        Vec::new(),
+        &mut NullSink,
+        2,
+        &tx,
+        &AtomicBool::new(false),
+    )?;
     drop(tx);
     let mut states: HashMap<String, PeriodicState> = HashMap::new();
     for e in rx {
@@ -97,7 +104,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         let interp = blend_states(&low_states, &w)?;
         let mut near: Vec<(f64, usize)> = (0..n_low)
             .map(|j| {
-                let d: f64 = grid.point(j).iter().zip(x).map(|(a, b)| (a - b).powi(2)).sum();
+                let d: f64 = grid
+                    .point(j)
+                    .iter()
+                    .zip(x)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum();
                 (d, j)
             })
             .collect();
@@ -137,20 +149,29 @@ fn main() -> Result<(), Box<dyn Error>> {
             "point {} ({}) xi {:?} lebesgue {lebesgue:.2} dT {:+.3} s",
             study.key_text(k),
             k,
-            x.iter().map(|v| (v * 100.0).round() / 100.0).collect::<Vec<_>>(),
+            x.iter()
+                .map(|v| (v * 100.0).round() / 100.0)
+                .collect::<Vec<_>>(),
             interp.period_s - sc.inflow.period()
         );
         for (what, s) in &runs {
             let t = totals.entry(what).or_default();
             *t = (t.0 + s.cycles, t.1 + 1);
-            let h: Vec<String> = s.periodic_history.iter().map(|v| format!("{v:.1e}")).collect();
+            let h: Vec<String> = s
+                .periodic_history
+                .iter()
+                .map(|v| format!("{v:.1e}"))
+                .collect();
             println!("  {what:<7} {} cycles  {}", s.cycles, h.join(" "));
         }
     }
     let mut t: Vec<_> = totals.into_iter().collect();
     t.sort();
     for (what, (c, n)) in t {
-        println!("mean cycles {what:<7} {:.2} ({n} points)", c as f64 / n as f64);
+        println!(
+            "mean cycles {what:<7} {:.2} ({n} points)",
+            c as f64 / n as f64
+        );
     }
     Ok(())
 }

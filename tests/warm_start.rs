@@ -163,7 +163,8 @@ fn assert_agree(warm: &[SampleRecord], cold: &[SampleRecord], what: &str) {
 fn warm_started_runs_agree_with_cold_runs() {
     for (name, case, level) in [
         ("inflow", inflow(3), 3),
-        ("proximal-distal", proximal_distal(), 2),
+        // Level 3: starts interpolated across the KL modes' walls (the pressure blend).
+        ("proximal-distal", proximal_distal(), 3),
     ] {
         let mut study = Study::new(case, Some(level)).expect("study");
         let warm = run_mem(&study, 2);
@@ -183,6 +184,18 @@ fn warm_started_runs_agree_with_cold_runs() {
         assert!(cold
             .iter()
             .all(|r| r.output().is_some_and(|o| o.warm_from.is_none())));
+        // Above level 2 every start is the sparse-grid interpolant of the level below (no
+        // fallback noted) with weights summing to 1 (it reproduces constants).
+        for r in warm.iter().filter(|r| r.level > 2) {
+            let o = r.output().expect("ok");
+            assert_eq!(o.warm_refused, None, "{name} {}", r.key);
+            let sum: f64 = o.warm_weights.iter().map(|(_, w)| w).sum();
+            assert!(
+                (sum - 1.0).abs() < 1e-12,
+                "{name} {}: weights sum {sum}",
+                r.key
+            );
+        }
         let (mw, mc) = (mean_cycles(&warm), mean_cycles(&cold));
         eprintln!("{name} level {level}: mean cycles warm {mw:.2}, cold {mc:.2}");
         assert!(
@@ -553,9 +566,21 @@ fn the_prediction_blends_pressures_through_each_donors_wall() {
         let n = s.y.len();
         w.max((s.y[n - 1] - want.y[n - 1]).abs() * 1e-6)
     };
-    eprintln!("pressure blend {:.2e}, area blend {:.2e}", worst(&got), worst(&areas));
-    assert!(worst(&got) < 1e-3, "pressure blend off by {:.2e}", worst(&got));
-    assert!(worst(&areas) > 1e-2, "area blend off by only {:.2e}", worst(&areas));
+    eprintln!(
+        "pressure blend {:.2e}, area blend {:.2e}",
+        worst(&got),
+        worst(&areas)
+    );
+    assert!(
+        worst(&got) < 1e-3,
+        "pressure blend off by {:.2e}",
+        worst(&got)
+    );
+    assert!(
+        worst(&areas) > 1e-2,
+        "area blend off by only {:.2e}",
+        worst(&areas)
+    );
     assert!((got.p_estimate_pa - (1.0e4 + c)).abs() < 1e-8);
     assert!((got.period_s - (0.86 + 1e-5 * c)).abs() < 1e-14);
 }

@@ -27,8 +27,10 @@ use crate::uq::PointKey;
 use std::collections::HashMap;
 
 /// Largest 1D Gauss-Patterson level whose Lagrange interpolant is used (15 nodes): the level-4
-/// grid of a level-5 study. Beyond it the polynomial degree (30 and more) makes the interpolant
-/// amplify the donors' residual transients more than it gains.
+/// grid, the donors of a level-5 study (the default level of the built-in inflow and
+/// proximal-distal cases' largest studies). Not measured beyond: a degree-30 interpolant would also interpolate the
+/// donors' residual transients (up to the periodic tolerance), and the runner falls back to
+/// the linear prediction there.
 const MAX_1D_LEVEL: usize = 4;
 
 /// The values at `x` of the Lagrange basis polynomials of the nodes of the 1D Gauss-Patterson
@@ -95,7 +97,9 @@ fn binomial(n: usize, k: usize) -> f64 {
 pub fn smolyak_weights(x: &[f64], level: usize, keys: &[PointKey]) -> Result<Vec<f64>, String> {
     let dim = x.len();
     if level == 0 || dim == 0 {
-        return Err(format!("level {level} in {dim} dimensions: nothing to interpolate"));
+        return Err(format!(
+            "level {level} in {dim} dimensions: nothing to interpolate"
+        ));
     }
     if level > MAX_1D_LEVEL {
         return Err(format!(
@@ -120,7 +124,7 @@ pub fn smolyak_weights(x: &[f64], level: usize, keys: &[PointKey]) -> Result<Vec
     for_each_level_index(dim, level, (level.max(dim), q_max), &mut |is| {
         let s: usize = is.iter().sum();
         let q = q_max - s;
-        let c = binomial(dim - 1, q) * if q % 2 == 0 { 1.0 } else { -1.0 };
+        let c = binomial(dim - 1, q) * if q.is_multiple_of(2) { 1.0 } else { -1.0 };
         let mut idx = vec![0usize; dim];
         let mut key = vec![0u8; dim];
         loop {
@@ -198,7 +202,12 @@ mod tests {
             let at = |h: &dyn Fn(&[f64]) -> f64| -> f64 {
                 (0..grid.len()).map(|k| w[k] * h(grid.point(k))).sum()
             };
-            assert!((at(&f) - f(&x)).abs() < 1e-12, "{x:?}: {} vs {}", at(&f), f(&x));
+            assert!(
+                (at(&f) - f(&x)).abs() < 1e-12,
+                "{x:?}: {} vs {}",
+                at(&f),
+                f(&x)
+            );
             worst_g = worst_g.max((at(&g) - g(&x)).abs());
         }
         assert!(worst_g > 1e-3, "x^2 y^2 z^2 reproduced to {worst_g}");

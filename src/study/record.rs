@@ -84,12 +84,15 @@ pub struct SampleOutput {
     /// Key of the point whose stored state this run started from (`None`: a cold start).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warm_from: Option<String>,
-    /// Why the nearest donor's state was not used (the run then started cold), or why the
-    /// linear prediction from several donors was not (it then started from the nearest one).
+    /// Why the nearest donor's state was not used (the run then started cold), why the
+    /// prediction from several donors was not (it then started from the nearest one), or why
+    /// the sparse-grid interpolant was not (the linear prediction was used instead).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warm_refused: Option<String>,
-    /// The donors and weights of the linear prediction this run started from (empty: the
-    /// nearest donor alone, or a cold start).
+    /// The donors and weights of the prediction this run started from: the sparse-grid
+    /// interpolant of the level below (its points with a nonzero weight, and the nearest one),
+    /// or, when `warm_refused` says why not, the linear prediction from the d + 1 nearest
+    /// (empty: the nearest donor alone, or a cold start).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warm_weights: Vec<(String, f64)>,
 }

@@ -8,17 +8,33 @@
 //! Results are kept by point index and reduced in index order, so the statistics are
 //! bit-identical for any thread count and any completion order.
 //!
-//! Warm starts: a point of level l > 1 starts from the stored end-of-cycle state of its donor,
-//! the nearest point of the levels below l (Euclidean distance of the reference coordinates
-//! xi in [-1, 1]^d, i.e. every input scaled to [-1, 1] by its range; ties to the smallest key
-//! text) that has a stored state; the point of level 1, and any point without such a donor,
-//! starts cold. The start is the first-order (linear) prediction from the d + 1 nearest such
-//! points (d inputs; [`super::sample::prediction_weights`], weights fixed by the xi alone)
-//! applied to every unknown and to the windkessel pressure estimate, the nearest donor's own
-//! state when the prediction is refused (extrapolation, non-positive area; the record says
-//! why), and cold when that fails too. The record lists the donors and weights used. The
-//! convergence criterion is unchanged: a run stops when two of its own cycles agree. Every
-//! lower level is complete before level l starts, so the donors of a point
+//! Warm starts: a point of level l > 1 starts from a prediction of its periodic state from the
+//! stored end-of-cycle states of the levels below l. The prediction is the sparse-grid
+//! (Smolyak) interpolant of the complete level l - 1 ([`super::interpolant`]: every unknown of
+//! the state treated like a quantity of interest, weights fixed by the xi alone), blended in
+//! pressure through each donor's own walls ([`crate::solver::init::predict_state`]) and
+//! applied also to the windkessel pressure estimate. When the runner does not hold a state of
+//! every point of level l - 1 (a shard, a failed point) it is the first-order (linear)
+//! prediction from the d + 1 nearest points of the levels below l that have a stored state
+//! (Euclidean distance of the reference coordinates xi in [-1, 1]^d, i.e. every input scaled
+//! to [-1, 1] by its range; ties to the smallest key text; d inputs;
+//! [`super::sample::prediction_weights`]), and the record says why. When the prediction is
+//! refused (extrapolation, a pressure below a wall's collapse pressure) the run starts from
+//! the nearest such point's own state (the record says why), and cold when that fails too; the
+//! point of level 1, and any point without a donor, starts cold. The record lists the donors
+//! and weights used.
+//!
+//! What limits the cycles (measured with `examples/warm_diag.rs`, proximal-distal level 3):
+//! the residual after the first cycle of a warm run is the prediction error of the DG state
+//! (the capacitors' share is smaller), decaying by 0.1-0.3 a cycle (fast wave modes, not the
+//! slow R_T C_T mode, which the acceleration removes from the first cycle on: starting it at
+//! the second cycle instead costs 0.2 cycles a run). A blend of areas across the KL modes'
+//! walls started points 10-70 % of the pulse pressure away; in pressure 1 %. What remains is
+//! mostly the period: the state at the cycle start holds the waves of the previous beat, whose
+//! travel times do not scale with T.
+//!
+//! The convergence criterion is unchanged: a run stops when two of its own cycles agree.
+//! Every lower level is complete before level l starts, so the donors of a point
 //! are the same for any thread count and completion order, and after a resume (the state is
 //! read back from the record, [`SampleSink::stored_states`], and a fresh record's state is
 //! used in its decoded form too, so a fresh and a resumed run start from the same bits).
@@ -39,8 +55,8 @@
 use super::case::Case;
 use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::{FailedPoint, StudyId};
-use super::record::{SampleOutcome, SampleRecord, StoredState, COLD_BY_REQUEST};
 use super::interpolant::smolyak_weights;
+use super::record::{SampleOutcome, SampleRecord, StoredState, COLD_BY_REQUEST};
 use super::sample::{prediction_weights, run_point, Donor, WarmStart};
 use super::stats::{study_statistics, PointResult, StatsContext, StudyStatistics};
 use super::store::{SampleSink, StoredSample};
@@ -442,7 +458,8 @@ impl<'a> ShardRun<'a> {
     /// are in general position). Measured with `study_bench` (cycles a run, proximal-distal
     /// level 3 / inflow level 4): the nearest donor alone 5.01 / 4.28; 2 donors 4.78 / 3.64;
     /// 3 to d + 1 donors 4.10 / 3.34-3.37; 2d + 1 donors 4.57 / 3.71 (a least-squares fit over
-    /// farther points blurs the local slope).
+    /// farther points blurs the local slope); the sparse-grid interpolant, blending areas
+    /// 4.02 / 2.92, blending pressures 3.48 / 2.92.
     fn donors(&self, k: usize, level: usize) -> Option<Donors> {
         if level <= 1 || !self.study.warm_start {
             return None;
@@ -506,7 +523,10 @@ impl<'a> ShardRun<'a> {
             return Err("a shard holds only its own points".into());
         }
         let grid = &self.study.grid;
-        let keys: Vec<PointKey> = all.iter().map(|(_, _, j)| grid.keys()[*j].clone()).collect();
+        let keys: Vec<PointKey> = all
+            .iter()
+            .map(|(_, _, j)| grid.keys()[*j].clone())
+            .collect();
         let w = smolyak_weights(x, below, &keys)?;
         let keep: Vec<usize> = (0..all.len()).filter(|&i| i == 0 || w[i] != 0.0).collect();
         Ok((
