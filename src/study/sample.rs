@@ -297,7 +297,7 @@ struct Provenance {
     weights: Vec<(String, f64)>,
 }
 
-/// The run of a scenario from `warm`'s linear prediction, else its nearest donor's state,
+/// The run of a scenario from `warm`'s prediction, else its nearest donor's state,
 /// else cold (see [`run_point`]), with where its start came from.
 fn run_warm(
     case: &Case,
@@ -350,9 +350,12 @@ fn run_warm(
 /// The donors' keys and weights of a linear prediction, as the record keeps them.
 type DonorWeights = Vec<(String, f64)>;
 
-/// The record's note when the linear prediction is not used.
+/// The record's note when the prediction from several donors is not used.
 fn fallback(why: &str) -> String {
-    format!("linear prediction: {why}; started from the nearest donor")
+    format!(
+        "prediction from the donors (sparse-grid interpolant or linear prediction): {why}; \
+         started from the nearest donor"
+    )
 }
 
 /// The prediction of `warm` ([`predict_state`]: the donors' pressures blended with its weights,
