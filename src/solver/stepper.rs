@@ -27,8 +27,9 @@ use super::error::SolverError;
 use crate::inflow::Inflow;
 
 /// The precomputed multirate schedule: strides, the macro step, and for each fine step of a
-/// macro step which junctions are solved and which vessel steps start and end. Fixed for the
-/// run (computed from the initial state).
+/// macro step which junctions are solved and which vessel steps start and end; plus the flat
+/// per-vessel and per-junction-end plans the step loop reads (every index resolved once, so
+/// the loop does no nested look-ups). Fixed for the run (computed from the initial state).
 pub(crate) struct Schedule {
     /// Stride of each vessel, in fine steps (a power of two).
     pub stride: Vec<usize>,
@@ -39,14 +40,49 @@ pub(crate) struct Schedule {
     due_j: Vec<Vec<usize>>,
     start_v: Vec<Vec<usize>>,
     end_v: Vec<Vec<usize>>,
-    /// Stride of each junction: the smallest of its vessels'.
-    j_stride: Vec<usize>,
-    /// Coefficient range of each vessel in the state.
-    range: Vec<(usize, usize)>,
-    /// Junction ends of each vessel: (junction, end index, element, sign).
-    ends_of: Vec<Vec<(usize, usize, usize, f64)>>,
-    /// Windkessel capacitor state of each vessel that ends at one.
-    wk_state: Vec<Option<usize>>,
+    vessels: Vec<VesselPlan>,
+    junctions: Vec<JunctionPlan>,
+    /// Every junction end, junction after junction (a junction's ends are contiguous).
+    ends: Vec<EndPlan>,
+    /// The junction ends of each vessel (indices into `ends`), vessel after vessel.
+    vessel_ends: Vec<usize>,
+    /// Lifting coefficients of every end, `ends[e].nm` of them from `ends[e].lift`.
+    lift_coef: Vec<f64>,
+}
+
+/// What the step loop needs of one vessel.
+struct VesselPlan {
+    stride: usize,
+    /// Coefficient range in the state.
+    r0: usize,
+    r1: usize,
+    root: bool,
+    outlet: Option<usize>,
+    /// Windkessel capacitor state, if the vessel ends at one.
+    wk: Option<usize>,
+    /// Its junction ends: `vessel_ends[e0..e1]`.
+    e0: usize,
+    e1: usize,
+}
+
+/// One junction: its ends are `ends[e0..e1]`.
+struct JunctionPlan {
+    stride: usize,
+    e0: usize,
+    e1: usize,
+}
+
+/// One vessel end at a junction.
+struct EndPlan {
+    vessel: usize,
+    /// Offset of the element's coefficients and its modes.
+    off: usize,
+    nm: usize,
+    /// Element and side (+1: the vessel ends here) as `Workspace::trace` wants them.
+    el: usize,
+    side: f64,
+    /// Offset of its lifting coefficients in `Schedule::lift_coef`.
+    lift: usize,
 }
 
 impl Schedule {
@@ -63,16 +99,12 @@ impl Schedule {
                 1usize << l.min(levels)
             })
             .collect();
-        let j_stride: Vec<usize> = disc
-            .junctions
-            .iter()
-            .map(|j| j.ends.iter().map(|&(v, _, _)| stride[v]).min().unwrap_or(1))
-            .collect();
+        let (junctions, ends, lift_coef) = junction_plans(disc, &stride);
         let macro_len = stride.iter().cloned().max().unwrap_or(1);
         let due_j = (0..macro_len)
             .map(|m| {
-                (0..j_stride.len())
-                    .filter(|&j| m % j_stride[j] == 0)
+                (0..junctions.len())
+                    .filter(|&j| m % junctions[j].stride == 0)
                     .collect()
             })
             .collect();
@@ -82,46 +114,112 @@ impl Schedule {
         let end_v = (0..macro_len)
             .map(|m| (0..nv).filter(|&v| (m + 1) % stride[v] == 0).collect())
             .collect();
-        let range = (0..nv)
+        let mut vessel_ends = Vec::new();
+        let vessels = (0..nv)
             .map(|v| {
                 let e0 = disc.first_el[v];
-                (disc.offset(e0), disc.offset(e0 + disc.n_el_v[v]))
+                let first = vessel_ends.len();
+                vessel_ends.extend((0..ends.len()).filter(|&e| ends[e].vessel == v));
+                VesselPlan {
+                    stride: stride[v],
+                    r0: disc.offset(e0),
+                    r1: disc.offset(e0 + disc.n_el_v[v]),
+                    root: v == disc.root,
+                    outlet: disc.outlet_of[v],
+                    wk: disc.outlet_of[v].and_then(|k| match disc.outlets[k].kind {
+                        super::dg::OutletKind::Windkessel { state, .. } => Some(state),
+                        _ => None,
+                    }),
+                    e0: first,
+                    e1: vessel_ends.len(),
+                }
             })
             .collect();
-        let wk_state = (0..nv)
-            .map(|v| {
-                disc.outlet_of[v].and_then(|k| match disc.outlets[k].kind {
-                    super::dg::OutletKind::Windkessel { state, .. } => Some(state),
-                    _ => None,
-                })
-            })
-            .collect();
-        let mut ends_of = vec![Vec::new(); nv];
-        for (j, spec) in disc.junctions.iter().enumerate() {
-            for (i, &(v, el, sign)) in spec.ends.iter().enumerate() {
-                ends_of[v].push((j, i, el, sign));
-            }
-        }
         Schedule {
             stride,
             macro_len,
             due_j,
             start_v,
             end_v,
-            j_stride,
-            range,
-            ends_of,
-            wk_state,
+            vessels,
+            junctions,
+            ends,
+            vessel_ends,
+            lift_coef,
         }
     }
 }
 
-/// One zero pair per end of every junction.
-fn per_junction_end(disc: &Discretization) -> Vec<Vec<(f64, f64)>> {
-    disc.junctions
-        .iter()
-        .map(|j| vec![(0.0, 0.0); j.ends.len()])
-        .collect()
+/// The junction plans, their ends, and the ends' lifting coefficients `-(2i+1)/h` at
+/// xi = +1 and `+(2i+1)/h (-1)^i` at xi = -1 (computed as `Discretization::lift` does, so
+/// the sums are the same to the bit).
+fn junction_plans(
+    disc: &Discretization,
+    stride: &[usize],
+) -> (Vec<JunctionPlan>, Vec<EndPlan>, Vec<f64>) {
+    let (mut plans, mut ends, mut coef) = (Vec::new(), Vec::new(), Vec::new());
+    for spec in &disc.junctions {
+        let e0 = ends.len();
+        for &(v, el, sign) in &spec.ends {
+            let nm = disc.nm_of(el);
+            let side = if sign > 0.0 { 1.0 } else { -1.0 };
+            ends.push(EndPlan {
+                vessel: v,
+                off: disc.offset(el),
+                nm,
+                el,
+                side,
+                lift: coef.len(),
+            });
+            let base = disc.inv_h[el];
+            let (mut m, step, flip) = if sign > 0.0 {
+                (-base, -2.0 * base, 1.0)
+            } else {
+                (base, 2.0 * base, -1.0)
+            };
+            let mut s = 1.0;
+            for _ in 0..nm {
+                coef.push(m * s);
+                m += step;
+                s *= flip;
+            }
+        }
+        let stride_j = spec.ends.iter().map(|&(v, _, _)| stride[v]).min();
+        plans.push(JunctionPlan {
+            stride: stride_j.unwrap_or(1),
+            e0,
+            e1: ends.len(),
+        });
+    }
+    (plans, ends, coef)
+}
+
+/// Adds the lifted boundary flux `f` of junction end `e` to the coefficients in `dst`.
+#[inline]
+fn lift_end(sched: &Schedule, e: usize, f: (f64, f64), dst: &mut [f64]) {
+    let end = &sched.ends[e];
+    let coef = &sched.lift_coef[end.lift..end.lift + end.nm];
+    let (da, du) = dst[end.off..end.off + 2 * end.nm].split_at_mut(end.nm);
+    for ((a, u), &c) in da.iter_mut().zip(du.iter_mut()).zip(coef) {
+        *a += c * f.0;
+        *u += c * f.1;
+    }
+}
+
+/// The trace `(A, u)` of junction end `e` predicted linearly, `y + tau r`.
+#[inline]
+fn predicted_trace(end: &EndPlan, y: &[f64], r: &[f64], tau: f64) -> (f64, f64) {
+    let (o, nm) = (end.off, end.nm);
+    let (ya, yu) = y[o..o + 2 * nm].split_at(nm);
+    let (ra, ru) = r[o..o + 2 * nm].split_at(nm);
+    let (mut a, mut u) = (0.0, 0.0);
+    let mut s = 1.0;
+    for (((&ya, &yu), &ra), &ru) in ya.iter().zip(yu).zip(ra).zip(ru) {
+        a += s * (ya + tau * ra);
+        u += s * (yu + tau * ru);
+        s *= end.side;
+    }
+    (a, u)
 }
 
 /// The AB2 history: the previous right-hand sides and step sizes of every vessel and
@@ -131,8 +229,8 @@ struct History {
     f_prev: Vec<f64>,
     have_prev: Vec<bool>,
     dt_prev: Vec<f64>,
-    /// Fluxes of each junction end at the junction's previous solve.
-    jf_prev: Vec<Vec<(f64, f64)>>,
+    /// Fluxes of each junction end at its junction's previous solve.
+    jf_prev: Vec<(f64, f64)>,
     j_have_prev: Vec<bool>,
     j_dt_prev: Vec<f64>,
     /// Inlet and outlet flows at the previous steps of their vessels [m^3/s].
@@ -142,13 +240,13 @@ struct History {
 
 impl History {
     /// No history: every first step is forward Euler.
-    fn new(disc: &Discretization) -> Self {
+    fn new(disc: &Discretization, n_ends: usize) -> Self {
         let (nv, nj) = (disc.first_el.len(), disc.junctions.len());
         History {
             f_prev: vec![0.0; disc.n_state],
             have_prev: vec![false; nv],
             dt_prev: vec![0.0; nv],
-            jf_prev: per_junction_end(disc),
+            jf_prev: vec![(0.0, 0.0); n_ends],
             j_have_prev: vec![false; nj],
             j_dt_prev: vec![0.0; nj],
             qin_prev: 0.0,
@@ -159,7 +257,7 @@ impl History {
 
 /// The integrator's working state within a macro step, allocated once: current right-hand
 /// sides, prediction rates, step start times, the junction-flux accumulators and the
-/// junction solves' buffers and initial guesses.
+/// junction solves' buffers and initial guesses (per junction end, flat).
 struct Scratch {
     /// Right-hand side of each vessel's current step.
     f_cur: Vec<f64>,
@@ -171,18 +269,18 @@ struct Scratch {
     t_start: Vec<f64>,
     /// Accumulated time-weighted junction fluxes of each junction end over the current step
     /// of its vessel, lifted onto the modes when that step ends (J_v).
-    acc: Vec<Vec<(f64, f64)>>,
-    /// Fluxes of each junction end at the junction's latest solve.
-    jf_cur: Vec<Vec<(f64, f64)>>,
+    acc: Vec<(f64, f64)>,
+    /// Fluxes of each junction end at its junction's latest solve.
+    jf_cur: Vec<(f64, f64)>,
     /// Last solved junction areas (the next solve starts from them).
-    j_guess: Vec<Vec<f64>>,
+    j_guess: Vec<f64>,
     /// End states and fluxes of the junction being solved.
     states: Vec<(f64, f64)>,
     fluxes: Vec<(f64, f64)>,
 }
 
 impl Scratch {
-    fn new(disc: &Discretization) -> Self {
+    fn new(disc: &Discretization, n_ends: usize) -> Self {
         let n = disc.n_state;
         let maxe = disc
             .junctions
@@ -194,13 +292,9 @@ impl Scratch {
             f_cur: vec![0.0; n],
             rate: vec![0.0; n],
             t_start: vec![f64::NAN; disc.first_el.len()],
-            acc: per_junction_end(disc),
-            jf_cur: per_junction_end(disc),
-            j_guess: disc
-                .junctions
-                .iter()
-                .map(|j| vec![0.0; j.ends.len()])
-                .collect(),
+            acc: vec![(0.0, 0.0); n_ends],
+            jf_cur: vec![(0.0, 0.0); n_ends],
+            j_guess: vec![0.0; n_ends],
             states: vec![(0.0, 0.0); maxe],
             fluxes: vec![(0.0, 0.0); maxe],
         }
@@ -230,10 +324,12 @@ impl Stepper {
     /// Strides from the element time scales of the current state (`ws.lambda` must be
     /// filled for every element, e.g. by one `vessel_rhs` of each vessel).
     pub fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> Self {
+        let schedule = Schedule::new(disc, ws, levels);
+        let n_ends = schedule.ends.len();
         Stepper {
-            schedule: Schedule::new(disc, ws, levels),
-            history: History::new(disc),
-            scratch: Scratch::new(disc),
+            schedule,
+            history: History::new(disc, n_ends),
+            scratch: Scratch::new(disc, n_ends),
             vol_in: 0.0,
             vol_out: 0.0,
             rhs_evaluations: 0,
@@ -271,7 +367,7 @@ impl Stepper {
             };
             self.start_vessel_steps(disc, inflow, y, at, ws)?;
             self.solve_junctions(disc, y, at, ws)?;
-            self.end_vessel_steps(disc, y, at);
+            self.end_vessel_steps(y, at);
         }
         Ok(())
     }
@@ -289,26 +385,28 @@ impl Stepper {
     ) -> Result<(), SolverError> {
         let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
         for &v in &sched.start_v[at.m] {
-            let sv = sched.stride[v];
+            let plan = &sched.vessels[v];
             disc.vessel_rhs(v, at.t, inflow, y, &mut scr.f_cur, ws)?;
             self.rhs_evaluations += 1;
-            let dtv = sv as f64 * at.delta;
+            let dtv = plan.stride as f64 * at.delta;
             let (c1, c0) = ab2_weights(hist.have_prev[v], dtv, hist.dt_prev[v]);
-            if sv > 1 {
+            if plan.stride > 1 {
                 // Vessels that do not step every fine step are predicted at junctions.
-                for &(_, _, el, _) in &sched.ends_of[v] {
-                    let o = disc.offset(el);
-                    for i in o..o + 2 * disc.nm_of(el) {
-                        scr.rate[i] = c1 * scr.f_cur[i] + c0 * hist.f_prev[i];
+                for &e in &sched.vessel_ends[plan.e0..plan.e1] {
+                    let end = &sched.ends[e];
+                    let r = end.off..end.off + 2 * end.nm;
+                    let (fc, fp) = (&scr.f_cur[r.clone()], &hist.f_prev[r.clone()]);
+                    for ((rate, &fc), &fp) in scr.rate[r].iter_mut().zip(fc).zip(fp) {
+                        *rate = c1 * fc + c0 * fp;
                     }
                 }
             }
-            if v == disc.root {
+            if plan.root {
                 let q = ws.inlet_q;
                 self.vol_in += dtv * (c1 * q + c0 * hist.qin_prev);
                 hist.qin_prev = q;
             }
-            if let Some(k) = disc.outlet_of[v] {
+            if let Some(k) = plan.outlet {
                 let q = ws.outlet_q[k];
                 self.vol_out += dtv * (c1 * q + c0 * hist.qout_prev[k]);
                 hist.qout_prev[k] = q;
@@ -332,47 +430,48 @@ impl Stepper {
         let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
         let t = at.t;
         for &j in &sched.due_j[at.m] {
-            let sj = sched.j_stride[j];
-            let spec = &disc.junctions[j];
-            for (i, &(v, el, sign)) in spec.ends.iter().enumerate() {
-                let side = if sign > 0.0 { 1.0 } else { -1.0 };
+            let plan = &sched.junctions[j];
+            let (e0, e1) = (plan.e0, plan.e1);
+            let n = e1 - e0;
+            for (state, end) in scr.states.iter_mut().zip(&sched.ends[e0..e1]) {
                 // A vessel that started its step now has its traces from (b); a slower
                 // one is predicted linearly from its current step.
-                scr.states[i] = if scr.t_start[v] == t {
-                    ws.trace(el, side)
+                let t_start = scr.t_start[end.vessel];
+                *state = if t_start == t {
+                    ws.trace(end.el, end.side)
                 } else {
-                    disc.end_state(el, side, y, &scr.rate, t - scr.t_start[v])
+                    predicted_trace(end, y, &scr.rate, t - t_start)
                 };
             }
-            let n = spec.ends.len();
-            let guess = &mut scr.j_guess[j];
+            let guess = &mut scr.j_guess[e0..e1];
             if !hist.j_have_prev[j] {
-                for i in 0..n {
-                    guess[i] = scr.states[i].0;
+                for (g, s) in guess.iter_mut().zip(&scr.states) {
+                    *g = s.0;
                 }
             }
             disc.junction_fluxes(j, &scr.states[..n], guess, &mut scr.fluxes[..n], t, ws)?;
-            let dtj = sj as f64 * at.delta;
+            let dtj = plan.stride as f64 * at.delta;
             let (c1, c0) = ab2_weights(hist.j_have_prev[j], dtj, hist.j_dt_prev[j]);
-            for i in 0..n {
-                let f = scr.fluxes[i];
-                let fp = hist.jf_prev[j][i];
-                let acc = &mut scr.acc[j][i];
+            let prev = &mut hist.jf_prev[e0..e1];
+            let acc = &mut scr.acc[e0..e1];
+            let cur = &mut scr.jf_cur[e0..e1];
+            for (((&f, fp), acc), cur) in scr.fluxes[..n].iter().zip(prev).zip(acc).zip(cur) {
                 acc.0 += dtj * (c1 * f.0 + c0 * fp.0);
                 acc.1 += dtj * (c1 * f.1 + c0 * fp.1);
-                hist.jf_prev[j][i] = f;
-                scr.jf_cur[j][i] = f;
+                *fp = f;
+                *cur = f;
             }
             hist.j_have_prev[j] = true;
             hist.j_dt_prev[j] = dtj;
         }
         // The prediction rates also carry the junction fluxes at the step start.
         for &v in &sched.start_v[at.m] {
-            if sched.stride[v] == 1 {
+            let plan = &sched.vessels[v];
+            if plan.stride == 1 {
                 continue;
             }
-            for &(j, i, el, sign) in &sched.ends_of[v] {
-                disc.lift(el, sign, scr.jf_cur[j][i], 1.0, &mut scr.rate);
+            for &e in &sched.vessel_ends[plan.e0..plan.e1] {
+                lift_end(sched, e, scr.jf_cur[e], &mut scr.rate);
             }
         }
         Ok(())
@@ -381,24 +480,23 @@ impl Stepper {
     /// (c) Vessels whose step ends at the next fine time: the AB2 update of their
     /// coefficients and windkessel, plus the lifted junction fluxes accumulated over the step.
     #[inline]
-    fn end_vessel_steps(&mut self, disc: &Discretization, y: &mut [f64], at: FineStep) {
+    fn end_vessel_steps(&mut self, y: &mut [f64], at: FineStep) {
         let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
         for &v in &sched.end_v[at.m] {
-            let sv = sched.stride[v];
-            let dtv = sv as f64 * at.delta;
+            let plan = &sched.vessels[v];
+            let dtv = plan.stride as f64 * at.delta;
             let (c1, c0) = ab2_weights(hist.have_prev[v], dtv, hist.dt_prev[v]);
-            let (r0, r1) = sched.range[v];
-            let y_v = &mut y[r0..r1];
+            let (r0, r1) = (plan.r0, plan.r1);
             let (fc, fp) = (&scr.f_cur[r0..r1], &mut hist.f_prev[r0..r1]);
-            for i in 0..r1 - r0 {
-                y_v[i] += dtv * (c1 * fc[i] + c0 * fp[i]);
+            for ((y, &fc), fp) in y[r0..r1].iter_mut().zip(fc).zip(fp) {
+                *y += dtv * (c1 * fc + c0 * *fp);
+                *fp = fc;
             }
-            fp.copy_from_slice(fc);
-            for &(j, i, el, sign) in &sched.ends_of[v] {
-                let acc = std::mem::take(&mut scr.acc[j][i]);
-                disc.lift(el, sign, acc, 1.0, y);
+            for &e in &sched.vessel_ends[plan.e0..plan.e1] {
+                let acc = std::mem::take(&mut scr.acc[e]);
+                lift_end(sched, e, acc, y);
             }
-            if let Some(s) = sched.wk_state[v] {
+            if let Some(s) = plan.wk {
                 y[s] += dtv * (c1 * scr.f_cur[s] + c0 * hist.f_prev[s]);
                 hist.f_prev[s] = scr.f_cur[s];
             }
