@@ -31,13 +31,14 @@ use super::boundary;
 use super::error::SolverError;
 use super::junction::{self, MAX_JUNCTION_VESSELS};
 use super::mesh;
-use super::operators::{fixed, RefOp};
+use super::operators::{fixed, fixed_pairs, RefOp};
 use super::riemann::{flux, flux_at_wave_speed};
 use super::tube_law::Wall;
 use super::SolverConfig;
 use crate::inflow::Inflow;
 use crate::network::Network;
 use crate::numeric::{gauss_legendre, legendre_all};
+use wide::f64x2;
 
 /// An outlet as the discretisation sees it.
 #[derive(Clone, Debug)]
@@ -588,6 +589,15 @@ impl Discretization {
         dy: &mut [f64],
         ws: &Workspace,
     ) -> Result<(), SolverError> {
+        // Even point counts (the default 6 points of p = 3 among them) take the paired kernel.
+        match NQ {
+            4 => return self.volume_pairs::<NM, NQ, 2>(v, e0, e1, t, y, dy, ws),
+            6 => return self.volume_pairs::<NM, NQ, 3>(v, e0, e1, t, y, dy, ws),
+            8 => return self.volume_pairs::<NM, NQ, 4>(v, e0, e1, t, y, dy, ws),
+            10 => return self.volume_pairs::<NM, NQ, 5>(v, e0, e1, t, y, dy, ws),
+            12 => return self.volume_pairs::<NM, NQ, 6>(v, e0, e1, t, y, dy, ws),
+            _ => {}
+        }
         let op = &self.ops[self.op_v[v]];
         let bt = fixed::<NQ, NM>(&op.bt);
         let dm = fixed::<NM, NQ>(&op.dm);
@@ -647,6 +657,88 @@ impl Discretization {
             for i in 0..NM {
                 da[i] = inv_h * (ia[i] - mi[i] * fr.0 + ms[i] * fl.0);
                 du[i] = inv_h * (iu[i] - mi[i] * fr.1 + ms[i] * fl.1) + is[i];
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Self::volume_fixed`] for an even number of points `NQ = 2 NP`, on pairs of points
+    /// (`wide::f64x2`: two lanes of SSE2 on baseline x86-64, so the square roots, divisions,
+    /// interpolations and projections run two points at a time; the vectoriser alone left the
+    /// interpolation scalar). The same arithmetic as the scalar kernel, except that each
+    /// projection is summed over the two lanes separately and then added (round-off only).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn volume_pairs<const NM: usize, const NQ: usize, const NP: usize>(
+        &self,
+        v: usize,
+        e0: usize,
+        e1: usize,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &Workspace,
+    ) -> Result<(), SolverError> {
+        debug_assert_eq!(NQ, 2 * NP);
+        let op = &self.ops[self.op_v[v]];
+        let bt = fixed_pairs::<NM, NP>(&op.bt2);
+        let dm = fixed_pairs::<NM, NP>(&op.dm2);
+        let sm = fixed_pairs::<NM, NP>(&op.sm2);
+        let (half, zero) = (f64x2::splat(0.5), f64x2::splat(0.0));
+        let mfric = f64x2::splat(-(self.friction * self.inv_rho));
+        let mut mi = [0.0; NM];
+        let mut ms = [0.0; NM];
+        for i in 0..NM {
+            mi[i] = 2.0 * i as f64 + 1.0;
+            ms[i] = if i % 2 == 0 { mi[i] } else { -mi[i] };
+        }
+        for el in e0..e1 {
+            let o = self.el_off[el];
+            let (a, u) = y[o..o + 2 * NM].split_at(NM);
+            let a: &[f64; NM] = a.try_into().expect("NM coefficients");
+            let u: &[f64; NM] = u.try_into().expect("NM coefficients");
+            let q0 = self.q_off[el];
+            let p0: &[f64; NQ] = self.p0_q[q0..q0 + NQ].try_into().expect("NQ points");
+            let bp: &[f64; NQ] = self.bp_q[q0..q0 + NQ].try_into().expect("NQ points");
+            let mut aq = [zero; NP];
+            let mut uq = [zero; NP];
+            for i in 0..NM {
+                let (ai, ui) = (f64x2::splat(a[i]), f64x2::splat(u[i]));
+                for j in 0..NP {
+                    aq[j] += ai * bt[i][j];
+                    uq[j] += ui * bt[i][j];
+                }
+            }
+            // One mask per pair; NaN fails the comparison.
+            let mut positive = aq[0].simd_gt(zero);
+            for q in &aq[1..] {
+                positive &= q.simd_gt(zero);
+            }
+            if !positive.all() {
+                return Err(self.volume_error(el, t, y));
+            }
+            let mut fa = [zero; NP];
+            let mut fu = [zero; NP];
+            let mut su = [zero; NP];
+            for j in 0..NP {
+                let p0j = f64x2::new([p0[2 * j], p0[2 * j + 1]]);
+                let bpj = f64x2::new([bp[2 * j], bp[2 * j + 1]]);
+                fa[j] = aq[j] * uq[j];
+                fu[j] = half * uq[j] * uq[j] + p0j + bpj * aq[j].sqrt();
+                su[j] = mfric * uq[j] / aq[j];
+            }
+            let inv_h = self.inv_h[el];
+            let (fl, fr) = (ws.fl[el], ws.fr[el]);
+            let (da, du) = dy[o..o + 2 * NM].split_at_mut(NM);
+            for i in 0..NM {
+                let (mut ia, mut iu, mut is) = (zero, zero, zero);
+                for j in 0..NP {
+                    ia += fa[j] * dm[i][j];
+                    iu += fu[j] * dm[i][j];
+                    is += su[j] * sm[i][j];
+                }
+                da[i] = inv_h * (ia.reduce_add() - mi[i] * fr.0 + ms[i] * fl.0);
+                du[i] = inv_h * (iu.reduce_add() - mi[i] * fr.1 + ms[i] * fl.1) + is.reduce_add();
             }
         }
         Ok(())

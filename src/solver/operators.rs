@@ -8,12 +8,15 @@
 //! dm[k][i]  = (2i+1) w_k P_i'(xi_k)      ((2i+1)/h int F P_i' dxi = sum_k F(xi_k) dm[k][i] / h)
 //! sm[k][i]  = (2i+1)/2 w_k P_i(xi_k)     ((2i+1)/h (h/2) int S P_i dxi = sum_k S(xi_k) sm[k][i])
 //! ```
-//! (dimensionless): the inverse mass matrix `(2i+1)/h` of the modal basis is folded in up to
+//! plus, for an even number of points, `bt`, `dm` and `sm` as two-lane vectors over pairs of
+//! points (`bt2`, `dm2`, `sm2`, each `[i][pair]`) for the paired volume kernel of
+//! `solver::dg` (dimensionless): the inverse mass matrix `(2i+1)/h` of the modal basis is folded in up to
 //! the factor 1/h, and each table is laid out so that the loop the right-hand side vectorises
 //! runs over its contiguous index. One table per (modes, points) pair in use.
 //! Reference: Karniadakis & Sherwin (2005), §2.3 and §4.1.
 
 use crate::numeric::{gauss_legendre, legendre_all};
+use wide::f64x2;
 
 /// A row-major `NQ x NM` reference operator as a fixed-size array view.
 #[inline(always)]
@@ -38,6 +41,30 @@ pub(crate) struct RefOp {
     pub dm: Vec<f64>,
     /// `sm[k * nm + i] = (2i+1)/2 w_k P_i(xi_k)`.
     pub sm: Vec<f64>,
+    /// For even `nq`: `bt`, `dm`, `sm` on pairs of points, `[i * nq / 2 + j]` holding points
+    /// `2j` and `2j + 1` of mode `i` (empty for odd `nq`).
+    pub bt2: Vec<f64x2>,
+    pub dm2: Vec<f64x2>,
+    pub sm2: Vec<f64x2>,
+}
+
+/// Table `t` (laid out `[k * nm + i]` if `point_major`, else `[i * nq + k]`) as mode-major
+/// pairs of points; empty for an odd number of points.
+fn pairs(t: &[f64], nm: usize, nq: usize, point_major: bool) -> Vec<f64x2> {
+    if nq % 2 != 0 {
+        return Vec::new();
+    }
+    let at = |i: usize, k: usize| if point_major { t[k * nm + i] } else { t[i * nq + k] };
+    (0..nm)
+        .flat_map(|i| (0..nq / 2).map(move |j| f64x2::new([at(i, 2 * j), at(i, 2 * j + 1)])))
+        .collect()
+}
+
+/// Table `t` of `(nm, nq)` pairs as `[[f64x2; NP]; NM]` (NP = nq / 2).
+#[inline(always)]
+pub(crate) fn fixed_pairs<const NM: usize, const NP: usize>(t: &[f64x2]) -> &[[f64x2; NP]; NM] {
+    let (rows, _) = t.as_chunks::<NP>();
+    rows.try_into().expect("NM x NP paired operator")
 }
 
 impl RefOp {
@@ -62,6 +89,9 @@ impl RefOp {
         RefOp {
             nm,
             nq,
+            bt2: pairs(&bt, nm, nq, false),
+            dm2: pairs(&dm, nm, nq, true),
+            sm2: pairs(&sm, nm, nq, true),
             xi,
             wq,
             bq,
