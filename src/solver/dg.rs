@@ -31,7 +31,7 @@ use super::boundary;
 use super::error::SolverError;
 use super::junction::{self, MAX_JUNCTION_VESSELS};
 use super::mesh;
-use super::operators::{fixed, fixed_pairs, RefOp};
+use super::operators::{fixed_pairs, RefOp};
 use super::riemann::{flux, flux_at_wave_speed};
 use super::tube_law::Wall;
 use super::SolverConfig;
@@ -116,16 +116,22 @@ pub struct Discretization {
     pub(crate) outlet_of: Vec<Option<usize>>,
 }
 
+/// The traces of one element: (A, u, c) at xi = -1 (`l`) and xi = +1 (`r`).
+#[derive(Clone, Copy, Debug, Default)]
+struct Trace {
+    al: f64,
+    ul: f64,
+    cl: f64,
+    ar: f64,
+    ur: f64,
+    cr: f64,
+}
+
 /// Scratch space of the right-hand side, owned by the caller so the step loop never allocates.
 #[derive(Clone, Debug)]
 pub struct Workspace {
-    /// Traces at the element ends: (A, u, c) at xi = -1 and xi = +1.
-    al: Vec<f64>,
-    ul: Vec<f64>,
-    cl: Vec<f64>,
-    ar: Vec<f64>,
-    ur: Vec<f64>,
-    cr: Vec<f64>,
+    /// Traces at the element ends.
+    tr: Vec<Trace>,
     /// Upwind fluxes at the element ends.
     fl: Vec<(f64, f64)>,
     fr: Vec<(f64, f64)>,
@@ -144,10 +150,11 @@ impl Workspace {
     /// [`Discretization::vessel_rhs`] of its vessel computed it.
     #[inline]
     pub fn trace(&self, el: usize, side: f64) -> (f64, f64) {
+        let tr = &self.tr[el];
         if side > 0.0 {
-            (self.ar[el], self.ur[el])
+            (tr.ar, tr.ur)
         } else {
-            (self.al[el], self.ul[el])
+            (tr.al, tr.ul)
         }
     }
 }
@@ -206,12 +213,7 @@ impl Discretization {
     pub fn workspace(&self) -> Workspace {
         let n = self.n_el;
         Workspace {
-            al: vec![0.0; n],
-            ul: vec![0.0; n],
-            cl: vec![0.0; n],
-            ar: vec![0.0; n],
-            ur: vec![0.0; n],
-            cr: vec![0.0; n],
+            tr: vec![Trace::default(); n],
             fl: vec![(0.0, 0.0); n],
             fr: vec![(0.0, 0.0); n],
             lambda: vec![0.0; n],
@@ -318,8 +320,9 @@ impl Discretization {
         // 2. Interior interfaces (characteristic upwinding).
         for el in e0..e1 - 1 {
             let wall = &self.wall_r[el];
-            let w1 = ws.ur[el] + 4.0 * ws.cr[el];
-            let w2 = ws.ul[el + 1] - 4.0 * ws.cl[el + 1];
+            let (left, right) = (&ws.tr[el], &ws.tr[el + 1]);
+            let w1 = left.ur + 4.0 * left.cr;
+            let w2 = right.ul - 4.0 * right.cl;
             let us = 0.5 * (w1 + w2);
             let cs = 0.125 * (w1 - w2);
             let f = flux_at_wave_speed(wall, self.inv_rho, cs, us);
@@ -330,7 +333,7 @@ impl Discretization {
         if v == self.root {
             let q = inflow.flow(t);
             let wall = &self.wall_l[e0];
-            let (a, u) = boundary::inlet(wall, ws.al[e0], ws.ul[e0], q).map_err(|r| {
+            let (a, u) = boundary::inlet(wall, ws.tr[e0].al, ws.tr[e0].ul, q).map_err(|r| {
                 self.newton_failure(
                     format!(
                         "inlet of vessel {} ({}), Q = {q:.3e} m^3/s",
@@ -360,8 +363,8 @@ impl Discretization {
                     state,
                 } => {
                     let pc = y[state];
-                    let (a, u) =
-                        boundary::windkessel(wall, ws.ar[el], ws.ur[el], r1, pc).map_err(|r| {
+                    let (a, u) = boundary::windkessel(wall, ws.tr[el].ar, ws.tr[el].ur, r1, pc)
+                        .map_err(|r| {
                             self.newton_failure(
                                 format!(
                                     "windkessel outlet of vessel {} ({})",
@@ -375,7 +378,7 @@ impl Discretization {
                     (a, u)
                 }
                 OutletKind::Reflection { rt } => {
-                    boundary::reflection(wall, ws.ar[el], ws.ur[el], rt)
+                    boundary::reflection(wall, ws.tr[el].ar, ws.tr[el].ur, rt)
                 }
             };
             ws.outlet_q[k] = a * u;
@@ -385,7 +388,9 @@ impl Discretization {
         self.volume_fixed::<NM, NQ>(v, e0, e1, t, y, dy, ws)
     }
 
-    /// Traces of element `el` at both ends, their wave speeds, and the checks.
+    /// Traces of element `el` at both ends, their wave speeds, and the checks (one branch:
+    /// the error, if any, is worked out off the hot path in the order the checks are listed
+    /// in [`Self::trace_failure`]).
     #[inline(always)]
     fn traces<const NM: usize>(
         &self,
@@ -409,26 +414,50 @@ impl Discretization {
                 ualt -= u[i];
             }
         }
-        self.check_trace(el, -1.0, aalt, ualt, t)?;
-        self.check_trace(el, 1.0, asum, usum, t)?;
         let cl = self.wall_l[el].wave_speed(aalt);
         let cr = self.wall_r[el].wave_speed(asum);
-        if ualt.abs() >= cl || usum.abs() >= cr {
-            let (xi, u, c) = if ualt.abs() >= cl {
-                (-1.0, ualt, cl)
-            } else {
-                (1.0, usum, cr)
-            };
-            return Err(self.supercritical(el, xi, t, u, c));
+        // Positive finite areas and subcritical finite velocities (NaN fails every
+        // comparison; a finite c needs a finite area, and |u| < c a finite u).
+        let ok = (aalt > 0.0) & (asum > 0.0) & (cl < f64::INFINITY) & (cr < f64::INFINITY);
+        if !(ok & (ualt.abs() < cl) & (usum.abs() < cr)) {
+            return Err(self.trace_failure(el, t, (aalt, ualt, cl), (asum, usum, cr)));
         }
-        ws.al[el] = aalt;
-        ws.ul[el] = ualt;
-        ws.cl[el] = cl;
-        ws.ar[el] = asum;
-        ws.ur[el] = usum;
-        ws.cr[el] = cr;
+        ws.tr[el] = Trace {
+            al: aalt,
+            ul: ualt,
+            cl,
+            ar: asum,
+            ur: usum,
+            cr,
+        };
         ws.lambda[el] = (ualt.abs() + cl).max(usum.abs() + cr);
         Ok(())
+    }
+
+    /// The error of a failed [`Self::traces`] check, in the order: the trace at xi = -1, the
+    /// trace at xi = +1 (positive finite area, finite velocity), then supercritical flow at
+    /// either end.
+    #[cold]
+    #[inline(never)]
+    fn trace_failure(
+        &self,
+        el: usize,
+        t: f64,
+        (al, ul, cl): (f64, f64, f64),
+        (ar, ur, cr): (f64, f64, f64),
+    ) -> SolverError {
+        if let Err(e) = self.check_trace(el, -1.0, al, ul, t) {
+            return e;
+        }
+        if let Err(e) = self.check_trace(el, 1.0, ar, ur, t) {
+            return e;
+        }
+        let (xi, u, c) = if ul.abs() >= cl {
+            (-1.0, ul, cl)
+        } else {
+            (1.0, ur, cr)
+        };
+        self.supercritical(el, xi, t, u, c)
     }
 
     #[inline]
@@ -571,12 +600,10 @@ impl Discretization {
         }
     }
 
-    /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points.
-    ///
-    /// Laid out for the vectoriser: the interpolation runs over the points innermost, the
-    /// projections over the modes, on fixed-size arrays (no bounds checks); the inverse mass
-    /// matrix is folded into the tables (see `solver::operators`) and the tube law at the
-    /// points is `p/rho = p0_q + bp_q sqrt(A)`.
+    /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points, on
+    /// fixed-size arrays (no bounds checks) and pairs of points ([`Self::volume_pairs`]); the
+    /// inverse mass matrix is folded into the tables (see `solver::operators`) and the tube
+    /// law at the points is `p/rho = p0_q + bp_q sqrt(A)`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn volume_fixed<const NM: usize, const NQ: usize>(
@@ -589,84 +616,27 @@ impl Discretization {
         dy: &mut [f64],
         ws: &Workspace,
     ) -> Result<(), SolverError> {
-        // Even point counts (the default 6 points of p = 3 among them) take the paired kernel.
+        // NP = ceil(NQ / 2) pairs of points.
         match NQ {
-            4 => return self.volume_pairs::<NM, NQ, 2>(v, e0, e1, t, y, dy, ws),
-            6 => return self.volume_pairs::<NM, NQ, 3>(v, e0, e1, t, y, dy, ws),
-            8 => return self.volume_pairs::<NM, NQ, 4>(v, e0, e1, t, y, dy, ws),
-            10 => return self.volume_pairs::<NM, NQ, 5>(v, e0, e1, t, y, dy, ws),
-            12 => return self.volume_pairs::<NM, NQ, 6>(v, e0, e1, t, y, dy, ws),
-            _ => {}
+            2 => self.volume_pairs::<NM, NQ, 1>(v, e0, e1, t, y, dy, ws),
+            3 | 4 => self.volume_pairs::<NM, NQ, 2>(v, e0, e1, t, y, dy, ws),
+            5 | 6 => self.volume_pairs::<NM, NQ, 3>(v, e0, e1, t, y, dy, ws),
+            7 | 8 => self.volume_pairs::<NM, NQ, 4>(v, e0, e1, t, y, dy, ws),
+            9 | 10 => self.volume_pairs::<NM, NQ, 5>(v, e0, e1, t, y, dy, ws),
+            11 | 12 => self.volume_pairs::<NM, NQ, 6>(v, e0, e1, t, y, dy, ws),
+            13 | 14 => self.volume_pairs::<NM, NQ, 7>(v, e0, e1, t, y, dy, ws),
+            15 | 16 => self.volume_pairs::<NM, NQ, 8>(v, e0, e1, t, y, dy, ws),
+            17 | 18 => self.volume_pairs::<NM, NQ, 9>(v, e0, e1, t, y, dy, ws),
+            _ => Err(SolverError::Setup(format!(
+                "{NQ} quadrature points are not supported"
+            ))),
         }
-        let op = &self.ops[self.op_v[v]];
-        let bt = fixed::<NQ, NM>(&op.bt);
-        let dm = fixed::<NM, NQ>(&op.dm);
-        let sm = fixed::<NM, NQ>(&op.sm);
-        let fric = self.friction * self.inv_rho;
-        let mut mi = [0.0; NM];
-        let mut ms = [0.0; NM];
-        for i in 0..NM {
-            mi[i] = 2.0 * i as f64 + 1.0;
-            ms[i] = if i % 2 == 0 { mi[i] } else { -mi[i] };
-        }
-        for el in e0..e1 {
-            let o = self.el_off[el];
-            let (a, u) = y[o..o + 2 * NM].split_at(NM);
-            let a: &[f64; NM] = a.try_into().expect("NM coefficients");
-            let u: &[f64; NM] = u.try_into().expect("NM coefficients");
-            let q0 = self.q_off[el];
-            let p0: &[f64; NQ] = self.p0_q[q0..q0 + NQ].try_into().expect("NQ points");
-            let bp: &[f64; NQ] = self.bp_q[q0..q0 + NQ].try_into().expect("NQ points");
-            let mut aq = [0.0; NQ];
-            let mut uq = [0.0; NQ];
-            for i in 0..NM {
-                for k in 0..NQ {
-                    aq[k] += a[i] * bt[i][k];
-                    uq[k] += u[i] * bt[i][k];
-                }
-            }
-            // One comparison per point; NaN fails it.
-            let mut positive = true;
-            for k in 0..NQ {
-                positive &= aq[k] > 0.0;
-            }
-            if !positive {
-                return Err(self.volume_error(el, t, y));
-            }
-            let mut fa = [0.0; NQ];
-            let mut fu = [0.0; NQ];
-            let mut su = [0.0; NQ];
-            for k in 0..NQ {
-                fa[k] = aq[k] * uq[k];
-                fu[k] = 0.5 * uq[k] * uq[k] + p0[k] + bp[k] * aq[k].sqrt();
-                su[k] = -fric * uq[k] / aq[k];
-            }
-            let mut ia = [0.0; NM];
-            let mut iu = [0.0; NM];
-            let mut is = [0.0; NM];
-            for k in 0..NQ {
-                for i in 0..NM {
-                    ia[i] += fa[k] * dm[k][i];
-                    iu[i] += fu[k] * dm[k][i];
-                    is[i] += su[k] * sm[k][i];
-                }
-            }
-            let inv_h = self.inv_h[el];
-            let (fl, fr) = (ws.fl[el], ws.fr[el]);
-            let (da, du) = dy[o..o + 2 * NM].split_at_mut(NM);
-            for i in 0..NM {
-                da[i] = inv_h * (ia[i] - mi[i] * fr.0 + ms[i] * fl.0);
-                du[i] = inv_h * (iu[i] - mi[i] * fr.1 + ms[i] * fl.1) + is[i];
-            }
-        }
-        Ok(())
     }
 
-    /// [`Self::volume_fixed`] for an even number of points `NQ = 2 NP`, on pairs of points
-    /// (`wide::f64x2`: two lanes of SSE2 on baseline x86-64, so the square roots, divisions,
-    /// interpolations and projections run two points at a time; the vectoriser alone left the
-    /// interpolation scalar). The same arithmetic as the scalar kernel, except that each
-    /// projection is summed over the two lanes separately and then added (round-off only).
+    /// The volume kernel on `NP = ceil(NQ / 2)` pairs of points (`wide::f64x2`: two lanes of
+    /// SSE2 on baseline x86-64, so the square roots, divisions, interpolations and projections
+    /// run two points at a time; the vectoriser alone left the interpolation scalar). For odd
+    /// `NQ` the last pair's second lane repeats the last point with zero weight.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn volume_pairs<const NM: usize, const NQ: usize, const NP: usize>(
@@ -679,7 +649,7 @@ impl Discretization {
         dy: &mut [f64],
         ws: &Workspace,
     ) -> Result<(), SolverError> {
-        debug_assert_eq!(NQ, 2 * NP);
+        debug_assert_eq!(NQ.div_ceil(2), NP);
         let op = &self.ops[self.op_v[v]];
         let bt = fixed_pairs::<NM, NP>(&op.bt2);
         let dm = fixed_pairs::<NM, NP>(&op.dm2);
@@ -721,8 +691,9 @@ impl Discretization {
             let mut fu = [zero; NP];
             let mut su = [zero; NP];
             for j in 0..NP {
-                let p0j = f64x2::new([p0[2 * j], p0[2 * j + 1]]);
-                let bpj = f64x2::new([bp[2 * j], bp[2 * j + 1]]);
+                let k1 = (2 * j + 1).min(NQ - 1);
+                let p0j = f64x2::new([p0[2 * j], p0[k1]]);
+                let bpj = f64x2::new([bp[2 * j], bp[k1]]);
                 fa[j] = aq[j] * uq[j];
                 fu[j] = half * uq[j] * uq[j] + p0j + bpj * aq[j].sqrt();
                 su[j] = mfric * uq[j] / aq[j];

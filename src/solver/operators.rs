@@ -4,29 +4,22 @@
 //!
 //! ```text
 //! bq[k][i]  = P_i(xi_k)                  (values at the points)
-//! bt[i][k]  = P_i(xi_k)                  (the same, transposed: loop over points inside)
+//! bt[i][k]  = P_i(xi_k)                  (the same, mode-major)
 //! dm[k][i]  = (2i+1) w_k P_i'(xi_k)      ((2i+1)/h int F P_i' dxi = sum_k F(xi_k) dm[k][i] / h)
 //! sm[k][i]  = (2i+1)/2 w_k P_i(xi_k)     ((2i+1)/h (h/2) int S P_i dxi = sum_k S(xi_k) sm[k][i])
 //! ```
-//! plus, for an even number of points, `bt`, `dm` and `sm` as two-lane vectors over pairs of
-//! points (`bt2`, `dm2`, `sm2`, each `[i][pair]`) for the paired volume kernel of
-//! `solver::dg` (dimensionless): the inverse mass matrix `(2i+1)/h` of the modal basis is folded in up to
-//! the factor 1/h, and each table is laid out so that the loop the right-hand side vectorises
-//! runs over its contiguous index. One table per (modes, points) pair in use.
+//! (dimensionless): the inverse mass matrix `(2i+1)/h` of the modal basis is folded in up to
+//! the factor 1/h. `bt`, `dm` and `sm` are stored as two-lane vectors over pairs of points
+//! (`bt2`, `dm2`, `sm2`, each `[i][pair]`; for an odd number of points the last pair repeats
+//! the last point with zero weight) for the paired volume kernel of `solver::dg`. One table
+//! per (modes, points) pair in use.
 //! Reference: Karniadakis & Sherwin (2005), §2.3 and §4.1.
 
 use crate::numeric::{gauss_legendre, legendre_all};
 use wide::f64x2;
 
-/// A row-major `NQ x NM` reference operator as a fixed-size array view.
-#[inline(always)]
-pub(crate) fn fixed<const NM: usize, const NQ: usize>(v: &[f64]) -> &[[f64; NM]; NQ] {
-    let (rows, _) = v.as_chunks::<NM>();
-    rows.try_into().expect("NQ x NM operator")
-}
-
 /// The modal basis at the Gauss points of the reference element in the layouts of the module
-/// docs (row-major: `bq`, `dm`, `sm` as `[k * nm + i]`, `bt` as `[i * nq + k]`).
+/// docs (`bq` row-major as `[k * nm + i]`; `bt`, `dm`, `sm` kept only as pairs of points).
 #[derive(Clone, Debug)]
 pub(crate) struct RefOp {
     pub nm: usize,
@@ -35,32 +28,32 @@ pub(crate) struct RefOp {
     pub xi: Vec<f64>,
     pub wq: Vec<f64>,
     pub bq: Vec<f64>,
-    /// `bt[i * nq + k] = P_i(xi_k)`.
-    pub bt: Vec<f64>,
-    /// `dm[k * nm + i] = (2i+1) w_k P_i'(xi_k)`.
-    pub dm: Vec<f64>,
-    /// `sm[k * nm + i] = (2i+1)/2 w_k P_i(xi_k)`.
-    pub sm: Vec<f64>,
-    /// For even `nq`: `bt`, `dm`, `sm` on pairs of points, `[i * nq / 2 + j]` holding points
-    /// `2j` and `2j + 1` of mode `i` (empty for odd `nq`).
+    /// `bt[i][k] = P_i(xi_k)`, `dm[k][i] = (2i+1) w_k P_i'(xi_k)`, `sm[k][i] = (2i+1)/2 w_k
+    /// P_i(xi_k)` on pairs of points, `[i * ceil(nq / 2) + j]` holding points `2j` and
+    /// `2j + 1` of mode `i`; for odd `nq` the second lane of the last pair is the last point
+    /// again, with zero weight in `dm2` and `sm2` (so it adds nothing).
     pub bt2: Vec<f64x2>,
     pub dm2: Vec<f64x2>,
     pub sm2: Vec<f64x2>,
 }
 
-/// Table `t` (laid out `[k * nm + i]` if `point_major`, else `[i * nq + k]`) as mode-major
-/// pairs of points; empty for an odd number of points.
-fn pairs(t: &[f64], nm: usize, nq: usize, point_major: bool) -> Vec<f64x2> {
-    if nq % 2 != 0 {
-        return Vec::new();
-    }
-    let at = |i: usize, k: usize| if point_major { t[k * nm + i] } else { t[i * nq + k] };
+/// Table `t` (laid out `[k * nm + i]` if `weighted`, else `[i * nq + k]`) as mode-major pairs
+/// of points; a missing last point is the last point again, with weight 0 if `weighted`.
+fn pairs(t: &[f64], nm: usize, nq: usize, weighted: bool) -> Vec<f64x2> {
+    let at = |i: usize, k: usize| match (k < nq, weighted) {
+        (true, true) => t[k * nm + i],
+        (true, false) => t[i * nq + k],
+        (false, true) => 0.0,
+        (false, false) => t[i * nq + nq - 1],
+    };
     (0..nm)
-        .flat_map(|i| (0..nq / 2).map(move |j| f64x2::new([at(i, 2 * j), at(i, 2 * j + 1)])))
+        .flat_map(|i| {
+            (0..nq.div_ceil(2)).map(move |j| f64x2::new([at(i, 2 * j), at(i, 2 * j + 1)]))
+        })
         .collect()
 }
 
-/// Table `t` of `(nm, nq)` pairs as `[[f64x2; NP]; NM]` (NP = nq / 2).
+/// Table `t` of `(nm, nq)` pairs as `[[f64x2; NP]; NM]` (NP = ceil(nq / 2)).
 #[inline(always)]
 pub(crate) fn fixed_pairs<const NM: usize, const NP: usize>(t: &[f64x2]) -> &[[f64x2; NP]; NM] {
     let (rows, _) = t.as_chunks::<NP>();
@@ -95,9 +88,6 @@ impl RefOp {
             xi,
             wq,
             bq,
-            bt,
-            dm,
-            sm,
         }
     }
 }
