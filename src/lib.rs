@@ -28,12 +28,13 @@
 //!                    update; views: path, network; scan_mode), ui + widgets (drawing), theme,
 //!                    frame_log (PULSESCOPE_FRAME_LOG)
 //! study/             case/ (case presets, KL field), sample (grid point -> scenario -> record),
-//!                    scan (deterministic sweeps), runner (rayon pool, levels, warm-start
+//!                    interpolant (Smolyak weights for warm-start predictions), scan
+//!                    (deterministic sweeps), runner (rayon pool, levels, warm-start
 //!                    donors), event, id, record, stats, surrogate (the last complete level's
 //!                    chaos at given inputs), store + follow (the only modules that know the
 //!                    study directory's files), slurm
 //! solver/            tube_law, dg + operators + mesh, riemann, junction, boundary, init,
-//!                    stepper (schedule / history / scratch), simulate (pure: no I/O)
+//!                    stepper (schedule + flat plans / history / scratch), simulate (pure: no I/O)
 //! uq/                quadrature, sparse_grid, legendre, pce, sobol, kl, distribution
 //! analysis/          Qoi, wave_separation, per-artery quantities
 //! preset/            TOML presets: raw serde types, validation, topology, outlets, built-ins,
