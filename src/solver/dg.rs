@@ -414,8 +414,12 @@ impl Discretization {
                 ualt -= u[i];
             }
         }
-        let cl = self.wall_l[el].wave_speed(aalt);
-        let cr = self.wall_r[el].wave_speed(asum);
+        // c = k A^(1/4) at both ends with one pair of square roots (two chained square
+        // roots per end are the latency of this function); the same values as
+        // `Wall::wave_speed`.
+        let [cl, cr] = (f64x2::new([self.wall_l[el].k, self.wall_r[el].k])
+            * f64x2::new([aalt, asum]).sqrt().sqrt())
+        .to_array();
         // Positive finite areas and subcritical finite velocities (NaN fails every
         // comparison; a finite c needs a finite area, and |u| < c a finite u).
         let ok = (aalt > 0.0) & (asum > 0.0) & (cl < f64::INFINITY) & (cr < f64::INFINITY);
