@@ -12,37 +12,47 @@
 //! reflection:     W2* - W2_0 = -Rt (W1 - W1_0), W1,2_0 = +-4 c0
 //! ```
 //! Both scalar equations are solved by Newton from the interior trace (Brault et al. 2017,
-//! §2.1.2; Alastruey et al., CiCP 4:317 (2008)).
+//! §2.1.2; Alastruey et al., CiCP 4:317 (2008)), with the fourth root `b = A^{1/4}` as the
+//! unknown: `A = b^4`, `c = k b` and `sqrt(A) = b^2` make both residuals polynomials in `b`,
+//!
+//! ```text
+//! g(b) = b^4 (W2 + 4 k b) - Q,                          g' = 4 b^3 (W2 + 5 k b)
+//! R1 h(b) = R1 b^4 (W1 - 4 k b) - (p(b) - p_C),         (R1 h)' = 4 R1 b^3 (W1 - 5 k b) - 2 beta b
+//! ```
+//! so an iteration costs one division and no square root (the windkessel residual is scaled
+//! by R1 so that it needs no division by R1 either).
 
 use super::tube_law::Wall;
 
 const NEWTON_MAX: usize = 50;
 
-/// Damped scalar Newton for a root in A > 0. Returns `(A, |residual|)`, or the last
-/// residual when it fails.
+/// Relative step in `b` below which Newton stops: the iteration converges quadratically near
+/// the (simple, in subcritical flow) root, so the error left after such a step is of order
+/// its square, 1e-16 relative: round-off. (The area's relative error is 4 times that.)
+const STEP_TOL: f64 = 1e-8;
+
+/// Damped scalar Newton for a root in b > 0 (`f` returns the residual and its derivative).
+/// Returns `b`, or the last |residual| when it fails.
 #[inline]
-fn newton_area(mut a: f64, scale: f64, f: impl Fn(f64) -> (f64, f64)) -> Result<(f64, f64), f64> {
+fn newton_root(mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> Result<f64, f64> {
     let mut last = f64::INFINITY;
     for _ in 0..NEWTON_MAX {
-        let (r, dr) = f(a);
+        let (r, dr) = f(b);
         if !(r.is_finite() && dr.is_finite()) || dr == 0.0 {
             return Err(if r.is_finite() { r.abs() } else { last });
         }
         last = r.abs();
         let mut step = r / dr;
-        // Keep the area positive: halve the step until it is.
-        while a - step <= 0.0 {
+        // Keep b (so the area) positive: halve the step until it is.
+        while b - step <= 0.0 {
             step *= 0.5;
             if step.abs() < 1e-30 {
                 return Err(last);
             }
         }
-        a -= step;
-        if step.abs() <= 1e-13 * a {
-            let (r, _) = f(a);
-            if r.abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE) || step.abs() <= 1e-15 * a {
-                return Ok((a, r.abs()));
-            }
+        b -= step;
+        if step.abs() <= STEP_TOL * b {
+            return Ok(b);
         }
     }
     Err(last)
@@ -52,34 +62,38 @@ fn newton_area(mut a: f64, scale: f64, f: impl Fn(f64) -> (f64, f64)) -> Result<
 /// Returns `(A*, u*)`, or the last Newton residual [m^3/s] when there is no solution.
 #[inline]
 pub fn inlet(wall: &Wall, a_tr: f64, u_tr: f64, q: f64) -> Result<(f64, f64), f64> {
-    let w2 = u_tr - 4.0 * wall.wave_speed(a_tr);
     let k = wall.k;
-    let scale = q.abs().max(a_tr * wall.c0() * 1e-3);
-    let (a, _) = newton_area(a_tr, scale, |a| {
-        let c = k * a.sqrt().sqrt();
-        (a * (w2 + 4.0 * c) - q, w2 + 5.0 * c)
+    let b_tr = a_tr.sqrt().sqrt();
+    let w2 = u_tr - 4.0 * k * b_tr;
+    let b = newton_root(b_tr, |b| {
+        let b2 = b * b;
+        let kb = k * b;
+        (b2 * b2 * (w2 + 4.0 * kb) - q, 4.0 * b2 * b * (w2 + 5.0 * kb))
     })?;
-    Ok((a, w2 + 4.0 * wall.wave_speed(a)))
+    let b2 = b * b;
+    Ok((b2 * b2, w2 + 4.0 * k * b))
 }
 
 /// RCR windkessel outlet. `a_tr, u_tr`: interior trace at x = L; `p_c`: capacitor pressure.
 /// Returns `(A*, u*)`, or the last Newton residual [m^3/s] when Newton fails.
 #[inline]
 pub fn windkessel(wall: &Wall, a_tr: f64, u_tr: f64, r1: f64, p_c: f64) -> Result<(f64, f64), f64> {
-    let w1 = u_tr + 4.0 * wall.wave_speed(a_tr);
     let k = wall.k;
-    let inv_r1 = 1.0 / r1;
-    let scale = a_tr * wall.c0() * 1e-3 + (wall.pressure(a_tr) - p_c).abs() * inv_r1;
-    let (a, _) = newton_area(a_tr, scale, |a| {
-        let sa = a.sqrt();
-        let c = k * sa.sqrt();
-        let p = wall.p_ext + wall.beta * (sa - wall.sqrt_a0);
+    let b_tr = a_tr.sqrt().sqrt();
+    let w1 = u_tr + 4.0 * k * b_tr;
+    // p(b) - p_C = beta b^2 - p_rest.
+    let p_rest = p_c - wall.p_ext + wall.beta * wall.sqrt_a0;
+    let b = newton_root(b_tr, |b| {
+        let b2 = b * b;
+        let kb = k * b;
         (
-            a * (w1 - 4.0 * c) - (p - p_c) * inv_r1,
-            w1 - 5.0 * c - wall.beta * 0.5 / sa * inv_r1,
+            r1 * b2 * b2 * (w1 - 4.0 * kb) - (wall.beta * b2 - p_rest),
+            4.0 * r1 * b2 * b * (w1 - 5.0 * kb) - 2.0 * wall.beta * b,
         )
-    })?;
-    Ok((a, w1 - 4.0 * wall.wave_speed(a)))
+    })
+    .map_err(|r| r / r1)?;
+    let b2 = b * b;
+    Ok((b2 * b2, w1 - 4.0 * k * b))
 }
 
 /// Linear reflection outlet with coefficient `rt` (0 = non-reflecting for small waves).

@@ -29,7 +29,7 @@
 
 use super::boundary;
 use super::error::SolverError;
-use super::junction::{self, MAX_JUNCTION_VESSELS};
+use super::junction::{self, EndLaw};
 use super::mesh;
 use super::operators::{fixed, RefOp};
 use super::riemann::{flux, flux_at_wave_speed};
@@ -77,7 +77,6 @@ pub struct Discretization {
     /// Length of the state vector: `2 (p_v + 1)` coefficients per element plus one capacitor
     /// pressure per windkessel.
     pub n_state: usize,
-    rho: f64,
     inv_rho: f64,
     friction: f64,
     /// Reference-element operators, one per order in use.
@@ -110,6 +109,10 @@ pub struct Discretization {
     pub(crate) vessel_names: Vec<String>,
     pub(crate) root: usize,
     pub(crate) junctions: Vec<JunctionSpec>,
+    /// The tube law of every junction end, junction by junction (those of junction `j` at
+    /// `junction_off[j]..junction_off[j + 1]`), in the order of [`JunctionSpec::ends`].
+    junction_laws: Vec<EndLaw>,
+    junction_off: Vec<usize>,
     pub(crate) outlets: Vec<OutletSpec>,
     /// Outlet index of each vessel that ends at one.
     pub(crate) outlet_of: Vec<Option<usize>>,
@@ -134,8 +137,6 @@ pub struct Workspace {
     pub(crate) outlet_q: Vec<f64>,
     /// Upwind inlet state.
     pub(crate) inlet_q: f64,
-    /// Scratch for the junction solves.
-    junction_ends: Vec<junction::End>,
 }
 
 impl Workspace {
@@ -163,11 +164,11 @@ impl Discretization {
         mesh::check_topology(net)?;
         let rho = net.blood.rho;
         let inv_h = m.h.iter().map(|h| 1.0 / h).collect();
+        let (junction_laws, junction_off) = junction_laws(&junctions, &m.wall_l, &m.wall_r, rho);
         Ok(Discretization {
             order: cfg.order,
             n_el,
             n_state,
-            rho,
             inv_rho: 1.0 / rho,
             friction: net.blood.friction_coefficient(),
             ops: m.ops,
@@ -194,6 +195,8 @@ impl Discretization {
             vessel_names: net.vessels.iter().map(|v| v.name.clone()).collect(),
             root: net.root,
             junctions,
+            junction_laws,
+            junction_off,
             outlet_of: (0..net.vessels.len())
                 .map(|v| outlets.iter().position(|o| o.vessel == v))
                 .collect(),
@@ -216,15 +219,6 @@ impl Discretization {
             lambda: vec![0.0; n],
             outlet_q: vec![0.0; self.outlets.len()],
             inlet_q: 0.0,
-            junction_ends: vec![
-                junction::End {
-                    wall: Wall::new(1.0, 1.0, 0.0, 1.0),
-                    sign: 1.0,
-                    a: 0.0,
-                    u: 0.0,
-                };
-                MAX_JUNCTION_VESSELS
-            ],
         }
     }
 
@@ -490,60 +484,52 @@ impl Discretization {
         guess: &mut [f64],
         fluxes: &mut [(f64, f64)],
         t: f64,
-        ws: &mut Workspace,
+        _ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        let spec = &self.junctions[j];
-        let n = spec.ends.len();
-        let ends = &mut ws.junction_ends[..n];
-        let mut w = [0.0; MAX_JUNCTION_VESSELS];
-        for (i, &(_, el, sign)) in spec.ends.iter().enumerate() {
+        let laws = &self.junction_laws[self.junction_off[j]..self.junction_off[j + 1]];
+        junction::fluxes(laws, states, guess, fluxes).map_err(|f| match f {
+            junction::Failure::Trace => self.junction_trace_error(j, states, t),
+            junction::Failure::Newton => self.junction_newton_error(j, t),
+        })
+    }
+
+    /// The error for the first junction end (in order) whose trace is not physical or not
+    /// subcritical: the same checks and messages as the traces inside a vessel.
+    #[cold]
+    #[inline(never)]
+    fn junction_trace_error(&self, j: usize, states: &[(f64, f64)], t: f64) -> SolverError {
+        for (i, &(_, el, sign)) in self.junctions[j].ends.iter().enumerate() {
             let (a, u) = states[i];
             let xi = if sign > 0.0 { 1.0 } else { -1.0 };
-            self.check_trace(el, xi, a, u, t)?;
+            if let Err(e) = self.check_trace(el, xi, a, u, t) {
+                return e;
+            }
             let wall = if sign > 0.0 {
-                self.wall_r[el]
+                &self.wall_r[el]
             } else {
-                self.wall_l[el]
+                &self.wall_l[el]
             };
             let c = wall.wave_speed(a);
             if u.abs() >= c {
-                return Err(self.supercritical(el, xi, t, u, c));
+                return self.supercritical(el, xi, t, u, c);
             }
-            w[i] = u + 4.0 * sign * c;
-            ends[i] = junction::End { wall, sign, a, u };
         }
-        let mut ju = [0.0; MAX_JUNCTION_VESSELS];
-        let mut sa = [0.0; MAX_JUNCTION_VESSELS];
-        let ja = guess;
-        junction::solve_invariants(
-            ends,
-            &w[..n],
-            self.rho,
-            &mut ja[..n],
-            &mut ju[..n],
-            &mut sa[..n],
+        SolverError::Setup(format!("junction {j}: no bad trace found"))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn junction_newton_error(&self, j: usize, t: f64) -> SolverError {
+        let ids: Vec<String> = self.junctions[j]
+            .ends
+            .iter()
+            .map(|&(v, _, _)| self.vessel_ids[v].to_string())
+            .collect();
+        self.newton_failure(
+            format!("junction of vessels {}", ids.join(", ")),
+            t,
+            f64::NAN,
         )
-        .ok_or_else(|| {
-            let ids: Vec<String> = spec
-                .ends
-                .iter()
-                .map(|&(v, _, _)| self.vessel_ids[v].to_string())
-                .collect();
-            self.newton_failure(
-                format!("junction of vessels {}", ids.join(", ")),
-                t,
-                f64::NAN,
-            )
-        })?;
-        for i in 0..n {
-            let wl = &ends[i].wall;
-            let (a, u) = (ja[i], ju[i]);
-            fluxes[i] = (
-                a * u,
-                0.5 * u * u + (wl.p_ext + wl.beta * (sa[i] - wl.sqrt_a0)) * self.inv_rho,
-            );
-        }
-        Ok(())
     }
 
     /// Adds `scale` times the boundary-flux term of `f` at one end of element `el` to `dy`:
@@ -721,4 +707,23 @@ impl Discretization {
     pub fn element_length(&self, el: usize) -> f64 {
         self.h[el]
     }
+}
+
+/// The tube law of every junction end, flat, and each junction's offset into it.
+fn junction_laws(
+    junctions: &[JunctionSpec],
+    wall_l: &[Wall],
+    wall_r: &[Wall],
+    rho: f64,
+) -> (Vec<EndLaw>, Vec<usize>) {
+    let mut laws = Vec::new();
+    let mut off = vec![0];
+    for spec in junctions {
+        for &(_, el, sign) in &spec.ends {
+            let wall = if sign > 0.0 { &wall_r[el] } else { &wall_l[el] };
+            laws.push(EndLaw::new(wall, sign, rho));
+        }
+        off.push(laws.len());
+    }
+    (laws, off)
 }

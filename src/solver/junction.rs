@@ -2,24 +2,72 @@
 //!
 //! Each vessel i meets the junction with orientation `s_i = +1` if it *ends* there (its forward
 //! invariant `W1 = u + 4c` arrives from the interior) or `s_i = -1` if it *starts* there (its
-//! backward invariant `W2 = u - 4c` arrives). With the area `A_i` as unknown,
-//! `u_i(A_i) = W_i - 4 s_i c_i(A_i)`, `du_i/dA_i = -s_i c_i / A_i`, and
+//! backward invariant `W2 = u - 4c` arrives). The unknowns are the fourth roots
+//! `b_i = A_i^{1/4}` of the upwind areas: with `c = k A^{1/4}` (see [`super::tube_law`]) every
+//! quantity is then a polynomial in `b_i`, so an iteration needs no square root:
 //!
 //! ```text
+//! A_i = b_i^4,  c_i = k_i b_i,  u_i = W_i - 4 s_i k_i b_i,  p_i / rho = p0_i + (beta_i / rho) b_i^2
 //! R_0 = sum_i s_i A_i u_i                                  = 0   (mass)
 //! R_i = (p_i + rho u_i^2 / 2) - (p_1 + rho u_1^2 / 2)      = 0   (total pressure, i = 2..n)
 //! ```
-//! The Jacobian is an arrow matrix (first row full, then diagonal plus the first column), so
-//! each Newton step is solved exactly in O(n) by eliminating `dA_2..dA_n` in favour of `dA_1`.
-//! Reference: Formaggia, Lamponi & Quarteroni, J. Eng. Math. 47:251 (2003) (total pressure
-//! continuity); Sherwin et al., J. Eng. Math. 47:217 (2003), §3.4.
+//! (`p0_i = (p_ext - beta_i sqrt(A0_i)) / rho`). With `D_i = 4 k_i (c_i - s_i u_i)`
+//! (`> 0` in subcritical flow) the derivatives are `d(P_i/rho)/db_i = D_i` and
+//! `dR_0/db_i = -(b_i^3 / k_i) D_i`. The Jacobian is an arrow matrix (first row full, then
+//! diagonal plus the first column), and the Newton step has a closed form: every end moves
+//! to the total pressure `P_1/rho + e`,
+//!
+//! ```text
+//! e    = (R_0 + sum_{i>=2} q_i R_i) / sum_i q_i,   q_i = b_i^3 / k_i
+//! db_i = (e - R_i) / D_i                           (R_1 = 0)
+//! ```
+//! so a step costs n + 1 divisions. Reference: Formaggia, Lamponi & Quarteroni, J. Eng.
+//! Math. 47:251 (2003) (total pressure continuity); Sherwin et al., J. Eng. Math. 47:217
+//! (2003), §3.4.
 
 use super::tube_law::Wall;
 
 /// Largest number of vessels one junction may join.
 pub const MAX_JUNCTION_VESSELS: usize = 16;
 
-/// One vessel end at a junction.
+/// Newton iterations before a junction solve is declared failed.
+const NEWTON_MAX: usize = 50;
+
+/// The tube law of one vessel end at a junction in the form the Newton iteration uses;
+/// computed once per discretisation (see [`EndLaw::new`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EndLaw {
+    /// +1: the vessel ends at the junction; -1: it starts there.
+    pub sign: f64,
+    /// `c = k A^{1/4}` [m^{1/2}/s] (the wall's k, bit for bit).
+    pub k: f64,
+    /// `1 / k`.
+    pub inv_k: f64,
+    /// `4 s k`: `u = W - 4 s k b`.
+    pub s4k: f64,
+    /// `beta / rho`: `p / rho = p0 + bp sqrt(A)`.
+    pub bp: f64,
+    /// `(p_ext - beta sqrt(A0)) / rho` [m^2/s^2].
+    pub p0: f64,
+    /// `beta sqrt(A0) / rho`, the round-off scale of `p / rho` (used for the first end).
+    pub p_scale: f64,
+}
+
+impl EndLaw {
+    pub fn new(wall: &Wall, sign: f64, rho: f64) -> Self {
+        EndLaw {
+            sign,
+            k: wall.k,
+            inv_k: 1.0 / wall.k,
+            s4k: 4.0 * sign * wall.k,
+            bp: wall.beta / rho,
+            p0: (wall.p_ext - wall.beta * wall.sqrt_a0) / rho,
+            p_scale: wall.beta * wall.sqrt_a0 / rho,
+        }
+    }
+}
+
+/// One vessel end at a junction (for [`solve`]).
 #[derive(Clone, Copy, Debug)]
 pub struct End {
     pub wall: Wall,
@@ -30,133 +78,186 @@ pub struct End {
     pub u: f64,
 }
 
-/// Solves the junction; `a_out` holds the initial areas (e.g. the traces, or the previous
-/// solution) and receives the upwind areas, `u_out` the upwind velocities.
-/// Returns the final mass residual relative to the largest flow, or `None` if Newton fails.
+/// Why [`fluxes`] found no upwind state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Failure {
+    /// Some trace is not physical (area not positive and finite, velocity not finite) or
+    /// not subcritical (`|u| >= c`); the caller finds which one and reports it.
+    Trace,
+    /// Newton did not converge.
+    Newton,
+}
+
+/// Solves the junction for the interior traces of `ends`; `a_out` holds the initial areas
+/// (a non-positive entry starts from that end's trace) and receives the upwind areas,
+/// `u_out` the upwind velocities. Returns the final mass residual relative to the largest
+/// flow scale, or `None` if Newton fails. The traces must be physical and subcritical.
 pub fn solve(ends: &[End], rho: f64, a_out: &mut [f64], u_out: &mut [f64]) -> Option<f64> {
     let n = ends.len();
+    assert!((2..=MAX_JUNCTION_VESSELS).contains(&n), "2..=16 ends");
+    let mut laws = [EndLaw::new(&ends[0].wall, 1.0, rho); MAX_JUNCTION_VESSELS];
     let mut w = [0.0; MAX_JUNCTION_VESSELS];
+    let mut b = [0.0; MAX_JUNCTION_VESSELS];
     for (i, e) in ends.iter().enumerate() {
+        laws[i] = EndLaw::new(&e.wall, e.sign, rho);
         w[i] = e.u + 4.0 * e.sign * e.wall.wave_speed(e.a);
+        let a0 = if a_out[i] > 0.0 { a_out[i] } else { e.a };
+        b[i] = a0.sqrt().sqrt();
     }
-    let mut sa = [0.0; MAX_JUNCTION_VESSELS];
-    solve_invariants(ends, &w[..n], rho, a_out, u_out, &mut sa[..n])
+    let res = newton::<MAX_JUNCTION_VESSELS, false>(&laws[..n], &w[..n], &mut b[..n], u_out);
+    for i in 0..n {
+        let b2 = b[i] * b[i];
+        a_out[i] = b2 * b2;
+    }
+    res
 }
 
-/// [`solve`] with the arriving invariants `w_i = u_i + 4 s_i c(A_i)` given; also returns
-/// `sqrt(A*)` of every end in `sa_out` (for the flux's pressure without another square root).
+/// The upwind fluxes `(A u, u^2/2 + p/rho)` of a junction from the interior traces
+/// `states` (`(A, u)` per end, in the order of `laws`). `guess` holds the initial areas
+/// (a non-positive entry starts from that end's trace) and receives the upwind areas.
 ///
-/// Newton on the areas; one residual evaluation per iteration, with one division per end
-/// for `1/sqrt(A)` and one for `1/P_i'`. It stops when the residuals are at round-off
-/// (checked first, so a start at the solution costs one evaluation) or after a full step
-/// smaller than 1e-7 relative (quadratic convergence: the remaining error is then below
-/// round-off, so no further evaluation is needed).
-pub fn solve_invariants(
-    ends: &[End],
-    w: &[f64],
-    rho: f64,
-    a_out: &mut [f64],
-    u_out: &mut [f64],
-    sa_out: &mut [f64],
-) -> Option<f64> {
+/// The traces are checked first (one branch for all of them; see [`Failure::Trace`]).
+pub fn fluxes(
+    laws: &[EndLaw],
+    states: &[(f64, f64)],
+    guess: &mut [f64],
+    out: &mut [(f64, f64)],
+) -> Result<(), Failure> {
     // Specialised for the common junction sizes (bifurcations, trifurcations, ...) so that
     // the loops over the ends unroll and the scratch arrays are no longer than needed.
-    match ends.len() {
-        2 => newton::<2, true>(ends, w, rho, a_out, u_out, sa_out),
-        3 => newton::<3, true>(ends, w, rho, a_out, u_out, sa_out),
-        4 => newton::<4, true>(ends, w, rho, a_out, u_out, sa_out),
-        _ => newton::<MAX_JUNCTION_VESSELS, false>(ends, w, rho, a_out, u_out, sa_out),
+    match laws.len() {
+        2 => fluxes_n::<2, true>(laws, states, guess, out),
+        3 => fluxes_n::<3, true>(laws, states, guess, out),
+        4 => fluxes_n::<4, true>(laws, states, guess, out),
+        _ => fluxes_n::<MAX_JUNCTION_VESSELS, false>(laws, states, guess, out),
     }
 }
 
-/// The Newton iteration of [`solve_invariants`] for `N` ends (`EXACT`) or at most `N`.
+/// [`fluxes`] for `N` ends (`EXACT`) or at most `N`.
+#[inline(always)]
+fn fluxes_n<const N: usize, const EXACT: bool>(
+    laws: &[EndLaw],
+    states: &[(f64, f64)],
+    guess: &mut [f64],
+    out: &mut [(f64, f64)],
+) -> Result<(), Failure> {
+    let n = if EXACT { N } else { laws.len() };
+    debug_assert!((2..=N).contains(&n));
+    let (laws, states) = (&laws[..n], &states[..n]);
+    let (guess, out) = (&mut guess[..n], &mut out[..n]);
+    let mut w = [0.0; N];
+    let mut b = [0.0; N];
+    let mut u = [0.0; N];
+    // Area positive and finite, velocity below the wave speed (so finite); NaN fails every
+    // comparison. The wave speed is the wall's `k sqrt(sqrt(A))`, bit for bit.
+    let mut ok = true;
+    for i in 0..n {
+        let (a, ut) = states[i];
+        let bt = a.sqrt().sqrt();
+        let c = laws[i].k * bt;
+        ok &= (a > 0.0) & (a < f64::INFINITY) & (ut.abs() < c);
+        w[i] = ut + 4.0 * laws[i].sign * c;
+        let g = guess[i];
+        b[i] = if g > 0.0 { g.sqrt().sqrt() } else { bt };
+    }
+    if !ok {
+        return Err(Failure::Trace);
+    }
+    newton::<N, EXACT>(laws, &w[..n], &mut b[..n], &mut u[..n]).ok_or(Failure::Newton)?;
+    for i in 0..n {
+        let l = &laws[i];
+        let b2 = b[i] * b[i];
+        let a = b2 * b2;
+        guess[i] = a;
+        out[i] = (a * u[i], 0.5 * u[i] * u[i] + l.p0 + l.bp * b2);
+    }
+    Ok(())
+}
+
+/// Newton on `b_i = A_i^{1/4}` from the initial `b`, for the arriving invariants `w`;
+/// `b` receives the solution and `u_out` the upwind velocities. Returns the last mass
+/// residual relative to `sum A c`, or `None` if Newton fails.
+///
+/// One residual evaluation per iteration (no square root, n + 1 divisions for the step).
+/// It stops when the residuals are at round-off (checked first, so a start at the solution
+/// costs one evaluation) or after a full step smaller than 1e-7 relative in the areas
+/// (`|db| < 2.5e-8 b`): with quadratic convergence the remaining error is then ~1e-14
+/// relative, so no further evaluation is needed.
 #[inline(always)]
 fn newton<const N: usize, const EXACT: bool>(
-    ends: &[End],
+    laws: &[EndLaw],
     w: &[f64],
-    rho: f64,
-    a_out: &mut [f64],
+    b: &mut [f64],
     u_out: &mut [f64],
-    sa_out: &mut [f64],
 ) -> Option<f64> {
-    let n = if EXACT { N } else { ends.len() };
-    debug_assert!((2..=N).contains(&n));
-    let (ends, w) = (&ends[..n], &w[..n]);
-    let (a_out, u_out, sa_out) = (&mut a_out[..n], &mut u_out[..n], &mut sa_out[..n]);
-    for (i, e) in ends.iter().enumerate() {
-        if !(a_out[i] > 0.0) {
-            a_out[i] = e.a;
-        }
-    }
-    let mut m = [0.0; N]; // d R_0 / d A_i
-    let mut idp = [0.0; N]; // 1 / (d P_i / d A_i)
-    let mut ptot = [0.0; N];
+    let n = if EXACT { N } else { laws.len() };
+    let (laws, w, b, u_out) = (&laws[..n], &w[..n], &mut b[..n], &mut u_out[..n]);
+    let mut d = [0.0; N]; // D_i = d(P_i/rho)/db_i
+    let mut q = [0.0; N]; // q_i = b_i^3 / k_i
+    let mut ptot = [0.0; N]; // P_i / rho
+    let mut step = [0.0; N];
     // Residual check: mass relative to sum A c (the round-off scale of u = W -+ 4c times A),
-    // pressures relative to beta sqrt(A0).
-    let pscale = ends[0].wall.beta * ends[0].wall.sqrt_a0;
-    for _iter in 0..50 {
+    // pressures relative to beta sqrt(A0) of the first end.
+    let ptol = 1e-11 * laws[0].p_scale;
+    for _iter in 0..NEWTON_MAX {
         let mut r0 = 0.0;
-        let mut qscale: f64 = 0.0;
-        for (i, e) in ends.iter().enumerate() {
-            let a = a_out[i];
-            let sa = a.sqrt();
-            let isa = 1.0 / sa;
-            let c = e.wall.k * sa.sqrt();
-            let u = w[i] - 4.0 * e.sign * c;
+        let mut qscale = 0.0;
+        let mut qsum = 0.0;
+        for i in 0..n {
+            let l = &laws[i];
+            let bi = b[i];
+            let b2 = bi * bi;
+            let a = b2 * b2;
+            let c = l.k * bi;
+            let u = w[i] - l.s4k * bi;
             u_out[i] = u;
-            sa_out[i] = sa;
-            r0 += e.sign * a * u;
+            r0 += l.sign * a * u;
             qscale += a * c;
-            m[i] = e.sign * u - c;
-            ptot[i] = e.wall.p_ext + e.wall.beta * (sa - e.wall.sqrt_a0) + 0.5 * rho * u * u;
-            // dP/dA = beta / (2 sqrt A) - rho u s c / A, with c / A = c (1/sqrt A)^2.
-            idp[i] = 1.0 / (e.wall.beta * 0.5 * isa - rho * u * e.sign * c * isa * isa);
+            ptot[i] = l.p0 + l.bp * b2 + 0.5 * u * u;
+            d[i] = 4.0 * l.k * (c - l.sign * u);
+            q[i] = b2 * bi * l.inv_k;
+            qsum += q[i];
         }
         let mut converged = r0.abs() <= 1e-12 * qscale;
         for i in 1..n {
-            converged &= (ptot[i] - ptot[0]).abs() <= 1e-11 * pscale;
+            converged &= (ptot[i] - ptot[0]).abs() <= ptol;
         }
         if converged {
             return Some(r0.abs() / qscale);
         }
-        // Arrow solve: dA_i = (-(P_i - P_1) + P_1' dA_1) / P_i'  (i >= 2);
-        // dA_1 (M_1 + sum M_i P_1'/P_i') = -R_0 + sum M_i (P_i - P_1)/P_i'.
-        let dp0 = 1.0 / idp[0];
-        let mut lhs = m[0];
-        let mut rhs = -r0;
+        let mut num = r0;
         for i in 1..n {
-            let ri = ptot[i] - ptot[0];
-            lhs += m[i] * dp0 * idp[i];
-            rhs += m[i] * ri * idp[i];
+            num += q[i] * (ptot[i] - ptot[0]);
         }
-        if lhs == 0.0 || !lhs.is_finite() || !rhs.is_finite() {
+        let e = num / qsum;
+        // Also catches a zero D_i (critical flow): the sum is then not finite.
+        let mut check = e;
+        step[0] = e / d[0];
+        check += step[0];
+        for i in 1..n {
+            step[i] = (e - (ptot[i] - ptot[0])) / d[i];
+            check += step[i];
+        }
+        if !check.is_finite() {
             return None;
         }
-        let da1 = rhs / lhs;
-        let mut step = [0.0; N];
-        step[0] = da1;
-        for i in 1..n {
-            step[i] = (-(ptot[i] - ptot[0]) + dp0 * da1) * idp[i];
-        }
-        // Damping: keep every area positive.
+        // Damping: keep every b (so every area) positive.
         let mut lambda: f64 = 1.0;
         for i in 0..n {
-            if a_out[i] + lambda * step[i] <= 0.0 {
-                lambda = lambda.min(0.5 * a_out[i] / step[i].abs());
+            if b[i] + lambda * step[i] <= 0.0 {
+                lambda = lambda.min(0.5 * b[i] / step[i].abs());
             }
         }
         let mut small = lambda == 1.0;
         for i in 0..n {
-            a_out[i] += lambda * step[i];
-            small &= (lambda * step[i]).abs() < 1e-7 * a_out[i];
+            b[i] += lambda * step[i];
+            small &= (lambda * step[i]).abs() < 2.5e-8 * b[i];
         }
         // Quadratic convergence: after a full step this small the remaining error is below
         // round-off, so finish without another residual evaluation.
         if small {
-            for (i, e) in ends.iter().enumerate() {
-                let sa = a_out[i].sqrt();
-                sa_out[i] = sa;
-                u_out[i] = w[i] - 4.0 * e.sign * e.wall.k * sa.sqrt();
+            for i in 0..n {
+                u_out[i] = w[i] - laws[i].s4k * b[i];
             }
             return Some(r0.abs() / qscale);
         }
@@ -167,16 +268,15 @@ fn newton<const N: usize, const EXACT: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solver::riemann;
 
-    /// Reference: the defining equations (mass conservation, total pressure continuity,
-    /// invariants kept) on an asymmetric bifurcation with a forward wave arriving.
-    #[test]
-    fn bifurcation_conserves_mass_and_total_pressure() {
-        let rho = 1050.0;
-        let parent = Wall::new(4.0e5, 5e-4, 0.0, rho);
-        let d1 = Wall::new(9.0e5, 2.6e-4, 0.0, rho);
-        let d2 = Wall::new(2.0e6, 1.1e-4, 0.0, rho);
-        let ends = [
+    const RHO: f64 = 1050.0;
+
+    fn ends3() -> [End; 3] {
+        let parent = Wall::new(4.0e5, 5e-4, 0.0, RHO);
+        let d1 = Wall::new(9.0e5, 2.6e-4, 0.0, RHO);
+        let d2 = Wall::new(2.0e6, 1.1e-4, 0.0, RHO);
+        [
             End {
                 wall: parent,
                 sign: 1.0,
@@ -195,20 +295,96 @@ mod tests {
                 a: 1.15e-4,
                 u: 0.1,
             },
-        ];
+        ]
+    }
+
+    /// Reference: the defining equations (mass conservation, total pressure continuity,
+    /// invariants kept) on an asymmetric bifurcation with a forward wave arriving.
+    #[test]
+    fn bifurcation_conserves_mass_and_total_pressure() {
+        let ends = ends3();
         let mut a = [0.0; 3];
         let mut u = [0.0; 3];
         // Zero initial areas: start from the traces.
-        solve(&ends, rho, &mut a, &mut u).expect("converges");
+        solve(&ends, RHO, &mut a, &mut u).expect("converges");
         let mass = a[0] * u[0] - a[1] * u[1] - a[2] * u[2];
         assert!(mass.abs() < 1e-12 * a[0] * u[0]);
-        let pt = |w: &Wall, a: f64, u: f64| w.pressure(a) + 0.5 * rho * u * u;
-        assert!((pt(&parent, a[0], u[0]) - pt(&d1, a[1], u[1])).abs() < 1e-6);
-        assert!((pt(&parent, a[0], u[0]) - pt(&d2, a[2], u[2])).abs() < 1e-6);
+        let pt = |w: &Wall, a: f64, u: f64| w.pressure(a) + 0.5 * RHO * u * u;
+        let (p, d1, d2) = (&ends[0].wall, &ends[1].wall, &ends[2].wall);
+        assert!((pt(p, a[0], u[0]) - pt(d1, a[1], u[1])).abs() < 1e-6);
+        assert!((pt(p, a[0], u[0]) - pt(d2, a[2], u[2])).abs() < 1e-6);
         for (i, e) in ends.iter().enumerate() {
             let w_in = e.u + 4.0 * e.sign * e.wall.wave_speed(e.a);
             let w_out = u[i] + 4.0 * e.sign * e.wall.wave_speed(a[i]);
             assert!((w_in - w_out).abs() < 1e-12);
+        }
+    }
+
+    /// Reference: the solution does not depend on the start (traces or a guess 5 % off),
+    /// to round-off, and [`fluxes`] returns the physical flux of [`solve`]'s state.
+    #[test]
+    fn solution_is_independent_of_the_start_and_fluxes_match() {
+        let ends = ends3();
+        let (mut a_tr, mut u_tr) = ([0.0; 3], [0.0; 3]);
+        solve(&ends, RHO, &mut a_tr, &mut u_tr).expect("converges");
+        let mut guess = [a_tr[0] * 1.05, a_tr[1] * 0.95, a_tr[2] * 1.05];
+        let laws: Vec<EndLaw> = ends.iter().map(|e| EndLaw::new(&e.wall, e.sign, RHO)).collect();
+        let states: Vec<(f64, f64)> = ends.iter().map(|e| (e.a, e.u)).collect();
+        let mut f = [(0.0, 0.0); 3];
+        fluxes(&laws, &states, &mut guess, &mut f).expect("converges");
+        for i in 0..3 {
+            assert!((guess[i] - a_tr[i]).abs() < 1e-13 * a_tr[i], "end {i}");
+            let (fa, fu) = riemann::flux(&ends[i].wall, 1.0 / RHO, a_tr[i], u_tr[i]);
+            assert!((f[i].0 - fa).abs() < 1e-12 * fa.abs(), "end {i}: {} {fa}", f[i].0);
+            assert!((f[i].1 - fu).abs() < 1e-12 * fu.abs(), "end {i}: {} {fu}", f[i].1);
+        }
+    }
+
+    /// Reference: a junction of two equal walls (one vessel ending, one starting) is an
+    /// interior interface, whose upwind state is the characteristic one of
+    /// [`riemann::upwind`] (equal areas and velocities satisfy both junction conditions).
+    #[test]
+    fn two_equal_walls_give_the_interface_upwind_state() {
+        let wall = Wall::new(1.0e6, 5e-4, 0.0, RHO);
+        let (al, ul, ar, ur) = (6.1e-4, 0.2, 5.7e-4, -0.1);
+        let ends = [
+            End {
+                wall,
+                sign: 1.0,
+                a: al,
+                u: ul,
+            },
+            End {
+                wall,
+                sign: -1.0,
+                a: ar,
+                u: ur,
+            },
+        ];
+        let (mut a, mut u) = ([0.0; 2], [0.0; 2]);
+        solve(&ends, RHO, &mut a, &mut u).expect("converges");
+        let (a_ref, u_ref) = riemann::upwind(&wall, al, ul, ar, ur);
+        for i in 0..2 {
+            assert!((a[i] - a_ref).abs() < 1e-13 * a_ref, "{} {a_ref}", a[i]);
+            assert!((u[i] - u_ref).abs() < 1e-12, "{} {u_ref}", u[i]);
+        }
+    }
+
+    /// Reference: the trace conditions of the solver (area positive and finite, |u| < c).
+    #[test]
+    fn bad_traces_are_reported() {
+        let ends = ends3();
+        let laws: Vec<EndLaw> = ends.iter().map(|e| EndLaw::new(&e.wall, e.sign, RHO)).collect();
+        let c1 = ends[1].wall.wave_speed(ends[1].a);
+        for bad in [(-1e-4, 0.1), (f64::NAN, 0.1), (2.7e-4, f64::INFINITY), (2.7e-4, c1)] {
+            let mut states: Vec<(f64, f64)> = ends.iter().map(|e| (e.a, e.u)).collect();
+            states[1] = bad;
+            let (mut guess, mut f) = ([0.0; 3], [(0.0, 0.0); 3]);
+            assert_eq!(
+                fluxes(&laws, &states, &mut guess, &mut f),
+                Err(Failure::Trace),
+                "{bad:?}"
+            );
         }
     }
 }
