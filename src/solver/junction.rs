@@ -148,14 +148,15 @@ fn fluxes_n<const N: usize, const EXACT: bool>(
     let mut w = [0.0; N];
     let mut b = [0.0; N];
     let mut u = [0.0; N];
-    // Area positive and finite, velocity below the wave speed (so finite); NaN fails every
-    // comparison. The wave speed is the wall's `k sqrt(sqrt(A))`, bit for bit.
+    // Area positive and finite (so is then c = k A^{1/4}), velocity below the wave speed
+    // (so finite); NaN fails every comparison. The wave speed is the wall's
+    // `k sqrt(sqrt(A))`, bit for bit.
     let mut ok = true;
     for i in 0..n {
         let (a, ut) = states[i];
         let bt = a.sqrt().sqrt();
         let c = laws[i].k * bt;
-        ok &= (a > 0.0) & (a < f64::INFINITY) & (ut.abs() < c);
+        ok &= (a > 0.0) & (c < f64::INFINITY) & (ut.abs() < c);
         w[i] = ut + 4.0 * laws[i].sign * c;
         let g = guess[i];
         b[i] = if g > 0.0 { g.sqrt().sqrt() } else { bt };
