@@ -68,7 +68,10 @@ pub fn inlet(wall: &Wall, a_tr: f64, u_tr: f64, q: f64) -> Result<(f64, f64), f6
     let b = newton_root(b_tr, |b| {
         let b2 = b * b;
         let kb = k * b;
-        (b2 * b2 * (w2 + 4.0 * kb) - q, 4.0 * b2 * b * (w2 + 5.0 * kb))
+        (
+            b2 * b2 * (w2 + 4.0 * kb) - q,
+            4.0 * b2 * b * (w2 + 5.0 * kb),
+        )
     })?;
     let b2 = b * b;
     Ok((b2 * b2, w2 + 4.0 * k * b))

@@ -329,15 +329,26 @@ mod tests {
         let (mut a_tr, mut u_tr) = ([0.0; 3], [0.0; 3]);
         solve(&ends, RHO, &mut a_tr, &mut u_tr).expect("converges");
         let mut guess = [a_tr[0] * 1.05, a_tr[1] * 0.95, a_tr[2] * 1.05];
-        let laws: Vec<EndLaw> = ends.iter().map(|e| EndLaw::new(&e.wall, e.sign, RHO)).collect();
+        let laws: Vec<EndLaw> = ends
+            .iter()
+            .map(|e| EndLaw::new(&e.wall, e.sign, RHO))
+            .collect();
         let states: Vec<(f64, f64)> = ends.iter().map(|e| (e.a, e.u)).collect();
         let mut f = [(0.0, 0.0); 3];
         fluxes(&laws, &states, &mut guess, &mut f).expect("converges");
         for i in 0..3 {
             assert!((guess[i] - a_tr[i]).abs() < 1e-13 * a_tr[i], "end {i}");
             let (fa, fu) = riemann::flux(&ends[i].wall, 1.0 / RHO, a_tr[i], u_tr[i]);
-            assert!((f[i].0 - fa).abs() < 1e-12 * fa.abs(), "end {i}: {} {fa}", f[i].0);
-            assert!((f[i].1 - fu).abs() < 1e-12 * fu.abs(), "end {i}: {} {fu}", f[i].1);
+            assert!(
+                (f[i].0 - fa).abs() < 1e-12 * fa.abs(),
+                "end {i}: {} {fa}",
+                f[i].0
+            );
+            assert!(
+                (f[i].1 - fu).abs() < 1e-12 * fu.abs(),
+                "end {i}: {} {fu}",
+                f[i].1
+            );
         }
     }
 
@@ -375,9 +386,17 @@ mod tests {
     #[test]
     fn bad_traces_are_reported() {
         let ends = ends3();
-        let laws: Vec<EndLaw> = ends.iter().map(|e| EndLaw::new(&e.wall, e.sign, RHO)).collect();
+        let laws: Vec<EndLaw> = ends
+            .iter()
+            .map(|e| EndLaw::new(&e.wall, e.sign, RHO))
+            .collect();
         let c1 = ends[1].wall.wave_speed(ends[1].a);
-        for bad in [(-1e-4, 0.1), (f64::NAN, 0.1), (2.7e-4, f64::INFINITY), (2.7e-4, c1)] {
+        for bad in [
+            (-1e-4, 0.1),
+            (f64::NAN, 0.1),
+            (2.7e-4, f64::INFINITY),
+            (2.7e-4, c1),
+        ] {
             let mut states: Vec<(f64, f64)> = ends.iter().map(|e| (e.a, e.u)).collect();
             states[1] = bad;
             let (mut guess, mut f) = ([0.0; 3], [(0.0, 0.0); 3]);
