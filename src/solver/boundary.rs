@@ -32,22 +32,25 @@ const NEWTON_MAX: usize = 50;
 const STEP_TOL: f64 = 1e-8;
 
 /// Damped scalar Newton for a root in b > 0 (`f` returns the residual and its derivative).
-/// Returns `b`, or the last |residual| when it fails.
+/// Returns `b`, or, when it fails, the smallest |residual| it reached: where there is no
+/// root (an inflow the outgoing characteristic cannot carry) that is the distance of the
+/// closest state from satisfying the condition, whereas the last iterate may have wandered
+/// far off.
 #[inline]
 fn newton_root(mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> Result<f64, f64> {
-    let mut last = f64::INFINITY;
+    let mut best = f64::INFINITY;
     for _ in 0..NEWTON_MAX {
         let (r, dr) = f(b);
         if !(r.is_finite() && dr.is_finite()) || dr == 0.0 {
-            return Err(if r.is_finite() { r.abs() } else { last });
+            return Err(best.min(r.abs()));
         }
-        last = r.abs();
+        best = best.min(r.abs());
         let mut step = r / dr;
         // Keep b (so the area) positive: halve the step until it is.
         while b - step <= 0.0 {
             step *= 0.5;
             if step.abs() < 1e-30 {
-                return Err(last);
+                return Err(best);
             }
         }
         b -= step;
@@ -55,11 +58,11 @@ fn newton_root(mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> Result<f64, f64> {
             return Ok(b);
         }
     }
-    Err(last)
+    Err(best)
 }
 
 /// Prescribed-flow inlet. `a_tr, u_tr`: interior trace at x = 0; `q`: inflow [m^3/s].
-/// Returns `(A*, u*)`, or the last Newton residual [m^3/s] when there is no solution.
+/// Returns `(A*, u*)`, or the smallest Newton residual [m^3/s] when there is no solution.
 #[inline]
 pub fn inlet(wall: &Wall, a_tr: f64, u_tr: f64, q: f64) -> Result<(f64, f64), f64> {
     let k = wall.k;
@@ -78,7 +81,7 @@ pub fn inlet(wall: &Wall, a_tr: f64, u_tr: f64, q: f64) -> Result<(f64, f64), f6
 }
 
 /// RCR windkessel outlet. `a_tr, u_tr`: interior trace at x = L; `p_c`: capacitor pressure.
-/// Returns `(A*, u*)`, or the last Newton residual [m^3/s] when Newton fails.
+/// Returns `(A*, u*)`, or the smallest Newton residual [m^3/s] when Newton fails.
 #[inline]
 pub fn windkessel(wall: &Wall, a_tr: f64, u_tr: f64, r1: f64, p_c: f64) -> Result<(f64, f64), f64> {
     let k = wall.k;
@@ -136,5 +139,25 @@ mod tests {
         assert!((a * u - (w.pressure(a) - p_c) / r1).abs() < 1e-12);
         let w1 = u_tr + 4.0 * w.wave_speed(a_tr);
         assert!((u + 4.0 * w.wave_speed(a) - w1).abs() < 1e-10);
+    }
+
+    /// Reference: an outflow beyond the largest the outgoing characteristic carries has no
+    /// inlet state: min_b b^4 (W2 + 4 k b) = b*^4 W2 / 5 at b* = -W2 / (5 k) (W2 < 0). The
+    /// reported residual is the smallest |A u - Q| reached, so at least the gap to that
+    /// minimum and, as Newton passes near it, not far above.
+    #[test]
+    fn impossible_inlet_reports_the_gap_to_the_largest_outflow() {
+        let w = Wall::new(1.0e6, 3e-4, 0.0, 1050.0);
+        let (a_tr, u_tr) = (3e-4, 0.0);
+        let w2 = u_tr - 4.0 * w.wave_speed(a_tr);
+        let b_star = -w2 / (5.0 * w.k);
+        let q_min = b_star.powi(4) * w2 / 5.0;
+        let q = 2.0 * q_min;
+        let gap = q_min - q;
+        let r = inlet(&w, a_tr, u_tr, q).expect_err("no inlet state");
+        assert!(
+            r >= gap * (1.0 - 1e-9) && r < 2.0 * gap,
+            "residual {r:.4e}, gap {gap:.4e}"
+        );
     }
 }
