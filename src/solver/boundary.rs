@@ -35,16 +35,24 @@ const STEP_TOL: f64 = 1e-8;
 /// Returns `b`, or, when it fails, the smallest |residual| it reached: where there is no
 /// root (an inflow the outgoing characteristic cannot carry) that is the distance of the
 /// closest state from satisfying the condition, whereas the last iterate may have wandered
-/// far off.
+/// far off. (The iteration is repeated to find it, so the common path keeps no record.)
 #[inline]
-fn newton_root(mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> Result<f64, f64> {
+fn newton_root(b: f64, f: impl Fn(f64) -> (f64, f64)) -> Result<f64, f64> {
+    iterate::<false>(b, &f).or_else(|_| iterate::<true>(b, &f))
+}
+
+/// The iteration of [`newton_root`]; with `TRACK` the error is the smallest |residual|.
+#[inline(always)]
+fn iterate<const TRACK: bool>(mut b: f64, f: &impl Fn(f64) -> (f64, f64)) -> Result<f64, f64> {
     let mut best = f64::INFINITY;
     for _ in 0..NEWTON_MAX {
         let (r, dr) = f(b);
-        if !(r.is_finite() && dr.is_finite()) || dr == 0.0 {
-            return Err(best.min(r.abs()));
+        if TRACK {
+            best = best.min(r.abs());
         }
-        best = best.min(r.abs());
+        if !(r.is_finite() && dr.is_finite()) || dr == 0.0 {
+            return Err(best);
+        }
         let mut step = r / dr;
         // Keep b (so the area) positive: halve the step until it is.
         while b - step <= 0.0 {
