@@ -476,7 +476,8 @@ impl Discretization {
 
     /// Solves junction `j` for the end states given in `states` (one per junction end, in
     /// the order of the junction's ends) and writes the upwind fluxes into `fluxes`.
-    /// `guess` holds the initial areas for Newton and receives the solution.
+    /// `guess` holds the initial areas for Newton and receives the solution. (`_ws` is not
+    /// used: the junctions' tube laws are precomputed here; it stays for the callers.)
     pub fn junction_fluxes(
         &self,
         j: usize,

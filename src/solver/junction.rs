@@ -184,6 +184,12 @@ fn fluxes_n<const N: usize, const EXACT: bool>(
 /// costs one evaluation) or after a full step smaller than 1e-7 relative in the areas
 /// (`|db| < 2.5e-8 b`): with quadratic convergence the remaining error is then ~1e-14
 /// relative, so no further evaluation is needed.
+///
+/// From the previous solution (the caller's usual guess) this takes two evaluations; a
+/// linear-in-time extrapolation of the last two solutions was tried and did not reduce that
+/// (the junction states wobble by ~1e-5 relative from step to step under local time
+/// stepping, so the first step is still ~1e-5 and a second evaluation is needed for
+/// round-off), while its bookkeeping cost more than it saved.
 #[inline(always)]
 fn newton<const N: usize, const EXACT: bool>(
     laws: &[EndLaw],
