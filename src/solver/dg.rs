@@ -259,8 +259,8 @@ impl Discretization {
 
     /// Evaluates the vessel-local part of the right-hand side of vessel `v` at time `t`:
     /// volume terms, interior interfaces, and the inlet and outlet conditions when `v` has
-    /// them. Junction ends get a zero flux here; their contribution is added with
-    /// [`Discretization::lift`], so that a junction can be integrated at its own rate.
+    /// them. Junction ends get a zero flux here; their contribution is lifted on by the
+    /// stepper (`solver::stepper`), so that a junction can be integrated at its own rate.
     /// Writes the vessel's coefficients of `dy` (and its windkessel's `dp_C/dt`).
     pub fn vessel_rhs(
         &self,
@@ -488,26 +488,6 @@ impl Discretization {
         }
     }
 
-    /// Area and velocity at one end of element `el` from the coefficient vector `y` plus
-    /// `tau` times the rate vector `r` (a linear-in-time prediction; `tau = 0` for the state
-    /// itself). `side`: -1 for xi = -1, +1 for xi = +1.
-    #[inline]
-    pub fn end_state(&self, el: usize, side: f64, y: &[f64], r: &[f64], tau: f64) -> (f64, f64) {
-        let o = self.offset(el);
-        let nm = self.nm_of(el);
-        let (ya, yu) = y[o..o + 2 * nm].split_at(nm);
-        let (ra, ru) = r[o..o + 2 * nm].split_at(nm);
-        let flip = if side > 0.0 { 1.0 } else { -1.0 };
-        let (mut a, mut u) = (0.0, 0.0);
-        let mut s = 1.0;
-        for i in 0..nm {
-            a += s * (ya[i] + tau * ra[i]);
-            u += s * (yu[i] + tau * ru[i]);
-            s *= flip;
-        }
-        (a, u)
-    }
-
     /// Solves junction `j` for the end states given in `states` (one per junction end, in
     /// the order of the junction's ends) and writes the upwind fluxes into `fluxes`.
     /// `guess` holds the initial areas for Newton and receives the solution. (`_ws` is not
@@ -565,30 +545,6 @@ impl Discretization {
             t,
             f64::NAN,
         )
-    }
-
-    /// Adds `scale` times the boundary-flux term of `f` at one end of element `el` to `dy`:
-    /// `-(2i+1)/h F` at xi = +1 and `+(2i+1)/h (-1)^i F` at xi = -1.
-    #[inline]
-    pub fn lift(&self, el: usize, side: f64, f: (f64, f64), scale: f64, dy: &mut [f64]) {
-        let o = self.offset(el);
-        let nm = self.nm_of(el);
-        let base = scale * self.inv_h[el];
-        let (da, du) = dy[o..o + 2 * nm].split_at_mut(nm);
-        // (2i+1) base, negated at xi = +1 and alternating in sign at xi = -1.
-        let (mut m, step, flip) = if side > 0.0 {
-            (-base, -2.0 * base, 1.0)
-        } else {
-            (base, 2.0 * base, -1.0)
-        };
-        let mut s = 1.0;
-        for i in 0..nm {
-            let c = m * s;
-            da[i] += c * f.0;
-            du[i] += c * f.1;
-            m += step;
-            s *= flip;
-        }
     }
 
     /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points, on
