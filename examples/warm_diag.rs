@@ -6,8 +6,8 @@
 //! Runs the case to level L - 1 (in memory, warm as a study does), then, for up to N points
 //! new at level L (spread over the level), runs the point from
 //!
-//! - `interp`: the sparse-grid interpolant of the level-(L - 1) states (the study's start),
-//! - `press`:  the same interpolant blended in pressure ([`predict_state`]),
+//! - `interp`: the sparse-grid interpolant of the level-(L - 1) states blended in area,
+//! - `press`:  the same interpolant blended in pressure ([`predict_state`]: the study's start),
 //! - `linear`: the linear prediction from the d + 1 nearest lower-level points,
 //! - `truth`:  the point's own periodic state (the end of the `interp` run): the floor,
 //! - `dg-err`: the predicted DG unknowns with the true capacitor pressures,
@@ -40,6 +40,11 @@ fn main() -> Result<(), Box<dyn Error>> {
             other => return Err(format!("unknown argument `{other}`").into()),
         }
     }
+    if level < 2 {
+        return Err(
+            format!("--level {level}: a warm start needs a lower level (2 or more)").into(),
+        );
+    }
     let low = Study::new(case::resolve(&name)?, Some(level - 1))?;
     let (tx, rx) = mpsc::channel();
     run(
@@ -65,8 +70,14 @@ fn main() -> Result<(), Box<dyn Error>> {
     let new: Vec<usize> = grid.new_at_level(level).collect();
     let step = (new.len() / n_points.max(1)).max(1);
     let low_states: Vec<PeriodicState> = (0..n_low)
-        .map(|j| states[&study.key_text(j)].clone())
-        .collect();
+        .map(|j| {
+            let key = study.key_text(j);
+            states
+                .get(&key)
+                .cloned()
+                .ok_or_else(|| format!("lower-level point {key} failed: no state to predict from"))
+        })
+        .collect::<Result<_, _>>()?;
     let phys_of = |x: &[f64]| -> Vec<f64> {
         study
             .case

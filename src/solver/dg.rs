@@ -490,8 +490,7 @@ impl Discretization {
 
     /// Solves junction `j` for the end states given in `states` (one per junction end, in
     /// the order of the junction's ends) and writes the upwind fluxes into `fluxes`.
-    /// `guess` holds the initial areas for Newton and receives the solution. (`_ws` is not
-    /// used: the junctions' tube laws are precomputed here; it stays for the callers.)
+    /// `guess` holds the initial areas for Newton and receives the solution.
     pub fn junction_fluxes(
         &self,
         j: usize,
@@ -499,7 +498,6 @@ impl Discretization {
         guess: &mut [f64],
         fluxes: &mut [(f64, f64)],
         t: f64,
-        _ws: &mut Workspace,
     ) -> Result<(), SolverError> {
         let laws = &self.junction_laws[self.junction_off[j]..self.junction_off[j + 1]];
         junction::fluxes(laws, states, guess, fluxes).map_err(|f| match f {

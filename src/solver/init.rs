@@ -233,7 +233,7 @@ pub fn predict_state(
             }
             let wall = Wall::new(ves.stiffness.beta_at(x), ves.a0_at(x), ves.p_ext_pa, rho);
             let a = wall.area(p);
-            if !(a > 0.0) {
+            if !(a > 0.0) && collapsed.get().is_none() {
                 collapsed.set(Some((v, x, p)));
             }
             (a, u)

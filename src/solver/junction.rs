@@ -68,6 +68,7 @@ impl EndLaw {
 }
 
 /// One vessel end at a junction (for [`solve`]).
+#[cfg(test)]
 #[derive(Clone, Copy, Debug)]
 pub struct End {
     pub wall: Wall,
@@ -92,6 +93,9 @@ pub enum Failure {
 /// (a non-positive entry starts from that end's trace) and receives the upwind areas,
 /// `u_out` the upwind velocities. Returns the final mass residual relative to the largest
 /// flow scale, or `None` if Newton fails. The traces must be physical and subcritical.
+/// (The solver calls [`fluxes`] with precomputed tube laws; this is the reference entry of
+/// the unit tests.)
+#[cfg(test)]
 pub fn solve(ends: &[End], rho: f64, a_out: &mut [f64], u_out: &mut [f64]) -> Option<f64> {
     let n = ends.len();
     assert!((2..=MAX_JUNCTION_VESSELS).contains(&n), "2..=16 ends");

@@ -224,16 +224,30 @@ impl CycleRecord {
     }
 
     /// Appends one sample of every point: time `t_rel` [s] from the cycle start, inlet flow
-    /// `q_in` [m^3/s], and (p, u, A, c) from the state `y`.
+    /// `q_in` [m^3/s], and (u, A) from the state `y`; the pressure and the wave speed, both
+    /// functions of A, are filled in by [`Self::derive`] (off the step loop, and the wave
+    /// speed only for the cycle that is returned).
     fn push(&mut self, disc: &Discretization, y: &[f64], t_rel: f64, q_in: f64) {
         self.times.push(t_rel);
         self.inlet_q.push(q_in);
         for (p, s) in self.samplers.iter().zip(self.series.iter_mut()) {
             let (a, u) = disc.eval(y, p.el, &p.basis);
-            s.p.push(p.wall.pressure(a));
             s.u.push(u);
             s.a.push(a);
-            s.c.push(p.wall.wave_speed(a));
+        }
+    }
+
+    /// Fills the pressure (and, if `wave_speed`, the wave speed) of every sample recorded
+    /// since the last call from its area.
+    fn derive(&mut self, wave_speed: bool) {
+        for s in self.series.iter_mut() {
+            let wall = s.wall;
+            let from = s.p.len();
+            s.p.extend(s.a[from..].iter().map(|&a| wall.pressure(a)));
+            if wave_speed {
+                let from = s.c.len();
+                s.c.extend(s.a[from..].iter().map(|&a| wall.wave_speed(a)));
+            }
         }
     }
 
@@ -250,7 +264,8 @@ impl CycleRecord {
     }
 
     /// The midpoint pressures of the cycle resampled on `n` uniform phases of `period` [s].
-    fn midpoint_pressures(&self, period: f64, n: usize) -> Vec<Waveform> {
+    fn midpoint_pressures(&mut self, period: f64, n: usize) -> Vec<Waveform> {
+        self.derive(false);
         self.series[..self.n_mid]
             .iter()
             .map(|s| resample(&self.times, &s.p, 0.0, period, n))
@@ -615,6 +630,7 @@ impl Run<'_> {
             y: self.y,
         };
         let mut rec = self.record;
+        rec.derive(true);
         let probes = rec.series.split_off(rec.n_mid);
         Simulation {
             cycles: out.cycles,

@@ -151,8 +151,8 @@ impl Schedule {
 }
 
 /// The junction plans, their ends, and the ends' lifting coefficients `-(2i+1)/h` at
-/// xi = +1 and `+(2i+1)/h (-1)^i` at xi = -1 (computed as `Discretization::lift` does, so
-/// the sums are the same to the bit).
+/// xi = +1 and `+(2i+1)/h (-1)^i` at xi = -1 (accumulated as the earlier per-call lifting
+/// did, so the sums are the same to the bit).
 fn junction_plans(
     disc: &Discretization,
     stride: &[usize],
@@ -449,7 +449,7 @@ impl Stepper {
                     *g = s.0;
                 }
             }
-            disc.junction_fluxes(j, &scr.states[..n], guess, &mut scr.fluxes[..n], t, ws)?;
+            disc.junction_fluxes(j, &scr.states[..n], guess, &mut scr.fluxes[..n], t)?;
             let dtj = plan.stride as f64 * at.delta;
             let (c1, c0) = ab2_weights(hist.j_have_prev[j], dtj, hist.j_dt_prev[j]);
             let prev = &mut hist.jf_prev[e0..e1];
@@ -525,7 +525,10 @@ pub fn stability_limit(order: usize) -> f64 {
 /// AB2 weights `(1 + w/2, -w/2)` with `w = dt / dt_prev`; forward Euler without history.
 #[inline]
 fn ab2_weights(have_prev: bool, dt: f64, dt_prev: f64) -> (f64, f64) {
-    if have_prev {
+    if have_prev && dt == dt_prev {
+        // w = 1 exactly (the common case within a macro step): no division.
+        (1.5, -0.5)
+    } else if have_prev {
         let w = dt / dt_prev;
         (1.0 + 0.5 * w, -0.5 * w)
     } else {

@@ -23,6 +23,7 @@
 //! of a point is the same bits for any thread count and after a resume.
 
 use crate::uq::quadrature::{gp_key, gp_node, gp_points};
+use crate::uq::sparse_grid::{binomial, for_each_index};
 use crate::uq::PointKey;
 use std::collections::HashMap;
 
@@ -52,41 +53,6 @@ fn lagrange_1d(i: usize, x: f64) -> Vec<f64> {
                 .product()
         })
         .collect()
-}
-
-/// Calls `f` with every multi-index `i` of `dim` components in `1..=hi` whose sum is in
-/// `lo..=hi_sum`.
-fn for_each_level_index(dim: usize, hi: usize, sum: (usize, usize), f: &mut dyn FnMut(&[usize])) {
-    fn rec(
-        v: &mut Vec<usize>,
-        dim: usize,
-        hi: usize,
-        acc: usize,
-        sum: (usize, usize),
-        f: &mut dyn FnMut(&[usize]),
-    ) {
-        if v.len() == dim {
-            if acc >= sum.0 && acc <= sum.1 {
-                f(v);
-            }
-            return;
-        }
-        // The remaining components are at least 1 each.
-        let rest = dim - v.len() - 1;
-        for i in 1..=hi {
-            if acc + i + rest > sum.1 {
-                break;
-            }
-            v.push(i);
-            rec(v, dim, hi, acc + i, sum, f);
-            v.pop();
-        }
-    }
-    rec(&mut Vec::with_capacity(dim), dim, hi, 0, sum, f);
-}
-
-fn binomial(n: usize, k: usize) -> f64 {
-    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
 }
 
 /// The weights `w_k(x)` of the Smolyak interpolant of level `level` at `x` (see the module
@@ -121,10 +87,10 @@ pub fn smolyak_weights(x: &[f64], level: usize, keys: &[PointKey]) -> Result<Vec
     let mut w = vec![0.0; keys.len()];
     let mut missing: Option<Vec<u8>> = None;
     let q_max = level + dim - 1;
-    for_each_level_index(dim, level, (level.max(dim), q_max), &mut |is| {
+    for_each_index(dim, 1, level, level.max(dim), q_max, &mut |is| {
         let s: usize = is.iter().sum();
         let q = q_max - s;
-        let c = binomial(dim - 1, q) * if q.is_multiple_of(2) { 1.0 } else { -1.0 };
+        let c = binomial(dim - 1, q) as f64 * if q.is_multiple_of(2) { 1.0 } else { -1.0 };
         let mut idx = vec![0usize; dim];
         let mut key = vec![0u8; dim];
         loop {

@@ -355,8 +355,9 @@ enum LevelEnd {
     Projected,
 }
 
-/// The donors of a point, nearest first (key and state), and the weights of the linear
-/// prediction from them or why there is none ([`prediction_weights`]).
+/// The donors of a point, nearest first (key and state), and the weights of the prediction
+/// from them (the sparse-grid interpolant, else the linear [`prediction_weights`]) or why
+/// there is none.
 struct Donors {
     /// Key, grid index and state of each donor.
     states: Vec<(String, usize, Arc<StoredState>)>,

@@ -235,11 +235,12 @@ pub fn blend_states(states: &[PeriodicState], w: &[f64]) -> Result<PeriodicState
 }
 
 /// Runs point `index` of `grid` (reference coordinates `xi`, first level `level`, `key`),
-/// warm from `warm`'s prediction if one is given, else cold. The run starts from the linear
-/// prediction of the donors' states when it has weights and the solver accepts it
-/// (positive areas, finite values), else from the nearest donor alone (the record says why,
-/// `warm_refused`), else cold when that state cannot be decoded or does not fit this run's
-/// discretisation (the record says why). Returns `None` if cancelled (nothing is recorded
+/// warm from `warm`'s prediction if one is given, else cold. The run starts from the
+/// prediction of the donors' states (the sparse-grid interpolant or the linear prediction)
+/// when it has weights, the solver accepts it (positive areas, finite values) and the run
+/// succeeds from it, else from the nearest donor alone (the record says why, `warm_refused`),
+/// else cold when that state cannot be decoded, does not fit this run's discretisation or the
+/// run fails from it (the record says why); only a cold run's failure fails the point. Returns `None` if cancelled (nothing is recorded
 /// then).
 pub fn run_point(
     case: &Case,
@@ -328,8 +329,11 @@ fn run_warm(
                 prov.weights = weights;
                 return Ok((sim, prov));
             }
+            Err(SolverError::Cancelled) => return Err(SolverError::Cancelled),
+            // A refused start or a run that failed from it (e.g. an extrapolated prediction
+            // that drives a vessel supercritical): the nearest donor, then cold, decide.
             Err(SolverError::StartState(e)) => prov.refused = Some(fallback(&e)),
-            Err(e) => return Err(e),
+            Err(e) => prov.refused = Some(fallback(&format!("the run failed from it: {e}"))),
         },
         Err(Some(e)) => prov.refused = Some(fallback(&e)),
         Err(None) => {}
@@ -339,15 +343,20 @@ fn run_warm(
             prov.from = Some(d0.key.to_string());
             Ok((sim, prov))
         }
+        Err(SolverError::Cancelled) => Err(SolverError::Cancelled),
         Err(SolverError::StartState(e)) => {
             prov.refused = Some(refused(e));
             Ok((go(None)?, prov))
         }
-        Err(e) => Err(e),
+        // The run failed from the donor's state: only a cold run's failure is the point's.
+        Err(e) => {
+            prov.refused = Some(refused(format!("the run failed from it: {e}")));
+            Ok((go(None)?, prov))
+        }
     }
 }
 
-/// The donors' keys and weights of a linear prediction, as the record keeps them.
+/// The donors' keys and weights of a prediction, as the record keeps them.
 type DonorWeights = Vec<(String, f64)>;
 
 /// The record's note when the prediction from several donors is not used.

@@ -308,8 +308,9 @@ impl SparseGrid {
 }
 
 /// Calls `f` with every vector `v` in `lo..=hi` per component, with component sum in
-/// `sum_lo..=sum_hi`, in lexicographic order.
-fn for_each_index(
+/// `sum_lo..=sum_hi`, in lexicographic order (the Smolyak combination's tensor rules; also
+/// used by `study::interpolant`).
+pub(crate) fn for_each_index(
     dim: usize,
     lo: usize,
     hi: usize,
@@ -346,7 +347,7 @@ fn for_each_index(
     rec(&mut v, dim, lo, hi, 0, (sum_lo, sum_hi), f);
 }
 
-fn binomial(n: usize, k: usize) -> u64 {
+pub(crate) fn binomial(n: usize, k: usize) -> u64 {
     (0..k).fold(1u64, |acc, i| acc * (n - i) as u64 / (i + 1) as u64)
 }
 
