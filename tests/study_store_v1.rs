@@ -66,8 +66,12 @@ fn row<'a>(report: &'a serde_json::Value, id: u64, qoi: &str) -> &'a serde_json:
         .unwrap_or_else(|| panic!("no row for artery {id} {qoi}"))
 }
 
+/// `a` and `b` agree to `rel` of the larger, or of 1 when both are smaller (the report's
+/// numbers are in mmHg, percent or dimensionless, all of order 1-100; near-zero ones such as
+/// small correlations or the level-to-level changes, differences of near-equal statistics,
+/// would otherwise amplify round-off).
 fn close(a: f64, b: f64, rel: f64) -> bool {
-    (a - b).abs() <= rel * a.abs().max(b.abs()).max(1e-300)
+    (a - b).abs() <= rel * a.abs().max(b.abs()).max(1.0)
 }
 
 /// Every number of `a` and `b` (same shape) agrees to `rel`; strings and the rest are equal.
@@ -151,7 +155,9 @@ fn the_old_store_reports_the_recorded_statistics() {
 /// A fresh run of the same case gives the old store's statistics, and its waveforms decode to
 /// the old store's (same base64 text format; the values agree to f32 rounding). The old store
 /// was run cold (before warm starts), so the fresh run is too (`--cold`): warm-started samples
-/// would agree only within the periodic tolerance.
+/// would agree only within the periodic tolerance. Statistics to 1e-9: the junction and
+/// outlet Newton solves now iterate in A^(1/4) (issue 10), which moves results at their
+/// convergence level (~1e-11 relative), far below this.
 #[test]
 fn a_fresh_run_matches_the_old_store() {
     let old = old_store("fresh-old");
