@@ -23,7 +23,7 @@
 //! of a point is the same bits for any thread count and after a resume.
 
 use crate::uq::quadrature::{gp_key, gp_node, gp_points};
-use crate::uq::sparse_grid::{binomial, for_each_index};
+use crate::uq::sparse_grid::{binomial, for_each_index, next_index};
 use crate::uq::PointKey;
 use std::collections::HashMap;
 
@@ -105,18 +105,9 @@ pub fn smolyak_weights(x: &[f64], level: usize, keys: &[PointKey]) -> Result<Vec
                     None => missing = missing.take().or(Some(key.clone())),
                 }
             }
-            // Odometer over the tensor grid's points.
-            let mut j = dim;
-            loop {
-                if j == 0 {
-                    return;
-                }
-                j -= 1;
-                idx[j] += 1;
-                if idx[j] < gp_points(is[j]) {
-                    break;
-                }
-                idx[j] = 0;
+            // The next point of the tensor grid.
+            if !next_index(&mut idx, |j| gp_points(is[j])) {
+                return;
             }
         }
     });

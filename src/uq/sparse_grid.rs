@@ -347,6 +347,19 @@ pub(crate) fn for_each_index(
     rec(&mut v, dim, lo, hi, 0, (sum_lo, sum_hi), f);
 }
 
+/// Advances the multi-index `idx` (component j in `0..len(j)`, the last fastest) to the next
+/// point of its tensor grid; `false` once every point has been visited.
+pub(crate) fn next_index(idx: &mut [usize], len: impl Fn(usize) -> usize) -> bool {
+    for j in (0..idx.len()).rev() {
+        idx[j] += 1;
+        if idx[j] < len(j) {
+            return true;
+        }
+        idx[j] = 0;
+    }
+    false
+}
+
 pub(crate) fn binomial(n: usize, k: usize) -> u64 {
     (0..k).fold(1u64, |acc, i| acc * (n - i) as u64 / (i + 1) as u64)
 }
@@ -406,18 +419,8 @@ fn gp_point_set(dim: usize, level: usize) -> (Vec<PointKey>, Vec<usize>, Vec<usi
             loop {
                 let key: Vec<u8> = (0..dim).map(|j| new_1d[ks[j]][idx[j]]).collect();
                 this_level.push(PointKey(key.into()));
-                // odometer
-                let mut j = dim;
-                loop {
-                    if j == 0 {
-                        return;
-                    }
-                    j -= 1;
-                    idx[j] += 1;
-                    if idx[j] < new_1d[ks[j]].len() {
-                        break;
-                    }
-                    idx[j] = 0;
+                if !next_index(&mut idx, |j| new_1d[ks[j]].len()) {
+                    return;
                 }
             }
         });
@@ -471,17 +474,8 @@ fn smolyak_weights(dim: usize, level: usize, keys: &[PointKey]) -> Vec<f64> {
                 (t - sum) + s
             };
             weights[k] = sum;
-            let mut j = dim;
-            loop {
-                if j == 0 {
-                    return;
-                }
-                j -= 1;
-                idx[j] += 1;
-                if idx[j] < ws[j].len() {
-                    break;
-                }
-                idx[j] = 0;
+            if !next_index(&mut idx, |j| ws[j].len()) {
+                return;
             }
         }
     });
