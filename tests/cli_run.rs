@@ -1,17 +1,9 @@
 //! `pulsescope run` and `pulsescope validate` end to end through the binary.
 
-use std::process::{Command, Output};
+mod common;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+use common::{run, text};
+use std::process::Output;
 
 #[test]
 fn run_json_has_every_artery_and_the_convergence() {

@@ -1,12 +1,12 @@
 //! `pulsescope figures` and the network schematic layout (`preset::layout_for`).
 
 mod common;
+use common::{run, text};
 
 use pulsescope::figures::{self, FigureOptions, ImageFormat};
 use pulsescope::preset::{self, LayoutSource, PresetError, JOIN_TOLERANCE};
 use pulsescope::study::Qoi;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::sync::OnceLock;
 
 // ---------------------------------------------------------------------------------------------
@@ -153,17 +153,6 @@ fn tmp(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("figures");
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir.join(name)
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 /// Runs a small coarse inflow study (tests/common: 5 elements/m) once per test binary.

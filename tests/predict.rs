@@ -6,24 +6,14 @@
 //! itself — the surrogate of a real inflow study against a deterministic `pulsescope run` at
 //! an off-grid point.
 
+mod common;
+
+use common::{run, text};
 use pulsescope::study::case;
 use pulsescope::study::stats::PointResult;
 use pulsescope::study::surrogate::{Surrogate, SurrogateError};
 use pulsescope::study::{FailedPoint, Study};
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
 
 fn tmp(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("predict");

@@ -16,6 +16,7 @@ use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
+use common::text;
 
 fn case_text() -> String {
     common::small_inflow_case("inflow3-slurm", 3, 3, 3, r#""pp", "rm", "af""#, 16)
@@ -28,10 +29,6 @@ fn have(cmd: &str) -> bool {
         .stderr(Stdio::null())
         .status()
         .is_ok_and(|s| s.success())
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 /// Waits for a child with a deadline (its output read on the side, so a full pipe cannot

@@ -4,7 +4,7 @@
 use pulsescope::uq::pce::Projector;
 use pulsescope::uq::{Basis, Rule, SparseGrid};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 use std::time::{Duration, Instant};
 
 const SOLVER: &str = "
@@ -15,6 +15,7 @@ max_cycles = 8
 ";
 
 mod common;
+use common::{bin, run, text};
 
 fn inflow3(name: &str, level: usize) -> String {
     common::small_inflow_case(name, level, 3, 3, r#""pp", "rm", "af""#, 16)
@@ -54,18 +55,6 @@ fn write_case(name: &str, text: &str) -> String {
     let p = tmp(name);
     std::fs::write(&p, text).expect("write case");
     p.display().to_string()
-}
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 fn study(case: &str, out: &Path, threads: usize) -> Output {

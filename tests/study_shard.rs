@@ -2,9 +2,10 @@
 //! small case (coarse mesh, level 2 of a 3-input grid: 7 points).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
+use common::{run, text};
 
 fn inflow3(level: usize) -> String {
     common::small_inflow_case("inflow3-shard", level, 3, 3, r#""pp", "rm", "af""#, 16)
@@ -17,17 +18,6 @@ fn tmp(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&p);
     let _ = std::fs::remove_file(&p);
     p
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 fn study(case: &str, out: &Path, shard: Option<&str>) -> Output {

@@ -12,9 +12,11 @@
 //! of a fresh run, `study` resumes it (so its case hash still matches), and the waveforms
 //! (base64 of little-endian f32, RFC 4648) decode to the fresh run's.
 
+mod common;
+
+use common::{run, text};
 use pulsescope::study::{case, store, Study};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 const CASE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/store_v1_case.toml");
 const STORE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/store_v1");
@@ -37,17 +39,6 @@ fn old_store(name: &str) -> PathBuf {
         std::fs::copy(e.path(), dst.join(e.file_name())).expect("copy");
     }
     dst
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 fn report_json(dir: &Path) -> serde_json::Value {

@@ -1,16 +1,12 @@
 //! End-to-end tests of `pulsescope design` and `pulsescope analyze` on the built binary.
 #![allow(clippy::needless_range_loop)] // index notation mirrors the formulas
 
+mod common;
+
+use common::run;
 use std::f64::consts::PI;
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use std::process::Output;
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()

@@ -6,8 +6,24 @@
 use pulsescope::inflow::{Fourier, Inflow};
 use pulsescope::network::{Blood, End, Group, Junction, Network, Outlet, Start, Stiffness, Vessel};
 use pulsescope::solver::SolverConfig;
+use std::process::{Command, Output};
 
 pub const RHO: f64 = 1050.0;
+
+/// The program under test, as a command to add arguments to.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_pulsescope"))
+}
+
+/// Runs the program with `args` and waits for it.
+pub fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("the binary runs")
+}
+
+/// A process's output as text (lossy UTF-8).
+pub fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
 
 /// Blood with density [`RHO`], viscosity `mu` [Pa s] and zeta = 9.
 pub fn blood(mu: f64) -> Blood {
