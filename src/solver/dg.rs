@@ -378,8 +378,21 @@ impl Discretization {
             ws.outlet_q[k] = a * u;
             ws.fr[el] = flux(wall, self.inv_rho, a, u);
         }
-        // 5. Volume terms and assembly.
-        self.volume_fixed::<NM, NQ>(v, e0, e1, t, y, dy, ws)
+        // 5. Volume terms and assembly, on NP = ceil(NQ / 2) pairs of points.
+        match NQ {
+            2 => self.volume_pairs::<NM, NQ, 1>(v, e0, e1, t, y, dy, ws),
+            3 | 4 => self.volume_pairs::<NM, NQ, 2>(v, e0, e1, t, y, dy, ws),
+            5 | 6 => self.volume_pairs::<NM, NQ, 3>(v, e0, e1, t, y, dy, ws),
+            7 | 8 => self.volume_pairs::<NM, NQ, 4>(v, e0, e1, t, y, dy, ws),
+            9 | 10 => self.volume_pairs::<NM, NQ, 5>(v, e0, e1, t, y, dy, ws),
+            11 | 12 => self.volume_pairs::<NM, NQ, 6>(v, e0, e1, t, y, dy, ws),
+            13 | 14 => self.volume_pairs::<NM, NQ, 7>(v, e0, e1, t, y, dy, ws),
+            15 | 16 => self.volume_pairs::<NM, NQ, 8>(v, e0, e1, t, y, dy, ws),
+            17 | 18 => self.volume_pairs::<NM, NQ, 9>(v, e0, e1, t, y, dy, ws),
+            _ => Err(SolverError::Setup(format!(
+                "{NQ} quadrature points are not supported"
+            ))),
+        }
     }
 
     /// Traces of element `el` at both ends, their wave speeds, and the checks (one branch:
@@ -545,40 +558,10 @@ impl Discretization {
         )
     }
 
-    /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points, on
-    /// fixed-size arrays (no bounds checks) and pairs of points ([`Self::volume_pairs`]); the
-    /// inverse mass matrix is folded into the tables (see `solver::operators`) and the tube
-    /// law at the points is `p/rho = p0_q + bp_q sqrt(A)`.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn volume_fixed<const NM: usize, const NQ: usize>(
-        &self,
-        v: usize,
-        e0: usize,
-        e1: usize,
-        t: f64,
-        y: &[f64],
-        dy: &mut [f64],
-        ws: &Workspace,
-    ) -> Result<(), SolverError> {
-        // NP = ceil(NQ / 2) pairs of points.
-        match NQ {
-            2 => self.volume_pairs::<NM, NQ, 1>(v, e0, e1, t, y, dy, ws),
-            3 | 4 => self.volume_pairs::<NM, NQ, 2>(v, e0, e1, t, y, dy, ws),
-            5 | 6 => self.volume_pairs::<NM, NQ, 3>(v, e0, e1, t, y, dy, ws),
-            7 | 8 => self.volume_pairs::<NM, NQ, 4>(v, e0, e1, t, y, dy, ws),
-            9 | 10 => self.volume_pairs::<NM, NQ, 5>(v, e0, e1, t, y, dy, ws),
-            11 | 12 => self.volume_pairs::<NM, NQ, 6>(v, e0, e1, t, y, dy, ws),
-            13 | 14 => self.volume_pairs::<NM, NQ, 7>(v, e0, e1, t, y, dy, ws),
-            15 | 16 => self.volume_pairs::<NM, NQ, 8>(v, e0, e1, t, y, dy, ws),
-            17 | 18 => self.volume_pairs::<NM, NQ, 9>(v, e0, e1, t, y, dy, ws),
-            _ => Err(SolverError::Setup(format!(
-                "{NQ} quadrature points are not supported"
-            ))),
-        }
-    }
-
-    /// The volume kernel on `NP = ceil(NQ / 2)` pairs of points (`wide::f64x2`: two lanes of
+    /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points on
+    /// fixed-size arrays (no bounds checks), with the inverse mass matrix folded into the
+    /// tables (see `solver::operators`) and the tube law at the points as `p/rho = p0_q + bp_q
+    /// sqrt(A)`; on `NP = ceil(NQ / 2)` pairs of points (`wide::f64x2`: two lanes of
     /// SSE2 on baseline x86-64, so the square roots, divisions, interpolations and projections
     /// run two points at a time; the vectoriser alone left the interpolation scalar). For odd
     /// `NQ` the last pair's second lane repeats the last point with zero weight.
