@@ -2,7 +2,7 @@
 #![allow(clippy::needless_range_loop)] // index notation mirrors the formulas
 
 use faer::{Mat, MatRef};
-use pulsescope::uq::pce::{level_convergence, required_level};
+use pulsescope::uq::pce::required_level;
 use pulsescope::uq::{Basis, Density, Pce, Projector, Rule, SparseGrid, UqError};
 use std::f64::consts::PI;
 
@@ -271,28 +271,4 @@ fn unresolved_order_is_reported() {
     assert!(ok
         .project(MatRef::from_row_major_slice(&[1.0; 10], 10, 1))
         .is_err());
-}
-
-/// Convergence between two consecutive levels shrinks as the level grows.
-#[test]
-fn level_to_level_differences() {
-    let mut last = f64::INFINITY;
-    for l in [5, 6, 7] {
-        let g = gp(3, l);
-        let vals: Vec<f64> = (0..g.len()).map(|k| expo(g.point(k))).collect();
-        let conv = level_convergence(&g, 4, MatRef::from_row_major_slice(&vals, g.len(), 1))
-            .expect("both levels resolve order 4");
-        assert_eq!((conv.coarse_level, conv.fine_level), (l - 1, l));
-        let d = &conv.diff[0];
-        // with a fixed order both levels integrate the order-4 projection almost exactly: the
-        // difference is an aliasing error that must vanish as the levels grow
-        let worst = d
-            .mean_relative
-            .max(d.std_relative)
-            .max(d.first)
-            .max(d.total);
-        assert!(worst < last || worst < 1e-12, "l {l}: {worst:e}");
-        last = worst;
-    }
-    assert!(level_convergence(&gp(3, 1), 0, MatRef::from_row_major_slice(&[1.0], 1, 1)).is_err());
 }

@@ -18,11 +18,14 @@
 //! - [`id`]: [`id::StudyId`] and [`id::FailedPoint`], shared by events, statistics and runner.
 //! - [`store`]: the study directory.
 //! - [`stats`]: per-artery and per-group statistics, level by level.
+//! - [`convergence`]: converged or not, per statistic: the hold-out error of each level's chaos
+//!   at the next level's new points and the level-to-level change, against stated thresholds.
 //! - [`surrogate`]: the last complete level's polynomial chaos evaluated at given inputs.
 //!
 //! Nothing here draws: the CLI and the workbench are two consumers of the events.
 
 pub mod case;
+pub mod convergence;
 pub mod event;
 mod follow;
 pub mod id;

@@ -18,11 +18,14 @@
 //! - [`legendre`], [`multi_index`]: orthonormal Legendre polynomials, total-degree sets.
 //! - [`pce`]: pseudo-spectral projection, surrogate evaluation, sampling, densities.
 //! - [`sobol`]: moments, Sobol' indices and correlations from coefficients (Sudret 2008),
-//!   level-to-level convergence.
+//!   the difference of two sets of them (a level's change).
+//! - [`holdout`]: a level's chaos evaluated at the points the next level adds (no extra runs);
+//!   the discrete Gram test of a range of orders on one grid.
 //! - [`kl`]: Karhunen-Loève expansion of a correlation kernel (Ghanem & Spanos 1991).
 
 pub mod distribution;
 mod gauss_patterson_table;
+pub mod holdout;
 pub mod kl;
 pub mod legendre;
 pub mod multi_index;

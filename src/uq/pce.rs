@@ -37,7 +37,7 @@
 use super::legendre::orthonormal_all;
 use super::multi_index::Basis;
 use super::rng::SplitMix64;
-use super::sobol::{OutputStatistics, StatisticsDiff, TermClasses};
+use super::sobol::{OutputStatistics, TermClasses};
 use super::sparse_grid::{Rule, SparseGrid};
 use super::UqError;
 use faer::linalg::matmul::matmul;
@@ -406,59 +406,4 @@ impl Density {
             density: counts.iter().map(|&c| c as f64 * norm).collect(),
         }
     }
-}
-
-/// Statistics at two consecutive Gauss-Patterson levels and their differences.
-#[derive(Clone, Debug)]
-pub struct Convergence {
-    pub coarse_level: usize,
-    pub fine_level: usize,
-    pub coarse: Vec<OutputStatistics>,
-    pub fine: Vec<OutputStatistics>,
-    pub diff: Vec<StatisticsDiff>,
-}
-
-/// Projects `values` (rows in the order of `grid`, a Gauss-Patterson grid of level >= 2) at
-/// the grid's level and at the level below, which uses the first rows only (the coarse grid is
-/// a prefix of the fine one), and compares the statistics. Both levels must resolve `order`.
-pub fn level_convergence(
-    grid: &SparseGrid,
-    order: usize,
-    values: MatRef<'_, f64>,
-) -> Result<Convergence, UqError> {
-    if grid.rule() != Rule::GaussPatterson || grid.level() < 2 {
-        return Err(UqError::Invalid {
-            what: "grid for a level comparison",
-            value: format!("{} level {}", grid.rule().name(), grid.level()),
-            allowed: "a Gauss-Patterson grid of level >= 2",
-        });
-    }
-    let basis = Basis::total_degree(grid.dim(), order)?;
-    let coarse_grid = SparseGrid::new(grid.dim(), grid.level() - 1, Rule::GaussPatterson)?;
-    let fine_p = Projector::for_grid(basis.clone(), grid)?;
-    fine_p.ensure_resolved()?;
-    let coarse_p = Projector::for_grid(basis, &coarse_grid)?;
-    coarse_p.ensure_resolved()?;
-    let fine = fine_p.project(values)?.statistics();
-    let n_coarse = coarse_grid.len();
-    if values.nrows() < n_coarse {
-        return Err(UqError::Shape {
-            what: "rows of the output matrix",
-            expected: grid.len(),
-            found: values.nrows(),
-        });
-    }
-    let coarse = coarse_p.project(values.subrows(0, n_coarse))?.statistics();
-    let diff = coarse
-        .iter()
-        .zip(&fine)
-        .map(|(a, b)| StatisticsDiff::between(a, b))
-        .collect();
-    Ok(Convergence {
-        coarse_level: grid.level() - 1,
-        fine_level: grid.level(),
-        coarse,
-        fine,
-        diff,
-    })
 }

@@ -1,0 +1,179 @@
+//! The convergence verdict of `study::convergence`: thresholds applied as stated, a verdict
+//! that flips where an analytic index change crosses its threshold, and the per-quantity
+//! summary over arteries (smooth, kinked and constant outputs).
+
+use pulsescope::analysis::Qoi;
+use pulsescope::study::convergence::{
+    fits, steps, study_steps, summarize, Check, OutputConvergence, Thresholds, Verdict,
+};
+use pulsescope::study::stats::{ArteryInfo, PointResult, StatsContext};
+use pulsescope::study::StudyId;
+use pulsescope::uq::pce::Projector;
+use pulsescope::uq::{Basis, OutputStatistics, Rule, SparseGrid};
+
+fn stats(mean: f64, std: f64, first: [f64; 2], total: [f64; 2]) -> OutputStatistics {
+    OutputStatistics {
+        mean,
+        variance: std * std,
+        std,
+        first: first.to_vec(),
+        second: vec![
+            vec![0.0, total[0] - first[0]],
+            vec![total[0] - first[0], 0.0],
+        ],
+        total: total.to_vec(),
+        correlation: vec![0.5, 0.5],
+    }
+}
+
+/// Each check compares the stated quantity with the stated threshold: the verdict is yes just
+/// below it and no just above it.
+#[test]
+fn thresholds_are_applied_as_stated() {
+    let th = Thresholds::DEFAULT;
+    let fine = stats(100.0, 10.0, [0.60, 0.30], [0.70, 0.40]);
+    // mean change 0.99 (0.0099 |E|), std change 0.49 (0.049 sd), S_1 change 0.049
+    let near = stats(100.99, 10.49, [0.649, 0.30], [0.749, 0.40]);
+    let o = OutputConvergence::new(&near, &fine, 0.99);
+    assert!((o.value(Check::Holdout) - 0.099).abs() < 1e-12);
+    assert!((o.value(Check::Mean) - 0.0099).abs() < 1e-12);
+    assert!((o.value(Check::Std) - 0.049).abs() < 1e-12);
+    assert!((o.value(Check::First) - 0.049).abs() < 1e-12);
+    assert_eq!(o.overall(&th), Verdict::Converged, "{}", o.explain(&th));
+    assert_eq!(o.index_verdict(0, false, &th), Verdict::Converged);
+    // just above each threshold, one at a time
+    let far = stats(101.01, 10.0, [0.60, 0.30], [0.70, 0.40]);
+    let o = OutputConvergence::new(&far, &fine, 0.5);
+    assert_eq!(o.verdict(Check::Mean, &th), Verdict::NotConverged);
+    assert_eq!(o.verdict(Check::First, &th), Verdict::Converged);
+    let o = OutputConvergence::new(&stats(100.0, 10.51, [0.6, 0.3], [0.7, 0.4]), &fine, 0.5);
+    assert_eq!(o.verdict(Check::Std, &th), Verdict::NotConverged);
+    let o = OutputConvergence::new(&stats(100.0, 10.0, [0.6, 0.351], [0.7, 0.4]), &fine, 0.5);
+    assert_eq!(o.verdict(Check::First, &th), Verdict::NotConverged);
+    assert_eq!(o.index_verdict(0, false, &th), Verdict::Converged);
+    assert_eq!(o.index_verdict(1, false, &th), Verdict::NotConverged);
+    let o = OutputConvergence::new(&fine, &fine, 1.01);
+    assert_eq!(o.verdict(Check::Holdout, &th), Verdict::NotConverged);
+    assert_eq!(
+        o.verdict(Check::Total, &th),
+        Verdict::NotConverged,
+        "hold-out gates all"
+    );
+    assert!(o
+        .explain(&th)
+        .contains("hold-out RMS error / std 0.101 > 0.1"));
+    // a NaN never passes
+    let o = OutputConvergence::new(&fine, &fine, f64::NAN);
+    assert_eq!(o.overall(&th), Verdict::NotConverged);
+    // a constant output (std 1e-12 of |E|, e.g. AF at its own reference artery) is not judged
+    let c = stats(1.0, 1e-12, [0.9, 0.1], [0.9, 0.1]);
+    let o = OutputConvergence::new(&stats(1.0, 2e-12, [0.1, 0.9], [0.1, 0.9]), &c, 1e-13);
+    assert_eq!(o.overall(&th), Verdict::Constant);
+    assert!(o.failures(&th).is_empty());
+}
+
+/// `u = x1 + b x2^2` on U(-1, 1)^2. The order-1 chaos of level 2 has S_2 = 0 exactly (a
+/// symmetric rule gives x2^2 no linear part); the order-2 chaos of level 3 is exact, with
+/// `S_2 = b^2 (4/45) / (1/3 + b^2 (4/45))` (Var x1 = 1/3, Var x2^2 = 1/5 - 1/9). So the level
+/// change of S_2 (and of S_1, S_T1, S_T2) is that S_2, and the first-order check flips at
+/// `b^2 = 15 S / (4 (1 - S))` with S = 0.05.
+#[test]
+fn index_verdict_flips_where_the_analytic_change_crosses_the_threshold() {
+    let g = SparseGrid::new(2, 3, Rule::GaussPatterson).expect("grid");
+    let rule = |l: usize| {
+        let order = l - 1;
+        let gl = SparseGrid::new(2, l, Rule::GaussPatterson)?;
+        let p = Projector::for_grid(Basis::total_degree(2, order)?, &gl)?;
+        p.ensure_resolved()?;
+        Ok((l >= 2).then_some((order, p)))
+    };
+    let th = Thresholds::DEFAULT;
+    for (s2, verdict) in [
+        (0.045f64, Verdict::Converged),
+        (0.055, Verdict::NotConverged),
+    ] {
+        let b = (15.0 * s2 / (4.0 * (1.0 - s2))).sqrt();
+        let vals: Vec<Vec<f64>> = (0..g.len())
+            .map(|k| {
+                let x = g.point(k);
+                vec![x[0] + b * x[1] * x[1]]
+            })
+            .collect();
+        let rows: Vec<Option<&[f64]>> = vals.iter().map(|v| Some(v.as_slice())).collect();
+        let f = fits(&g, &rows, 1, &rule).expect("fits");
+        let st = steps(&g, &rows, &f).expect("steps");
+        assert_eq!(st.len(), 1);
+        assert_eq!((st[0].from_order, st[0].order), (1, 2));
+        let o = &st[0].outputs[0];
+        assert!(
+            (o.first_by_input[1] - s2).abs() < 1e-12,
+            "{:?}",
+            o.first_by_input
+        );
+        assert!((o.value(Check::First) - s2).abs() < 1e-12);
+        assert!((o.value(Check::Total) - s2).abs() < 1e-12);
+        assert_eq!(o.passes(Check::First, &th), verdict == Verdict::Converged);
+        assert_eq!(o.passes(Check::Total, &th), verdict == Verdict::Converged);
+    }
+}
+
+fn artery(vessel: usize, id: u32) -> ArteryInfo {
+    ArteryInfo {
+        vessel,
+        id,
+        name: format!("a{id}"),
+        group: "g".into(),
+        path_distance_m: 0.0,
+        generation: 0,
+    }
+}
+
+/// Three arteries of one quantity on a 2-input order-3 study: a cubic (in the span: round-off
+/// hold-out), `|x1| + x2` (kinked: a hold-out error of order 0.1-0.3 of its std, not
+/// converged) and a constant (not judged). The summary names the kinked artery as the worst
+/// and counts one unconverged artery.
+#[test]
+fn summary_names_the_kinked_artery() {
+    let grid = SparseGrid::new(2, 6, Rule::GaussPatterson).expect("grid");
+    let ctx = StatsContext {
+        study: StudyId(1),
+        inputs: vec!["x1".into(), "x2".into()],
+        quantities: vec![Qoi::Pp],
+        arteries: vec![artery(0, 11), artery(1, 12), artery(2, 13)],
+        groups: Vec::new(),
+        order: 3,
+        grid: grid.clone(),
+    };
+    let points: Vec<PointResult> = (0..grid.len())
+        .map(|k| {
+            let x = grid.point(k);
+            PointResult::Ok(vec![
+                1.0 + x[0] * x[1] * x[1] + 0.3 * x[1].powi(3),
+                x[0].abs() + x[1],
+                2.0,
+            ])
+        })
+        .collect();
+    let st = study_steps(&ctx, &points).expect("steps");
+    let last = st.last().expect("steps");
+    assert_eq!((last.from_level, last.level, last.order), (5, 6, 3));
+    let th = Thresholds::DEFAULT;
+    assert_eq!(last.outputs[0].overall(&th), Verdict::Converged);
+    assert!(last.outputs[0].holdout < 1e-12);
+    assert_eq!(last.outputs[1].overall(&th), Verdict::NotConverged);
+    let e = last.outputs[1].holdout;
+    assert!(e > 0.05 && e < 0.5, "kinked hold-out {e}");
+    assert_eq!(last.outputs[2].overall(&th), Verdict::Constant);
+    let s = &summarize(&ctx, last, &th)[0];
+    assert_eq!(
+        (s.worst_holdout_artery, s.not_converged, s.arteries),
+        (12, 1, 3)
+    );
+    assert!(!s.converged);
+    assert!((s.worst_holdout - e).abs() < 1e-15);
+    // the study stops at an incomplete level: no step into it
+    let mut partial = points.clone();
+    partial[grid.new_at_level(6).start] = PointResult::Missing;
+    let st = study_steps(&ctx, &partial).expect("steps");
+    assert_eq!(st.last().map(|s| s.level), Some(5));
+}
