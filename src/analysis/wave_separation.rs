@@ -26,6 +26,23 @@
 //! magnitude is `RM = P_b / P_f` (Brault et al. 2017, eq. for RM). The amplitudes do not
 //! depend on the integration constants.
 //!
+//! ## A smooth reading of RM
+//!
+//! `max - min` is not a smooth function of the model's parameters: where a wave has two peaks
+//! of about equal height, the argmax jumps from one to the other as a parameter moves, and
+//! the amplitude has a kink there (the maximum of two smooth functions). A polynomial chaos
+//! converges only algebraically on a kink (`examples/rm_kinks.rs`). The ratio of the waves'
+//! RMS amplitudes about their cycle means has no max in it:
+//!
+//! ```text
+//! RM_rms = sqrt(< (P_b - <P_b>)^2 >) / sqrt(< (P_f - <P_f>)^2 >),   <.> time mean (trapezoid)
+//! ```
+//!
+//! It equals RM whenever the backward wave is a scaled, delayed copy of the forward one
+//! (`P_b(t) = k P_f(t - tau) + const` on the periodic cycle: both ratios are `k`), and differs
+//! where the shapes differ ([`Separation::rms_reflection_magnitude`]; an option, not the
+//! paper's definition).
+//!
 //! ## Reference
 //! K. H. Parker and C. J. H. Jones, "Forward and backward running waves in the arteries:
 //! analysis using the method of characteristics", J. Biomech. Eng. 112:322-326 (1990).
@@ -51,6 +68,22 @@ impl Separation {
     pub fn reflection_magnitude(&self) -> f64 {
         if self.forward_amplitude > 0.0 {
             self.backward_amplitude / self.forward_amplitude
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// The smooth reading `RM_rms` (module docs) for the sample times `t` [s] of the
+    /// separation (NaN when the forward wave is constant).
+    pub fn rms_reflection_magnitude(&self, t: &[f64]) -> f64 {
+        let rms = |w: &[f64]| {
+            let m = time_mean(t, w);
+            let dev: Vec<f64> = w.iter().map(|v| (v - m) * (v - m)).collect();
+            time_mean(t, &dev).sqrt()
+        };
+        let f = rms(&self.forward);
+        if f > 0.0 {
+            rms(&self.backward) / f
         } else {
             f64::NAN
         }
@@ -137,6 +170,34 @@ mod tests {
         assert!((time_mean(&t, &s.backward) - 0.5 * pm).abs() < 1e-9 * pm);
     }
 
+    /// Reference: the two readings of RM agree when the backward wave is a scaled, delayed copy
+    /// of the forward one (`P_b(t) = k P_f(t - tau)`, periodic): both are k, here 0.35 with a
+    /// skewed two-harmonic pulse and tau = 0.3 T on a uniform grid of one period (the
+    /// trapezoid rule is exact for its trigonometric polynomials). Tolerance 1e-9: max - min
+    /// is sampled, the two waves' extrema falling on the same grid offsets.
+    #[test]
+    fn readings_agree_for_a_delayed_copy() {
+        let (period, n, k) = (1.0, 1000, 0.35);
+        let t = grid(n, period);
+        let w = 2.0 * PI / period;
+        let pulse = |s: f64| 1.0e3 * ((w * s).sin() + 0.4 * (2.0 * w * s + 0.7).sin());
+        let fw: Vec<f64> = t.iter().map(|&s| pulse(s)).collect();
+        let bw: Vec<f64> = t.iter().map(|&s| k * pulse(s - 0.3 * period)).collect();
+        let p: Vec<f64> = fw.iter().zip(&bw).map(|(f, b)| 1.0e4 + f + b).collect();
+        let u: Vec<f64> = fw
+            .iter()
+            .zip(&bw)
+            .map(|(f, b)| (f - b) / (RHO * C))
+            .collect();
+        let s = separate(&t, &p, &u, &vec![C; t.len()], RHO);
+        assert!(
+            (s.reflection_magnitude() - k).abs() < 1e-9,
+            "{}",
+            s.reflection_magnitude()
+        );
+        assert!((s.rms_reflection_magnitude(&t) - k).abs() < 1e-9);
+    }
+
     /// Reference: a simple backward wave obeys p - p0 = -rho c u: P_f = 0 and P_b = PP.
     #[test]
     fn pure_backward_wave_has_no_forward_part() {
@@ -193,6 +254,11 @@ mod tests {
             "forward error {ef:.2e}, backward {eb:.2e}"
         );
         assert!((s.reflection_magnitude() - b_amp / f_amp).abs() < 1e-9);
+        // Two sinusoids: both RMS values are amplitude / sqrt(2), the ratio B/F (the added
+        // extremum instants make the grid non-uniform; the trapezoid rule is then exact to
+        // about (dt w)^2 / 12 ~ 1e-6 relative).
+        let rms_rm = s.rms_reflection_magnitude(&t);
+        assert!((rms_rm / (b_amp / f_amp) - 1.0).abs() < 1e-5, "{rms_rm}");
         // The waveforms themselves, not only their amplitudes.
         for (k, &tk) in t.iter().enumerate() {
             let pm = 1.1e4 / 2.0;
