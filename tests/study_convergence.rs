@@ -4,7 +4,7 @@
 
 use pulsescope::analysis::Qoi;
 use pulsescope::study::convergence::{
-    fits, steps, study_steps, summarize, Check, OutputConvergence, Thresholds, Verdict,
+    fits, last_step, steps, study_steps, summarize, Check, OutputConvergence, Thresholds, Verdict,
 };
 use pulsescope::study::stats::{ArteryInfo, PointResult, StatsContext};
 use pulsescope::study::StudyId;
@@ -171,9 +171,14 @@ fn summary_names_the_kinked_artery() {
     );
     assert!(!s.converged);
     assert!((s.worst_holdout - e).abs() < 1e-15);
+    // the report's step (the last one, from its two fits only) is the same
+    assert_eq!(last_step(&ctx, &points).expect("step").as_ref(), Some(last));
     // the study stops at an incomplete level: no step into it
     let mut partial = points.clone();
     partial[grid.new_at_level(6).start] = PointResult::Missing;
     let st = study_steps(&ctx, &partial).expect("steps");
     assert_eq!(st.last().map(|s| s.level), Some(5));
+    let ls = last_step(&ctx, &partial).expect("step").expect("levels 4, 5");
+    assert_eq!((ls.from_level, ls.level), (4, 5));
+    assert_eq!(last_step(&ctx, &points[..1]).expect("step"), None, "one level only");
 }

@@ -439,6 +439,30 @@ pub fn study_steps(ctx: &StatsContext, points: &[PointResult]) -> Result<Vec<Ste
     steps(&ctx.grid, &rows, &fits)
 }
 
+/// The step into the last complete level (the level a report shows), with the study's order
+/// rule; `None` when fewer than two levels are complete. Fits those two levels only.
+pub fn last_step(ctx: &StatsContext, points: &[PointResult]) -> Result<Option<Step>, UqError> {
+    let rows = rows_of(points);
+    let complete = (1..=ctx.grid.level())
+        .take_while(|&l| {
+            let n = ctx.points_at(l);
+            rows.len() >= n && rows[..n].iter().all(Option::is_some)
+        })
+        .last();
+    let Some(top) = complete.filter(|&l| l >= 2) else {
+        return Ok(None);
+    };
+    let rule = |l: usize| {
+        if l + 1 >= top {
+            ctx.projector(l).map(Some)
+        } else {
+            Ok(None)
+        }
+    };
+    let fits = fits(&ctx.grid, &rows, ctx.n_outputs(), &rule)?;
+    Ok(steps(&ctx.grid, &rows, &fits)?.pop())
+}
+
 /// The steps at one fixed total order: only the levels whose grid integrates that order's
 /// basis exactly (discrete Gram test) are fitted.
 pub fn fixed_order_steps(
