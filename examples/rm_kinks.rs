@@ -4,22 +4,26 @@
 //! and the gain of the smooth reading RM_rms on the same store.
 //!
 //! ```text
-//! cargo run --release --example rm_kinks -- STORE OUT.csv [STEPS] [LEVEL]
+//! cargo run --release --example rm_kinks -- STORE OUT.csv [--steps 200] [--level 5]
+//!     [--scan T,xi1] [--base 0,0,0,0,0,0] [--arteries 45,51] [--no-gain]
 //! ```
 //!
-//! - STORE: a study directory of the proximal-distal case (or any case) complete to LEVEL
-//!   (default 5); the worst arteries are those with the largest RM index change from level
-//!   LEVEL - 1 to LEVEL (`study::convergence`).
-//! - Scans: T over its range and the first KL mode xi1 over [-1, 1] (reference coordinate),
-//!   STEPS points each (default 200), the other inputs at their means, run through the study's
-//!   own map from inputs to a model (`study::sample::scenario_at`), each run warm-started from
-//!   the previous one (sequential: the same answer for any thread count).
+//! - STORE: a study directory of the proximal-distal case (or any case) complete to `--level`
+//!   (default 5); the worst arteries are the 4 with the largest RM index change from level
+//!   `level - 1` to `level` (`study::convergence`), or the user ids of `--arteries`.
+//! - Scans: each input of `--scan` (default T and the first KL mode xi1) over its whole range,
+//!   `--steps` points (default 200), the other inputs at the reference coordinates of `--base`
+//!   (default 0, their means), run through the study's own map from inputs to a model
+//!   (`study::sample::scenario_at`), each run warm-started from the previous one (sequential:
+//!   the same answer for any thread count).
 //! - Along each scan, per worst artery: RM = (max - min P_b) / (max - min P_f) from the
 //!   solver's full-resolution cycle (every time step; the solver's own RM), RM_rms (the RMS
 //!   reading, `analysis::wave_separation`), and the phases t/T of the argmax and argmin of
 //!   P_f and P_b. A switch is a step where one of those phases moves by more than 0.05 of a
 //!   cycle; the table prints RM's one-sided slopes (3 steps each side) there, and RM_rms's.
-//! - Gain: RM and RM_rms recomputed from the stored 64-point waveforms of every sample
+//!   The CSV also has PP and the phases of the pressure's argmax and argmin (the same
+//!   mechanism for PP: a systolic peak and a late reflected one of about equal height).
+//! - Gain (unless `--no-gain`): RM and RM_rms recomputed from the stored 64-point waveforms of every sample
 //!   (u = Q/A, c(A) from the sample's own walls), and the solver's stored RM, each through the
 //!   study's chaos at every complete level: hold-out error and largest index change per step.
 //!
@@ -28,11 +32,12 @@
 use pulsescope::analysis::wave_separation::{separate, Separation};
 use pulsescope::solver::simulate::{simulate_from, Simulation};
 use pulsescope::solver::PeriodicState;
-use pulsescope::study::convergence::{fits, steps, study_steps, Step, Thresholds};
+use pulsescope::study::convergence::{fits, steps, study_steps, Fit, Step, Thresholds};
 use pulsescope::study::record::SampleRecord;
 use pulsescope::study::sample::scenario_at;
 use pulsescope::study::stats::PointResult;
 use pulsescope::study::{case, store, Qoi, Study};
+use pulsescope::units::PA_PER_MMHG;
 use std::fmt::Write as _;
 use std::io::BufRead;
 use std::path::Path;
@@ -96,6 +101,9 @@ struct Wave {
     pb: f64,
     /// Phases t/T of argmax P_f, argmin P_f, argmax P_b, argmin P_b.
     phases: [f64; 4],
+    pp: f64,
+    /// Phases t/T of the pressure's argmax and argmin.
+    p_phases: [f64; 2],
 }
 
 fn arg_phase(t: &[f64], w: &[f64], period: f64, max: bool) -> f64 {
@@ -116,7 +124,14 @@ fn wave_of(sim: &Simulation, vessel: usize, rho: f64) -> Wave {
     let s = &sim.midpoints[vessel];
     let sep: Separation = separate(&sim.t, &s.p, &s.u, &s.c, rho);
     let ph = |w: &[f64], max| arg_phase(&sim.t, w, sim.period_s, max);
+    let (pmax, pmin) =
+        s.p.iter()
+            .fold((f64::NEG_INFINITY, f64::INFINITY), |(h, l), &x| {
+                (h.max(x), l.min(x))
+            });
     Wave {
+        pp: pmax - pmin,
+        p_phases: [ph(&s.p, true), ph(&s.p, false)],
         rm: sep.reflection_magnitude(),
         rm_rms: sep.rms_reflection_magnitude(&sim.t),
         pf: sep.forward_amplitude,
@@ -130,15 +145,15 @@ fn wave_of(sim: &Simulation, vessel: usize, rho: f64) -> Wave {
     }
 }
 
-/// One scan of input `input` over `steps` reference coordinates in [-1, 1], the others at 0
-/// (their means): the physical value and the wave of every vessel of `vessels` per step.
-fn scan(study: &Study, input: usize, steps: usize, vessels: &[usize]) -> Res<Scan> {
+/// One scan of input `input` over `steps` reference coordinates in [-1, 1], the others at
+/// `base`: the physical value and the wave of every vessel of `vessels` per step.
+fn scan(study: &Study, input: usize, steps: usize, base: &[f64], vessels: &[usize]) -> Res<Scan> {
     let case = &study.case;
     let rho = case.scenario.network.blood.rho;
     let mut start: Option<PeriodicState> = None;
     let mut out = Vec::with_capacity(steps);
     for i in 0..steps {
-        let mut xi = vec![0.0; case.dim()];
+        let mut xi = base.to_vec();
         xi[input] = -1.0 + 2.0 * i as f64 / (steps - 1) as f64;
         let x: Vec<f64> = case
             .inputs
@@ -214,13 +229,23 @@ fn switches(s: &[(f64, Vec<Wave>)], j: usize) -> Vec<Switch> {
     out
 }
 
+/// Where the pressure's argmax or argmin moves by more than [`SWITCH`] (a kink of PP).
+fn pressure_switches(s: &[(f64, Vec<Wave>)], j: usize) -> Vec<f64> {
+    s.windows(2)
+        .filter(|w| {
+            (0..2).any(|k| {
+                let (a, b) = (w[0].1[j].p_phases[k], w[1].1[j].p_phases[k]);
+                (b - a).rem_euclid(1.0).min((a - b).rem_euclid(1.0)) > SWITCH
+            })
+        })
+        .map(|w| 0.5 * (w[0].0 + w[1].0))
+        .collect()
+}
+
 fn print_evidence(study: &Study, name: &str, s: &[(f64, Vec<Wave>)], vessels: &[usize]) {
-    println!(
-        "\n### Scan of {name} ({} steps), others at their means\n",
-        s.len()
-    );
-    println!("| artery | RM range | RM_rms range | switches | first switches (at, which, phase from -> to, RM slope left / right, RM_rms slope left / right, RM step / median step) |");
-    println!("|---|---|---|---|---|");
+    println!("\n### Scan of {name} ({} steps)\n", s.len());
+    println!("| artery | RM range | RM_rms range | PP range [mmHg] | PP switches at | switches | first switches (at, which, phase from -> to, RM slope left / right, RM_rms slope left / right, RM step / median step) |");
+    println!("|---|---|---|---|---|---|---|");
     for (j, &v) in vessels.iter().enumerate() {
         let range = |f: &dyn Fn(&Wave) -> f64| {
             let vals: Vec<f64> = s.iter().map(|r| f(&r.1[j])).collect();
@@ -249,12 +274,18 @@ fn print_evidence(study: &Study, name: &str, s: &[(f64, Vec<Wave>)], vessels: &[
             );
         }
         let a = &study.ctx.arteries[v];
+        let psw: Vec<String> = pressure_switches(s, j)
+            .iter()
+            .map(|x| format!("{x:.4}"))
+            .collect();
         println!(
-            "| A{} {} | {} | {} | {} | {} |",
+            "| A{} {} | {} | {} | {} | {} | {} | {} |",
             a.id,
             a.name,
             range(&|w| w.rm),
             range(&|w| w.rm_rms),
+            range(&|w| w.pp / PA_PER_MMHG),
+            psw.join(", "),
             sw.len(),
             text.trim_end_matches("; ")
         );
@@ -262,13 +293,16 @@ fn print_evidence(study: &Study, name: &str, s: &[(f64, Vec<Wave>)], vessels: &[
 }
 
 fn write_csv(path: &Path, study: &Study, scans: &[(&str, Scan)], vessels: &[usize]) -> Res<()> {
-    let mut text = String::from("scan,step,value,artery_id,rm,rm_rms,p_forward_pa,p_backward_pa,phase_fmax,phase_fmin,phase_bmax,phase_bmin\n");
+    let mut text = String::from(
+        "scan,step,value,artery_id,rm,rm_rms,p_forward_pa,p_backward_pa,phase_fmax,phase_fmin,\
+         phase_bmax,phase_bmin,pp_pa,phase_pmax,phase_pmin\n",
+    );
     for (name, s) in scans {
         for (i, (x, waves)) in s.iter().enumerate() {
             for (w, &v) in waves.iter().zip(vessels) {
                 let _ = writeln!(
                     text,
-                    "{name},{i},{x},{},{},{},{},{},{},{},{},{}",
+                    "{name},{i},{x},{},{},{},{},{},{},{},{},{},{},{},{}",
                     study.ctx.arteries[v].id,
                     w.rm,
                     w.rm_rms,
@@ -277,7 +311,10 @@ fn write_csv(path: &Path, study: &Study, scans: &[(&str, Scan)], vessels: &[usiz
                     w.phases[0],
                     w.phases[1],
                     w.phases[2],
-                    w.phases[3]
+                    w.phases[3],
+                    w.pp,
+                    w.p_phases[0],
+                    w.p_phases[1]
                 );
             }
         }
@@ -393,54 +430,208 @@ fn print_gain(st: &[Step], n_art: usize) {
     }
 }
 
-fn main() -> Res<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let (Some(dir), Some(csv)) = (args.first(), args.get(1)) else {
-        return Err("usage: rm_kinks STORE OUT.csv [STEPS] [LEVEL]".into());
+/// The two readings side by side at the last fitted level: mean and total indices of the
+/// solver's RM and of RM_rms at the scanned arteries, and over all arteries the spread of the
+/// ratio of their means and the largest total-index difference.
+fn print_agreement(study: &Study, fit: &Fit, vessels: &[usize], n_art: usize) {
+    let st = &fit.statistics;
+    let inputs = &study.ctx.inputs;
+    println!(
+        "\n### The two readings at level {} ({} runs, order {}): mean and total indices S_T\n",
+        fit.level, fit.points, fit.order
+    );
+    println!(
+        "| artery | E[RM] | E[RM_rms] | S_T of RM ({}) | S_T of RM_rms |",
+        inputs.join(", ")
+    );
+    println!("|---|---|---|---|---|");
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
-    let n_steps: usize = args.get(2).map_or(Ok(200), |s| s.parse())?;
-    let level: usize = args.get(3).map_or(Ok(5), |s| s.parse())?;
-    let dir = Path::new(dir);
+    for &v in vessels {
+        let (a, b) = (&st[v], &st[2 * n_art + v]);
+        let art = &study.ctx.arteries[v];
+        println!(
+            "| A{} | {:.3} | {:.3} | {} | {} |",
+            art.id,
+            a.mean,
+            b.mean,
+            fmt(&a.total),
+            fmt(&b.total)
+        );
+    }
+    let mut ratio: Vec<f64> = (0..n_art)
+        .map(|v| st[2 * n_art + v].mean / st[v].mean)
+        .collect();
+    ratio.sort_by(f64::total_cmp);
+    let dst = (0..n_art)
+        .flat_map(|v| {
+            st[v]
+                .total
+                .iter()
+                .zip(&st[2 * n_art + v].total)
+                .map(|(x, y)| (x - y).abs())
+                .collect::<Vec<_>>()
+        })
+        .fold(0.0, f64::max);
+    let dominant_same = (0..n_art)
+        .filter(|&v| {
+            let arg = |t: &[f64]| (0..t.len()).max_by(|&i, &j| t[i].total_cmp(&t[j]));
+            arg(&st[v].total) == arg(&st[2 * n_art + v].total)
+        })
+        .count();
+    println!(
+        "\nOver the {n_art} arteries: E[RM_rms] / E[RM] from {:.3} to {:.3} (median {:.3}); largest |S_T(RM) - S_T(RM_rms)| {:.3}; the same dominant input (largest S_T) at {dominant_same} of {n_art}.",
+        ratio[0],
+        ratio[n_art - 1],
+        ratio[n_art / 2],
+        dst
+    );
+}
+
+/// The command line (module docs).
+struct Opts {
+    store: String,
+    csv: String,
+    steps: usize,
+    level: usize,
+    scan: Vec<String>,
+    base: Option<Vec<f64>>,
+    arteries: Option<Vec<u32>>,
+    gain: bool,
+}
+
+fn opts() -> Res<Opts> {
+    let usage = "usage: rm_kinks STORE OUT.csv [--steps N] [--level L] [--scan T,xi1] \
+                 [--base x1,...] [--arteries ID,...] [--no-gain]";
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut o = Opts {
+        store: args.first().ok_or(usage)?.clone(),
+        csv: args.get(1).ok_or(usage)?.clone(),
+        steps: 200,
+        level: 5,
+        scan: vec!["T".into(), "xi1".into()],
+        base: None,
+        arteries: None,
+        gain: true,
+    };
+    let mut it = args[2..].iter();
+    while let Some(flag) = it.next() {
+        if flag == "--no-gain" {
+            o.gain = false;
+            continue;
+        }
+        let v = it.next().ok_or(usage)?;
+        let list = || v.split(',').map(str::trim);
+        match flag.as_str() {
+            "--steps" => o.steps = v.parse()?,
+            "--level" => o.level = v.parse()?,
+            "--scan" => o.scan = list().map(String::from).collect(),
+            "--base" => o.base = Some(list().map(str::parse).collect::<Result<_, _>>()?),
+            "--arteries" => o.arteries = Some(list().map(str::parse).collect::<Result<_, _>>()?),
+            other => return Err(format!("unknown option {other}; {usage}").into()),
+        }
+    }
+    if o.steps < 8 || o.level < 2 {
+        return Err(format!("--steps must be at least 8 and --level at least 2; {usage}").into());
+    }
+    Ok(o)
+}
+
+/// The scanned vessels: the ids of `--arteries`, or the worst ones of the store.
+fn vessels_of(o: &Opts, study: &Study, points: &[PointResult]) -> Res<Vec<usize>> {
+    let Some(ids) = &o.arteries else {
+        return worst_arteries(study, points, o.level);
+    };
+    ids.iter()
+        .map(|&id| {
+            study
+                .ctx
+                .arteries
+                .iter()
+                .position(|a| a.id == id)
+                .ok_or_else(|| format!("--arteries: the network has no artery of id {id}").into())
+        })
+        .collect()
+}
+
+fn main() -> Res<()> {
+    let o = opts()?;
+    let dir = Path::new(&o.store);
     let (study, points) = open(dir)?;
-    let vessels = worst_arteries(&study, &points, level)?;
+    let vessels = vessels_of(&o, &study, &points)?;
     let ids: Vec<String> = vessels
         .iter()
         .map(|&v| format!("A{}", study.ctx.arteries[v].id))
         .collect();
-    println!(
-        "Worst RM arteries by index change {} -> {level}: {}",
-        level - 1,
-        ids.join(", ")
-    );
-    let input_of = |name: &str| study.case.inputs.iter().position(|i| i.name == name);
-    let scanned: Vec<(&str, usize)> = ["T", "xi1"]
-        .iter()
-        .filter_map(|&n| input_of(n).map(|i| (n, i)))
-        .collect();
+    match o.arteries {
+        Some(_) => println!("Arteries: {}", ids.join(", ")),
+        None => println!(
+            "Worst RM arteries by index change {} -> {}: {}",
+            o.level - 1,
+            o.level,
+            ids.join(", ")
+        ),
+    }
+    let base = o
+        .base
+        .clone()
+        .unwrap_or_else(|| vec![0.0; study.case.dim()]);
+    if base.len() != study.case.dim() || base.iter().any(|x| x.is_nan() || x.abs() > 1.0) {
+        return Err(format!(
+            "--base: {} reference coordinates in [-1, 1] expected",
+            study.case.dim()
+        )
+        .into());
+    }
+    let mut scanned = Vec::new();
+    for name in &o.scan {
+        let i = study
+            .case
+            .inputs
+            .iter()
+            .position(|i| &i.name == name)
+            .ok_or_else(|| {
+                format!(
+                    "--scan: no input `{name}`; the case has {}",
+                    study.case.input_names().join(", ")
+                )
+            })?;
+        scanned.push((name.as_str(), i));
+    }
     let scans = std::thread::scope(|sc| {
         let hs: Vec<_> = scanned
             .iter()
             .map(|&(name, i)| {
-                let (study, vessels) = (&study, &vessels);
-                (
-                    name,
-                    sc.spawn(move || scan(study, i, n_steps, vessels).map_err(|e| e.to_string())),
-                )
+                let (study, vessels, base) = (&study, &vessels, &base);
+                let h = sc.spawn(move || {
+                    scan(study, i, o.steps, base, vessels).map_err(|e| e.to_string())
+                });
+                (name, h)
             })
             .collect();
         hs.into_iter()
             .map(|(n, h)| Ok((n, h.join().map_err(|_| "scan thread panicked")??)))
             .collect::<Result<Vec<_>, Box<dyn std::error::Error>>>()
     })?;
+    println!("Base point (reference coordinates of the inputs not scanned): {base:?}");
     for (name, s) in &scans {
         print_evidence(&study, name, s, &vessels);
     }
-    write_csv(Path::new(csv), &study, &scans, &vessels)?;
-    let rows = rm_rows(dir, &study, &points)?;
-    let rows_ref: Vec<Option<&[f64]>> = rows.iter().map(|r| r.as_deref()).collect();
-    let n_art = study.ctx.arteries.len();
-    let rule = |l: usize| study.ctx.projector(l).map(Some);
-    let f = fits(&study.grid, &rows_ref, 3 * n_art, &rule)?;
-    print_gain(&steps(&study.grid, &rows_ref, &f)?, n_art);
+    write_csv(Path::new(&o.csv), &study, &scans, &vessels)?;
+    if o.gain {
+        let rows = rm_rows(dir, &study, &points)?;
+        let rows_ref: Vec<Option<&[f64]>> = rows.iter().map(|r| r.as_deref()).collect();
+        let n_art = study.ctx.arteries.len();
+        let rule = |l: usize| study.ctx.projector(l).map(Some);
+        let f = fits(&study.grid, &rows_ref, 3 * n_art, &rule)?;
+        print_gain(&steps(&study.grid, &rows_ref, &f)?, n_art);
+        if let Some(last) = f.last() {
+            print_agreement(&study, last, &vessels, n_art);
+        }
+    }
     Ok(())
 }

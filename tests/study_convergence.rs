@@ -178,7 +178,13 @@ fn summary_names_the_kinked_artery() {
     partial[grid.new_at_level(6).start] = PointResult::Missing;
     let st = study_steps(&ctx, &partial).expect("steps");
     assert_eq!(st.last().map(|s| s.level), Some(5));
-    let ls = last_step(&ctx, &partial).expect("step").expect("levels 4, 5");
+    let ls = last_step(&ctx, &partial)
+        .expect("step")
+        .expect("levels 4, 5");
     assert_eq!((ls.from_level, ls.level), (4, 5));
-    assert_eq!(last_step(&ctx, &points[..1]).expect("step"), None, "one level only");
+    assert_eq!(
+        last_step(&ctx, &points[..1]).expect("step"),
+        None,
+        "one level only"
+    );
 }
