@@ -30,12 +30,13 @@
 //! study/             case/ (case presets, KL field), sample (grid point -> scenario -> record),
 //!                    interpolant (Smolyak weights for warm-start predictions), scan
 //!                    (deterministic sweeps), runner (rayon pool, levels, warm-start
-//!                    donors), event, id, record, stats, surrogate (the last complete level's
+//!                    donors), event, id, record, stats, convergence (hold-out errors, level
+//!                    changes, verdicts), surrogate (the last complete level's
 //!                    chaos at given inputs), store + follow (the only modules that know the
 //!                    study directory's files), slurm
 //! solver/            tube_law, dg + operators + mesh, riemann, junction, boundary, init,
 //!                    stepper (schedule + flat plans / history / scratch), simulate (pure: no I/O)
-//! uq/                quadrature, sparse_grid, legendre, pce, sobol, kl, distribution
+//! uq/                quadrature, sparse_grid, legendre, pce, sobol, holdout, kl, distribution
 //! analysis/          Qoi, wave_separation, per-artery quantities
 //! preset/            TOML presets: raw serde types, validation, topology, outlets, built-ins,
 //!                    layout (the network schematic, presets/network55-layout.toml)
