@@ -560,6 +560,11 @@ fn vessels_of(o: &Opts, study: &Study, points: &[PointResult]) -> Res<Vec<usize>
 
 fn main() -> Res<()> {
     let o = opts()?;
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    println!(
+        "`cargo run --release --example rm_kinks -- {}`\n",
+        args.join(" ")
+    );
     let dir = Path::new(&o.store);
     let (study, points) = open(dir)?;
     let vessels = vessels_of(&o, &study, &points)?;
@@ -629,8 +634,8 @@ fn main() -> Res<()> {
         let rule = |l: usize| study.ctx.projector(l).map(Some);
         let f = fits(&study.grid, &rows_ref, 3 * n_art, &rule)?;
         print_gain(&steps(&study.grid, &rows_ref, &f)?, n_art);
-        if let Some(last) = f.last() {
-            print_agreement(&study, last, &vessels, n_art);
+        for fit in f.iter().rev().take(2).rev() {
+            print_agreement(&study, fit, &vessels, n_art);
         }
     }
     Ok(())
