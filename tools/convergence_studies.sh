@@ -10,10 +10,15 @@
 # other (default 2 threads), each resumable: run the same command again after an interruption.
 # The wall time and the store size of each study are appended to DIR/timings.txt. Then:
 #
-#   cargo run --release --example convergence_table -- DIR/studies
+#   cargo run --release --example convergence_table -- --timings DIR/timings.txt \
+#       DIR/studies/inflow DIR/studies/proximal DIR/studies/proximal-distal \
+#       > docs/convergence_tables.md
+#   tools/rm_kinks.sh DIR/studies/proximal-distal > docs/rm_kinks.md
 #
-# prints, per case x quantity x level, the worst hold-out error, the largest index change, the
-# verdict, and the PCE orders 2..6 each level's grid integrates exactly.
+# The first prints, per case x quantity x level, the worst hold-out error, the largest index
+# change, the verdict, and the PCE orders 2..6 each level's grid integrates exactly; the
+# second the RM kink scans and the smooth reading's gain. Measured (2 threads, nice 10, a
+# machine shared with other builds): 7 492 s and 758 MB, 832 s and 182 MB, 565 s and 200 MB.
 set -euo pipefail
 dir=${1:?usage: tools/convergence_studies.sh DIR [PULSESCOPE] [THREADS]}
 ps=${2:-target/release/pulsescope}
