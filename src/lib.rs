@@ -31,14 +31,15 @@
 //! study/             case/ (case presets, KL field), sample (grid point -> scenario -> record),
 //!                    interpolant (Smolyak weights for warm-start predictions), scan
 //!                    (deterministic sweeps), runner (rayon pool, levels, warm-start
-//!                    donors), event, id, record, stats, surrogate (the last complete level's
+//!                    donors), event, id, record, stats, convergence (hold-out errors, level
+//!                    changes, verdicts), surrogate (the last complete level's
 //!                    chaos at given inputs), store/ (the only module that knows the study
 //!                    directory's files: open, read + check, write + lock, manifest, follow),
 //!                    invocation (a `pulsescope study` command line), slurm
 //! solver/            tube_law, dg + operators + mesh, riemann, junction, boundary, outlet (the
 //!                    outlet models and their 0D states), init, stepper (schedule + flat plans /
 //!                    history / scratch), simulate (pure: no I/O)
-//! uq/                quadrature, sparse_grid, legendre, pce, sobol, kl, distribution
+//! uq/                quadrature, sparse_grid, legendre, pce, sobol, holdout, kl, distribution
 //! analysis/          Qoi, wave_separation, per-artery quantities
 //! paper/             the paper's pre-registered findings scored on study stores: data (what the
 //!                    scorer reads), load (stores -> data), scope (recorded reads), one file per

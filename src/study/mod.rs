@@ -19,11 +19,14 @@
 //! - [`store`]: the study directory.
 //! - [`invocation`]: a `pulsescope study` command line as data (Slurm tasks, detached studies).
 //! - [`stats`]: per-artery and per-group statistics, level by level.
+//! - [`convergence`]: converged or not, per statistic: the hold-out error of each level's chaos
+//!   at the next level's new points and the level-to-level change, against stated thresholds.
 //! - [`surrogate`]: the last complete level's polynomial chaos evaluated at given inputs.
 //!
 //! Nothing here draws: the CLI and the workbench are two consumers of the events.
 
 pub mod case;
+pub mod convergence;
 pub mod event;
 pub mod id;
 pub mod interpolant;
