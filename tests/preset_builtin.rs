@@ -223,8 +223,8 @@ fn network55_derived_windkessels() {
         assert!((ratio / (c0 * (a + b)) - 1.0).abs() < 1e-12);
     }
     assert!((csum / rule.peripheral_compliance_m3_per_pa - 1.0).abs() < 1e-12);
-    // 0.25 ml/mmHg as the preset says.
-    assert!((rule.peripheral_compliance_m3_per_pa * PA_PER_MMHG * 1e6 - 0.25).abs() < 1e-12);
+    // 0.5 ml/mmHg as the preset says (the README rule's reading; it was 0.25 before the scan).
+    assert!((rule.peripheral_compliance_m3_per_pa * PA_PER_MMHG * 1e6 - 0.5).abs() < 1e-12);
 }
 
 #[test]

@@ -120,7 +120,9 @@ NU_PAPER = 0.5
 # The two built-in 55-artery networks. `beta`: "table" takes the Sherwin table's beta as printed;
 # "paper" builds it from the reference wall data (h_m_ref, E_Pa_ref) with the paper's formula.
 NETWORK55_VARIANTS = {
-    "network55": dict(beta="table", c_periph=0.25, r1="a0", p_venous=P_VENOUS_MMHG, n=N55,
+    # Peripheral compliance 0.5 ml/mmHg: the reading the README's rule picked (issue 19's
+    # tube-law reading scan; was 0.25 before it). See the comment block written into the preset.
+    "network55": dict(beta="table", c_periph=0.5, r1="a0", p_venous=P_VENOUS_MMHG, n=N55,
                       target=TARGET_MMHG),
     # Peripheral compliance of the physiological network: the 1D part holds 0.98 ml/mmHg at the
     # operating pressure, so 0.5 ml/mmHg brings the total to about 1.5 ml/mmHg, the middle of the
@@ -495,12 +497,14 @@ def write_outlet_rule(w, v, m):
           % (nums["c_net"], nums["c_net_ml"]))
         w("#   (the aorta alone: %.3f ml/mmHg). It is large because the table's beta is soft" % nums["c_aorta_ml"])
         w("#   (c0 = %.2f m/s in the ascending aorta). Adult total arterial compliance is of the order" % c0_root)
-        w("#   of 1-2 ml/mmHg, so the network alone is already at the upper end: we add only a small")
-        w("#   peripheral part, %s ml/mmHg (about %.0f %% of the total %.2f ml/mmHg), instead of the"
+        w("#   of 1-2 ml/mmHg, so the network alone is already at the upper end. The peripheral part,")
+        w("#   %s ml/mmHg (%.0f %% of the total %.2f ml/mmHg at A0; peripheral RC time R_total*C_periph"
           % (repr(c_periph), 100 * c_periph / nums["c_total_ml"], nums["c_total_ml"]))
-        w("#   usual 20-30 %% peripheral share. The peripheral RC time R_total*C_periph is about %.2f s."
+        w("#   about %.2f s), is the one the README's rule chose: of the tube-law reading scan (beta x"
           % (nums["r_total_mmhg"] * c_periph))
-        w("#   This is a modelling choice; retune this one number after running the solver.")
+        w("#   {1 .. 2.66} x A0 at p_ext {0, 80, 95} mmHg, every reading with 0.5 ml/mmHg; the shipped")
+        w("#   networks beside them), this reading reproduced the most of the paper's pre-registered")
+        w("#   findings at full size (docs/paper_comparison.md). It was 0.25 ml/mmHg before.")
     w("# Venous pressure 0: R_T then carries the whole arterial-to-venous drop, as in the Nektar++")
     w("# inputs (pout = 0) and the Boileau et al. benchmarks (p_out = 0), and the initial windkessel")
     w("# pressure p_w = R_total Qmean + p_v (Brault et al. eq. A_init) equals the target mean pressure.")
