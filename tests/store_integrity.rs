@@ -548,3 +548,72 @@ fn the_follower_skips_a_bad_record() {
         }
     }
 }
+
+/// The network a store's records were computed on is part of its identity: a case names its
+/// network only by name or path, so a changed network preset text (an edited file here; a new
+/// program version's built-in alike) is refused on resume naming both hashes, and `report`
+/// says the statistics are of the old network. A manifest without a network hash (a store
+/// written before it was kept) is read and said to be unchecked.
+#[test]
+fn a_changed_network_preset_is_refused_on_resume_and_named_by_report() {
+    let base = root().join("changed-network");
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).expect("dir");
+    let net = base.join("net.toml");
+    let original = pulsescope::preset::builtin("network55").expect("built-in network55");
+    std::fs::write(&net, original).expect("network file");
+    let case = base.join("on-file.toml");
+    std::fs::write(
+        &case,
+        case_text("on-file", 20.0).replace("network = \"network55\"", "network = \"net.toml\""),
+    )
+    .expect("case file");
+    let dir = base.join("study");
+    let level = |l: &str| {
+        let (c, d) = (case.display().to_string(), dir.display().to_string());
+        run(&["study", "--case", &c, "--out", &d, "--level", l, "--quiet"])
+    };
+    let o = level("1");
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let old_h = format!("{:016x}", pulsescope::preset::fnv1a64(original.as_bytes()));
+    let m: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("manifest.json")).expect("manifest"),
+    )
+    .expect("json");
+    assert_eq!(m["network_hash"].as_str(), Some(old_h.as_str()));
+    assert_eq!(report_json(&dir)["network"]["check"], "same");
+
+    // The network file edited (its peripheral compliance, as the default network's was).
+    let edited = original.replacen(
+        "peripheral_compliance_ml_per_mmhg = 0.5",
+        "peripheral_compliance_ml_per_mmhg = 0.25",
+        1,
+    );
+    assert_ne!(edited, original, "the edit must change the preset text");
+    std::fs::write(&net, &edited).expect("edit");
+    let new_h = format!("{:016x}", pulsescope::preset::fnv1a64(edited.as_bytes()));
+    let o = level("2");
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&old_h) && err.contains(&new_h) && err.contains("net.toml"),
+        "{err}"
+    );
+    let r = report_json(&dir);
+    assert_eq!(r["network"]["check"], "changed");
+    assert_eq!(r["network"]["stored"], old_h.as_str());
+    assert!(report_table(&dir).contains("changed since these records were computed"));
+
+    // Restored: the resume goes on.
+    std::fs::write(&net, original).expect("restore");
+    let o = level("2");
+    assert!(o.status.success(), "{}", text(&o.stderr));
+
+    // A store written before network hashes: read, said unchecked.
+    let path = dir.join("manifest.json");
+    let mut m: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("manifest")).expect("json");
+    m.as_object_mut().expect("object").remove("network_hash");
+    std::fs::write(&path, serde_json::to_string_pretty(&m).expect("json")).expect("write");
+    assert_eq!(report_json(&dir)["network"]["check"], "unchecked");
+}

@@ -48,6 +48,7 @@ impl From<StoreError> for CliError {
         match e {
             StoreError::NotAStudy { .. }
             | StoreError::DifferentCase(_)
+            | StoreError::DifferentNetwork { .. }
             | StoreError::StartMode { .. } => CliError::input(e.to_string()),
             _ => CliError::failed(e.to_string()),
         }

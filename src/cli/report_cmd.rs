@@ -79,6 +79,8 @@ struct ReportJson<'a> {
     status: String,
     target_level: usize,
     samples: SampleCounts,
+    /// Whether the records were computed on the network the case loads now.
+    network: &'a store::NetworkCheck,
     levels: &'a [crate::study::LevelStatus],
     failures: &'a [crate::study::FailedPoint],
     field: Option<FieldInfo>,
@@ -217,7 +219,8 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
         skipped_files: rep.skipped.clone(),
         store_bytes: rep.bytes,
     };
-    let notes = read_notes(&rep, 20);
+    let mut notes = read_notes(&rep, 20);
+    notes.extend(opened.network.note());
     let field = study.case.field.as_ref().map(|f| FieldInfo {
         arteries: f.arteries.clone(),
         length_m: f.length_m,
@@ -239,6 +242,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
                 status: status_note(&st),
                 target_level: st.target_level,
                 samples: counts,
+                network: &opened.network,
                 levels: &st.levels,
                 failures: &st.failures,
                 field,

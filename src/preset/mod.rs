@@ -111,6 +111,10 @@ pub struct Scenario {
     pub solver: SolverConfig,
     /// The `[outlets]` derivation rule, when the preset has one (as applied to `rt` terminals).
     pub outlet_rule: Option<OutletRule>,
+    /// FNV-1a 64 of the preset text this scenario was parsed from ([`fnv1a64`]): a study's
+    /// manifest keeps it, so that a store is never resumed on a network preset that changed
+    /// (a new program version's built-in, an edited file) without a word.
+    pub text_hash: u64,
 }
 
 /// The network-wide rule that turns terminal reflection coefficients into windkessels.
@@ -396,7 +400,18 @@ pub fn utf8_text(bytes: Vec<u8>, origin: &str) -> Result<String, PresetError> {
 /// Parses and validates preset text; `origin` is the file name shown in errors.
 pub fn parse(text: &str, origin: &str) -> Result<Scenario, PresetError> {
     let raw: raw::RawPreset = toml::from_str(text).map_err(|e| syntax_error(origin, text, &e))?;
-    Validator { origin }.scenario(raw)
+    Validator { origin }.scenario(raw, fnv1a64(text.as_bytes()))
+}
+
+/// FNV-1a 64-bit hash (stable across platforms and versions): the identity of a preset's text
+/// (a case's in a study manifest, and the network's it runs on).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
 }
 
 /// A toml error as a [`PresetError::Syntax`]: 1-based line and column, and the offending line.

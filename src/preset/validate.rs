@@ -133,7 +133,7 @@ impl Validator<'_> {
         }
     }
 
-    pub(super) fn scenario(&self, raw: RawPreset) -> Res<Scenario> {
+    pub(super) fn scenario(&self, raw: RawPreset, text_hash: u64) -> Res<Scenario> {
         let name = self.req(raw.name, "name", "the preset's name (a string)")?;
         self.printable(&name, "name")?;
         let description = raw.description.unwrap_or_default();
@@ -158,6 +158,7 @@ impl Validator<'_> {
             inflow,
             solver,
             outlet_rule,
+            text_hash,
         };
         self.size(&sc)?;
         Ok(sc)

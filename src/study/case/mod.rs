@@ -199,15 +199,7 @@ impl Case {
     }
 }
 
-/// FNV-1a 64-bit hash (stable across platforms and versions).
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
+pub use crate::preset::fnv1a64;
 
 /// Loads a built-in case by name, or else a case file.
 pub fn resolve(name_or_path: &str) -> Result<Case, CaseError> {

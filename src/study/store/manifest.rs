@@ -45,6 +45,74 @@ pub struct Manifest {
     /// directory when it was created), if any.
     #[serde(default)]
     pub case_dir: Option<String>,
+    /// FNV-1a 64 of the network preset's text the case ran on (the built-in's or the file's,
+    /// [`crate::preset::Scenario::text_hash`]), 16 hex digits. The case text names the network
+    /// only by name or path, so without it a changed built-in network (a new program version)
+    /// or an edited network file would go unnoticed. A resume on another network text is
+    /// refused; a reader says the records were computed on another network. Absent in stores
+    /// written before it was kept: their network is unchecked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub network_hash: Option<String>,
+}
+
+/// Whether the network a store's records were computed on is the one its case loads now
+/// (`report --format json` writes it as `network`: `{"check": "same" | "changed" |
+/// "unchecked", ...}`).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(tag = "check", rename_all = "snake_case")]
+pub enum NetworkCheck {
+    /// The manifest's network hash is the loaded network's.
+    Same,
+    /// The network preset's text changed since the records were written.
+    Changed {
+        network: String,
+        stored: String,
+        now: String,
+    },
+    /// A store written before network hashes were kept.
+    Unchecked,
+}
+
+impl NetworkCheck {
+    /// The check of manifest `m` against the network `case` loads now.
+    pub fn of(m: &Manifest, case: &Case) -> Self {
+        let now = network_hash(case);
+        match &m.network_hash {
+            None => NetworkCheck::Unchecked,
+            Some(h) if *h == now => NetworkCheck::Same,
+            Some(h) => NetworkCheck::Changed {
+                network: case.network.clone(),
+                stored: h.clone(),
+                now,
+            },
+        }
+    }
+
+    /// A line for a report, when there is something to say.
+    pub fn note(&self) -> Option<String> {
+        match self {
+            NetworkCheck::Same => None,
+            NetworkCheck::Changed {
+                network,
+                stored,
+                now,
+            } => Some(format!(
+                "warning: the network `{network}` changed since these records were computed \
+                 (its preset text hashed {stored} then, {now} now): the statistics are of the \
+                 old network, and a resume is refused"
+            )),
+            NetworkCheck::Unchecked => Some(
+                "note: this store predates network hashes: that its records were computed on \
+                 the network its case names today is not checked"
+                    .into(),
+            ),
+        }
+    }
+}
+
+/// The 16-hex-digit hash of the network preset text `case` runs on.
+fn network_hash(case: &Case) -> String {
+    format!("{:016x}", case.scenario.text_hash)
 }
 
 impl Manifest {
@@ -64,6 +132,7 @@ impl Manifest {
             points,
             inputs: case.input_names(),
             case_dir: case.base_dir.clone(),
+            network_hash: Some(network_hash(case)),
         }
     }
 }
@@ -166,6 +235,19 @@ pub fn init(dir: &Path, case: &Case, level: usize, points: usize) -> Result<Mani
                     hash,
                     origin: case.origin.clone(),
                 })));
+            }
+            if let NetworkCheck::Changed {
+                network,
+                stored,
+                now,
+            } = NetworkCheck::of(&m, case)
+            {
+                return Err(StoreError::DifferentNetwork {
+                    dir: dir.display().to_string(),
+                    network,
+                    stored,
+                    now,
+                });
             }
             m
         }

@@ -63,7 +63,7 @@ pub use files::{
 };
 pub use follow::Follower;
 pub use lock::{host_name, lock_text, writer_of, RecordLock};
-pub use manifest::{init, read_manifest, Manifest, MAX_MANIFEST};
+pub use manifest::{init, read_manifest, Manifest, NetworkCheck, MAX_MANIFEST};
 pub use open::{open, Contents, StudyDir};
 pub use read::{
     read_records, read_samples, record_files, Conflict, LineRef, ReadReport, Rejected, Skipped,
@@ -109,6 +109,18 @@ pub enum StoreError {
         .0.dir, .0.stored_name, .0.stored_hash, .0.name, .0.hash, .0.origin, .0.dir
     )]
     DifferentCase(Box<CaseMismatch>),
+    #[error(
+        "{dir} holds records computed on network `{network}` as its preset text was then (hash \
+         {stored}); that network's text now hashes to {now} (a new program version's built-in or \
+         an edited file), so they are not resumed on it. Use another --out directory, or restore \
+         the network preset as it was"
+    )]
+    DifferentNetwork {
+        dir: String,
+        network: String,
+        stored: String,
+        now: String,
+    },
     #[error("{path}: {what}; it is not replaced: remove or fix it, or use another directory")]
     Manifest { path: String, what: String },
     #[error(

@@ -6,7 +6,7 @@
 //! writes can be read at any time.
 
 use super::check::RecordCheck;
-use super::manifest::remove_stale_tmp;
+use super::manifest::{remove_stale_tmp, NetworkCheck};
 use super::read::{records, samples, ReadReport, StoredSample};
 use super::{read_manifest, Follower, Manifest, StoreError};
 use crate::study::case;
@@ -24,6 +24,8 @@ pub struct StudyDir {
     pub study: Study,
     /// The checks of its records (its case, its grid at the manifest's level).
     pub check: RecordCheck,
+    /// Whether its records were computed on the network its case loads now.
+    pub network: NetworkCheck,
 }
 
 /// What a study directory's records hold.
@@ -56,8 +58,10 @@ pub fn open(dir: &Path) -> Result<StudyDir, StoreError> {
     .map_err(|e| bad(e.to_string()))?;
     let study = Study::new(case, Some(manifest.level)).map_err(|e| bad(e.to_string()))?;
     let check = RecordCheck::new(&study.case, &study.grid, &manifest.case_hash);
+    let network = NetworkCheck::of(&manifest, &study.case);
     Ok(StudyDir {
         dir: dir.to_path_buf(),
+        network,
         manifest,
         study,
         check,
