@@ -1081,9 +1081,22 @@ def scan_readings():
                     "the table's, A0 at %g mmHg; Stevens inflow, reflection-matched RCR outlets "
                     "recalibrated to %g mmHg" % (k, pe, TARGET_MMHG))
             out[tag] = (None, dict(base, beta_factor=k, p_ext_mmhg=pe, note=note, description=desc))
-    for name in ["network55", "network55-paper-beta"]:
-        b = NETWORK55_VARIANTS[name]
-        out[name] = (name, b)
+    # The former default (network55 with peripheral compliance 0.25 ml/mmHg, as it was when the
+    # scan was run) and the paper-beta network; the default network55 of today is beta1-pext0.
+    former = dict(NETWORK55_VARIANTS["network55"], c_periph=0.25)
+    former_note = [
+        "Reading network55-c0.25 of the tube-law scan (issue 19, tools/tube_law_scan.sh): the",
+        "  built-in network55 as it was before the scan chose its reading (peripheral compliance",
+        "  0.25 ml/mmHg instead of 0.5; everything else as network55, i.e. beta1-pext0).",
+        "",
+    ]
+    former = dict(former, note=former_note,
+                  description="network55 as it was before the tube-law scan (peripheral "
+                              "compliance 0.25 ml/mmHg)")
+    for name, b, builtin in [("network55-c0.25", former, None),
+                             ("network55-paper-beta", NETWORK55_VARIANTS["network55-paper-beta"],
+                              "network55-paper-beta")]:
+        out[name] = (builtin, b)
         note = [
             "Variant %s-rt of the tube-law scan (issue 19, tools/tube_law_scan.sh): %s with" % (name, name),
             "every terminal's EFFECTIVE reflection coefficient (R1 + R2 - Z_op)/(R1 + R2 + Z_op)",
