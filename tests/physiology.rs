@@ -10,8 +10,9 @@
 //! - PWV of one long uniform vessel with a non-reflecting outlet: a small smooth pulse into
 //!   a vessel at rest travels at `c0 = sqrt(beta sqrt(A0)/(2 rho))` (linear theory); the
 //!   foot-to-foot value between two probes 1 m apart must match it to 1 %.
-//! - The tube-law scan's `network55-rt` (tools/gen_presets.py --tube-law-scan): the run's
-//!   mean effective reflection coefficient equals the table's mean Rt (tools/data) to 0.01.
+//! - The tube-law scan's `network55-c0.25-rt` (tools/gen_presets.py --tube-law-scan: the former
+//!   default with every terminal's effective Rt held at the table's): the run's mean effective
+//!   reflection coefficient equals the table's mean Rt (tools/data) to 0.01.
 
 mod common;
 
@@ -219,7 +220,7 @@ fn the_rt_held_scan_reading_reflects_as_the_table() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let sc = pulsescope::preset::load(&out.join("network55-rt.toml")).expect("preset");
+    let sc = pulsescope::preset::load(&out.join("network55-c0.25-rt.toml")).expect("preset");
     let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
     let ph = physiology(&sc.network, &sim);
     let _ = std::fs::remove_dir_all(&out);
@@ -227,7 +228,7 @@ fn the_rt_held_scan_reading_reflects_as_the_table() {
     let eff = ph.mean_effective_rt().expect("terminals");
     let mean = ph.mean_pressure / PA_PER_MMHG;
     eprintln!(
-        "network55-rt: mean effective Rt {eff:.4} (table {table:.4}), mean pressure {mean:.1} mmHg"
+        "network55-c0.25-rt: mean effective Rt {eff:.4} (table {table:.4}), mean pressure {mean:.1} mmHg"
     );
     assert!((eff - table).abs() < 0.01, "{eff} vs {table}");
     // The venous pressure keeps the nominal mean at 95 mmHg; the run's cycle mean at the root
