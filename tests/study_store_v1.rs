@@ -20,6 +20,11 @@ use std::path::{Path, PathBuf};
 
 const CASE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/store_v1_case.toml");
 const STORE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/store_v1");
+/// `network55` as the old store ran it (peripheral compliance 0.25 ml/mmHg).
+const NETWORK_THEN: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/data/network55-c0.25.toml"
+);
 
 /// A fresh, empty directory under the test temp dir.
 fn tmp(name: &str) -> PathBuf {
@@ -153,8 +158,13 @@ fn the_old_store_reports_the_recorded_statistics() {
     ));
 }
 
-/// A fresh run of the same case gives the old store's statistics, and its waveforms decode to
-/// the old store's (same base64 text format; the values agree to f32 rounding). The old store
+/// A fresh run of the same case on the network the old store was computed on gives the old
+/// store's statistics, and its waveforms decode to the old store's (same base64 text format;
+/// the values agree to f32 rounding). That network is `network55` as it was before its
+/// peripheral compliance became 0.5 ml/mmHg (2026-12-19): `tests/data/network55-c0.25.toml`,
+/// the `network55-c0.25` reading of `python3 tools/gen_presets.py --tube-law-scan DIR`. The
+/// fresh run names that file as its network, so its case text, and hence its study id, differ
+/// from the old store's; the numbers do not. The old store
 /// was run cold (before warm starts), so the fresh run is too (`--cold`): warm-started samples
 /// would agree only within the periodic tolerance. Statistics to 1e-9: the junction and
 /// outlet Newton solves now iterate in A^(1/4) (issue 10), which moves results at their
@@ -167,6 +177,8 @@ fn a_fresh_run_matches_the_old_store() {
         "study",
         "--case",
         CASE,
+        "--network",
+        NETWORK_THEN,
         "--out",
         &fresh.display().to_string(),
         "--threads",
@@ -176,7 +188,10 @@ fn a_fresh_run_matches_the_old_store() {
     ]);
     assert!(o.status.success(), "study failed: {}", text(&o.stderr));
     let (a, b) = (report_json(&old), report_json(&fresh));
-    assert_eq!(a["study"], b["study"]);
+    assert_ne!(
+        a["study"], b["study"],
+        "the fresh case names another network"
+    );
     assert_same_numbers(&a["levels"], &b["levels"], 0.0, "levels");
     assert_same_numbers(&a["statistics"], &b["statistics"], 1e-9, "statistics");
 
@@ -253,6 +268,10 @@ fn the_old_store_resumes_to_a_higher_level_cold() {
         "{out}"
     );
     assert!(out.contains("0 of 24 samples warm-started"), "{out}");
+    // Written before network hashes were kept: the resume says the network is unchecked (its
+    // records were in fact computed on network55 with 0.25 ml/mmHg, the new ones on today's).
+    let err = text(&o.stderr);
+    assert!(err.contains("predates network hashes"), "{err}");
     let (recs, _) = store::read_records(&dir).expect("records");
     assert_eq!(recs.len(), 31);
     for r in &recs {

@@ -120,6 +120,13 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         })
         .count();
     announce(&study, &dir, shard, threads, already, &rep);
+    // A store from before network hashes: what it was computed on cannot be checked (a changed
+    // network would be refused; see store::NetworkCheck).
+    if already > 0 {
+        if let Some(n) = store::NetworkCheck::of(store.manifest(), &study.case).note() {
+            eprintln!("{n}");
+        }
+    }
     let (tx, rx) = std::sync::mpsc::channel::<StudyEvent>();
     let quiet = a.quiet;
     let progress = std::thread::spawn(move || progress_loop(rx, quiet));
