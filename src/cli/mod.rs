@@ -170,15 +170,25 @@ pub enum Format {
     Csv,
 }
 
+/// The command line. Without a command it opens the workbench, so the workbench's options
+/// (`--color`, `--no-mouse`, `--studies`, ...) are accepted before any command too, as
+/// `pulsescope tui` takes them; with a command they are refused (they would do nothing).
 #[derive(Parser, Debug)]
 #[command(
     name = "pulsescope",
     version,
-    about = "Uncertainty quantification of pulse-wave propagation in the 55-artery human arterial tree"
+    about = "Uncertainty quantification of pulse-wave propagation in the 55-artery human arterial tree",
+    args_conflicts_with_subcommands = true
 )]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// The workbench's options, for `pulsescope` with no command.
+    #[command(
+        flatten,
+        next_help_heading = "Workbench (no command; the same as `pulsescope tui`)"
+    )]
+    pub workbench: tui_cmd::TuiArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -222,6 +232,6 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Scan(a)) => scan_cmd::scan(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),
         Some(Command::Analyze(a)) => uq_cmd::analyze(&a),
-        None => tui_cmd::tui(&tui_cmd::TuiArgs::default()),
+        None => tui_cmd::tui(&cli.workbench),
     }
 }
