@@ -5,10 +5,12 @@ use clap::{Parser, Subcommand};
 
 pub mod figures_cmd;
 pub mod output;
+mod plausible;
 pub mod predict_cmd;
 mod progress;
 pub mod report_cmd;
 pub mod run_cmd;
+mod run_inputs;
 pub mod scan_cmd;
 pub mod slurm_cmd;
 mod status;

@@ -84,3 +84,75 @@ pub fn progress_loop(rx: Receiver<StudyEvent>, quiet: bool) {
     }
     bar.finish_and_clear();
 }
+
+/// How long a run goes before a terminal shows its spinner [s] (a run of network55 at its
+/// defaults takes under a second and shows nothing).
+const SPINNER_AFTER_S: f64 = 1.0;
+/// When a run without a terminal on stderr says it is still running [s]: at this time, then
+/// at each doubling (10, 20, 40, ... s), so that a log gets a few lines for a long run.
+const FIRST_NOTE_S: f64 = 10.0;
+
+/// The progress of one long deterministic run (`run`) on stderr, driven by the solver's
+/// cancel poll (every few hundred time steps and at each cycle's end): on a terminal a
+/// spinner with the elapsed time once the run has taken [`SPINNER_AFTER_S`], cleared at the
+/// end; otherwise a line at [`FIRST_NOTE_S`] and each doubling of it. The solver reports no
+/// cycle count while it runs, so the line gives the elapsed time and the cycle cap.
+pub struct RunProgress {
+    what: String,
+    start: Instant,
+    bar: Option<ProgressBar>,
+    /// The elapsed time of the next spinner update or note [s].
+    next: std::cell::Cell<f64>,
+}
+
+impl RunProgress {
+    /// The progress of a run described by `what` (`network55, T = 0.86 s, at most 30 cycles`).
+    pub fn new(what: String) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr_with_hz(4));
+            if let Ok(style) = ProgressStyle::with_template("{spinner} {wide_msg}") {
+                bar.set_style(style);
+            }
+            bar
+        });
+        let next = if bar.is_some() {
+            SPINNER_AFTER_S
+        } else {
+            FIRST_NOTE_S
+        };
+        RunProgress {
+            what,
+            start: Instant::now(),
+            bar,
+            next: std::cell::Cell::new(next),
+        }
+    }
+
+    /// One poll of the solver: updates the spinner (at most 4 times a second) or writes the
+    /// note that is due. Never cancels the run.
+    pub fn poll(&self) -> bool {
+        let t = self.start.elapsed().as_secs_f64();
+        if t < self.next.get() {
+            return false;
+        }
+        match &self.bar {
+            Some(bar) => {
+                self.next.set(t + 0.25);
+                bar.set_message(format!("run {}: {} so far", self.what, fmt_secs(t)));
+                bar.tick();
+            }
+            None => {
+                self.next.set(2.0 * self.next.get());
+                eprintln!("run {}: still running after {}", self.what, fmt_secs(t));
+            }
+        }
+        false
+    }
+
+    /// Clears the spinner.
+    pub fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}

@@ -1,12 +1,16 @@
 //! `pulsescope run` and `pulsescope validate`.
 
 use super::output::truncate;
+use super::progress::RunProgress;
+use super::run_inputs::RunInputs;
 use super::{CliError, Format};
 use crate::analysis::physiology::{physiology, SummaryRow};
 use crate::analysis::qoi::{network_quantities, ArteryQuantities};
 use crate::inflow::InflowError;
 use crate::preset::{self, EditError, Scenario, SolverSettings, StevensEdit};
-use crate::solver::{simulate, InitialState, Simulation};
+use crate::solver::simulate::simulate_with;
+use crate::solver::{InitialState, Simulation};
+use crate::study::scan::ScanParam;
 use crate::units::{m3s_to_mls, mls_to_m3s, pa_to_mmhg};
 use crate::validation;
 use clap::Args;
@@ -51,6 +55,10 @@ pub struct RunArgs {
     /// Write the last-cycle midpoint waveforms of every artery to this CSV file.
     #[arg(long)]
     pub waveforms: Option<PathBuf>,
+    /// Run inflow values outside the physiological ranges (T 0.3-2 s, Qmean 20-300 ml/s, Qmax
+    /// 100-2000 ml/s), which are otherwise refused before the run.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Initial state of a run.
@@ -115,9 +123,38 @@ pub fn apply_overrides(sc: &mut Scenario, a: &RunArgs) -> Result<(), CliError> {
     settings
         .apply(&mut sc.solver, &sc.network)
         .map_err(|e| CliError::input(e.as_option()))?;
-    sc.check_size()
-        .map(|_| ())
-        .map_err(|e| CliError::input(e.as_option()))
+    // An implausible value is named first; when it is also past the solver's bounds, both.
+    let implausible = if a.force { None } else { implausible(a) };
+    match (sc.check_size(), implausible) {
+        (Ok(_), None) => Ok(()),
+        (Ok(_), Some(m)) => Err(CliError::input(m)),
+        (Err(e), None) => Err(CliError::input(e.as_option())),
+        (Err(e), Some(m)) => Err(CliError::input(format!(
+            "{m}. Past that, the solver's bounds refuse it too: {}",
+            e.as_option()
+        ))),
+    }
+}
+
+/// The inflow options given, each with its scan parameter (whose name is the option's).
+fn inflow_options(a: &RunArgs) -> [(ScanParam, Option<f64>); 3] {
+    [
+        (ScanParam::Period, a.period_s),
+        (ScanParam::QMean, a.q_mean_ml_s),
+        (ScanParam::QMax, a.q_max_ml_s),
+    ]
+}
+
+/// The options given outside their physiological range ([`super::plausible`]), one message.
+fn implausible(a: &RunArgs) -> Option<String> {
+    let found: Vec<String> = inflow_options(a)
+        .iter()
+        .filter_map(|&(p, v)| {
+            let v = v?;
+            super::plausible::problem(p, v).map(|m| format!("--{} {v}: {m}", p.cli_name()))
+        })
+        .collect();
+    (!found.is_empty()).then(|| found.join("; "))
 }
 
 #[derive(Serialize)]
@@ -165,6 +202,8 @@ struct RunSummary<'a> {
     wall_time_s: f64,
     /// The vessel the summary's root values are taken at: `id name`.
     root: String,
+    /// What produced the result: preset (and its text's hash), inflow, mesh, options.
+    inputs: RunInputs<'a>,
     /// The network's operating summary beside adult ranges (`analysis::physiology`).
     physiology: Vec<SummaryRow>,
     arteries: Vec<RunRow>,
@@ -174,9 +213,17 @@ struct RunSummary<'a> {
 pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let mut sc = preset::resolve(&a.preset).map_err(|e| CliError::input(e.to_string()))?;
     apply_overrides(&mut sc, a)?;
+    let inputs = RunInputs::new(a, &sc)?;
     let t0 = std::time::Instant::now();
-    let sim = simulate(&sc.network, &sc.inflow, &sc.solver)
-        .map_err(|e| CliError::failed(format!("run failed: {e}")))?;
+    let progress = RunProgress::new(format!(
+        "`{}` (T = {} s, at most {} cycles)",
+        sc.name,
+        sc.inflow.period(),
+        sc.solver.max_cycles
+    ));
+    let sim = simulate_with(&sc.network, &sc.inflow, &sc.solver, &|| progress.poll());
+    progress.finish();
+    let sim = sim.map_err(|e| CliError::failed(format!("run failed: {e}")))?;
     let wall = t0.elapsed().as_secs_f64();
     let rows: Vec<RunRow> = network_quantities(&sim, &sc.network)
         .iter()
@@ -197,6 +244,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         steps_last_cycle: sim.steps_last_cycle,
         wall_time_s: wall,
         root: format!("{} {}", phys.root_id, phys.root_name),
+        inputs,
         physiology: phys.rows(),
         arteries: rows,
     };
@@ -251,6 +299,7 @@ fn print_table(w: &mut impl Write, s: &RunSummary) -> std::io::Result<()> {
         s.steps_last_cycle,
         s.wall_time_s
     )?;
+    writeln!(w, "{}", s.inputs.line())?;
     print_physiology(w, &s.physiology, &s.root)?;
     writeln!(
         w,
