@@ -51,7 +51,50 @@ pub struct FiguresArgs {
     pub compare: Vec<PathBuf>,
 }
 
+/// An unknown `--arteries` id, named with the network's ids as ranges (`1..55`), checked
+/// before any figure is drawn. A directory that does not open as a study is left to
+/// [`figures::write_figures`], which says why.
+fn check_arteries(a: &FiguresArgs) -> Result<(), CliError> {
+    let Ok(opened) = crate::study::store::open(&a.dir) else {
+        return Ok(());
+    };
+    let net = &opened.study.case.scenario.network;
+    match a.arteries.iter().find(|&&id| net.index_of(id).is_none()) {
+        None => Ok(()),
+        Some(id) => Err(CliError::input(format!(
+            "--arteries {id}: network `{}` has no artery {id}; allowed: artery ids {}",
+            net.name,
+            id_ranges(net.vessels.iter().map(|v| v.id))
+        ))),
+    }
+}
+
+/// Whole numbers as runs of consecutive values: `1..55`, or `1..3, 7, 9..12`.
+pub fn id_ranges(ids: impl IntoIterator<Item = u32>) -> String {
+    let mut v: Vec<u32> = ids.into_iter().collect();
+    v.sort_unstable();
+    v.dedup();
+    let mut runs: Vec<(u32, u32)> = Vec::new();
+    for id in v {
+        match runs.last_mut() {
+            Some((_, hi)) if *hi + 1 == id => *hi = id,
+            _ => runs.push((id, id)),
+        }
+    }
+    runs.iter()
+        .map(|&(lo, hi)| {
+            if lo == hi {
+                lo.to_string()
+            } else {
+                format!("{lo}..{hi}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 pub fn figures(a: &FiguresArgs) -> Result<(), CliError> {
+    check_arteries(a)?;
     let opts = FigureOptions {
         out: a.out.clone(),
         format: match a.format {

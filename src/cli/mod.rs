@@ -1,6 +1,6 @@
 //! Headless commands. Progress goes to stderr; results to stdout as a table, JSON or CSV.
 
-use crate::study::{Qoi, StoreError, StudyError};
+use crate::study::{case, Qoi, StoreError, StudyError};
 use clap::{Parser, Subcommand};
 
 pub mod figures_cmd;
@@ -48,12 +48,52 @@ impl From<StoreError> for CliError {
     /// user's input (exit code 2); anything else failed while reading or writing (1).
     fn from(e: StoreError) -> Self {
         match e {
-            StoreError::NotAStudy { .. }
-            | StoreError::DifferentCase(_)
-            | StoreError::StartMode { .. } => CliError::input(e.to_string()),
+            StoreError::NotAStudy { dir } => CliError::input(not_a_study(&dir)),
+            StoreError::DifferentCase(_) | StoreError::StartMode { .. } => {
+                CliError::input(e.to_string())
+            }
             _ => CliError::failed(e.to_string()),
         }
     }
+}
+
+/// Why `dir` cannot be read as a study (it is missing, or has no manifest), and the `study`
+/// command that would make it one: with the built-in case its name is (`studies/proximal`),
+/// else the first built-in case, naming the others.
+fn not_a_study(dir: &str) -> String {
+    let path = std::path::Path::new(dir);
+    let named = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .and_then(|n| case::BUILTIN.iter().find(|c| **c == n));
+    let case = named.copied().unwrap_or(case::BUILTIN[0]);
+    let command = crate::study::invocation::StudyInvocation {
+        case: case.to_string(),
+        network: None,
+        level: None,
+        out: path.to_path_buf(),
+        shard: None,
+        threads: None,
+        quiet: false,
+        cold: false,
+    }
+    .to_shell();
+    let what = if path.is_dir() {
+        "it has no manifest.json"
+    } else if path.exists() {
+        "it is not a directory"
+    } else {
+        "there is no such directory"
+    };
+    let cases = if named.is_some() {
+        String::new()
+    } else {
+        format!(" (--case: {} or a case file)", case::BUILTIN.join(", "))
+    };
+    format!(
+        "{dir} is not a study directory: {what}; run a study into it first: `pulsescope \
+         {command}`{cases}"
+    )
 }
 
 impl From<StudyError> for CliError {

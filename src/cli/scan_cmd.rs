@@ -17,13 +17,17 @@ use std::io::Write;
 /// prints the quantities of every artery for each value.
 ///
 /// Parameters: period-s (T, s), q-mean-ml-s (Qmean, ml/s), q-max-ml-s (Qmax, ml/s) and
-/// stiffness (factor on beta of the aorta, or of the artery --stiffness-of names). Values:
-/// `LO:HI:N` (N equally spaced, ends included), `A,B,C`, or one value.
+/// stiffness (factor on beta of the aorta, or of the artery --stiffness-of names); the short
+/// names (T, Qmean, Qmax, as `predict` takes them) work too. Values: `LO:HI:N` (N >= 2 equally
+/// spaced, ends included), `A,B,C`, or one value. Values outside the physiological ranges are
+/// refused unless --force.
 #[derive(Args, Debug)]
 pub struct ScanArgs {
-    /// NAME=LO:HI:N, NAME=A,B,C or NAME=V; once for a sweep, twice for a grid.
-    #[arg(long = "param", value_name = "NAME=VALUES", required = true)]
+    #[arg(long = "param", value_name = "NAME=VALUES", required = true, help = param_help())]
     pub params: Vec<String>,
+    /// Run values outside the physiological ranges (listed under --param).
+    #[arg(long)]
+    pub force: bool,
     /// What the stiffness factor applies to: `aorta` or an artery id (1..55).
     #[arg(long, value_name = "aorta|ID", default_value = "aorta")]
     pub stiffness_of: String,
@@ -37,6 +41,46 @@ pub struct ScanArgs {
     pub format: Format,
 }
 
+/// The help of `--param`: the forms and every parameter with its short name, unit and range.
+fn param_help() -> String {
+    let names: Vec<String> = ScanParam::ALL
+        .iter()
+        .map(|&p| {
+            let (lo, hi) = p.range();
+            format!(
+                "{} ({}, {lo}-{hi}{})",
+                p.cli_name(),
+                p.label(),
+                unit_suffix(p)
+            )
+        })
+        .collect();
+    format!(
+        "NAME=LO:HI:N (N >= 2), NAME=A,B,C or NAME=V; once for a sweep, twice for a grid. NAME: {}",
+        names.join(", ")
+    )
+}
+
+/// The unit of a parameter's values in help texts.
+fn unit_suffix(p: ScanParam) -> &'static str {
+    match p {
+        ScanParam::Period => " s",
+        ScanParam::QMean | ScanParam::QMax => " ml/s",
+        ScanParam::Stiffness => " x beta",
+    }
+}
+
+/// The parameter a `--param` name means: its command-line name (`period-s`) or its short
+/// name (`T`, `Qmean`, `Qmax`, `stiff`, the names `predict` and the workbench use), either
+/// case-insensitive.
+fn param_named(name: &str) -> Option<ScanParam> {
+    ScanParam::parse(name).or_else(|| {
+        ScanParam::ALL.into_iter().find(|p| {
+            p.cli_name().eq_ignore_ascii_case(name) || p.label().eq_ignore_ascii_case(name)
+        })
+    })
+}
+
 /// Parses `NAME=LO:HI:N`, `NAME=A,B,C` or `NAME=V` into the parameter and its values.
 pub fn parse_sweep(s: &str) -> Result<Sweep, CliError> {
     let bad = |m: String| CliError::input(format!("--param `{s}`: {m}"));
@@ -46,10 +90,12 @@ pub fn parse_sweep(s: &str) -> Result<Sweep, CliError> {
             ScanParam::names()
         )));
     };
-    let param = ScanParam::parse(name.trim()).ok_or_else(|| {
+    let param = param_named(name.trim()).ok_or_else(|| {
+        let short: Vec<&str> = ScanParam::ALL.iter().map(|p| p.label()).collect();
         bad(format!(
-            "unknown parameter `{name}`; allowed: {}",
-            ScanParam::names()
+            "unknown parameter `{name}`; allowed: {} (or {})",
+            ScanParam::names(),
+            short.join(", ")
         ))
     })?;
     let num = |t: &str| -> Result<f64, CliError> {
@@ -75,6 +121,13 @@ pub fn parse_sweep(s: &str) -> Result<Sweep, CliError> {
         })?;
         if n == 0 || n > MAX_POINTS {
             return Err(bad(format!("the count {n} must be from 1 to {MAX_POINTS}")));
+        }
+        if n == 1 && lo != hi {
+            return Err(bad(format!(
+                "the count 1 would run {lo} alone: a range LO:HI:N must have N >= 2 (ends \
+                 included), or give the one value as {}={lo}",
+                name.trim()
+            )));
         }
         linspace(lo, hi, n)
     } else {
@@ -169,6 +222,21 @@ fn plan(a: &ScanArgs) -> Result<(Scenario, Vec<ScanParam>, Vec<ScanParams>), Cli
     for pt in &points {
         pt.apply(&sc)
             .map_err(|e| CliError::input(format!("{}: {e}", pt.describe(&swept))))?;
+    }
+    // The solver's bounds first (they hold with --force too), then the physiological ranges.
+    if !a.force {
+        for (text, sw) in a.params.iter().zip(&sweeps) {
+            if let Some((v, m)) = sw
+                .values
+                .iter()
+                .find_map(|&v| super::plausible::problem(sw.param, v).map(|m| (v, m)))
+            {
+                return Err(CliError::input(format!(
+                    "--param `{text}`: {} = {v}: {m}",
+                    sw.param.cli_name()
+                )));
+            }
+        }
     }
     Ok((sc, swept, points))
 }

@@ -7,7 +7,7 @@
 //! `study` runs (or resumes) a case into its study directory with a progress bar on stderr
 //! and prints a summary.
 
-use super::output::{default_threads, fmt_secs, join};
+use super::output::{default_threads, fmt_secs};
 use super::progress::progress_loop;
 use super::status::{read_notes, write_status};
 use super::CliError;
@@ -17,6 +17,7 @@ use crate::study::invocation::{ShardArg, StudyInvocation, ThreadsArg};
 use crate::study::stats::StudyStatistics;
 use crate::study::store::{self, ReadReport, RunLogEntry, Store};
 use crate::study::{Qoi, Shard, Study, StudyEvent};
+use crate::uq::sobol::first_label;
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -310,11 +311,11 @@ fn print_summary(
                 let e = &g.quantities[qi];
                 let _ = writeln!(
                     out,
-                    "  {:<20} mean {:7.2}  std {:6.2}  S1 [{}]",
+                    "  {:<20} mean {:7.2}  std {:6.2}  {}",
                     g.name,
                     pp.to_display(e.stats.mean),
                     pp.to_display(e.stats.std),
-                    join(&e.stats.first, 3)
+                    named_indices(&s.inputs, &e.stats.first)
                 );
             }
         }
@@ -324,6 +325,16 @@ fn print_summary(
         "\nfull statistics: pulsescope report {}",
         dir.display()
     );
+}
+
+/// First-order indices with their inputs' names: `S1_T 0.123  S1_Qmean 0.045 ...`.
+pub(super) fn named_indices(inputs: &[String], first: &[f64]) -> String {
+    inputs
+        .iter()
+        .zip(first)
+        .map(|(n, v)| format!("{} {v:.3}", first_label(n)))
+        .collect::<Vec<_>>()
+        .join("  ")
 }
 
 #[cfg(test)]
