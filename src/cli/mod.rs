@@ -3,6 +3,7 @@
 use crate::study::{case, Qoi, StoreError, StudyError};
 use clap::{Parser, Subcommand};
 
+pub mod export_cmd;
 pub mod figures_cmd;
 pub mod output;
 mod plausible;
@@ -249,6 +250,9 @@ pub enum Command {
     Predict(predict_cmd::PredictArgs),
     /// The paper's figures of a study directory (SVG or PNG) with an index of captions.
     Figures(figures_cmd::FiguresArgs),
+    /// A study directory's data as CSV: inputs and quantities per run, waveforms, or the
+    /// waveforms' mean and std band.
+    Export(export_cmd::ExportArgs),
     /// The terminal workbench (also what `pulsescope` with no command opens).
     Tui(tui_cmd::TuiArgs),
     /// Sweep one or two parameters of the deterministic model.
@@ -270,6 +274,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Report(a)) => report_cmd::report(&a),
         Some(Command::Predict(a)) => predict_cmd::predict(&a),
         Some(Command::Figures(a)) => figures_cmd::figures(&a),
+        Some(Command::Export(a)) => export_cmd::export(&a),
         Some(Command::Tui(a)) => tui_cmd::tui(&a),
         Some(Command::Scan(a)) => scan_cmd::scan(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),
