@@ -3,6 +3,7 @@
 use crate::study::{case, Qoi, StoreError, StudyError};
 use clap::{Parser, Subcommand};
 
+pub mod compare_cmd;
 pub mod export_cmd;
 pub mod figures_cmd;
 pub mod output;

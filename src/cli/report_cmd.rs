@@ -46,6 +46,10 @@ pub struct ReportArgs {
     /// Quantity (default: pp for a table, every kept quantity for json/csv).
     #[arg(long, value_parser = super::qoi_parser())]
     pub qoi: Option<Qoi>,
+    /// Another study directory B: per artery (or group) and quantity, the mean, std, S1 and
+    /// ST of DIR (A) and B side by side with the differences B - A.
+    #[arg(long, value_name = "B")]
+    pub compare: Option<PathBuf>,
 }
 
 #[derive(Serialize)]
@@ -195,6 +199,9 @@ fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> 
 }
 
 pub fn report(a: &ReportArgs) -> Result<(), CliError> {
+    if let Some(b) = &a.compare {
+        return super::compare_cmd::compare(a, b);
+    }
     let opened = store::open(&a.dir)?;
     let store::Contents {
         samples: stored,
