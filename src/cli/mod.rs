@@ -1,14 +1,18 @@
 //! Headless commands. Progress goes to stderr; results to stdout as a table, JSON or CSV.
 
-use crate::study::{Qoi, StoreError, StudyError};
+use crate::study::{case, Qoi, StoreError, StudyError};
 use clap::{Parser, Subcommand};
 
+pub mod compare_cmd;
+pub mod export_cmd;
 pub mod figures_cmd;
 pub mod output;
+mod plausible;
 pub mod predict_cmd;
 mod progress;
 pub mod report_cmd;
 pub mod run_cmd;
+mod run_inputs;
 pub mod scan_cmd;
 pub mod slurm_cmd;
 mod status;
@@ -46,13 +50,52 @@ impl From<StoreError> for CliError {
     /// user's input (exit code 2); anything else failed while reading or writing (1).
     fn from(e: StoreError) -> Self {
         match e {
-            StoreError::NotAStudy { .. }
-            | StoreError::DifferentCase(_)
+            StoreError::NotAStudy { dir } => CliError::input(not_a_study(&dir)),
+            StoreError::DifferentCase(_)
             | StoreError::DifferentNetwork { .. }
             | StoreError::StartMode { .. } => CliError::input(e.to_string()),
             _ => CliError::failed(e.to_string()),
         }
     }
+}
+
+/// Why `dir` cannot be read as a study (it is missing, or has no manifest), and the `study`
+/// command that would make it one: with the built-in case its name is (`studies/proximal`),
+/// else the first built-in case, naming the others.
+fn not_a_study(dir: &str) -> String {
+    let path = std::path::Path::new(dir);
+    let named = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .and_then(|n| case::BUILTIN.iter().find(|c| **c == n));
+    let case = named.copied().unwrap_or(case::BUILTIN[0]);
+    let command = crate::study::invocation::StudyInvocation {
+        case: case.to_string(),
+        network: None,
+        level: None,
+        out: path.to_path_buf(),
+        shard: None,
+        threads: None,
+        quiet: false,
+        cold: false,
+    }
+    .to_shell();
+    let what = if path.is_dir() {
+        "it has no manifest.json"
+    } else if path.exists() {
+        "it is not a directory"
+    } else {
+        "there is no such directory"
+    };
+    let cases = if named.is_some() {
+        String::new()
+    } else {
+        format!(" (--case: {} or a case file)", case::BUILTIN.join(", "))
+    };
+    format!(
+        "{dir} is not a study directory: {what}; run a study into it first: `pulsescope \
+         {command}`{cases}"
+    )
 }
 
 impl From<StudyError> for CliError {
@@ -171,15 +214,25 @@ pub enum Format {
     Csv,
 }
 
+/// The command line. Without a command it opens the workbench, so the workbench's options
+/// (`--color`, `--no-mouse`, `--studies`, ...) are accepted before any command too, as
+/// `pulsescope tui` takes them; with a command they are refused (they would do nothing).
 #[derive(Parser, Debug)]
 #[command(
     name = "pulsescope",
     version,
-    about = "Uncertainty quantification of pulse-wave propagation in the 55-artery human arterial tree"
+    about = "Uncertainty quantification of pulse-wave propagation in the 55-artery human arterial tree",
+    args_conflicts_with_subcommands = true
 )]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// The workbench's options, for `pulsescope` with no command.
+    #[command(
+        flatten,
+        next_help_heading = "Workbench (no command; the same as `pulsescope tui`)"
+    )]
+    pub workbench: tui_cmd::TuiArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -198,6 +251,9 @@ pub enum Command {
     Predict(predict_cmd::PredictArgs),
     /// The paper's figures of a study directory (SVG or PNG) with an index of captions.
     Figures(figures_cmd::FiguresArgs),
+    /// A study directory's data as CSV: inputs and quantities per run, waveforms, or the
+    /// waveforms' mean and std band.
+    Export(export_cmd::ExportArgs),
     /// The terminal workbench (also what `pulsescope` with no command opens).
     Tui(tui_cmd::TuiArgs),
     /// Sweep one or two parameters of the deterministic model.
@@ -219,10 +275,11 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Report(a)) => report_cmd::report(&a),
         Some(Command::Predict(a)) => predict_cmd::predict(&a),
         Some(Command::Figures(a)) => figures_cmd::figures(&a),
+        Some(Command::Export(a)) => export_cmd::export(&a),
         Some(Command::Tui(a)) => tui_cmd::tui(&a),
         Some(Command::Scan(a)) => scan_cmd::scan(&a),
         Some(Command::Design(a)) => uq_cmd::design(&a),
         Some(Command::Analyze(a)) => uq_cmd::analyze(&a),
-        None => tui_cmd::tui(&tui_cmd::TuiArgs::default()),
+        None => tui_cmd::tui(&cli.workbench),
     }
 }
