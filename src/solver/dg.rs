@@ -27,18 +27,17 @@
 //! Reference: Sherwin, Franke, Peiró & Parker, J. Eng. Math. 47:217 (2003), §3;
 //! Karniadakis & Sherwin (2005).
 
-use super::boundary;
+use super::block::Block;
 use super::error::SolverError;
 use super::junction::{self, EndLaw};
+use super::lanes::F2;
 use super::mesh::{self, JunctionSpec, OutletSpec};
-use super::operators::{self, fixed_pairs, supported_pairs, RefOp};
-use super::riemann::{flux, flux_at_wave_speed};
+use super::operators::{self, RefOp};
 use super::tube_law::Wall;
 use super::{Side, SolverConfig};
 use crate::inflow::Inflow;
 use crate::network::Network;
 use crate::numeric::{gauss_legendre, legendre_all};
-use wide::f64x2;
 
 /// Mesh, operators and boundary data of one network. Immutable during a run.
 #[derive(Clone, Debug)]
@@ -49,8 +48,8 @@ pub struct Discretization {
     /// Length of the state vector: `2 (p_v + 1)` coefficients per element, then the 0D states
     /// of every outlet ([`Discretization::outlet_states`]).
     pub n_state: usize,
-    inv_rho: f64,
-    friction: f64,
+    pub(super) inv_rho: f64,
+    pub(super) friction: f64,
     /// Reference-element operators, one per order in use.
     pub(crate) ops: Vec<RefOp>,
     // Per vessel: number of modes, quadrature points, operator index.
@@ -92,23 +91,23 @@ pub struct Discretization {
 
 /// The traces of one element: (A, u, c) at xi = -1 (`l`) and xi = +1 (`r`).
 #[derive(Clone, Copy, Debug, Default)]
-struct Trace {
-    al: f64,
-    ul: f64,
-    cl: f64,
-    ar: f64,
-    ur: f64,
-    cr: f64,
+pub(super) struct Trace {
+    pub al: f64,
+    pub ul: f64,
+    pub cl: f64,
+    pub ar: f64,
+    pub ur: f64,
+    pub cr: f64,
 }
 
 /// Scratch space of the right-hand side, owned by the caller so the step loop never allocates.
 #[derive(Clone, Debug)]
 pub struct Workspace {
     /// Traces at the element ends.
-    tr: Vec<Trace>,
+    pub(super) tr: Vec<Trace>,
     /// Upwind fluxes at the element ends.
-    fl: Vec<(f64, f64)>,
-    fr: Vec<(f64, f64)>,
+    pub(super) fl: Vec<(f64, f64)>,
+    pub(super) fr: Vec<(f64, f64)>,
     /// Largest |u| + c at each element's ends (for the time step).
     pub(crate) lambda: Vec<f64>,
     /// Upwind boundary flows at the outlets, Q* [m^3/s].
@@ -232,7 +231,7 @@ impl Discretization {
         }
     }
 
-    fn newton_failure(&self, place: String, t: f64, residual: f64) -> SolverError {
+    pub(super) fn newton_failure(&self, place: String, t: f64, residual: f64) -> SolverError {
         SolverError::Newton {
             place,
             t_s: t,
@@ -245,6 +244,8 @@ impl Discretization {
     /// them. Junction ends get a zero flux here; their contribution is lifted on by the
     /// stepper (`solver::stepper`), so that a junction can be integrated at its own rate.
     /// Writes the vessel's coefficients of `dy` (and the rates of its outlet's 0D states).
+    /// (The stepper evaluates all the vessels that step together as one block,
+    /// `solver::block`; this is the same evaluation for a block of one vessel.)
     pub fn vessel_rhs(
         &self,
         v: usize,
@@ -254,19 +255,10 @@ impl Discretization {
         dy: &mut [f64],
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        // Specialised for every supported (modes, quadrature points) pair so that the small
-        // loops unroll.
-        macro_rules! dispatch {
-            ($(($m:literal, $q:literal, $p:literal)),*) => {
-                match (self.nm_v[v], self.nq_v[v]) {
-                    $(($m, $q) => self.vessel_rhs_impl::<$m, $q, $p>(v, t, inflow, y, dy, ws),)*
-                    (nm, nq) => Err(SolverError::Setup(format!(
-                        "order {} with {} quadrature points is not supported", nm - 1, nq
-                    ))),
-                }
-            };
-        }
-        supported_pairs!(dispatch)
+        let block = Block::<F2>::new(self, &[v], &|el| self.offset(el), &|k| {
+            self.outlets[k].states.start
+        });
+        block.eval(self, t, inflow, y, dy, ws)
     }
 
     /// Whether the operator is compiled for `order` with `nq` quadrature points (the table
@@ -285,140 +277,12 @@ impl Discretization {
         operators::supported_points(order)
     }
 
-    #[inline(always)]
-    fn vessel_rhs_impl<const NM: usize, const NQ: usize, const NP: usize>(
-        &self,
-        v: usize,
-        t: f64,
-        inflow: &Inflow,
-        y: &[f64],
-        dy: &mut [f64],
-        ws: &mut Workspace,
-    ) -> Result<(), SolverError> {
-        let e0 = self.first_el[v];
-        let e1 = e0 + self.n_el_v[v];
-        // 1. Traces, wave speeds, and the subcritical check.
-        for el in e0..e1 {
-            self.traces::<NM>(el, y, t, ws)?;
-        }
-        // 2. Interior interfaces (characteristic upwinding).
-        for el in e0..e1 - 1 {
-            let wall = &self.wall_r[el];
-            let (left, right) = (&ws.tr[el], &ws.tr[el + 1]);
-            let w1 = left.ur + 4.0 * left.cr;
-            let w2 = right.ul - 4.0 * right.cl;
-            let us = 0.5 * (w1 + w2);
-            let cs = 0.125 * (w1 - w2);
-            let f = flux_at_wave_speed(wall, self.inv_rho, cs, us);
-            ws.fr[el] = f;
-            ws.fl[el + 1] = f;
-        }
-        // 3. Start: inlet or junction (lifted separately).
-        if v == self.root {
-            let q = inflow.flow(t);
-            let wall = &self.wall_l[e0];
-            let (a, u) = boundary::inlet(wall, ws.tr[e0].al, ws.tr[e0].ul, q).map_err(|r| {
-                self.newton_failure(
-                    format!(
-                        "inlet of vessel {} ({}), Q = {q:.3e} m^3/s",
-                        self.vessel_ids[v], self.vessel_names[v]
-                    ),
-                    t,
-                    r,
-                )
-            })?;
-            ws.inlet_q = a * u;
-            ws.fl[e0] = flux(wall, self.inv_rho, a, u);
-        } else {
-            ws.fl[e0] = (0.0, 0.0);
-        }
-        // 4. End: outlet or junction (lifted separately).
-        ws.fr[e1 - 1] = (0.0, 0.0);
-        if let Some(k) = self.outlet_of[v] {
-            let o = &self.outlets[k];
-            let el = o.element;
-            let wall = &self.wall_r[el];
-            let s = o.states.start;
-            let (a, u) = o
-                .kind
-                .boundary(wall, (ws.tr[el].ar, ws.tr[el].ur), y, s)
-                .map_err(|r| {
-                    self.newton_failure(
-                        format!(
-                            "{} outlet of vessel {} ({})",
-                            o.kind.name(),
-                            self.vessel_ids[v],
-                            self.vessel_names[v]
-                        ),
-                        t,
-                        r,
-                    )
-                })?;
-            let q = a * u;
-            o.kind.rhs(q, y, dy, s);
-            ws.outlet_q[k] = q;
-            ws.fr[el] = flux(wall, self.inv_rho, a, u);
-        }
-        // 5. Volume terms and assembly, on NP = ceil(NQ / 2) pairs of points.
-        self.volume_pairs::<NM, NQ, NP>(v, e0, e1, t, y, dy, ws)
-    }
-
-    /// Traces of element `el` at both ends, their wave speeds, and the checks (one branch:
-    /// the error, if any, is worked out off the hot path in the order the checks are listed
-    /// in [`Self::trace_failure`]).
-    #[inline(always)]
-    fn traces<const NM: usize>(
-        &self,
-        el: usize,
-        y: &[f64],
-        t: f64,
-        ws: &mut Workspace,
-    ) -> Result<(), SolverError> {
-        let o = self.offset(el);
-        let a: &[f64; NM] = y[o..o + NM].try_into().expect("NM coefficients");
-        let u: &[f64; NM] = y[o + NM..o + 2 * NM].try_into().expect("NM coefficients");
-        let (mut asum, mut aalt, mut usum, mut ualt) = (0.0, 0.0, 0.0, 0.0);
-        for i in 0..NM {
-            asum += a[i];
-            usum += u[i];
-            if i % 2 == 0 {
-                aalt += a[i];
-                ualt += u[i];
-            } else {
-                aalt -= a[i];
-                ualt -= u[i];
-            }
-        }
-        // c = k A^(1/4) at both ends with one pair of square roots (two chained square
-        // roots per end are the latency of this function); the same values as
-        // `Wall::wave_speed`.
-        let [cl, cr] = (f64x2::new([self.wall_l[el].k, self.wall_r[el].k])
-            * f64x2::new([aalt, asum]).sqrt().sqrt())
-        .to_array();
-        // Positive finite areas and subcritical finite velocities (NaN fails every
-        // comparison; a finite c needs a finite area, and |u| < c a finite u).
-        let ok = (aalt > 0.0) & (asum > 0.0) & (cl < f64::INFINITY) & (cr < f64::INFINITY);
-        if !(ok & (ualt.abs() < cl) & (usum.abs() < cr)) {
-            return Err(self.trace_failure(el, t, (aalt, ualt, cl), (asum, usum, cr)));
-        }
-        ws.tr[el] = Trace {
-            al: aalt,
-            ul: ualt,
-            cl,
-            ar: asum,
-            ur: usum,
-            cr,
-        };
-        ws.lambda[el] = (ualt.abs() + cl).max(usum.abs() + cr);
-        Ok(())
-    }
-
-    /// The error of a failed [`Self::traces`] check, in the order: the trace at xi = -1, the
-    /// trace at xi = +1 (positive finite area, finite velocity), then supercritical flow at
-    /// either end.
+    /// The error of a failed trace check (`solver::block`), in the order: the trace at
+    /// xi = -1, the trace at xi = +1 (positive finite area, finite velocity), then
+    /// supercritical flow at either end.
     #[cold]
     #[inline(never)]
-    fn trace_failure(
+    pub(super) fn trace_failure(
         &self,
         el: usize,
         t: f64,
@@ -521,96 +385,13 @@ impl Discretization {
         )
     }
 
-    /// Volume integrals and assembly of elements `e0..e1` for `NM` modes and `NQ` points on
-    /// fixed-size arrays (no bounds checks), with the inverse mass matrix folded into the
-    /// tables (see `solver::operators`) and the tube law at the points as `p/rho = p0_q + bp_q
-    /// sqrt(A)`; on `NP = ceil(NQ / 2)` pairs of points (`wide::f64x2`: two lanes of
-    /// SSE2 on baseline x86-64, so the square roots, divisions, interpolations and projections
-    /// run two points at a time; the vectoriser alone left the interpolation scalar). For odd
-    /// `NQ` the last pair's second lane repeats the last point with zero weight.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn volume_pairs<const NM: usize, const NQ: usize, const NP: usize>(
-        &self,
-        v: usize,
-        e0: usize,
-        e1: usize,
-        t: f64,
-        y: &[f64],
-        dy: &mut [f64],
-        ws: &Workspace,
-    ) -> Result<(), SolverError> {
-        debug_assert_eq!(NQ.div_ceil(2), NP);
-        let op = &self.ops[self.op_v[v]];
-        let bt = fixed_pairs::<NM, NP>(&op.bt2);
-        let dm = fixed_pairs::<NM, NP>(&op.dm2);
-        let sm = fixed_pairs::<NM, NP>(&op.sm2);
-        let (half, zero) = (f64x2::splat(0.5), f64x2::splat(0.0));
-        let mfric = f64x2::splat(-(self.friction * self.inv_rho));
-        let mut mi = [0.0; NM];
-        let mut ms = [0.0; NM];
-        for i in 0..NM {
-            mi[i] = 2.0 * i as f64 + 1.0;
-            ms[i] = if i % 2 == 0 { mi[i] } else { -mi[i] };
-        }
-        for el in e0..e1 {
-            let o = self.el_off[el];
-            let (a, u) = y[o..o + 2 * NM].split_at(NM);
-            let a: &[f64; NM] = a.try_into().expect("NM coefficients");
-            let u: &[f64; NM] = u.try_into().expect("NM coefficients");
-            let q0 = self.q_off[el];
-            let p0: &[f64; NQ] = self.p0_q[q0..q0 + NQ].try_into().expect("NQ points");
-            let bp: &[f64; NQ] = self.bp_q[q0..q0 + NQ].try_into().expect("NQ points");
-            let mut aq = [zero; NP];
-            let mut uq = [zero; NP];
-            for i in 0..NM {
-                let (ai, ui) = (f64x2::splat(a[i]), f64x2::splat(u[i]));
-                for j in 0..NP {
-                    aq[j] += ai * bt[i][j];
-                    uq[j] += ui * bt[i][j];
-                }
-            }
-            // One mask per pair; NaN fails the comparison.
-            let mut positive = aq[0].simd_gt(zero);
-            for q in &aq[1..] {
-                positive &= q.simd_gt(zero);
-            }
-            if !positive.all() {
-                return Err(self.volume_error(el, t, y));
-            }
-            let mut fa = [zero; NP];
-            let mut fu = [zero; NP];
-            let mut su = [zero; NP];
-            for j in 0..NP {
-                let k1 = (2 * j + 1).min(NQ - 1);
-                let p0j = f64x2::new([p0[2 * j], p0[k1]]);
-                let bpj = f64x2::new([bp[2 * j], bp[k1]]);
-                fa[j] = aq[j] * uq[j];
-                fu[j] = half * uq[j] * uq[j] + p0j + bpj * aq[j].sqrt();
-                su[j] = mfric * uq[j] / aq[j];
-            }
-            let inv_h = self.inv_h[el];
-            let (fl, fr) = (ws.fl[el], ws.fr[el]);
-            let (da, du) = dy[o..o + 2 * NM].split_at_mut(NM);
-            for i in 0..NM {
-                let (mut ia, mut iu, mut is) = (zero, zero, zero);
-                for j in 0..NP {
-                    ia += fa[j] * dm[i][j];
-                    iu += fu[j] * dm[i][j];
-                    is += su[j] * sm[i][j];
-                }
-                da[i] = inv_h * (ia.reduce_add() - mi[i] * fr.0 + ms[i] * fl.0);
-                du[i] = inv_h * (iu.reduce_add() - mi[i] * fr.1 + ms[i] * fl.1) + is.reduce_add();
-            }
-        }
-        Ok(())
-    }
-
-    /// The error for a non-positive area at some quadrature point of element `el`.
-    fn volume_error(&self, el: usize, t: f64, y: &[f64]) -> SolverError {
+    /// The error for a non-positive area at some quadrature point of element `el`, whose
+    /// coefficients are at offset `o` of `y`.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn volume_error(&self, el: usize, o: usize, t: f64, y: &[f64]) -> SolverError {
         let op = &self.ops[self.op_v[self.vessel_of[el]]];
         let nm = op.nm;
-        let o = self.offset(el);
         for k in 0..op.nq {
             let aq: f64 = (0..nm).map(|i| y[o + i] * op.bq[k * nm + i]).sum();
             if !(aq > 0.0) {

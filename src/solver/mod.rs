@@ -121,11 +121,13 @@ impl Default for SolverConfig {
     }
 }
 
+mod block;
 pub mod boundary;
 pub mod dg;
 pub mod error;
 pub mod init;
 pub mod junction;
+mod lanes;
 mod mesh;
 mod operators;
 mod outlet;

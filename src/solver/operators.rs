@@ -9,17 +9,18 @@
 //! sm[k][i]  = (2i+1)/2 w_k P_i(xi_k)     ((2i+1)/h (h/2) int S P_i dxi = sum_k S(xi_k) sm[k][i])
 //! ```
 //! (dimensionless): the inverse mass matrix `(2i+1)/h` of the modal basis is folded in up to
-//! the factor 1/h. `bt`, `dm` and `sm` are stored as two-lane vectors over pairs of points
-//! (`bt2`, `dm2`, `sm2`, each `[i][pair]`; for an odd number of points the last pair repeats
-//! the last point with zero weight) for the paired volume kernel of `solver::dg`. One table
-//! per (modes, points) pair in use.
+//! the factor 1/h. `bt` is stored mode-major (`[i][k]`); `dm` and `sm` mode-major over pairs
+//! of points (`dm2`, `sm2`, each `[i][pair][2]`; for an odd number of points the last pair
+//! repeats the last point with zero weight), so that the volume kernel of `solver::block` sums
+//! the even and the odd points of a projection separately and adds the two, in the order the
+//! earlier kernel on pairs of points did. One table per (modes, points) pair in use.
 //! Reference: Karniadakis & Sherwin (2005), §2.3 and §4.1.
 
 use crate::numeric::{gauss_legendre, legendre_all};
-use wide::f64x2;
 
 /// The modal basis at the Gauss points of the reference element in the layouts of the module
-/// docs (`bq` row-major as `[k * nm + i]`; `bt`, `dm`, `sm` kept only as pairs of points).
+/// docs (`bq` row-major as `[k * nm + i]`, `bt` mode-major as `[i * nq + k]`; `dm`, `sm`
+/// kept only as pairs of points).
 #[derive(Clone, Debug)]
 pub(crate) struct RefOp {
     pub nm: usize,
@@ -28,36 +29,29 @@ pub(crate) struct RefOp {
     pub xi: Vec<f64>,
     pub wq: Vec<f64>,
     pub bq: Vec<f64>,
-    /// `bt[i][k] = P_i(xi_k)`, `dm[k][i] = (2i+1) w_k P_i'(xi_k)`, `sm[k][i] = (2i+1)/2 w_k
-    /// P_i(xi_k)` on pairs of points, `[i * ceil(nq / 2) + j]` holding points `2j` and
-    /// `2j + 1` of mode `i`; for odd `nq` the second lane of the last pair is the last point
-    /// again, with zero weight in `dm2` and `sm2` (so it adds nothing).
-    pub bt2: Vec<f64x2>,
-    pub dm2: Vec<f64x2>,
-    pub sm2: Vec<f64x2>,
+    /// `bt[i][k] = P_i(xi_k)` as `[i * nq + k]`.
+    pub bt: Vec<f64>,
+    /// `dm[k][i] = (2i+1) w_k P_i'(xi_k)`, `sm[k][i] = (2i+1)/2 w_k P_i(xi_k)` on pairs of
+    /// points, `[i * ceil(nq / 2) + j]` holding points `2j` and `2j + 1` of mode `i`; for odd
+    /// `nq` the second entry of the last pair has zero weight (the last point again).
+    pub dm2: Vec<[f64; 2]>,
+    pub sm2: Vec<[f64; 2]>,
 }
 
-/// Table `t` (laid out `[k * nm + i]` if `weighted`, else `[i * nq + k]`) as mode-major pairs
-/// of points; a missing last point is the last point again, with weight 0 if `weighted`.
-fn pairs(t: &[f64], nm: usize, nq: usize, weighted: bool) -> Vec<f64x2> {
-    let at = |i: usize, k: usize| match (k < nq, weighted) {
-        (true, true) => t[k * nm + i],
-        (true, false) => t[i * nq + k],
-        (false, true) => 0.0,
-        (false, false) => t[i * nq + nq - 1],
-    };
+/// Weight table `t` (laid out `[k * nm + i]`) as mode-major pairs of points; a missing last
+/// point has weight 0.
+fn pairs(t: &[f64], nm: usize, nq: usize) -> Vec<[f64; 2]> {
+    let at = |i: usize, k: usize| if k < nq { t[k * nm + i] } else { 0.0 };
     (0..nm)
-        .flat_map(|i| {
-            (0..nq.div_ceil(2)).map(move |j| f64x2::new([at(i, 2 * j), at(i, 2 * j + 1)]))
-        })
+        .flat_map(|i| (0..nq.div_ceil(2)).map(move |j| [at(i, 2 * j), at(i, 2 * j + 1)]))
         .collect()
 }
 
-/// Table `t` of `(nm, nq)` pairs as `[[f64x2; NP]; NM]` (NP = ceil(nq / 2)).
+/// A mode-major table of `NM` rows of `NC` entries as `[[T; NC]; NM]`.
 #[inline(always)]
-pub(crate) fn fixed_pairs<const NM: usize, const NP: usize>(t: &[f64x2]) -> &[[f64x2; NP]; NM] {
-    let (rows, _) = t.as_chunks::<NP>();
-    rows.try_into().expect("NM x NP paired operator")
+pub(crate) fn fixed_rows<T, const NM: usize, const NC: usize>(t: &[T]) -> &[[T; NC]; NM] {
+    let (rows, _) = t.as_chunks::<NC>();
+    rows.try_into().expect("NM x NC operator table")
 }
 
 impl RefOp {
@@ -82,9 +76,9 @@ impl RefOp {
         RefOp {
             nm,
             nq,
-            bt2: pairs(&bt, nm, nq, false),
-            dm2: pairs(&dm, nm, nq, true),
-            sm2: pairs(&sm, nm, nq, true),
+            dm2: pairs(&dm, nm, nq),
+            sm2: pairs(&sm, nm, nq),
+            bt,
             xi,
             wq,
             bq,
@@ -101,7 +95,7 @@ pub(crate) fn default_nq(nm: usize) -> usize {
 /// compiled for, handed to the macro `$then`: `p + 1` modes for p = 1..=8, each with `p + 1`,
 /// `ceil(3 (p + 1) / 2)` (the default 3/2 rule, `solver::operators::default_nq`) and
 /// `2 (p + 1)` Gauss points; the third number is `ceil(points / 2)`, the pairs of points of
-/// the paired volume kernel (checked by a unit test).
+/// the volume kernel's projections (checked by a unit test).
 #[rustfmt::skip]
 macro_rules! supported_pairs {
     ($then:ident) => {

@@ -22,49 +22,69 @@
 //! Reference for the multirate idea: Gear & Wells, BIT 24:484 (1984); for DG multirate
 //! Adams-Bashforth, Klöckner, Warburton & Hesthaven (2009).
 
+use super::block::Block;
 use super::dg::{Discretization, Workspace};
 use super::error::SolverError;
+use super::lanes::F2;
 use super::Side;
 use crate::inflow::Inflow;
 use std::ops::Range;
 
-/// The precomputed multirate schedule: strides, the macro step, and for each fine step of a
-/// macro step which junctions are solved and which vessel steps start and end; plus the flat
-/// per-vessel and per-junction-end plans the step loop reads (every index resolved once, so
-/// the loop does no nested look-ups). Fixed for the run (computed from the initial state).
+/// The precomputed multirate schedule: strides, the macro step, the groups of vessels that
+/// step together, and for each fine step of a macro step which junctions are solved and which
+/// groups start and end a step; plus the flat per-group and per-junction-end plans the step
+/// loop reads (every index resolved once, so the loop does no nested look-ups). Fixed for the
+/// run (computed from the initial state).
+///
+/// The stepper keeps the state in its own order ([`Schedule::perm`]): group after group (by
+/// stride), the coefficients of the group's vessels' elements in network order and then the
+/// 0D states of its outlets, so that a group's step is one contiguous range and one block of
+/// the operator (`solver::block`). Every value is computed as it is in the network's order,
+/// vessel by vessel, so the order changes nothing in the results.
 pub(crate) struct Schedule {
     /// Stride of each vessel, in fine steps (a power of two).
     pub stride: Vec<usize>,
     /// Fine steps per macro step: the largest stride.
     pub macro_len: usize,
-    /// For each fine step m of a macro step: the junctions solved at m, the vessels starting
-    /// a step at m, and the vessels whose step ends at m + 1.
+    /// The network-order index of each entry of the stepper's state.
+    perm: Vec<usize>,
+    groups: Vec<Group>,
+    /// For each fine step m of a macro step: the junctions solved at m, the groups starting
+    /// a step at m, the groups whose step ends at m + 1, the vessels starting a step at m in
+    /// network order (the order in which their errors are reported), and the inlet and outlet
+    /// flows of the volume balance at m, in that order.
     due_j: Vec<Vec<usize>>,
+    start_g: Vec<Vec<usize>>,
+    end_g: Vec<Vec<usize>>,
     start_v: Vec<Vec<usize>>,
-    end_v: Vec<Vec<usize>>,
-    vessels: Vec<VesselPlan>,
+    balance: Vec<Vec<Boundary>>,
     junctions: Vec<JunctionPlan>,
     /// Every junction end, junction after junction (a junction's ends are contiguous).
     ends: Vec<EndPlan>,
-    /// The junction ends of each vessel (indices into `ends`), vessel after vessel.
-    vessel_ends: Vec<usize>,
     /// Lifting coefficients of every end, `ends[e].nm` of them from `ends[e].lift`.
     lift_coef: Vec<f64>,
+    /// Per element: the AB2 stability limit of its order and its vessel's stride.
+    el_limit: Vec<f64>,
+    el_stride: Vec<f64>,
 }
 
-/// What the step loop needs of one vessel.
-struct VesselPlan {
+/// The vessels of one stride.
+struct Group {
     stride: usize,
-    /// Coefficient range in the state.
-    r0: usize,
-    r1: usize,
-    root: bool,
-    outlet: Option<usize>,
-    /// The 0D states of its outlet (empty if it has none or ends at a junction).
-    states: Range<usize>,
-    /// Its junction ends: `vessel_ends[e0..e1]`.
-    e0: usize,
-    e1: usize,
+    block: Block<F2>,
+    /// Its range of the stepper's state.
+    range: Range<usize>,
+    /// The junction ends of its vessels (indices into `ends`), vessel after vessel.
+    ends: Vec<usize>,
+    n_vessels: usize,
+}
+
+/// A boundary flow of the volume balance: the inlet, or outlet `k`, and the group of its
+/// vessel.
+#[derive(Clone, Copy)]
+enum Boundary {
+    Inlet { group: usize },
+    Outlet { k: usize, group: usize },
 }
 
 /// One junction: its ends are `ends[e0..e1]`.
@@ -77,7 +97,8 @@ struct JunctionPlan {
 /// One vessel end at a junction.
 struct EndPlan {
     vessel: usize,
-    /// Offset of the element's coefficients and its modes.
+    group: usize,
+    /// Offset of the element's coefficients in the stepper's state, and its modes.
     off: usize,
     nm: usize,
     /// Element and side as `Workspace::trace` wants them.
@@ -85,6 +106,14 @@ struct EndPlan {
     side: Side,
     /// Offset of its lifting coefficients in `Schedule::lift_coef`.
     lift: usize,
+}
+
+/// Where the stepper keeps each element and outlet state.
+struct Layout {
+    perm: Vec<usize>,
+    /// Offset of each element's coefficients, and of each outlet's 0D states.
+    el: Vec<usize>,
+    states: Vec<usize>,
 }
 
 impl Schedule {
@@ -101,60 +130,132 @@ impl Schedule {
                 1usize << l.min(levels)
             })
             .collect();
-        let (junctions, ends, lift_coef) = junction_plans(disc, &stride);
-        let macro_len = stride.iter().cloned().max().unwrap_or(1);
-        let due_j = (0..macro_len)
-            .map(|m| {
-                (0..junctions.len())
-                    .filter(|&j| m % junctions[j].stride == 0)
-                    .collect()
+        let mut strides = stride.clone();
+        strides.sort_unstable();
+        strides.dedup();
+        let members: Vec<Vec<usize>> = strides
+            .iter()
+            .map(|&s| (0..nv).filter(|&v| stride[v] == s).collect())
+            .collect();
+        let (layout, ranges) = layout(disc, &members);
+        let group_of: Vec<usize> = (0..nv)
+            .map(|v| strides.iter().position(|&s| s == stride[v]).unwrap_or(0))
+            .collect();
+        let (junctions, ends, lift_coef) = junction_plans(disc, &stride, &group_of, &layout.el);
+        let end_list = &ends;
+        let ends_of = |v: usize| (0..end_list.len()).filter(move |&e| end_list[e].vessel == v);
+        let groups = members
+            .iter()
+            .zip(ranges)
+            .zip(&strides)
+            .map(|((vs, range), &s)| Group {
+                stride: s,
+                block: Block::new(disc, vs, &|el| layout.el[el], &|k| layout.states[k]),
+                range,
+                ends: vs.iter().flat_map(|&v| ends_of(v)).collect(),
+                n_vessels: vs.len(),
             })
             .collect();
-        let start_v = (0..macro_len)
-            .map(|m| (0..nv).filter(|&v| m % stride[v] == 0).collect())
+        let macro_len = strides.last().copied().unwrap_or(1);
+        let at = |m: usize, s: usize| m % s == 0;
+        let per_step = |f: &dyn Fn(usize) -> Vec<usize>| -> Vec<Vec<usize>> {
+            (0..macro_len).map(f).collect()
+        };
+        let start_v: Vec<Vec<usize>> = per_step(&|m| (0..nv).filter(|&v| at(m, stride[v])).collect());
+        let balance = start_v
+            .iter()
+            .map(|vs| boundaries(disc, vs, &group_of))
             .collect();
-        let end_v = (0..macro_len)
-            .map(|m| (0..nv).filter(|&v| (m + 1) % stride[v] == 0).collect())
-            .collect();
-        let mut vessel_ends = Vec::new();
-        let vessels = (0..nv)
-            .map(|v| {
-                let e0 = disc.first_el[v];
-                let first = vessel_ends.len();
-                vessel_ends.extend((0..ends.len()).filter(|&e| ends[e].vessel == v));
-                VesselPlan {
-                    stride: stride[v],
-                    r0: disc.offset(e0),
-                    r1: disc.offset(e0 + disc.n_el_v[v]),
-                    root: v == disc.root,
-                    outlet: disc.outlet_of[v],
-                    states: disc.outlet_of[v].map_or(0..0, |k| disc.outlets[k].states.clone()),
-                    e0: first,
-                    e1: vessel_ends.len(),
-                }
+        let (el_limit, el_stride) = (0..disc.n_el)
+            .map(|el| {
+                let v = disc.vessel_of[el];
+                (stability_limit(disc.nm_v[v] - 1), stride[v] as f64)
             })
-            .collect();
+            .unzip();
         Schedule {
-            stride,
             macro_len,
-            due_j,
+            perm: layout.perm,
+            due_j: per_step(&|m| {
+                (0..junctions.len())
+                    .filter(|&j| at(m, junctions[j].stride))
+                    .collect()
+            }),
+            start_g: per_step(&|m| (0..strides.len()).filter(|&g| at(m, strides[g])).collect()),
+            end_g: per_step(&|m| {
+                (0..strides.len())
+                    .filter(|&g| at(m + 1, strides[g]))
+                    .collect()
+            }),
             start_v,
-            end_v,
-            vessels,
+            balance,
+            groups,
             junctions,
             ends,
-            vessel_ends,
             lift_coef,
+            el_limit,
+            el_stride,
+            stride,
         }
     }
 }
 
+/// The stepper's order of the state for the groups `members` (vessels by group): each
+/// group's elements (vessel after vessel, in network order), then its outlets' 0D states;
+/// and each group's range.
+fn layout(disc: &Discretization, members: &[Vec<usize>]) -> (Layout, Vec<Range<usize>>) {
+    let mut l = Layout {
+        perm: Vec::with_capacity(disc.n_state),
+        el: vec![0; disc.n_el],
+        states: vec![0; disc.outlets.len()],
+    };
+    let mut ranges = Vec::new();
+    for vs in members {
+        let start = l.perm.len();
+        for &v in vs {
+            let e0 = disc.first_el[v];
+            for el in e0..e0 + disc.n_el_v[v] {
+                l.el[el] = l.perm.len();
+                let o = disc.offset(el);
+                l.perm.extend(o..o + 2 * disc.nm_v[v]);
+            }
+        }
+        for &v in vs {
+            if let Some(k) = disc.outlet_of[v] {
+                l.states[k] = l.perm.len();
+                l.perm.extend(disc.outlets[k].states.clone());
+            }
+        }
+        ranges.push(start..l.perm.len());
+    }
+    debug_assert_eq!(l.perm.len(), disc.n_state);
+    (l, ranges)
+}
+
+/// The inlet and outlet flows of the vessels `vs` (in that order; the inlet before the outlet
+/// of a vessel that has both).
+fn boundaries(disc: &Discretization, vs: &[usize], group_of: &[usize]) -> Vec<Boundary> {
+    let mut b = Vec::new();
+    for &v in vs {
+        let group = group_of[v];
+        if v == disc.root {
+            b.push(Boundary::Inlet { group });
+        }
+        if let Some(k) = disc.outlet_of[v] {
+            b.push(Boundary::Outlet { k, group });
+        }
+    }
+    b
+}
+
 /// The junction plans, their ends, and the ends' lifting coefficients `-(2i+1)/h` at
 /// xi = +1 and `+(2i+1)/h (-1)^i` at xi = -1 (accumulated as the earlier per-call lifting
-/// did, so the sums are the same to the bit).
+/// did, so the sums are the same to the bit). `el_off` is where the stepper keeps each
+/// element's coefficients.
 fn junction_plans(
     disc: &Discretization,
     stride: &[usize],
+    group_of: &[usize],
+    el_off: &[usize],
 ) -> (Vec<JunctionPlan>, Vec<EndPlan>, Vec<f64>) {
     let (mut plans, mut ends, mut coef) = (Vec::new(), Vec::new(), Vec::new());
     for spec in &disc.junctions {
@@ -164,7 +265,8 @@ fn junction_plans(
             let nm = disc.nm_of(el);
             ends.push(EndPlan {
                 vessel: end.vessel,
-                off: disc.offset(el),
+                group: group_of[end.vessel],
+                off: el_off[el],
                 nm,
                 el,
                 side: end.side,
@@ -221,10 +323,10 @@ fn predicted_trace(end: &EndPlan, y: &[f64], r: &[f64], tau: f64) -> (f64, f64) 
     (a, u)
 }
 
-/// The AB2 history: the previous right-hand sides and step sizes of every vessel and
+/// The AB2 history: the previous right-hand sides and step sizes of every group and
 /// junction, and the previous boundary flows of the volume balance.
 struct History {
-    /// Right-hand side of each vessel's previous step (whole state vector).
+    /// Right-hand side of each group's previous step (whole state, the stepper's order).
     f_prev: Vec<f64>,
     have_prev: Vec<bool>,
     dt_prev: Vec<f64>,
@@ -239,12 +341,12 @@ struct History {
 
 impl History {
     /// No history: every first step is forward Euler.
-    fn new(disc: &Discretization, n_ends: usize) -> Self {
-        let (nv, nj) = (disc.first_el.len(), disc.junctions.len());
+    fn new(disc: &Discretization, n_groups: usize, n_ends: usize) -> Self {
+        let nj = disc.junctions.len();
         History {
             f_prev: vec![0.0; disc.n_state],
-            have_prev: vec![false; nv],
-            dt_prev: vec![0.0; nv],
+            have_prev: vec![false; n_groups],
+            dt_prev: vec![0.0; n_groups],
             jf_prev: vec![(0.0, 0.0); n_ends],
             j_have_prev: vec![false; nj],
             j_dt_prev: vec![0.0; nj],
@@ -254,17 +356,20 @@ impl History {
     }
 }
 
-/// The integrator's working state within a macro step, allocated once: current right-hand
-/// sides, prediction rates, step start times, the junction-flux accumulators and the
-/// junction solves' buffers and initial guesses (per junction end, flat).
+/// The integrator's working state within a macro step, allocated once: the state in the
+/// stepper's order, current right-hand sides, prediction rates, step start times, the
+/// junction-flux accumulators and the junction solves' buffers and initial guesses (per
+/// junction end, flat).
 struct Scratch {
-    /// Right-hand side of each vessel's current step.
+    /// The state, in the stepper's order.
+    y: Vec<f64>,
+    /// Right-hand side of each group's current step.
     f_cur: Vec<f64>,
-    /// Prediction rate of each vessel's current step (only on the elements at junctions):
+    /// Prediction rate of each group's current step (only on the elements at junctions):
     /// while a vessel is inside a step, its state in `y` is still the step's start state and
     /// its junction traces are predicted as `y + tau * rate`.
     rate: Vec<f64>,
-    /// Start time of each vessel's current step [s].
+    /// Start time of each group's current step [s].
     t_start: Vec<f64>,
     /// Accumulated time-weighted junction fluxes of each junction end over the current step
     /// of its vessel, lifted onto the modes when that step ends (J_v).
@@ -279,7 +384,7 @@ struct Scratch {
 }
 
 impl Scratch {
-    fn new(disc: &Discretization, n_ends: usize) -> Self {
+    fn new(disc: &Discretization, n_groups: usize, n_ends: usize) -> Self {
         let n = disc.n_state;
         let maxe = disc
             .junctions
@@ -288,9 +393,10 @@ impl Scratch {
             .max()
             .unwrap_or(0);
         Scratch {
+            y: vec![0.0; n],
             f_cur: vec![0.0; n],
             rate: vec![0.0; n],
-            t_start: vec![f64::NAN; disc.first_el.len()],
+            t_start: vec![f64::NAN; n_groups],
             acc: vec![(0.0, 0.0); n_ends],
             jf_cur: vec![(0.0, 0.0); n_ends],
             j_guess: vec![0.0; n_ends],
@@ -324,11 +430,11 @@ impl Stepper {
     /// filled for every element, e.g. by one `vessel_rhs` of each vessel).
     pub fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> Self {
         let schedule = Schedule::new(disc, ws, levels);
-        let n_ends = schedule.ends.len();
+        let (n_groups, n_ends) = (schedule.groups.len(), schedule.ends.len());
         Stepper {
             schedule,
-            history: History::new(disc, n_ends),
-            scratch: Scratch::new(disc, n_ends),
+            history: History::new(disc, n_groups, n_ends),
+            scratch: Scratch::new(disc, n_groups, n_ends),
             vol_in: 0.0,
             vol_out: 0.0,
             rhs_evaluations: 0,
@@ -366,19 +472,22 @@ impl Stepper {
     }
 
     /// The largest fine step the current state allows at Courant number `cfl` (relative to
-    /// each vessel's stability limit).
+    /// each vessel's stability limit): `cfl min_v limit(p_v) min_{el in v} (h / lambda) / s_v`,
+    /// taken element by element (rounding is monotone, so the minima commute with the
+    /// products to the bit).
     pub fn fine_dt(&self, disc: &Discretization, ws: &Workspace, cfl: f64) -> f64 {
-        let stride = &self.schedule.stride;
-        (0..stride.len())
-            .map(|v| vessel_dt(disc, ws, v) / stride[v] as f64)
+        let s = &self.schedule;
+        (0..disc.n_el)
+            .map(|el| s.el_limit[el] * (disc.h[el] / ws.lambda[el]) / s.el_stride[el])
             .fold(f64::INFINITY, f64::min)
             * cfl
     }
 
     /// One macro step of `macro_len` fine steps of size `delta` from time `t0`; at its end
-    /// every vessel is at `t0 + macro_len * delta`. Each fine step: (b) the vessels starting
+    /// every vessel is at `t0 + macro_len * delta`. Each fine step: (b) the groups starting
     /// a step evaluate their local operator, (a) the junctions due are solved, (c) the
-    /// vessels whose step ends are advanced.
+    /// groups whose step ends are advanced. `y` is in the network's order; the steps work
+    /// on the stepper's.
     pub fn macro_step(
         &mut self,
         disc: &Discretization,
@@ -388,40 +497,48 @@ impl Stepper {
         delta: f64,
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
+        for (yi, &c) in self.scratch.y.iter_mut().zip(&self.schedule.perm) {
+            *yi = y[c];
+        }
         for m in 0..self.schedule.macro_len {
             let at = FineStep {
                 m,
                 t: t0 + m as f64 * delta,
                 delta,
             };
-            self.start_vessel_steps(disc, inflow, y, at, ws)?;
-            self.solve_junctions(disc, y, at, ws)?;
-            self.end_vessel_steps(y, at);
+            self.start_steps(disc, inflow, at, ws)?;
+            self.solve_junctions(disc, at, ws)?;
+            self.end_steps(at);
+        }
+        for (&yi, &c) in self.scratch.y.iter().zip(&self.schedule.perm) {
+            y[c] = yi;
         }
         Ok(())
     }
 
-    /// (b) Vessels starting a step now: their local operator (it needs no junction data), the
+    /// (b) Groups starting a step now: their local operator (it needs no junction data), the
     /// prediction rates at their junction ends, and the volume balance at inlet and outlets.
     #[inline]
-    fn start_vessel_steps(
+    fn start_steps(
         &mut self,
         disc: &Discretization,
         inflow: &Inflow,
-        y: &[f64],
         at: FineStep,
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
         let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
-        for &v in &sched.start_v[at.m] {
-            let plan = &sched.vessels[v];
-            disc.vessel_rhs(v, at.t, inflow, y, &mut scr.f_cur, ws)?;
-            self.rhs_evaluations += 1;
-            let dtv = plan.stride as f64 * at.delta;
-            let (c1, c0) = ab2_weights(hist.have_prev[v], dtv, hist.dt_prev[v]);
-            if plan.stride > 1 {
+        for &g in &sched.start_g[at.m] {
+            let grp = &sched.groups[g];
+            let eval = grp.block.eval(disc, at.t, inflow, &scr.y, &mut scr.f_cur, ws);
+            if let Err(e) = eval {
+                return Err(first_error(disc, sched, inflow, &scr.y, at, ws, e));
+            }
+            self.rhs_evaluations += grp.n_vessels;
+            let dtv = grp.stride as f64 * at.delta;
+            let (c1, c0) = ab2_weights(hist.have_prev[g], dtv, hist.dt_prev[g]);
+            if grp.stride > 1 {
                 // Vessels that do not step every fine step are predicted at junctions.
-                for &e in &sched.vessel_ends[plan.e0..plan.e1] {
+                for &e in &grp.ends {
                     let end = &sched.ends[e];
                     let r = end.off..end.off + 2 * end.nm;
                     let (fc, fp) = (&scr.f_cur[r.clone()], &hist.f_prev[r.clone()]);
@@ -430,29 +547,37 @@ impl Stepper {
                     }
                 }
             }
-            if plan.root {
-                let q = ws.inlet_q;
-                self.vol_in += dtv * (c1 * q + c0 * hist.qin_prev);
-                hist.qin_prev = q;
+            scr.t_start[g] = at.t;
+        }
+        for &b in &sched.balance[at.m] {
+            let g = match b {
+                Boundary::Inlet { group } | Boundary::Outlet { group, .. } => group,
+            };
+            let dtv = sched.groups[g].stride as f64 * at.delta;
+            let (c1, c0) = ab2_weights(hist.have_prev[g], dtv, hist.dt_prev[g]);
+            match b {
+                Boundary::Inlet { .. } => {
+                    let q = ws.inlet_q;
+                    self.vol_in += dtv * (c1 * q + c0 * hist.qin_prev);
+                    hist.qin_prev = q;
+                }
+                Boundary::Outlet { k, .. } => {
+                    let q = ws.outlet_q[k];
+                    self.vol_out += dtv * (c1 * q + c0 * hist.qout_prev[k]);
+                    hist.qout_prev[k] = q;
+                }
             }
-            if let Some(k) = plan.outlet {
-                let q = ws.outlet_q[k];
-                self.vol_out += dtv * (c1 * q + c0 * hist.qout_prev[k]);
-                hist.qout_prev[k] = q;
-            }
-            scr.t_start[v] = at.t;
         }
         Ok(())
     }
 
     /// (a) Junctions due now, with every vessel's trace at this time; their fluxes are
-    /// accumulated for the vessel steps and lifted into the prediction rates of the vessels
+    /// accumulated for the vessel steps and lifted into the prediction rates of the groups
     /// that started a step now.
     #[inline]
     fn solve_junctions(
         &mut self,
         disc: &Discretization,
-        y: &[f64],
         at: FineStep,
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
@@ -465,11 +590,11 @@ impl Stepper {
             for (state, end) in scr.states.iter_mut().zip(&sched.ends[e0..e1]) {
                 // A vessel that started its step now has its traces from (b); a slower
                 // one is predicted linearly from its current step.
-                let t_start = scr.t_start[end.vessel];
+                let t_start = scr.t_start[end.group];
                 *state = if t_start == t {
                     ws.trace(end.el, end.side)
                 } else {
-                    predicted_trace(end, y, &scr.rate, t - t_start)
+                    predicted_trace(end, &scr.y, &scr.rate, t - t_start)
                 };
             }
             let guess = &mut scr.j_guess[e0..e1];
@@ -494,47 +619,69 @@ impl Stepper {
             hist.j_dt_prev[j] = dtj;
         }
         // The prediction rates also carry the junction fluxes at the step start.
-        for &v in &sched.start_v[at.m] {
-            let plan = &sched.vessels[v];
-            if plan.stride == 1 {
+        for &g in &sched.start_g[at.m] {
+            let grp = &sched.groups[g];
+            if grp.stride == 1 {
                 continue;
             }
-            for &e in &sched.vessel_ends[plan.e0..plan.e1] {
+            for &e in &grp.ends {
                 lift_end(sched, e, scr.jf_cur[e], &mut scr.rate);
             }
         }
         Ok(())
     }
 
-    /// (c) Vessels whose step ends at the next fine time: the AB2 update of their
-    /// coefficients and outlet states, plus the lifted junction fluxes accumulated over the step.
+    /// (c) Groups whose step ends at the next fine time: the AB2 update of their
+    /// coefficients and outlet states, plus the lifted junction fluxes accumulated over the
+    /// step.
     #[inline]
-    fn end_vessel_steps(&mut self, y: &mut [f64], at: FineStep) {
+    fn end_steps(&mut self, at: FineStep) {
         let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
-        for &v in &sched.end_v[at.m] {
-            let plan = &sched.vessels[v];
-            let dtv = plan.stride as f64 * at.delta;
-            let (c1, c0) = ab2_weights(hist.have_prev[v], dtv, hist.dt_prev[v]);
-            let (r0, r1) = (plan.r0, plan.r1);
-            let (fc, fp) = (&scr.f_cur[r0..r1], &mut hist.f_prev[r0..r1]);
-            for ((y, &fc), fp) in y[r0..r1].iter_mut().zip(fc).zip(fp) {
+        for &g in &sched.end_g[at.m] {
+            let grp = &sched.groups[g];
+            let dtv = grp.stride as f64 * at.delta;
+            let (c1, c0) = ab2_weights(hist.have_prev[g], dtv, hist.dt_prev[g]);
+            let r = grp.range.clone();
+            let (fc, fp) = (&scr.f_cur[r.clone()], &mut hist.f_prev[r.clone()]);
+            for ((y, &fc), fp) in scr.y[r].iter_mut().zip(fc).zip(fp) {
                 *y += dtv * (c1 * fc + c0 * *fp);
                 *fp = fc;
             }
-            for &e in &sched.vessel_ends[plan.e0..plan.e1] {
+            for &e in &grp.ends {
                 let acc = std::mem::take(&mut scr.acc[e]);
-                lift_end(sched, e, acc, y);
+                lift_end(sched, e, acc, &mut scr.y);
             }
-            let s = plan.states.clone();
-            let (fc, fp) = (&scr.f_cur[s.clone()], &mut hist.f_prev[s.clone()]);
-            for ((y, &fc), fp) in y[s].iter_mut().zip(fc).zip(fp) {
-                *y += dtv * (c1 * fc + c0 * *fp);
-                *fp = fc;
-            }
-            hist.have_prev[v] = true;
-            hist.dt_prev[v] = dtv;
+            hist.have_prev[g] = true;
+            hist.dt_prev[g] = dtv;
         }
     }
+}
+
+/// The error of (b) at fine step `at` as the vessels one by one report it: the first vessel
+/// starting a step then, in network order, whose right-hand side fails (`vessel_rhs` on the
+/// state in the network's order); `found` (the failing block's error) if none does.
+#[cold]
+#[inline(never)]
+fn first_error(
+    disc: &Discretization,
+    sched: &Schedule,
+    inflow: &Inflow,
+    y: &[f64],
+    at: FineStep,
+    ws: &mut Workspace,
+    found: SolverError,
+) -> SolverError {
+    let mut canonical = vec![0.0; y.len()];
+    for (&yi, &c) in y.iter().zip(&sched.perm) {
+        canonical[c] = yi;
+    }
+    let mut dy = vec![0.0; y.len()];
+    for &v in &sched.start_v[at.m] {
+        if let Err(e) = disc.vessel_rhs(v, at.t, inflow, &canonical, &mut dy, ws) {
+            return e;
+        }
+    }
+    found
 }
 
 /// Stability limit of AB2 for upwind DG of order p, as the largest `lambda dt / h`
