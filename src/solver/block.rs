@@ -21,14 +21,13 @@
 use super::boundary;
 use super::dg::{Discretization, Trace, Workspace};
 use super::error::SolverError;
-use super::lanes::Lane;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::F4;
+use super::lanes::{Lane, F2, MAX_LANES};
 use super::operators::{fixed_rows, supported_pairs};
 use super::riemann::{flux, flux_at_wave_speed};
 use crate::inflow::Inflow;
 use std::ops::Range;
-
-/// The most lanes of any [`Lane`] type.
-pub(crate) const MAX_LANES: usize = 4;
 
 /// Chunks of elements with the same number of modes and quadrature points, with their
 /// operator tables as lane vectors (every lane the same entry).
@@ -57,7 +56,8 @@ struct Chunk<V> {
 }
 
 /// The vessels of a block and what their evaluation needs, precomputed.
-pub(crate) struct Block<V> {
+pub(crate) struct BlockOf<V: Lane> {
+    token: V::Token,
     segments: Vec<Segment<V>>,
     chunks: Vec<Chunk<V>>,
     /// The tube law at the quadrature points, `p/rho = p0 + bp sqrt(A)`, chunk after chunk.
@@ -75,16 +75,18 @@ pub(crate) struct Block<V> {
     outlets: Vec<(usize, usize)>,
 }
 
-impl<V: Lane> Block<V> {
+impl<V: Lane> BlockOf<V> {
     /// The block of `vessels` (in that order), with the coefficients of element `el` at
     /// `off(el)` and the 0D states of outlet `k` at `states(k)`.
-    pub fn new(
+    fn new(
+        token: V::Token,
         disc: &Discretization,
         vessels: &[usize],
         off: &dyn Fn(usize) -> usize,
         states: &dyn Fn(usize) -> usize,
     ) -> Self {
-        let mut b = Block {
+        let mut b = BlockOf {
+            token,
             segments: Vec::new(),
             chunks: Vec::new(),
             p0: Vec::new(),
@@ -138,9 +140,10 @@ impl<V: Lane> Block<V> {
             for (l, e) in el.iter_mut().enumerate() {
                 *e = group[l.min(group.len() - 1)];
             }
+            let t = self.token;
             let lanes = |f: &dyn Fn(usize) -> f64| {
                 let x: Vec<f64> = el[..V::N].iter().map(|&e| f(e)).collect();
-                V::load(&x)
+                V::load(t, &x)
             };
             let q = self.p0.len();
             for k in 0..nq {
@@ -156,8 +159,9 @@ impl<V: Lane> Block<V> {
                 q,
             });
         }
-        let splat = |t: &[f64]| t.iter().map(|&x| V::splat(x)).collect();
-        let flat = |t: &[[f64; 2]]| t.iter().flatten().map(|&x| V::splat(x)).collect();
+        let t = self.token;
+        let splat = |x: &[f64]| x.iter().map(|&x| V::splat(t, x)).collect();
+        let flat = |x: &[[f64; 2]]| x.iter().flatten().map(|&x| V::splat(t, x)).collect();
         self.segments.push(Segment {
             nm,
             nq,
@@ -172,7 +176,8 @@ impl<V: Lane> Block<V> {
     /// [`Discretization::vessel_rhs`] computes for one vessel): traces and their checks,
     /// interior interfaces, inlet and outlets, volume terms. The first error found is
     /// returned; for a block of one vessel it is the error `vessel_rhs` documents.
-    pub fn eval(
+    #[inline(always)]
+    fn eval(
         &self,
         disc: &Discretization,
         t: f64,
@@ -243,21 +248,21 @@ impl<V: Lane> Block<V> {
         y: &[f64],
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        let (zero, inf) = (V::splat(0.0), V::splat(f64::INFINITY));
+        let t0 = self.token;
+        let (zero, inf) = (V::splat(t0, 0.0), V::splat(t0, f64::INFINITY));
         for ch in &self.chunks[seg.chunks.clone()] {
-            let off = &ch.off;
-            let (mut asum, mut usum) = (V::gather(y, off, 0), V::gather(y, off, NM));
+            let (a, u) = V::coefficients::<NM>(t0, y, &ch.off);
+            let (mut asum, mut usum) = (a[0], u[0]);
             let (mut aalt, mut ualt) = (asum, usum);
             for i in 1..NM {
-                let (a, u) = (V::gather(y, off, i), V::gather(y, off, NM + i));
-                asum = asum + a;
-                usum = usum + u;
+                asum = asum + a[i];
+                usum = usum + u[i];
                 if i % 2 == 0 {
-                    aalt = aalt + a;
-                    ualt = ualt + u;
+                    aalt = aalt + a[i];
+                    ualt = ualt + u[i];
                 } else {
-                    aalt = aalt - a;
-                    ualt = ualt - u;
+                    aalt = aalt - a[i];
+                    ualt = ualt - u[i];
                 }
             }
             let cl = ch.kl * aalt.sqrt().sqrt();
@@ -269,26 +274,25 @@ impl<V: Lane> Block<V> {
                 & ualt.abs().lt(cl)
                 & usum.abs().lt(cr);
             let lambda = (ualt.abs() + cl).max(usum.abs() + cr);
-            let mut v = [[0.0; MAX_LANES]; 7];
-            for (x, out) in [aalt, ualt, cl, asum, usum, cr, lambda].iter().zip(&mut v) {
-                x.write(out);
-            }
+            let (al, ul, cl) = (aalt.lanes(), ualt.lanes(), cl.lanes());
+            let (ar, ur, cr) = (asum.lanes(), usum.lanes(), cr.lanes());
             if ok != V::ALL {
                 let l = (!ok & V::ALL).trailing_zeros() as usize;
-                let left = (v[0][l], v[1][l], v[2][l]);
-                let right = (v[3][l], v[4][l], v[5][l]);
+                let (left, right) = ((al[l], ul[l], cl[l]), (ar[l], ur[l], cr[l]));
                 return Err(disc.trace_failure(ch.el[l], t, left, right));
             }
-            for (l, &el) in ch.el[..V::N].iter().enumerate() {
+            let lambda = lambda.lanes();
+            for l in 0..V::N {
+                let el = ch.el[l];
                 ws.tr[el] = Trace {
-                    al: v[0][l],
-                    ul: v[1][l],
-                    cl: v[2][l],
-                    ar: v[3][l],
-                    ur: v[4][l],
-                    cr: v[5][l],
+                    al: al[l],
+                    ul: ul[l],
+                    cl: cl[l],
+                    ar: ar[l],
+                    ur: ur[l],
+                    cr: cr[l],
                 };
-                ws.lambda[el] = v[6][l];
+                ws.lambda[el] = lambda[l];
             }
         }
         Ok(())
@@ -319,16 +323,18 @@ impl<V: Lane> Block<V> {
         let bt: &[[V; NQ]; NM] = fixed_rows(&seg.bt);
         let dm: &[[[V; 2]; NP]; NM] = fixed_rows(pairs_of(&seg.dm));
         let sm: &[[[V; 2]; NP]; NM] = fixed_rows(pairs_of(&seg.sm));
-        let (half, zero) = (V::splat(0.5), V::splat(0.0));
-        let mfric = V::splat(-(disc.friction * disc.inv_rho));
-        let mi: [V; NM] = std::array::from_fn(|i| V::splat(2.0 * i as f64 + 1.0));
-        let ms: [V; NM] = std::array::from_fn(|i| {
-            V::splat(if i % 2 == 0 { 1.0 } else { -1.0 } * (2.0 * i as f64 + 1.0))
-        });
+        let t0 = self.token;
+        let (half, zero) = (V::splat(t0, 0.5), V::splat(t0, 0.0));
+        let mfric = V::splat(t0, -(disc.friction * disc.inv_rho));
+        let mut mi = [zero; NM];
+        let mut ms = [zero; NM];
+        for i in 0..NM {
+            let m = 2.0 * i as f64 + 1.0;
+            mi[i] = V::splat(t0, m);
+            ms[i] = V::splat(t0, if i % 2 == 0 { m } else { -m });
+        }
         for ch in &self.chunks[seg.chunks.clone()] {
-            let off = &ch.off;
-            let a: [V; NM] = std::array::from_fn(|i| V::gather(y, off, i));
-            let u: [V; NM] = std::array::from_fn(|i| V::gather(y, off, NM + i));
+            let (a, u) = V::coefficients::<NM>(t0, y, &ch.off);
             // P_0 = 1: the sums start at the mode-0 coefficient.
             let mut aq = [a[0]; NQ];
             let mut uq = [u[0]; NQ];
@@ -357,12 +363,10 @@ impl<V: Lane> Block<V> {
                 fu[k] = half * uq[k] * uq[k] + p0[k] + bp[k] * aq[k].sqrt();
                 su[k] = (mfric * uq[k]).div(aq[k]);
             }
-            let fl0 = V::load(&ch.el.map(|e| ws.fl[e].0));
-            let fl1 = V::load(&ch.el.map(|e| ws.fl[e].1));
-            let fr0 = V::load(&ch.el.map(|e| ws.fr[e].0));
-            let fr1 = V::load(&ch.el.map(|e| ws.fr[e].1));
-            let mut da = [[0.0; MAX_LANES]; NM];
-            let mut du = [[0.0; MAX_LANES]; NM];
+            let (fl0, fl1) = V::pairs(t0, &ws.fl, &ch.el);
+            let (fr0, fr1) = V::pairs(t0, &ws.fr, &ch.el);
+            let mut da = [zero; NM];
+            let mut du = [zero; NM];
             for i in 0..NM {
                 let (ra, ru) = if i == 0 {
                     (zero, zero)
@@ -370,20 +374,110 @@ impl<V: Lane> Block<V> {
                     (pair_sum(&fa, &dm[i]), pair_sum(&fu, &dm[i]))
                 };
                 let rs = pair_sum(&su, &sm[i]);
-                let a = ch.inv_h * (ra - mi[i] * fr0 + ms[i] * fl0);
-                let u = ch.inv_h * (ru - mi[i] * fr1 + ms[i] * fl1) + rs;
-                a.write(&mut da[i]);
-                u.write(&mut du[i]);
+                da[i] = ch.inv_h * (ra - mi[i] * fr0 + ms[i] * fl0);
+                du[i] = ch.inv_h * (ru - mi[i] * fr1 + ms[i] * fl1) + rs;
             }
-            for l in 0..V::N {
-                let o = off[l];
-                for i in 0..NM {
-                    dy[o + i] = da[i][l];
-                    dy[o + NM + i] = du[i][l];
-                }
-            }
+            V::store::<NM>(dy, &ch.off, &da, &du);
         }
         Ok(())
+    }
+}
+
+/// A block of the operator compiled for the processor: four lanes of AVX2 where it has them
+/// (`pulp::x86::V3::try_new`), else two lanes of the baseline instructions. Both give the
+/// same bits (`solver::lanes`).
+pub(crate) enum Block {
+    Base(BlockOf<F2>),
+    #[cfg(target_arch = "x86_64")]
+    Avx(BlockOf<F4>),
+}
+
+impl Block {
+    /// The block of `vessels` (in that order), with the coefficients of element `el` at
+    /// `off(el)` and the 0D states of outlet `k` at `states(k)`.
+    pub fn new(
+        disc: &Discretization,
+        vessels: &[usize],
+        off: &dyn Fn(usize) -> usize,
+        states: &dyn Fn(usize) -> usize,
+    ) -> Block {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            return Block::Avx(BlockOf::new(v3, disc, vessels, off, states));
+        }
+        Self::base(disc, vessels, off, states)
+    }
+
+    /// [`Block::new`] with the baseline instructions whatever the processor has.
+    pub fn base(
+        disc: &Discretization,
+        vessels: &[usize],
+        off: &dyn Fn(usize) -> usize,
+        states: &dyn Fn(usize) -> usize,
+    ) -> Block {
+        Block::Base(BlockOf::new((), disc, vessels, off, states))
+    }
+
+    /// See [`BlockOf::eval`].
+    pub fn eval(
+        &self,
+        disc: &Discretization,
+        t: f64,
+        inflow: &Inflow,
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        match self {
+            Block::Base(b) => eval_base(b, disc, t, inflow, y, dy, ws),
+            #[cfg(target_arch = "x86_64")]
+            Block::Avx(b) => b.token.vectorize(Eval {
+                b,
+                disc,
+                t,
+                inflow,
+                y,
+                dy,
+                ws,
+            }),
+        }
+    }
+}
+
+/// [`BlockOf::eval`] with the baseline instructions.
+#[inline(never)]
+fn eval_base(
+    b: &BlockOf<F2>,
+    disc: &Discretization,
+    t: f64,
+    inflow: &Inflow,
+    y: &[f64],
+    dy: &mut [f64],
+    ws: &mut Workspace,
+) -> Result<(), SolverError> {
+    b.eval(disc, t, inflow, y, dy, ws)
+}
+
+/// [`BlockOf::eval`] of an AVX2 block, for `V3::vectorize` (which compiles it for AVX2).
+#[cfg(target_arch = "x86_64")]
+struct Eval<'a> {
+    b: &'a BlockOf<F4>,
+    disc: &'a Discretization,
+    t: f64,
+    inflow: &'a Inflow,
+    y: &'a [f64],
+    dy: &'a mut [f64],
+    ws: &'a mut Workspace,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for Eval<'_> {
+    type Output = Result<(), SolverError>;
+
+    #[inline(always)]
+    fn call(self) -> Self::Output {
+        self.b
+            .eval(self.disc, self.t, self.inflow, self.y, self.dy, self.ws)
     }
 }
 

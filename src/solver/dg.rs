@@ -30,7 +30,6 @@
 use super::block::Block;
 use super::error::SolverError;
 use super::junction::{self, EndLaw};
-use super::lanes::F2;
 use super::mesh::{self, JunctionSpec, OutletSpec};
 use super::operators::{self, RefOp};
 use super::tube_law::Wall;
@@ -255,7 +254,7 @@ impl Discretization {
         dy: &mut [f64],
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        let block = Block::<F2>::new(self, &[v], &|el| self.offset(el), &|k| {
+        let block = Block::new(self, &[v], &|el| self.offset(el), &|k| {
             self.outlets[k].states.start
         });
         block.eval(self, t, inflow, y, dy, ws)

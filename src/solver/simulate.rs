@@ -152,9 +152,11 @@ pub struct Simulation {
 }
 
 /// What it takes to sample the state at one recorded point: the element holding the point,
-/// the basis values `P_i(xi)` there, and the wall at the point.
+/// the offset of its coefficients in the state the record reads, the basis values `P_i(xi)`
+/// there, and the wall at the point.
 struct PointSampler {
     el: usize,
+    off: usize,
     basis: Vec<f64>,
     wall: Wall,
 }
@@ -170,7 +172,16 @@ impl PointSampler {
         let mut d = vec![0.0; disc.nm_of(el)];
         legendre_all(xi, &mut basis, &mut d);
         let wall = Wall::at(ves, x, net.blood.rho);
-        (PointSampler { el, basis, wall }, x)
+        let off = disc.offset(el);
+        (
+            PointSampler {
+                el,
+                off,
+                basis,
+                wall,
+            },
+            x,
+        )
     }
 }
 
@@ -218,15 +229,30 @@ impl CycleRecord {
         })
     }
 
+    /// Reads the states the record is given with element `el`'s coefficients at `off(el)`
+    /// (by default where the discretisation keeps them).
+    fn relocate(&mut self, off: impl Fn(usize) -> usize) {
+        for p in &mut self.samplers {
+            p.off = off(p.el);
+        }
+    }
+
     /// Appends one sample of every point: time `t_rel` [s] from the cycle start, inlet flow
-    /// `q_in` [m^3/s], and (u, A) from the state `y`; the pressure and the wave speed, both
-    /// functions of A, are filled in by [`Self::derive`] (off the step loop, and the wave
-    /// speed only for the cycle that is returned).
-    fn push(&mut self, disc: &Discretization, y: &[f64], t_rel: f64, q_in: f64) {
+    /// `q_in` [m^3/s], and (u, A) from the state `y` (in the order of [`Self::relocate`]);
+    /// the pressure and the wave speed, both functions of A, are filled in by
+    /// [`Self::derive`] (off the step loop, and the wave speed only for the cycle that is
+    /// returned).
+    fn push(&mut self, y: &[f64], t_rel: f64, q_in: f64) {
         self.times.push(t_rel);
         self.inlet_q.push(q_in);
         for (p, s) in self.samplers.iter().zip(self.series.iter_mut()) {
-            let (a, u) = disc.eval(y, p.el, &p.basis);
+            let nm = p.basis.len();
+            let (ya, yu) = y[p.off..p.off + 2 * nm].split_at(nm);
+            let (mut a, mut u) = (0.0, 0.0);
+            for ((&ya, &yu), &b) in ya.iter().zip(yu).zip(&p.basis) {
+                a += ya * b;
+                u += yu * b;
+            }
             s.u.push(u);
             s.a.push(a);
         }
@@ -246,16 +272,17 @@ impl CycleRecord {
         }
     }
 
-    /// Starts a new cycle's record from the state `y` (its first sample at time 0, inlet flow
-    /// `q_in`) and notes the volume at the start.
-    fn restart(&mut self, disc: &Discretization, y: &[f64], q_in: f64) {
+    /// Starts a new cycle's record from the state `y` (in the order of [`Self::relocate`];
+    /// its first sample at time 0, inlet flow `q_in`) and notes the network volume at the
+    /// start, `volume_start` [m^3].
+    fn restart(&mut self, y: &[f64], q_in: f64, volume_start: f64) {
         self.times.clear();
         self.inlet_q.clear();
         for s in self.series.iter_mut() {
             s.clear();
         }
-        self.push(disc, y, 0.0, q_in);
-        self.volume_start = volume(disc, y);
+        self.push(y, 0.0, q_in);
+        self.volume_start = volume_start;
     }
 
     /// The midpoint pressures of the cycle resampled on `n` uniform phases of `period` [s].
@@ -508,9 +535,11 @@ impl<'a> Run<'a> {
         for v in 0..net.vessels.len() {
             disc.vessel_rhs(v, 0.0, inflow, &y, &mut scratch, &mut ws)?;
         }
-        let stepper = Stepper::new(&disc, &ws, cfg.lts_levels);
+        let mut stepper = Stepper::new(&disc, &ws, cfg.lts_levels);
         stepper.check_outlets(&disc, &ws, cfg.cfl)?;
-        record.restart(&disc, &y, inflow.flow(0.0));
+        stepper.load(&y);
+        record.relocate(|el| stepper.offset(el));
+        record.restart(stepper.state(), inflow.flow(0.0), volume(&disc, &y));
         Ok(Run {
             net,
             inflow,
@@ -531,8 +560,9 @@ impl<'a> Run<'a> {
 
     /// Phase 2, one cycle: integrates from the current time to the end of cycle `cycle` in
     /// macro steps of the CFL-limited size, stretched so that the cycle ends exactly on a
-    /// step, recording every step. Returns the fine steps taken; `cancelled()` is polled
-    /// about every 512 fine steps.
+    /// step, recording every step. The stepper holds the state meanwhile (loaded from `y`
+    /// before the cycle, stored back after it). Returns the fine steps taken; `cancelled()`
+    /// is polled about every 512 fine steps.
     fn integrate_cycle(
         &mut self,
         cycle: usize,
@@ -554,18 +584,12 @@ impl<'a> Run<'a> {
             let n_rem = (remaining / dt_cfl).ceil().max(1.0);
             let big = remaining / n_rem;
             let delta = big / macro_len as f64;
-            self.stepper.macro_step(
-                &self.disc,
-                self.inflow,
-                &mut self.y,
-                self.t,
-                delta,
-                &mut self.ws,
-            )?;
+            self.stepper
+                .macro_step(&self.disc, self.inflow, self.t, delta, &mut self.ws)?;
             self.t += big;
             let q_in = self.inflow.flow(self.t);
             self.record
-                .push(&self.disc, &self.y, self.t - t_start, q_in);
+                .push(self.stepper.state(), self.t - t_start, q_in);
             steps_cycle += macro_len;
             self.steps_total += macro_len;
             if self.steps_total % 512 < macro_len && cancelled() {
@@ -573,6 +597,7 @@ impl<'a> Run<'a> {
             }
         }
         self.t = t_end;
+        self.stepper.store(&mut self.y);
         Ok(steps_cycle)
     }
 
@@ -719,7 +744,10 @@ pub fn simulate_from(
             run.remove_slow_mode(&mut stored, pulse_scale);
         }
         // Start the next cycle's record from the current state.
-        run.record.restart(&run.disc, &run.y, inflow.flow(run.t));
+        run.stepper.load(&run.y);
+        let volume_start = volume(&run.disc, &run.y);
+        run.record
+            .restart(run.stepper.state(), inflow.flow(run.t), volume_start);
         run.stepper.vol_in = 0.0;
         run.stepper.vol_out = 0.0;
     }

@@ -25,7 +25,6 @@
 use super::block::Block;
 use super::dg::{Discretization, Workspace};
 use super::error::SolverError;
-use super::lanes::F2;
 use super::Side;
 use crate::inflow::Inflow;
 use std::ops::Range;
@@ -46,8 +45,10 @@ pub(crate) struct Schedule {
     pub stride: Vec<usize>,
     /// Fine steps per macro step: the largest stride.
     pub macro_len: usize,
-    /// The network-order index of each entry of the stepper's state.
+    /// The network-order index of each entry of the stepper's state, and the offset of each
+    /// element's coefficients in it.
     perm: Vec<usize>,
+    el_off: Vec<usize>,
     groups: Vec<Group>,
     /// For each fine step m of a macro step: the junctions solved at m, the groups starting
     /// a step at m, the groups whose step ends at m + 1, the vessels starting a step at m in
@@ -71,7 +72,7 @@ pub(crate) struct Schedule {
 /// The vessels of one stride.
 struct Group {
     stride: usize,
-    block: Block<F2>,
+    block: Block,
     /// Its range of the stepper's state.
     range: Range<usize>,
     /// The junction ends of its vessels (indices into `ends`), vessel after vessel.
@@ -161,7 +162,8 @@ impl Schedule {
         let per_step = |f: &dyn Fn(usize) -> Vec<usize>| -> Vec<Vec<usize>> {
             (0..macro_len).map(f).collect()
         };
-        let start_v: Vec<Vec<usize>> = per_step(&|m| (0..nv).filter(|&v| at(m, stride[v])).collect());
+        let start_v: Vec<Vec<usize>> =
+            per_step(&|m| (0..nv).filter(|&v| at(m, stride[v])).collect());
         let balance = start_v
             .iter()
             .map(|vs| boundaries(disc, vs, &group_of))
@@ -174,6 +176,7 @@ impl Schedule {
             .unzip();
         Schedule {
             macro_len,
+            el_off: layout.el.clone(),
             perm: layout.perm,
             due_j: per_step(&|m| {
                 (0..junctions.len())
@@ -483,23 +486,43 @@ impl Stepper {
             * cfl
     }
 
-    /// One macro step of `macro_len` fine steps of size `delta` from time `t0`; at its end
-    /// every vessel is at `t0 + macro_len * delta`. Each fine step: (b) the groups starting
-    /// a step evaluate their local operator, (a) the junctions due are solved, (c) the
-    /// groups whose step ends are advanced. `y` is in the network's order; the steps work
-    /// on the stepper's.
+    /// Takes the state `y` (in the network's order) as the stepper's.
+    pub fn load(&mut self, y: &[f64]) {
+        for (yi, &c) in self.scratch.y.iter_mut().zip(&self.schedule.perm) {
+            *yi = y[c];
+        }
+    }
+
+    /// Writes the stepper's state into `y` (in the network's order).
+    pub fn store(&self, y: &mut [f64]) {
+        for (&yi, &c) in self.scratch.y.iter().zip(&self.schedule.perm) {
+            y[c] = yi;
+        }
+    }
+
+    /// The stepper's state, in its own order (element `el` at [`Self::offset`]).
+    pub fn state(&self) -> &[f64] {
+        &self.scratch.y
+    }
+
+    /// Offset of element `el`'s coefficients in [`Self::state`].
+    pub fn offset(&self, el: usize) -> usize {
+        self.schedule.el_off[el]
+    }
+
+    /// One macro step of `macro_len` fine steps of size `delta` from time `t0` on the
+    /// stepper's state ([`Self::load`]); at its end every vessel is at
+    /// `t0 + macro_len * delta`. Each fine step: (b) the groups starting a step evaluate
+    /// their local operator, (a) the junctions due are solved, (c) the groups whose step ends
+    /// are advanced.
     pub fn macro_step(
         &mut self,
         disc: &Discretization,
         inflow: &Inflow,
-        y: &mut [f64],
         t0: f64,
         delta: f64,
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        for (yi, &c) in self.scratch.y.iter_mut().zip(&self.schedule.perm) {
-            *yi = y[c];
-        }
         for m in 0..self.schedule.macro_len {
             let at = FineStep {
                 m,
@@ -509,9 +532,6 @@ impl Stepper {
             self.start_steps(disc, inflow, at, ws)?;
             self.solve_junctions(disc, at, ws)?;
             self.end_steps(at);
-        }
-        for (&yi, &c) in self.scratch.y.iter().zip(&self.schedule.perm) {
-            y[c] = yi;
         }
         Ok(())
     }
@@ -529,7 +549,9 @@ impl Stepper {
         let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
         for &g in &sched.start_g[at.m] {
             let grp = &sched.groups[g];
-            let eval = grp.block.eval(disc, at.t, inflow, &scr.y, &mut scr.f_cur, ws);
+            let eval = grp
+                .block
+                .eval(disc, at.t, inflow, &scr.y, &mut scr.f_cur, ws);
             if let Err(e) = eval {
                 return Err(first_error(disc, sched, inflow, &scr.y, at, ws, e));
             }
