@@ -350,6 +350,11 @@ impl Discretization {
         })
     }
 
+    /// The tube laws of junction `j`'s ends, in the order of its ends.
+    pub(super) fn junction_laws_of(&self, j: usize) -> &[EndLaw] {
+        &self.junction_laws[self.junction_off[j]..self.junction_off[j + 1]]
+    }
+
     /// The error for the first junction end (in order) whose trace is not physical or not
     /// subcritical: the same checks and messages as the traces inside a vessel.
     #[cold]

@@ -25,6 +25,7 @@
 //! Math. 47:251 (2003) (total pressure continuity); Sherwin et al., J. Eng. Math. 47:217
 //! (2003), §3.4.
 
+use super::lanes::Lane;
 use super::tube_law::Wall;
 use super::Side;
 
@@ -277,6 +278,208 @@ fn newton<const N: usize, const EXACT: bool>(
     None
 }
 
+/// Most ends of a junction solved in lanes ([`fluxes_lanes`]); larger ones are solved one at a
+/// time ([`fluxes`]).
+pub(crate) const LANE_ENDS: usize = 4;
+
+/// The tube laws of junction ends kept in *slots* for [`fluxes_lanes`]: the [`EndLaw`] of each
+/// slot's end, with `4 s` and `4 k` precomputed (exact), and each junction's pressure
+/// tolerance `1e-11 p_scale` of its first end, by the slot of that end.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SlotLaws {
+    pub sign: Vec<f64>,
+    pub sign4: Vec<f64>,
+    pub k: Vec<f64>,
+    pub k4: Vec<f64>,
+    pub inv_k: Vec<f64>,
+    pub s4k: Vec<f64>,
+    pub bp: Vec<f64>,
+    pub p0: Vec<f64>,
+    pub ptol: Vec<f64>,
+}
+
+impl SlotLaws {
+    /// Appends the slot of an end with law `e`, `first` if it is its junction's first end.
+    pub fn push(&mut self, e: &EndLaw, ptol: f64) {
+        self.sign.push(e.sign);
+        self.sign4.push(4.0 * e.sign);
+        self.k.push(e.k);
+        self.k4.push(4.0 * e.k);
+        self.inv_k.push(e.inv_k);
+        self.s4k.push(e.s4k);
+        self.bp.push(e.bp);
+        self.p0.push(e.p0);
+        self.ptol.push(ptol);
+    }
+}
+
+/// The values of junction ends by slot: traces `(a, u)`, initial areas `guess` (a
+/// non-positive entry starts from that end's trace; receives the upwind areas) and the upwind
+/// fluxes `(fa, fu)`.
+pub(crate) struct SlotStates<'a> {
+    pub a: &'a [f64],
+    pub u: &'a [f64],
+    pub guess: &'a mut [f64],
+    pub fa: &'a mut [f64],
+    pub fu: &'a mut [f64],
+}
+
+/// [`fluxes`] for `V::N` junctions of `N` ends at once, one junction per lane, end `i` of the
+/// `l`-th junction in slot `p + i V::N + l` of `laws` and `x`. Every lane takes exactly the
+/// steps [`fluxes`] takes for its junction (a lane that has converged keeps the values of its
+/// last step while the others go on), so its results are the same bits. A failure of any
+/// lane is reported without saying which (the caller solves them one by one to find it).
+#[inline(always)]
+pub(crate) fn fluxes_lanes<V: Lane, const N: usize>(
+    t: V::Token,
+    laws: &SlotLaws,
+    p: usize,
+    x: &mut SlotStates<'_>,
+) -> Result<(), Failure> {
+    let slot = |i: usize| p + i * V::N;
+    let ld = |v: &[f64], i: usize| V::load(t, &v[slot(i)..]);
+    let (zero, inf) = (V::splat(t, 0.0), V::splat(t, f64::INFINITY));
+    let mut ok = zero.eq_mask(zero);
+    let mut w = [zero; N];
+    let mut b = [zero; N];
+    for i in 0..N {
+        let (ai, ui) = (ld(x.a, i), ld(x.u, i));
+        let bt = ai.sqrt().sqrt();
+        let c = ld(&laws.k, i) * bt;
+        ok = ok
+            .and(ai.gt_mask(zero))
+            .and(c.lt_mask(inf))
+            .and(ui.abs().lt_mask(c));
+        w[i] = ui + ld(&laws.sign4, i) * c;
+        let g = ld(x.guess, i);
+        b[i] = g.gt_mask(zero).select(g.sqrt().sqrt(), bt);
+    }
+    if ok.bits() != V::ALL {
+        return Err(Failure::Trace);
+    }
+    let (bf, uf) = newton_lanes::<V, N>(t, laws, p, &w, b)?;
+    let half = V::splat(t, 0.5);
+    for i in 0..N {
+        let b2 = bf[i] * bf[i];
+        let ai = b2 * b2;
+        let fu = half * uf[i] * uf[i] + ld(&laws.p0, i) + ld(&laws.bp, i) * b2;
+        let r = slot(i)..slot(i) + V::N;
+        x.guess[r.clone()].copy_from_slice(&ai.lanes()[..V::N]);
+        x.fa[r.clone()].copy_from_slice(&(ai * uf[i]).lanes()[..V::N]);
+        x.fu[r].copy_from_slice(&fu.lanes()[..V::N]);
+    }
+    Ok(())
+}
+
+/// [`newton`] in lanes (see [`fluxes_lanes`]): the solutions `b` and upwind velocities.
+#[inline(always)]
+fn newton_lanes<V: Lane, const N: usize>(
+    t: V::Token,
+    laws: &SlotLaws,
+    p: usize,
+    w: &[V; N],
+    mut b: [V; N],
+) -> Result<([V; N], [V; N]), Failure> {
+    let (zero, one, half) = (V::splat(t, 0.0), V::splat(t, 1.0), V::splat(t, 0.5));
+    let (inf, eps, tol) = (
+        V::splat(t, f64::INFINITY),
+        V::splat(t, 1e-12),
+        V::splat(t, 2.5e-8),
+    );
+    let slots = |v: &[f64]| -> [V; N] {
+        let mut x = [zero; N];
+        for (i, x) in x.iter_mut().enumerate() {
+            *x = V::load(t, &v[p + i * V::N..]);
+        }
+        x
+    };
+    let (sign, k, k4, inv_k) = (
+        slots(&laws.sign),
+        slots(&laws.k),
+        slots(&laws.k4),
+        slots(&laws.inv_k),
+    );
+    let (s4k, bp, p0) = (slots(&laws.s4k), slots(&laws.bp), slots(&laws.p0));
+    let ptol = V::load(t, &laws.ptol[p..]);
+    // Lanes still iterating, and every lane's result once it has stopped.
+    let mut active = zero.eq_mask(zero);
+    let (mut bf, mut uf) = ([zero; N], [zero; N]);
+    let (mut u, mut d, mut q) = ([zero; N], [zero; N], [zero; N]);
+    let (mut ptot, mut step) = ([zero; N], [zero; N]);
+    for _iter in 0..NEWTON_MAX {
+        let (mut r0, mut qscale, mut qsum) = (zero, zero, zero);
+        for i in 0..N {
+            let bi = b[i];
+            let b2 = bi * bi;
+            let a = b2 * b2;
+            let c = k[i] * bi;
+            u[i] = w[i] - s4k[i] * bi;
+            r0 = r0 + sign[i] * a * u[i];
+            qscale = qscale + a * c;
+            ptot[i] = p0[i] + bp[i] * b2 + half * u[i] * u[i];
+            d[i] = k4[i] * (c - sign[i] * u[i]);
+            q[i] = b2 * bi * inv_k[i];
+            qsum = qsum + q[i];
+        }
+        let mut converged = r0.abs().le_mask(eps * qscale);
+        for i in 1..N {
+            converged = converged.and((ptot[i] - ptot[0]).abs().le_mask(ptol));
+        }
+        let done = converged.and(active);
+        if done.bits() != 0 {
+            for i in 0..N {
+                uf[i] = done.select(u[i], uf[i]);
+                bf[i] = done.select(b[i], bf[i]);
+            }
+            active = converged.andnot(active);
+            if active.bits() == 0 {
+                return Ok((bf, uf));
+            }
+        }
+        let mut num = r0;
+        for i in 1..N {
+            num = num + q[i] * (ptot[i] - ptot[0]);
+        }
+        let e = num.div(qsum);
+        // Also catches a zero D_i (critical flow): the sum is then not finite.
+        let mut check = e;
+        step[0] = e.div(d[0]);
+        check = check + step[0];
+        for i in 1..N {
+            step[i] = (e - (ptot[i] - ptot[0])).div(d[i]);
+            check = check + step[i];
+        }
+        if check.abs().lt_mask(inf).andnot(active).bits() != 0 {
+            return Err(Failure::Newton);
+        }
+        // Damping: keep every b (so every area) positive.
+        let mut lambda = one;
+        for i in 0..N {
+            let hit = (b[i] + lambda * step[i]).le_mask(zero);
+            let x = (half * b[i]).div(step[i].abs());
+            lambda = hit.and(x.lt_mask(lambda)).select(x, lambda);
+        }
+        let mut small = lambda.eq_mask(one);
+        for i in 0..N {
+            let s = lambda * step[i];
+            b[i] = b[i] + s;
+            small = small.and(s.abs().lt_mask(tol * b[i]));
+        }
+        let done = small.and(active);
+        if done.bits() != 0 {
+            for i in 0..N {
+                uf[i] = done.select(w[i] - s4k[i] * b[i], uf[i]);
+                bf[i] = done.select(b[i], bf[i]);
+            }
+            active = small.andnot(active);
+            if active.bits() == 0 {
+                return Ok((bf, uf));
+            }
+        }
+    }
+    Err(Failure::Newton)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -390,6 +593,87 @@ mod tests {
         for i in 0..2 {
             assert!((a[i] - a_ref).abs() < 1e-13 * a_ref, "{} {a_ref}", a[i]);
             assert!((u[i] - u_ref).abs() < 1e-12, "{} {u_ref}", u[i]);
+        }
+    }
+
+    /// Four bifurcations of [`ends3`]'s walls with different traces and starts (from the
+    /// traces, from a guess 5 % off, from the solution, and one with a strong wave), so
+    /// that the lanes stop after different numbers of Newton steps.
+    fn four_junctions() -> Vec<(Vec<EndLaw>, Vec<(f64, f64)>, Vec<f64>)> {
+        let ends = ends3();
+        let laws: Vec<EndLaw> = ends
+            .iter()
+            .map(|e| EndLaw::new(&e.wall, e.side, RHO))
+            .collect();
+        let states: Vec<(f64, f64)> = ends.iter().map(|e| (e.a, e.u)).collect();
+        let (mut a_sol, mut f) = (vec![0.0; 3], [(0.0, 0.0); 3]);
+        fluxes(&laws, &states, &mut a_sol, &mut f).expect("converges");
+        let strong: Vec<(f64, f64)> = states.iter().map(|&(a, u)| (a * 1.3, 3.0 * u)).collect();
+        vec![
+            (laws.clone(), states.clone(), vec![0.0; 3]),
+            (
+                laws.clone(),
+                states.clone(),
+                a_sol.iter().map(|a| a * 1.05).collect(),
+            ),
+            (laws.clone(), states, a_sol),
+            (laws, strong, vec![0.0; 3]),
+        ]
+    }
+
+    /// Lays the junctions `js` out in slots as [`fluxes_lanes`] wants them (end `i` of
+    /// lane `l` in slot `i lanes + l`), solves them in lanes of `V` and compares every
+    /// output with [`fluxes`] one junction at a time. Reference: the scalar solve, bit for
+    /// bit (the lanes' claim).
+    fn lanes_match_scalar<V: Lane>(t: V::Token) {
+        let js = four_junctions();
+        let js = &js[..V::N];
+        let n = 3;
+        let mut laws = SlotLaws::default();
+        let slots = n * V::N;
+        let (mut a, mut u, mut guess) = (vec![0.0; slots], vec![0.0; slots], vec![0.0; slots]);
+        for i in 0..n {
+            for (l, (jl, st, g)) in js.iter().enumerate() {
+                laws.push(&jl[i], 1e-11 * jl[0].p_scale);
+                let p = i * V::N + l;
+                (a[p], u[p], guess[p]) = (st[i].0, st[i].1, g[i]);
+            }
+        }
+        let (mut fa, mut fu) = (vec![0.0; slots], vec![0.0; slots]);
+        let mut x = SlotStates {
+            a: &a,
+            u: &u,
+            guess: &mut guess,
+            fa: &mut fa,
+            fu: &mut fu,
+        };
+        fluxes_lanes::<V, 3>(t, &laws, 0, &mut x).expect("converges");
+        for (l, (jl, st, g)) in js.iter().enumerate() {
+            let (mut g, mut f) = (g.clone(), [(0.0, 0.0); 3]);
+            fluxes(jl, st, &mut g, &mut f).expect("converges");
+            for i in 0..n {
+                let p = i * V::N + l;
+                assert_eq!(
+                    x.guess[p].to_bits(),
+                    g[i].to_bits(),
+                    "area, lane {l} end {i}"
+                );
+                assert_eq!(x.fa[p].to_bits(), f[i].0.to_bits(), "A u, lane {l} end {i}");
+                assert_eq!(
+                    x.fu[p].to_bits(),
+                    f[i].1.to_bits(),
+                    "P/rho, lane {l} end {i}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn lane_solves_are_the_scalar_solves_bit_for_bit() {
+        lanes_match_scalar::<super::super::lanes::F2>(());
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            lanes_match_scalar::<super::super::lanes::F4>(v3);
         }
     }
 

@@ -44,6 +44,18 @@ pub(crate) trait Lane:
     fn gt(self, o: Self) -> u32;
     /// Bit `l` set where lane `l` of `self` is less than that of `o` (false for NaN).
     fn lt(self, o: Self) -> u32;
+    /// Lane-wise comparisons as masks: every bit of a lane set where true (false for NaN).
+    fn lt_mask(self, o: Self) -> Self;
+    fn le_mask(self, o: Self) -> Self;
+    fn gt_mask(self, o: Self) -> Self;
+    fn eq_mask(self, o: Self) -> Self;
+    /// Masks combined: `self & o`, `!self & o`.
+    fn and(self, o: Self) -> Self;
+    fn andnot(self, o: Self) -> Self;
+    /// Lane by lane, `a` where the mask `self` is set, else `b`.
+    fn select(self, a: Self, b: Self) -> Self;
+    /// Bit `l` set where lane `l` of the mask `self` is set.
+    fn bits(self) -> u32;
     /// The coefficients of `N` elements: lane `l` of `a[i]` is `y[off[l] + i]`, of `u[i]`
     /// `y[off[l] + NM + i]`.
     fn coefficients<const NM: usize>(
@@ -141,6 +153,46 @@ impl Lane for F2 {
     }
 
     #[inline(always)]
+    fn lt_mask(self, o: Self) -> Self {
+        F2(self.0.simd_lt(o.0))
+    }
+
+    #[inline(always)]
+    fn le_mask(self, o: Self) -> Self {
+        F2(self.0.simd_le(o.0))
+    }
+
+    #[inline(always)]
+    fn gt_mask(self, o: Self) -> Self {
+        F2(self.0.simd_gt(o.0))
+    }
+
+    #[inline(always)]
+    fn eq_mask(self, o: Self) -> Self {
+        F2(self.0.simd_eq(o.0))
+    }
+
+    #[inline(always)]
+    fn and(self, o: Self) -> Self {
+        F2(self.0 & o.0)
+    }
+
+    #[inline(always)]
+    fn andnot(self, o: Self) -> Self {
+        F2(!self.0 & o.0)
+    }
+
+    #[inline(always)]
+    fn select(self, a: Self, b: Self) -> Self {
+        F2(self.0.select(a.0, b.0))
+    }
+
+    #[inline(always)]
+    fn bits(self) -> u32 {
+        self.0.to_bitmask()
+    }
+
+    #[inline(always)]
     fn coefficients<const NM: usize>(
         _: (),
         y: &[f64],
@@ -208,7 +260,7 @@ pub(crate) use avx::F4;
 mod avx {
     use super::{element, element_mut, Lane, MAX_LANES};
     use pulp::x86::V3;
-    use std::arch::x86_64::{__m256d, _CMP_GT_OQ, _CMP_LT_OQ};
+    use std::arch::x86_64::{__m256d, _CMP_EQ_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ};
     use std::ops::{Add, Mul, Sub};
 
     /// Four lanes and the proof that the processor has AVX2.
@@ -307,6 +359,46 @@ mod avx {
         fn lt(self, o: Self) -> u32 {
             let avx = self.s.avx;
             avx._mm256_movemask_pd(avx._mm256_cmp_pd::<_CMP_LT_OQ>(self.v, o.v)) as u32
+        }
+
+        #[inline(always)]
+        fn lt_mask(self, o: Self) -> Self {
+            self.with(self.s.avx._mm256_cmp_pd::<_CMP_LT_OQ>(self.v, o.v))
+        }
+
+        #[inline(always)]
+        fn le_mask(self, o: Self) -> Self {
+            self.with(self.s.avx._mm256_cmp_pd::<_CMP_LE_OQ>(self.v, o.v))
+        }
+
+        #[inline(always)]
+        fn gt_mask(self, o: Self) -> Self {
+            self.with(self.s.avx._mm256_cmp_pd::<_CMP_GT_OQ>(self.v, o.v))
+        }
+
+        #[inline(always)]
+        fn eq_mask(self, o: Self) -> Self {
+            self.with(self.s.avx._mm256_cmp_pd::<_CMP_EQ_OQ>(self.v, o.v))
+        }
+
+        #[inline(always)]
+        fn and(self, o: Self) -> Self {
+            self.with(self.s.avx._mm256_and_pd(self.v, o.v))
+        }
+
+        #[inline(always)]
+        fn andnot(self, o: Self) -> Self {
+            self.with(self.s.avx._mm256_andnot_pd(self.v, o.v))
+        }
+
+        #[inline(always)]
+        fn select(self, a: Self, b: Self) -> Self {
+            self.with(self.s.avx._mm256_blendv_pd(b.v, a.v, self.v))
+        }
+
+        #[inline(always)]
+        fn bits(self) -> u32 {
+            self.s.avx._mm256_movemask_pd(self.v) as u32
         }
 
         #[inline(always)]

@@ -123,6 +123,7 @@ impl Default for SolverConfig {
 
 mod block;
 pub mod boundary;
+mod coupling;
 pub mod dg;
 pub mod error;
 pub mod init;

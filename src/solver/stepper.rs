@@ -23,9 +23,9 @@
 //! Adams-Bashforth, Klöckner, Warburton & Hesthaven (2009).
 
 use super::block::Block;
+use super::coupling::{At, Coupling, Traces};
 use super::dg::{Discretization, Workspace};
 use super::error::SolverError;
-use super::Side;
 use crate::inflow::Inflow;
 use std::ops::Range;
 
@@ -50,20 +50,14 @@ pub(crate) struct Schedule {
     perm: Vec<usize>,
     el_off: Vec<usize>,
     groups: Vec<Group>,
-    /// For each fine step m of a macro step: the junctions solved at m, the groups starting
-    /// a step at m, the groups whose step ends at m + 1, the vessels starting a step at m in
-    /// network order (the order in which their errors are reported), and the inlet and outlet
-    /// flows of the volume balance at m, in that order.
-    due_j: Vec<Vec<usize>>,
+    /// For each fine step m of a macro step: the groups starting a step at m, the groups
+    /// whose step ends at m + 1, the vessels starting a step at m in network order (the order
+    /// in which their errors are reported), and the inlet and outlet flows of the volume
+    /// balance at m, in that order.
     start_g: Vec<Vec<usize>>,
     end_g: Vec<Vec<usize>>,
     start_v: Vec<Vec<usize>>,
     balance: Vec<Vec<Boundary>>,
-    junctions: Vec<JunctionPlan>,
-    /// Every junction end, junction after junction (a junction's ends are contiguous).
-    ends: Vec<EndPlan>,
-    /// Lifting coefficients of every end, `ends[e].nm` of them from `ends[e].lift`.
-    lift_coef: Vec<f64>,
     /// Per element: the AB2 stability limit of its order and its vessel's stride.
     el_limit: Vec<f64>,
     el_stride: Vec<f64>,
@@ -75,7 +69,7 @@ struct Group {
     block: Block,
     /// Its range of the stepper's state.
     range: Range<usize>,
-    /// The junction ends of its vessels (indices into `ends`), vessel after vessel.
+    /// The junction ends of its vessels (indices into `Coupling::ends`), vessel after vessel.
     ends: Vec<usize>,
     n_vessels: usize,
 }
@@ -88,27 +82,6 @@ enum Boundary {
     Outlet { k: usize, group: usize },
 }
 
-/// One junction: its ends are `ends[e0..e1]`.
-struct JunctionPlan {
-    stride: usize,
-    e0: usize,
-    e1: usize,
-}
-
-/// One vessel end at a junction.
-struct EndPlan {
-    vessel: usize,
-    group: usize,
-    /// Offset of the element's coefficients in the stepper's state, and its modes.
-    off: usize,
-    nm: usize,
-    /// Element and side as `Workspace::trace` wants them.
-    el: usize,
-    side: Side,
-    /// Offset of its lifting coefficients in `Schedule::lift_coef`.
-    lift: usize,
-}
-
 /// Where the stepper keeps each element and outlet state.
 struct Layout {
     perm: Vec<usize>,
@@ -119,8 +92,8 @@ struct Layout {
 
 impl Schedule {
     /// Strides from the element time scales of the current state (`ws.lambda` filled):
-    /// `s_v = 2^min(floor(log2(dt_v / min dt)), levels)`.
-    fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> Self {
+    /// `s_v = 2^min(floor(log2(dt_v / min dt)), levels)`; and the junctions' plans.
+    fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> (Self, Coupling) {
         let nv = disc.first_el.len();
         let dtv: Vec<f64> = (0..nv).map(|v| vessel_dt(disc, ws, v)).collect();
         let dmin = dtv.iter().cloned().fold(f64::INFINITY, f64::min);
@@ -142,8 +115,9 @@ impl Schedule {
         let group_of: Vec<usize> = (0..nv)
             .map(|v| strides.iter().position(|&s| s == stride[v]).unwrap_or(0))
             .collect();
-        let (junctions, ends, lift_coef) = junction_plans(disc, &stride, &group_of, &layout.el);
-        let end_list = &ends;
+        let macro_len = strides.last().copied().unwrap_or(1);
+        let coupling = Coupling::new(disc, &stride, &group_of, &layout.el, macro_len);
+        let end_list = &coupling.ends;
         let ends_of = |v: usize| (0..end_list.len()).filter(move |&e| end_list[e].vessel == v);
         let groups = members
             .iter()
@@ -157,8 +131,7 @@ impl Schedule {
                 n_vessels: vs.len(),
             })
             .collect();
-        let macro_len = strides.last().copied().unwrap_or(1);
-        let at = |m: usize, s: usize| m % s == 0;
+        let at = |m: usize, s: usize| m.is_multiple_of(s);
         let per_step = |f: &dyn Fn(usize) -> Vec<usize>| -> Vec<Vec<usize>> {
             (0..macro_len).map(f).collect()
         };
@@ -174,15 +147,10 @@ impl Schedule {
                 (stability_limit(disc.nm_v[v] - 1), stride[v] as f64)
             })
             .unzip();
-        Schedule {
+        let schedule = Schedule {
             macro_len,
             el_off: layout.el.clone(),
             perm: layout.perm,
-            due_j: per_step(&|m| {
-                (0..junctions.len())
-                    .filter(|&j| at(m, junctions[j].stride))
-                    .collect()
-            }),
             start_g: per_step(&|m| (0..strides.len()).filter(|&g| at(m, strides[g])).collect()),
             end_g: per_step(&|m| {
                 (0..strides.len())
@@ -192,13 +160,11 @@ impl Schedule {
             start_v,
             balance,
             groups,
-            junctions,
-            ends,
-            lift_coef,
             el_limit,
             el_stride,
             stride,
-        }
+        };
+        (schedule, coupling)
     }
 }
 
@@ -250,93 +216,14 @@ fn boundaries(disc: &Discretization, vs: &[usize], group_of: &[usize]) -> Vec<Bo
     b
 }
 
-/// The junction plans, their ends, and the ends' lifting coefficients `-(2i+1)/h` at
-/// xi = +1 and `+(2i+1)/h (-1)^i` at xi = -1 (accumulated as the earlier per-call lifting
-/// did, so the sums are the same to the bit). `el_off` is where the stepper keeps each
-/// element's coefficients.
-fn junction_plans(
-    disc: &Discretization,
-    stride: &[usize],
-    group_of: &[usize],
-    el_off: &[usize],
-) -> (Vec<JunctionPlan>, Vec<EndPlan>, Vec<f64>) {
-    let (mut plans, mut ends, mut coef) = (Vec::new(), Vec::new(), Vec::new());
-    for spec in &disc.junctions {
-        let e0 = ends.len();
-        for end in &spec.ends {
-            let el = end.element;
-            let nm = disc.nm_of(el);
-            ends.push(EndPlan {
-                vessel: end.vessel,
-                group: group_of[end.vessel],
-                off: el_off[el],
-                nm,
-                el,
-                side: end.side,
-                lift: coef.len(),
-            });
-            let base = disc.inv_h[el];
-            let (mut m, step, flip) = match end.side {
-                Side::End => (-base, -2.0 * base, 1.0),
-                Side::Start => (base, 2.0 * base, -1.0),
-            };
-            let mut s = 1.0;
-            for _ in 0..nm {
-                coef.push(m * s);
-                m += step;
-                s *= flip;
-            }
-        }
-        let stride_j = spec.ends.iter().map(|end| stride[end.vessel]).min();
-        plans.push(JunctionPlan {
-            stride: stride_j.unwrap_or(1),
-            e0,
-            e1: ends.len(),
-        });
-    }
-    (plans, ends, coef)
-}
-
-/// Adds the lifted boundary flux `f` of junction end `e` to the coefficients in `dst`.
-#[inline]
-fn lift_end(sched: &Schedule, e: usize, f: (f64, f64), dst: &mut [f64]) {
-    let end = &sched.ends[e];
-    let coef = &sched.lift_coef[end.lift..end.lift + end.nm];
-    let (da, du) = dst[end.off..end.off + 2 * end.nm].split_at_mut(end.nm);
-    for ((a, u), &c) in da.iter_mut().zip(du.iter_mut()).zip(coef) {
-        *a += c * f.0;
-        *u += c * f.1;
-    }
-}
-
-/// The trace `(A, u)` of junction end `e` predicted linearly, `y + tau r`.
-#[inline]
-fn predicted_trace(end: &EndPlan, y: &[f64], r: &[f64], tau: f64) -> (f64, f64) {
-    let (o, nm) = (end.off, end.nm);
-    let (ya, yu) = y[o..o + 2 * nm].split_at(nm);
-    let (ra, ru) = r[o..o + 2 * nm].split_at(nm);
-    let (mut a, mut u) = (0.0, 0.0);
-    // P_i(xi) at the end: 1 at xi = +1, (-1)^i at xi = -1.
-    let (mut s, flip) = (1.0, end.side.xi());
-    for (((&ya, &yu), &ra), &ru) in ya.iter().zip(yu).zip(ra).zip(ru) {
-        a += s * (ya + tau * ra);
-        u += s * (yu + tau * ru);
-        s *= flip;
-    }
-    (a, u)
-}
-
-/// The AB2 history: the previous right-hand sides and step sizes of every group and
-/// junction, and the previous boundary flows of the volume balance.
+/// The AB2 history of the groups: the previous right-hand sides and step sizes, and the
+/// previous boundary flows of the volume balance (the junctions keep theirs,
+/// `solver::coupling`).
 struct History {
     /// Right-hand side of each group's previous step (whole state, the stepper's order).
     f_prev: Vec<f64>,
     have_prev: Vec<bool>,
     dt_prev: Vec<f64>,
-    /// Fluxes of each junction end at its junction's previous solve.
-    jf_prev: Vec<(f64, f64)>,
-    j_have_prev: Vec<bool>,
-    j_dt_prev: Vec<f64>,
     /// Inlet and outlet flows at the previous steps of their vessels [m^3/s].
     qin_prev: f64,
     qout_prev: Vec<f64>,
@@ -344,25 +231,19 @@ struct History {
 
 impl History {
     /// No history: every first step is forward Euler.
-    fn new(disc: &Discretization, n_groups: usize, n_ends: usize) -> Self {
-        let nj = disc.junctions.len();
+    fn new(disc: &Discretization, n_groups: usize) -> Self {
         History {
             f_prev: vec![0.0; disc.n_state],
             have_prev: vec![false; n_groups],
             dt_prev: vec![0.0; n_groups],
-            jf_prev: vec![(0.0, 0.0); n_ends],
-            j_have_prev: vec![false; nj],
-            j_dt_prev: vec![0.0; nj],
             qin_prev: 0.0,
             qout_prev: vec![0.0; disc.outlets.len()],
         }
     }
 }
 
-/// The integrator's working state within a macro step, allocated once: the state in the
-/// stepper's order, current right-hand sides, prediction rates, step start times, the
-/// junction-flux accumulators and the junction solves' buffers and initial guesses (per
-/// junction end, flat).
+/// The integrator's working state, allocated once: the state in the stepper's order, current
+/// right-hand sides, prediction rates and step start times.
 struct Scratch {
     /// The state, in the stepper's order.
     y: Vec<f64>,
@@ -374,52 +255,24 @@ struct Scratch {
     rate: Vec<f64>,
     /// Start time of each group's current step [s].
     t_start: Vec<f64>,
-    /// Accumulated time-weighted junction fluxes of each junction end over the current step
-    /// of its vessel, lifted onto the modes when that step ends (J_v).
-    acc: Vec<(f64, f64)>,
-    /// Fluxes of each junction end at its junction's latest solve.
-    jf_cur: Vec<(f64, f64)>,
-    /// Last solved junction areas (the next solve starts from them).
-    j_guess: Vec<f64>,
-    /// End states and fluxes of the junction being solved.
-    states: Vec<(f64, f64)>,
-    fluxes: Vec<(f64, f64)>,
 }
 
 impl Scratch {
-    fn new(disc: &Discretization, n_groups: usize, n_ends: usize) -> Self {
+    fn new(disc: &Discretization, n_groups: usize) -> Self {
         let n = disc.n_state;
-        let maxe = disc
-            .junctions
-            .iter()
-            .map(|j| j.ends.len())
-            .max()
-            .unwrap_or(0);
         Scratch {
             y: vec![0.0; n],
             f_cur: vec![0.0; n],
             rate: vec![0.0; n],
             t_start: vec![f64::NAN; n_groups],
-            acc: vec![(0.0, 0.0); n_ends],
-            jf_cur: vec![(0.0, 0.0); n_ends],
-            j_guess: vec![0.0; n_ends],
-            states: vec![(0.0, 0.0); maxe],
-            fluxes: vec![(0.0, 0.0); maxe],
         }
     }
-}
-
-/// Fine step `m` of a macro step, at time `t` [s], of size `delta` [s].
-#[derive(Clone, Copy)]
-struct FineStep {
-    m: usize,
-    t: f64,
-    delta: f64,
 }
 
 /// The multirate AB2 integrator: its schedule, history and scratch, and the volume balance.
 pub(crate) struct Stepper {
     pub schedule: Schedule,
+    coupling: Coupling,
     history: History,
     scratch: Scratch,
     /// Volume through the inlet and the outlets since the last reset [m^3].
@@ -432,12 +285,13 @@ impl Stepper {
     /// Strides from the element time scales of the current state (`ws.lambda` must be
     /// filled for every element, e.g. by one `vessel_rhs` of each vessel).
     pub fn new(disc: &Discretization, ws: &Workspace, levels: usize) -> Self {
-        let schedule = Schedule::new(disc, ws, levels);
-        let (n_groups, n_ends) = (schedule.groups.len(), schedule.ends.len());
+        let (schedule, coupling) = Schedule::new(disc, ws, levels);
+        let n_groups = schedule.groups.len();
         Stepper {
             schedule,
-            history: History::new(disc, n_groups, n_ends),
-            scratch: Scratch::new(disc, n_groups, n_ends),
+            coupling,
+            history: History::new(disc, n_groups),
+            scratch: Scratch::new(disc, n_groups),
             vol_in: 0.0,
             vol_out: 0.0,
             rhs_evaluations: 0,
@@ -524,7 +378,7 @@ impl Stepper {
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
         for m in 0..self.schedule.macro_len {
-            let at = FineStep {
+            let at = At {
                 m,
                 t: t0 + m as f64 * delta,
                 delta,
@@ -543,7 +397,7 @@ impl Stepper {
         &mut self,
         disc: &Discretization,
         inflow: &Inflow,
-        at: FineStep,
+        at: At,
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
         let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
@@ -561,7 +415,7 @@ impl Stepper {
             if grp.stride > 1 {
                 // Vessels that do not step every fine step are predicted at junctions.
                 for &e in &grp.ends {
-                    let end = &sched.ends[e];
+                    let end = &self.coupling.ends[e];
                     let r = end.off..end.off + 2 * end.nm;
                     let (fc, fp) = (&scr.f_cur[r.clone()], &hist.f_prev[r.clone()]);
                     for ((rate, &fc), &fp) in scr.rate[r].iter_mut().zip(fc).zip(fp) {
@@ -593,61 +447,30 @@ impl Stepper {
         Ok(())
     }
 
-    /// (a) Junctions due now, with every vessel's trace at this time; their fluxes are
-    /// accumulated for the vessel steps and lifted into the prediction rates of the groups
+    /// (a) Junctions due now, with every vessel's trace at this time (`solver::coupling`);
+    /// their fluxes at the step start are also lifted into the prediction rates of the groups
     /// that started a step now.
     #[inline]
     fn solve_junctions(
         &mut self,
         disc: &Discretization,
-        at: FineStep,
+        at: At,
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
-        let t = at.t;
-        for &j in &sched.due_j[at.m] {
-            let plan = &sched.junctions[j];
-            let (e0, e1) = (plan.e0, plan.e1);
-            let n = e1 - e0;
-            for (state, end) in scr.states.iter_mut().zip(&sched.ends[e0..e1]) {
-                // A vessel that started its step now has its traces from (b); a slower
-                // one is predicted linearly from its current step.
-                let t_start = scr.t_start[end.group];
-                *state = if t_start == t {
-                    ws.trace(end.el, end.side)
-                } else {
-                    predicted_trace(end, &scr.y, &scr.rate, t - t_start)
-                };
-            }
-            let guess = &mut scr.j_guess[e0..e1];
-            if !hist.j_have_prev[j] {
-                for (g, s) in guess.iter_mut().zip(&scr.states) {
-                    *g = s.0;
-                }
-            }
-            disc.junction_fluxes(j, &scr.states[..n], guess, &mut scr.fluxes[..n], t)?;
-            let dtj = plan.stride as f64 * at.delta;
-            let (c1, c0) = ab2_weights(hist.j_have_prev[j], dtj, hist.j_dt_prev[j]);
-            let prev = &mut hist.jf_prev[e0..e1];
-            let acc = &mut scr.acc[e0..e1];
-            let cur = &mut scr.jf_cur[e0..e1];
-            for (((&f, fp), acc), cur) in scr.fluxes[..n].iter().zip(prev).zip(acc).zip(cur) {
-                acc.0 += dtj * (c1 * f.0 + c0 * fp.0);
-                acc.1 += dtj * (c1 * f.1 + c0 * fp.1);
-                *fp = f;
-                *cur = f;
-            }
-            hist.j_have_prev[j] = true;
-            hist.j_dt_prev[j] = dtj;
-        }
-        // The prediction rates also carry the junction fluxes at the step start.
+        let (sched, scr, cp) = (&self.schedule, &mut self.scratch, &mut self.coupling);
+        let tr = Traces {
+            y: &scr.y,
+            rate: &scr.rate,
+            t_start: &scr.t_start,
+        };
+        cp.solve(disc, at, &tr, ws)?;
         for &g in &sched.start_g[at.m] {
             let grp = &sched.groups[g];
             if grp.stride == 1 {
                 continue;
             }
             for &e in &grp.ends {
-                lift_end(sched, e, scr.jf_cur[e], &mut scr.rate);
+                cp.lift_latest(e, &mut scr.rate);
             }
         }
         Ok(())
@@ -657,8 +480,9 @@ impl Stepper {
     /// coefficients and outlet states, plus the lifted junction fluxes accumulated over the
     /// step.
     #[inline]
-    fn end_steps(&mut self, at: FineStep) {
+    fn end_steps(&mut self, at: At) {
         let (sched, hist, scr) = (&self.schedule, &mut self.history, &mut self.scratch);
+        let cp = &mut self.coupling;
         for &g in &sched.end_g[at.m] {
             let grp = &sched.groups[g];
             let dtv = grp.stride as f64 * at.delta;
@@ -670,8 +494,7 @@ impl Stepper {
                 *fp = fc;
             }
             for &e in &grp.ends {
-                let acc = std::mem::take(&mut scr.acc[e]);
-                lift_end(sched, e, acc, &mut scr.y);
+                cp.lift_accumulated(e, &mut scr.y);
             }
             hist.have_prev[g] = true;
             hist.dt_prev[g] = dtv;
@@ -689,7 +512,7 @@ fn first_error(
     sched: &Schedule,
     inflow: &Inflow,
     y: &[f64],
-    at: FineStep,
+    at: At,
     ws: &mut Workspace,
     found: SolverError,
 ) -> SolverError {
@@ -724,7 +547,7 @@ pub fn stability_limit(order: usize) -> f64 {
 
 /// AB2 weights `(1 + w/2, -w/2)` with `w = dt / dt_prev`; forward Euler without history.
 #[inline]
-fn ab2_weights(have_prev: bool, dt: f64, dt_prev: f64) -> (f64, f64) {
+pub(super) fn ab2_weights(have_prev: bool, dt: f64, dt_prev: f64) -> (f64, f64) {
     if have_prev && dt == dt_prev {
         // w = 1 exactly (the common case within a macro step): no division.
         (1.5, -0.5)
