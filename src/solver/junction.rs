@@ -596,10 +596,13 @@ mod tests {
         }
     }
 
+    /// A junction's laws, traces and initial areas.
+    type Case = (Vec<EndLaw>, Vec<(f64, f64)>, Vec<f64>);
+
     /// Four bifurcations of [`ends3`]'s walls with different traces and starts (from the
     /// traces, from a guess 5 % off, from the solution, and one with a strong wave), so
     /// that the lanes stop after different numbers of Newton steps.
-    fn four_junctions() -> Vec<(Vec<EndLaw>, Vec<(f64, f64)>, Vec<f64>)> {
+    fn four_junctions() -> Vec<Case> {
         let ends = ends3();
         let laws: Vec<EndLaw> = ends
             .iter()
