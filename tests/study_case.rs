@@ -173,9 +173,14 @@ fn case_errors_are_precise() {
             "9",
         ),
         (
-            base.replace("\"af\"]", "\"xx\"]"),
-            "output.quantities[4]",
+            base.replace("\"p_dia\"]", "\"xx\"]"),
+            "output.quantities[6]",
             "\"xx\"",
+        ),
+        (
+            base.replace("\"p_dia\"]", "\"pp\"]"),
+            "output.quantities[6]",
+            "each quantity once",
         ),
         (
             base.replace("mean = 650.0", "mean = 90.0"),
@@ -250,15 +255,18 @@ fn a_case_runs_on_either_network() {
     let own = case::resolve("inflow").expect("case");
     let same = case::resolve_on("inflow", Some("network55")).expect("case");
     assert_eq!(
-        (own.hash, own.dir_name()),
-        (same.hash, "inflow".to_string())
+        (own.hash, own.dir_name().ok()),
+        (same.hash, Some("inflow".to_string()))
     );
     assert_eq!(own.scenario.network.name, "network55");
     let other = case::resolve_on("inflow", Some("network55-paper-beta")).expect("case");
     assert_eq!(other.scenario.network.name, "network55-paper-beta");
     assert_eq!(other.network, "network55-paper-beta");
     assert_ne!(other.hash, own.hash);
-    assert_eq!(other.dir_name(), "inflow-network55-paper-beta");
+    assert_eq!(
+        other.dir_name().ok().as_deref(),
+        Some("inflow-network55-paper-beta")
+    );
     let reparsed = case::parse(&other.text, &other.origin, None).expect("stored text parses");
     assert_eq!(
         (reparsed.hash, reparsed.scenario.network.name.as_str()),

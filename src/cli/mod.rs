@@ -1,5 +1,6 @@
 //! Headless commands. Progress goes to stderr; results to stdout as a table, JSON or CSV.
 
+use crate::study::{Qoi, StoreError, StudyError};
 use clap::{Parser, Subcommand};
 
 pub mod figures_cmd;
@@ -10,6 +11,7 @@ pub mod report_cmd;
 pub mod run_cmd;
 pub mod scan_cmd;
 pub mod slurm_cmd;
+mod status;
 pub mod study_cmd;
 pub mod tui_cmd;
 pub mod uq_cmd;
@@ -39,10 +41,45 @@ impl CliError {
     }
 }
 
+impl From<StoreError> for CliError {
+    /// A directory that is not (or not this) study, or a resume in another start mode, is the
+    /// user's input (exit code 2); anything else failed while reading or writing (1).
+    fn from(e: StoreError) -> Self {
+        match e {
+            StoreError::NotAStudy { .. }
+            | StoreError::DifferentCase(_)
+            | StoreError::DifferentNetwork { .. }
+            | StoreError::StartMode { .. } => CliError::input(e.to_string()),
+            _ => CliError::failed(e.to_string()),
+        }
+    }
+}
+
+impl From<StudyError> for CliError {
+    /// A case or store that cannot be used is the user's input (exit code 2); a failure while
+    /// computing is 1.
+    fn from(e: StudyError) -> Self {
+        match e {
+            StudyError::Case(_) | StudyError::Store(_) => CliError::input(e.to_string()),
+            _ => CliError::failed(e.to_string()),
+        }
+    }
+}
+
 impl std::fmt::Display for CliError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(&self.message)
     }
+}
+
+/// The value parser of `--qoi`: the names of [`Qoi::ALL`] (each with its description in
+/// `--help`), so the choices are the quantities themselves and never a copy of them.
+pub fn qoi_parser() -> impl clap::builder::TypedValueParser<Value = Qoi> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(Qoi::ALL.map(|q| PossibleValue::new(q.name()).help(q.description())))
+        .try_map(|s: String| {
+            Qoi::from_name(&s).ok_or_else(|| format!("`{s}` is not a quantity: {}", Qoi::names()))
+        })
 }
 
 /// `--threads`, `--cpus-per-task`: a whole number >= 1. Zero is refused rather than
@@ -55,6 +92,25 @@ pub fn count_arg(s: &str) -> Result<usize, String> {
             "`{s}` is not allowed: expected a whole number >= 1"
         )),
     }
+}
+
+/// The most worker threads per available core (`--threads`): more only adds switching
+/// between threads (the runs are CPU-bound), and 10 000 threads took a one-point study over a
+/// minute.
+pub const THREADS_PER_CORE: usize = 8;
+
+/// `--threads`: a whole number from 1 to [`THREADS_PER_CORE`] times the available cores.
+pub fn threads_arg(s: &str) -> Result<usize, String> {
+    let n = count_arg(s)?;
+    let cores = output::default_threads();
+    let max = THREADS_PER_CORE * cores;
+    if n > max {
+        return Err(format!(
+            "`{s}` is not allowed: at most {max} threads ({THREADS_PER_CORE} per core, {cores} \
+             cores available here)"
+        ));
+    }
+    Ok(n)
 }
 
 /// `--order` and other whole numbers that may be 0 (their command checks the range).

@@ -8,16 +8,16 @@
 //! last complete level.
 
 use super::output::truncate;
-use super::study_cmd::study_error;
+use super::status::{read_notes, status_note, write_status};
 use super::{CliError, Format};
-use crate::study::case;
 use crate::study::stats::{QoiStatistics, StudyStatistics};
 use crate::study::store;
 use crate::study::{Qoi, Study};
+use crate::uq::sobol::{first_label, second_label, total_label};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Grouping of report rows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Default)]
@@ -27,33 +27,11 @@ pub enum By {
     Group,
 }
 
-/// Quantity selection of a report.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum QoiArg {
-    PMean,
-    Pp,
-    Ad,
-    Rm,
-    Af,
-}
-
-impl From<QoiArg> for Qoi {
-    fn from(q: QoiArg) -> Qoi {
-        match q {
-            QoiArg::PMean => Qoi::PMean,
-            QoiArg::Pp => Qoi::Pp,
-            QoiArg::Ad => Qoi::Ad,
-            QoiArg::Rm => Qoi::Rm,
-            QoiArg::Af => Qoi::Af,
-        }
-    }
-}
-
 /// Statistics of a study directory (finished, still running, or stopped part-way).
 ///
 /// Per artery (or group): mean, std, Sobol' first/second/total indices, correlation with each
 /// input and the change from the previous complete level, for the last complete level of the
-/// grid. Pressures in mmHg. Artery rows carry the path distance from the aortic root to the
+/// grid. Pressures in mmHg, AD in percent (each row names its unit). Artery rows carry the path distance from the aortic root to the
 /// midpoint [m] and the bifurcation generation. Group rows are the statistics of the
 /// group-averaged quantity. RM = P_b / P_f from Parker & Jones wave separation (amplitudes of
 /// the separated waves over the last cycle); AF = PP / PP of artery 5 (right common carotid).
@@ -66,54 +44,8 @@ pub struct ReportArgs {
     #[arg(long, value_enum, default_value = "artery")]
     pub by: By,
     /// Quantity (default: pp for a table, every kept quantity for json/csv).
-    #[arg(long, value_enum)]
-    pub qoi: Option<QoiArg>,
-}
-
-/// One line per level, and what the statistics are.
-pub(super) fn write_status(out: &mut impl Write, st: &StudyStatistics) -> std::io::Result<()> {
-    for l in &st.levels {
-        writeln!(
-            out,
-            "  level {}: {:>5} points, {:>5} ok, {:>3} failed, order {}{}",
-            l.level,
-            l.points,
-            l.ok,
-            l.failed,
-            l.order,
-            if l.complete { ", complete" } else { "" }
-        )?;
-    }
-    writeln!(out, "{}", status_note(st))
-}
-
-/// What the statistics shown are, in words.
-pub(super) fn status_note(st: &StudyStatistics) -> String {
-    let used = st.statistics.as_ref().map(|s| s.level);
-    let mut s = match (st.finished, st.failures.is_empty()) {
-        (true, true) => format!("finished: every point of level {} ran", st.target_level),
-        (true, false) => format!(
-            "finished with {} failed points: a sparse-grid projection needs every point of a level",
-            st.failures.len()
-        ),
-        (false, _) => {
-            let done: usize = st.levels.last().map_or(0, |l| l.ok + l.failed);
-            format!(
-                "NOT FINISHED (still running, or stopped part-way): {} of {} points of level {} done",
-                done,
-                st.levels.last().map_or(0, |l| l.points),
-                st.target_level
-            )
-        }
-    };
-    match used {
-        Some(l) if l == st.target_level => s.push_str(&format!("; statistics of level {l}")),
-        Some(l) => s.push_str(&format!(
-            "; statistics are those of level {l}, the last complete level"
-        )),
-        None => s.push_str("; no level is complete yet, so there are no statistics"),
-    }
-    s
+    #[arg(long, value_parser = super::qoi_parser())]
+    pub qoi: Option<Qoi>,
 }
 
 #[derive(Serialize)]
@@ -147,6 +79,8 @@ struct ReportJson<'a> {
     status: String,
     target_level: usize,
     samples: SampleCounts,
+    /// Whether the records were computed on the network the case loads now.
+    network: &'a store::NetworkCheck,
     levels: &'a [crate::study::LevelStatus],
     failures: &'a [crate::study::FailedPoint],
     field: Option<FieldInfo>,
@@ -173,6 +107,16 @@ struct SampleCounts {
     torn_discarded: usize,
     /// Records of a point already read from another line or shard file (counted once).
     duplicates_skipped: usize,
+    /// Good records of points outside the study's grid (not used).
+    outside_grid: usize,
+    /// Records used without a checksum (written by an earlier version).
+    unchecked: usize,
+    /// Lines not used: file, line, key, why, and whether a good record of the key is used.
+    rejected: Vec<store::Rejected>,
+    /// Keys with records that differ: the first is used.
+    conflicts: Vec<store::Conflict>,
+    /// Files named like record files that are not regular files (not read).
+    skipped_files: Vec<store::Skipped>,
     store_bytes: u64,
 }
 
@@ -186,12 +130,13 @@ struct FieldInfo {
     applied: bool,
 }
 
-const DEFINITIONS: &str = "midpoint of each artery, last cycle: PP = Psys - Pdia [mmHg]; AD = (Asys - Adia)/Adia; RM = Pb/Pf with Pf, Pb the amplitudes of the Parker & Jones (1990) separated waves; AF = PP / PP(artery 5, right common carotid); p_mean = cycle mean [mmHg]. Group rows: statistics of the group-averaged quantity. Sobol' indices from the PCE coefficients (Sudret 2008); change = |level - previous complete level|.";
+const DEFINITIONS: &str = "midpoint of each artery, last cycle: p_mean = cycle mean [mmHg]; p_sys, p_dia = largest and smallest pressure [mmHg]; PP = p_sys - p_dia [mmHg]; AD = (Asys - Adia)/Adia [%]; RM = Pb/Pf [1] with Pf, Pb the amplitudes of the Parker & Jones (1990) separated waves; AF = PP / PP(artery 5, right common carotid) [1]. mean, std, change_mean and change_std are in the row's unit. Group rows: statistics of the group-averaged quantity. Sobol' indices from the PCE coefficients (Sudret 2008): first = first-order S1, second = S2 of each pair, total = ST; change = |level - previous complete level|.";
 
 fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> Vec<Row<'a>> {
     let names = &st.inputs;
     let mk = |scope, id, name: &'a str, group: &'a str, dist, gen, q: &QoiStatistics| {
-        let (unit, f) = q.qoi.report_unit();
+        let unit = q.qoi.unit();
+        let f = |x: f64| unit.from_si(x);
         let pairs = |v: &[f64]| -> Vec<(String, f64)> {
             names.iter().cloned().zip(v.iter().copied()).collect()
         };
@@ -209,15 +154,15 @@ fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> 
             path_distance_m: dist,
             generation: gen,
             qoi: q.qoi.name(),
-            unit,
-            mean: q.stats.mean * f,
-            std: q.stats.std * f,
+            unit: unit.symbol(),
+            mean: f(q.stats.mean),
+            std: f(q.stats.std),
             first: pairs(&q.stats.first),
             second,
             total: pairs(&q.stats.total),
             correlation: pairs(&q.stats.correlation),
-            change_mean: q.change.as_ref().map(|c| c.mean * f),
-            change_std: q.change.as_ref().map(|c| c.std * f),
+            change_mean: q.change.as_ref().map(|c| f(c.mean)),
+            change_std: q.change.as_ref().map(|c| f(c.std)),
             change_first: q.change.as_ref().map(|c| c.first),
             change_total: q.change.as_ref().map(|c| c.total),
         }
@@ -251,45 +196,15 @@ fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> 
     out
 }
 
-/// A study directory read back: its manifest, the study it holds, its samples and point results.
-pub(super) struct OpenedStudy {
-    pub manifest: store::Manifest,
-    pub study: Study,
-    pub stored: Vec<store::StoredSample>,
-    pub read: store::ReadReport,
-    pub points: Vec<crate::study::stats::PointResult>,
-}
-
-/// Reads a study directory (finished, running or stopped; no lock is taken).
-pub(super) fn open_study(dir: &Path) -> Result<OpenedStudy, CliError> {
-    let manifest = store::read_manifest(dir).map_err(|e| CliError::input(e.to_string()))?;
-    let case = case::parse(
-        &manifest.case_text,
-        &manifest.case_origin,
-        manifest.case_dir.as_deref().map(Path::new),
-    )
-    .map_err(|e| CliError::failed(format!("the case stored in {}: {e}", dir.display())))?;
-    let study = Study::new(case, Some(manifest.level)).map_err(study_error)?;
-    let (stored, read) = store::read_samples(dir).map_err(|e| CliError::failed(e.to_string()))?;
-    let points = study.points_from_store(&stored).map_err(study_error)?;
-    Ok(OpenedStudy {
-        manifest,
-        study,
-        stored,
-        read,
-        points,
-    })
-}
-
 pub fn report(a: &ReportArgs) -> Result<(), CliError> {
-    let OpenedStudy {
-        manifest,
-        study,
-        stored,
+    let opened = store::open(&a.dir)?;
+    let store::Contents {
+        samples: stored,
         read: rep,
         points,
-    } = open_study(&a.dir)?;
-    let st = study.statistics(&points).map_err(study_error)?;
+    } = opened.read()?;
+    let (manifest, study) = (&opened.manifest, &opened.study);
+    let st = study.statistics(&points)?;
     let counts = SampleCounts {
         records: stored.len(),
         ok: stored.iter().filter(|s| s.is_ok()).count(),
@@ -297,8 +212,15 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
         not_converged: stored.iter().filter(|s| s.converged == Some(false)).count(),
         torn_discarded: rep.torn,
         duplicates_skipped: rep.duplicates,
+        outside_grid: rep.outside_grid,
+        unchecked: rep.unchecked,
+        rejected: rep.rejected.clone(),
+        conflicts: rep.conflicts.clone(),
+        skipped_files: rep.skipped.clone(),
         store_bytes: rep.bytes,
     };
+    let mut notes = read_notes(&rep, 20);
+    notes.extend(opened.network.note());
     let field = study.case.field.as_ref().map(|f| FieldInfo {
         arteries: f.arteries.clone(),
         length_m: f.length_m,
@@ -307,7 +229,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
         variance_fraction: f.variance_fraction(),
         applied: f.applied,
     });
-    let qoi = a.qoi.map(Qoi::from);
+    let qoi = a.qoi;
     let mut out = std::io::stdout().lock();
     let io = |e: std::io::Error| CliError::failed(e.to_string());
     match a.format {
@@ -320,6 +242,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
                 status: status_note(&st),
                 target_level: st.target_level,
                 samples: counts,
+                network: &opened.network,
                 levels: &st.levels,
                 failures: &st.failures,
                 field,
@@ -342,14 +265,18 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
                 return Err(CliError::failed(status_note(&st)));
             };
             eprintln!("{}", status_note(&st));
+            for n in &notes {
+                eprintln!("{n}");
+            }
             write_csv(&mut out, s, a.by, qoi).map_err(io)?;
         }
         Format::Table => print_table(
             &mut out,
             a,
-            &study,
-            &manifest,
+            study,
+            manifest,
             &counts,
+            &notes,
             field.as_ref(),
             &st,
             qoi,
@@ -367,6 +294,7 @@ fn print_table(
     study: &Study,
     manifest: &store::Manifest,
     counts: &SampleCounts,
+    notes: &[String],
     field: Option<&FieldInfo>,
     st: &StudyStatistics,
     qoi: Option<Qoi>,
@@ -389,6 +317,9 @@ fn print_table(
         counts.torn_discarded,
         counts.store_bytes as f64 / 1e6
     )?;
+    for n in notes {
+        writeln!(out, "{n}")?;
+    }
     if let Some(f) = field {
         writeln!(
             out,
@@ -441,13 +372,13 @@ fn write_csv(
     .iter()
     .map(|x| x.to_string())
     .collect();
-    header.extend(names.iter().map(|n| format!("S_{n}")));
+    header.extend(names.iter().map(|n| first_label(n)));
     for i in 0..names.len() {
         for j in i + 1..names.len() {
-            header.push(format!("S_{}_{}", names[i], names[j]));
+            header.push(second_label(&names[i], &names[j]));
         }
     }
-    header.extend(names.iter().map(|n| format!("ST_{n}")));
+    header.extend(names.iter().map(|n| total_label(n)));
     header.extend(names.iter().map(|n| format!("rho_{n}")));
     header.extend(
         ["change_mean", "change_std", "change_first", "change_total"]
@@ -492,12 +423,11 @@ fn write_table(
     by: By,
     qoi: Qoi,
 ) -> std::io::Result<()> {
-    let (unit, _) = qoi.report_unit();
+    let unit = qoi.unit().symbol();
     writeln!(
         out,
-        "\n{} [{}] at level {} ({} points, order {}){}",
+        "\n{} [{unit}] at level {} ({} points, order {}){}; mean, std, d_mean, d_std in {unit}",
         qoi.name(),
-        unit,
         s.level,
         s.points,
         s.order,
@@ -509,14 +439,14 @@ fn write_table(
         "{:>3} {:<24} {:>6} {:>3} {:>9} {:>8}",
         "id", "name", "dist_m", "gen", "mean", "std"
     );
-    for n in names {
-        head.push_str(&format!(" {:>6}", format!("S_{n}")));
-    }
-    for n in names {
-        head.push_str(&format!(" {:>6}", format!("ST_{n}")));
-    }
-    for n in names {
-        head.push_str(&format!(" {:>6}", format!("r_{n}")));
+    // Index and correlation columns as wide as their labels (at least 6).
+    let labels: Vec<String> = (names.iter().map(|n| first_label(n)))
+        .chain(names.iter().map(|n| total_label(n)))
+        .chain(names.iter().map(|n| format!("r_{n}")))
+        .collect();
+    let widths: Vec<usize> = labels.iter().map(|l| l.chars().count().max(6)).collect();
+    for (l, w) in labels.iter().zip(&widths) {
+        head.push_str(&format!(" {l:>w$}"));
     }
     head.push_str(&format!(" {:>8} {:>8}", "d_mean", "d_std"));
     writeln!(out, "{head}")?;
@@ -530,8 +460,9 @@ fn write_table(
             r.mean,
             r.std
         );
-        for (_, v) in r.first.iter().chain(&r.total).chain(&r.correlation) {
-            line.push_str(&format!(" {v:>6.3}"));
+        let values = r.first.iter().chain(&r.total).chain(&r.correlation);
+        for ((_, v), w) in values.zip(&widths) {
+            line.push_str(&format!(" {v:>w$.3}"));
         }
         line.push_str(&format!(
             " {:>8} {:>8}",

@@ -12,7 +12,7 @@
 use super::study_cmd::StudyTarget;
 use super::CliError;
 use crate::study::slurm::{self, ArrayJob};
-use crate::study::store::{self, StoreError};
+use crate::study::store;
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -71,9 +71,9 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
     let stored = if store::is_study_dir(&dir) {
         if !a.dry_run {
             // Refuses another case's directory before anything is submitted.
-            store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
+            store::init(&dir, &study.case, study.level, study.grid.len())?;
         }
-        store::read_samples(&dir).map_err(store_error)?.0
+        store::read_samples(&dir)?.0
     } else {
         Vec::new()
     };
@@ -96,6 +96,7 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
     let job = ArrayJob {
         exe,
         case: case_arg,
+        network: a.target.network.clone(),
         level: study.level,
         dir: dir.clone(),
         shards: a.shards,
@@ -109,13 +110,13 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
         cpus_per_task: a.cpus_per_task,
         extra: a.sbatch_opt.clone(),
     };
-    let text = slurm::script(&job);
+    let text = slurm::script(&job).map_err(|e| CliError::input(e.to_string()))?;
     if a.dry_run {
         print!("{text}");
         return Ok(());
     }
-    store::init(&dir, &study.case, study.level, study.grid.len()).map_err(store_error)?;
-    let script = store::write_slurm_script(&dir, &text).map_err(store_error)?;
+    store::init(&dir, &study.case, study.level, study.grid.len())?;
+    let script = store::write_slurm_script(&dir, &text)?;
     let id = sbatch(&script)?;
     eprintln!(
         "submitted {} of {} shards (--array={}) of study `{}` level {} into {}",
@@ -132,13 +133,6 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
     );
     println!("{id}");
     Ok(())
-}
-
-fn store_error(e: StoreError) -> CliError {
-    match e {
-        StoreError::DifferentCase(_) => CliError::input(e.to_string()),
-        _ => CliError::failed(e.to_string()),
-    }
 }
 
 /// Submits the script with `sbatch --parsable`; returns the job id.

@@ -9,30 +9,34 @@
 
 use super::output::{default_threads, fmt_secs, join};
 use super::progress::progress_loop;
-use super::report_cmd::write_status;
+use super::status::{read_notes, write_status};
 use super::CliError;
 use crate::study::case;
 use crate::study::event::{Outcome, Summary};
+use crate::study::invocation::{ShardArg, StudyInvocation, ThreadsArg};
 use crate::study::stats::StudyStatistics;
-use crate::study::store::{self, ReadReport, RunLogEntry, Store, StoreError};
-use crate::study::{Qoi, Shard, Study, StudyError, StudyEvent};
+use crate::study::store::{self, ReadReport, RunLogEntry, Store};
+use crate::study::{Qoi, Shard, Study, StudyEvent};
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Arc;
 
 /// Runs a study (sparse-grid UQ of a case) into a study directory, resuming it if present.
 ///
 /// The case is a built-in (`inflow`, `proximal`, `proximal-distal`) or a case preset file (see
 /// presets/cases/*.toml). Levels run one after the other through the nested Gauss-Patterson
 /// grid; every finished sample is appended to the directory's record file at once, so a killed
-/// study loses nothing and the same command resumes it.
+/// study loses nothing and the same command resumes it. SIGTERM, SIGINT or SIGHUP stop it as a
+/// cancel does: it says what is kept and how to resume, and exits with 128 + the signal's
+/// number (a second signal ends it at once).
 #[derive(Args, Debug)]
 pub struct StudyArgs {
     #[command(flatten)]
     pub target: StudyTarget,
-    /// Worker threads (default: available cores).
-    #[arg(long, value_parser = super::count_arg)]
+    /// Worker threads (default: available cores; at most a few per core).
+    #[arg(long, value_parser = super::threads_arg)]
     pub threads: Option<usize>,
     /// No progress line.
     #[arg(long)]
@@ -73,23 +77,22 @@ impl StudyTarget {
     pub fn resolve(&self) -> Result<(Study, PathBuf), CliError> {
         let case = case::resolve_on(&self.case, self.network.as_deref())
             .map_err(|e| CliError::input(e.to_string()))?;
-        let study = Study::new(case, self.level).map_err(study_error)?;
-        let dir = self
-            .out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("studies").join(study.case.dir_name()));
+        let study = Study::new(case, self.level)?;
+        let dir = match &self.out {
+            Some(d) => d.clone(),
+            None => PathBuf::from("studies").join(
+                study
+                    .case
+                    .dir_name()
+                    .map_err(|e| CliError::input(e.to_string()))?,
+            ),
+        };
         Ok((study, dir))
     }
 }
 
-pub(super) fn study_error(e: StudyError) -> CliError {
-    match e {
-        StudyError::Case(_) | StudyError::Store(_) => CliError::input(e.to_string()),
-        _ => CliError::failed(e.to_string()),
-    }
-}
-
 pub fn study(a: &StudyArgs) -> Result<(), CliError> {
+    let (stop, signal) = stop_on_signals()?;
     let shard = a
         .shard
         .as_deref()
@@ -104,14 +107,10 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         study.level,
         study.grid.len(),
         shard.map(|s| s.file_tag()).as_deref(),
-    )
-    .map_err(|e| match e {
-        StoreError::DifferentCase(_) => CliError::input(e.to_string()),
-        _ => CliError::failed(e.to_string()),
-    })?;
+    )?;
     store::check_start_mode(&dir, &stored, study.warm_start)
         .map_err(|e| CliError::input(e.to_string()))?;
-    let prior = study.points_from_store(&stored).map_err(study_error)?;
+    let prior = study.points_from_store(&stored)?;
     let already = prior
         .iter()
         .enumerate()
@@ -124,11 +123,10 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     let (tx, rx) = std::sync::mpsc::channel::<StudyEvent>();
     let quiet = a.quiet;
     let progress = std::thread::spawn(move || progress_loop(rx, quiet));
-    let cancel = AtomicBool::new(false);
-    let result = crate::study::run_shard(&study, prior, &mut store, threads, &tx, &cancel, shard);
+    let result = crate::study::run_shard(&study, prior, &mut store, threads, &tx, &stop, shard);
     drop(tx);
     let _ = progress.join();
-    let (summary, points) = result.map_err(study_error)?;
+    let (summary, points) = result?;
     // One line per invocation: the wall-time history of the directory.
     let _ = store::append_run_log(
         &dir,
@@ -144,11 +142,64 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
             wall_s: summary.wall_s,
         },
     );
-    let st = study.statistics(&points).map_err(study_error)?;
+    let st = study.statistics(&points)?;
     print_summary(&study, &dir, shard, &summary, &st);
-    match summary.outcome {
-        Outcome::Cancelled => Err(CliError::failed("the study was cancelled")),
+    let resume = invocation(a, shard, &dir).to_shell();
+    match (summary.outcome, signal.load(Ordering::SeqCst)) {
+        (Outcome::Cancelled, 0) => Err(CliError::failed(format!(
+            "the study was cancelled; resume it with `pulsescope {resume}`"
+        ))),
+        (Outcome::Cancelled, sig) => Err(CliError {
+            code: 128 + sig as i32,
+            message: format!(
+                "stopped by {}: {} of {} points are kept in {} (every finished sample; the runs \
+                 in progress were dropped). Resume with `pulsescope {resume}`",
+                signal_hook::low_level::signal_name(sig as i32).unwrap_or("a signal"),
+                summary.ran + summary.resumed,
+                summary.total,
+                dir.display()
+            ),
+        }),
         _ => Ok(()),
+    }
+}
+
+/// The signals that stop a study: the first one stops it as a cancel does (the runs in
+/// progress are dropped, every finished sample is on disk), a second one ends the process at
+/// once (the signal's default action).
+const STOP_SIGNALS: [i32; 3] = [
+    signal_hook::consts::SIGTERM,
+    signal_hook::consts::SIGINT,
+    signal_hook::consts::SIGHUP,
+];
+
+/// Handles [`STOP_SIGNALS`]: the flag a signal sets, and the number of the signal.
+fn stop_on_signals() -> Result<(Arc<AtomicBool>, Arc<AtomicUsize>), CliError> {
+    use signal_hook::flag;
+    let stop = Arc::new(AtomicBool::new(false));
+    let which = Arc::new(AtomicUsize::new(0));
+    for sig in STOP_SIGNALS {
+        // In this order: the default action only if an earlier signal set the flag already.
+        flag::register_conditional_default(sig, Arc::clone(&stop))
+            .and_then(|_| flag::register_usize(sig, Arc::clone(&which), sig as usize))
+            .and_then(|_| flag::register(sig, Arc::clone(&stop)))
+            .map_err(|e| CliError::failed(format!("cannot handle signal {sig}: {e}")))?;
+    }
+    Ok((stop, which))
+}
+
+/// The invocation `a` is, with its shard parsed and its directory resolved to `dir`: what
+/// resumes this study.
+pub(super) fn invocation(a: &StudyArgs, shard: Option<Shard>, dir: &Path) -> StudyInvocation {
+    StudyInvocation {
+        case: a.target.case.clone(),
+        network: a.target.network.clone(),
+        level: a.target.level,
+        out: dir.to_path_buf(),
+        shard: shard.map(ShardArg::Fixed),
+        threads: a.threads.map(ThreadsArg::Count),
+        quiet: a.quiet,
+        cold: a.cold,
     }
 }
 
@@ -184,6 +235,9 @@ fn announce(
                 String::new()
             }
         );
+    }
+    for n in read_notes(rep, 10) {
+        eprintln!("{n}");
     }
     if let Some(f) = study.case.field.as_ref() {
         eprintln!(
@@ -239,21 +293,27 @@ fn print_summary(
     }
     let _ = write_status(&mut out, st);
     if let Some(s) = &st.statistics {
-        let _ = writeln!(out, "\nPP by group at level {} (mmHg):", s.level);
+        let pp = Qoi::Pp;
+        let _ = writeln!(
+            out,
+            "\n{} by group at level {} ({}):",
+            pp.label(),
+            s.level,
+            pp.unit().symbol()
+        );
         let q = s
             .groups
             .first()
-            .and_then(|g| g.quantities.iter().position(|q| q.qoi == Qoi::Pp));
+            .and_then(|g| g.quantities.iter().position(|q| q.qoi == pp));
         if let Some(qi) = q {
             for g in &s.groups {
                 let e = &g.quantities[qi];
-                let f = 1.0 / crate::units::PA_PER_MMHG;
                 let _ = writeln!(
                     out,
                     "  {:<20} mean {:7.2}  std {:6.2}  S1 [{}]",
                     g.name,
-                    e.stats.mean * f,
-                    e.stats.std * f,
+                    pp.to_display(e.stats.mean),
+                    pp.to_display(e.stats.std),
                     join(&e.stats.first, 3)
                 );
             }
@@ -264,4 +324,51 @@ fn print_summary(
         "\nfull statistics: pulsescope report {}",
         dir.display()
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::{Cli, Command};
+    use clap::Parser;
+
+    /// Every [`StudyInvocation`] field survives its arguments parsed back by the command line's
+    /// own parser: a flag renamed on either side fails here.
+    #[test]
+    fn an_invocation_parses_back_to_itself() {
+        let base = StudyInvocation {
+            case: "inflow".into(),
+            network: None,
+            level: None,
+            out: PathBuf::from("studies/inflow"),
+            shard: None,
+            threads: None,
+            quiet: false,
+            cold: false,
+        };
+        let full = StudyInvocation {
+            case: "/cases/my case.toml".into(),
+            network: Some("network55-paper-beta".into()),
+            level: Some(4),
+            out: PathBuf::from("/scratch/u/a dir"),
+            shard: Some(ShardArg::Fixed(Shard::new(2, 5).expect("shard"))),
+            threads: Some(ThreadsArg::Count(3)),
+            quiet: true,
+            cold: true,
+        };
+        for inv in [base, full] {
+            let args = inv.to_args();
+            let cli = Cli::try_parse_from(std::iter::once("pulsescope".to_string()).chain(args))
+                .unwrap_or_else(|e| panic!("{inv:?}: {e}"));
+            let Some(Command::Study(a)) = cli.command else {
+                panic!("{inv:?} is not a study command");
+            };
+            let shard = a
+                .shard
+                .as_deref()
+                .map(|s| Shard::parse(s).expect("a shard"));
+            let dir = a.target.out.clone().expect("--out");
+            assert_eq!(invocation(&a, shard, &dir), inv);
+        }
+    }
 }

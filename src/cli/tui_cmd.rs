@@ -15,8 +15,8 @@ pub struct TuiArgs {
     /// Where the cases' study directories are (`<DIR>/<case>`).
     #[arg(long, value_name = "DIR", default_value = "studies")]
     pub studies: PathBuf,
-    /// Worker threads of the visible study (default: available cores).
-    #[arg(long, value_parser = super::count_arg)]
+    /// Worker threads of the visible study (default: available cores; at most a few per core).
+    #[arg(long, value_parser = super::threads_arg)]
     pub threads: Option<usize>,
     /// Target level of every case (default: each case's own; for quick checks and tests).
     #[arg(long, hide = true, value_parser = super::level_arg)]
@@ -106,5 +106,11 @@ impl From<&TuiArgs> for crate::tui::Options {
 
 /// The workbench (`pulsescope` with no command opens it with the defaults).
 pub fn tui(a: &TuiArgs) -> Result<(), CliError> {
-    crate::tui::launch(a.into()).map_err(|e| CliError::failed(e.to_string()))
+    crate::tui::launch(a.into()).map_err(|e| match e {
+        crate::tui::LaunchError::Signal(n) => CliError {
+            code: 128 + n,
+            message: e.to_string(),
+        },
+        e => CliError::failed(e.to_string()),
+    })
 }

@@ -14,7 +14,6 @@
 use super::case::{C0Field, Case, Parameter};
 use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, StoredState, Waveforms};
 use crate::analysis::network_quantities;
-use crate::analysis::Qoi;
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::dg::Discretization;
@@ -69,6 +68,45 @@ pub fn scenario_at(case: &Case, x: &[f64]) -> Result<Scenario, SampleError> {
         apply_field(&mut sc, f, &kl_xi)?;
     }
     Ok(sc)
+}
+
+/// Refuses a case whose largest run is larger than the solver is given
+/// ([`crate::preset::budget`]): the run at the longest period and the largest wave speeds of
+/// its inputs' ranges (the other inputs at their means). A point made larger still by a c0
+/// field fails on its own, with the reason ([`run_point`]).
+pub fn check_size(case: &Case) -> Result<(), crate::preset::PresetError> {
+    let x: Vec<f64> = case
+        .inputs
+        .iter()
+        .map(|i| {
+            let (low, high) = i.distribution.support();
+            match i.parameter {
+                Parameter::Period | Parameter::C0 { .. } => high,
+                Parameter::QMean | Parameter::QMax | Parameter::KlMode { .. } => 0.5 * (low + high),
+            }
+        })
+        .collect();
+    let Ok(sc) = scenario_at(case, &x) else {
+        return Ok(());
+    };
+    sc.check_size().map(|_| ()).map_err(|e| {
+        let (field, value, allowed) = match e {
+            crate::preset::SettingError::Invalid {
+                field,
+                value,
+                allowed,
+            } => (field, value, allowed),
+            crate::preset::SettingError::Missing { field, expected } => {
+                (field, String::new(), expected)
+            }
+        };
+        crate::preset::PresetError::Invalid {
+            origin: case.origin.clone(),
+            field: format!("{field} (the case's largest run: its inputs at {x:?})"),
+            value,
+            allowed,
+        }
+    })
 }
 
 /// Writes the c0 field at `xi` into the arteries of its path.
@@ -251,16 +289,13 @@ pub fn run_point(
     warm: Option<&WarmStart<'_>>,
     cancelled: &dyn Fn() -> bool,
 ) -> Option<SampleRecord> {
-    let x: Vec<f64> = case
-        .inputs
-        .iter()
-        .zip(xi)
-        .map(|(i, &z)| i.distribution.to_physical(z))
-        .collect();
-    let outcome = match scenario_at(case, &x) {
-        Err(e) => SampleOutcome::Failed {
-            reason: e.to_string(),
-        },
+    let x = case.physical(xi);
+    // A point too large for the solver (a c0 field's extreme) fails with the reason.
+    let sized = scenario_at(case, &x)
+        .map_err(|e| e.to_string())
+        .and_then(|sc| sc.check_size().map(|_| sc).map_err(|e| e.to_string()));
+    let outcome = match sized {
+        Err(reason) => SampleOutcome::Failed { reason },
         Ok(sc) => {
             let start = Instant::now();
             match run_warm(case, &sc, warm, cancelled) {
@@ -390,12 +425,7 @@ fn predicted(
     }
     let mut networks = Vec::with_capacity(warm.donors.len());
     for d in &warm.donors {
-        let x: Vec<f64> = case
-            .inputs
-            .iter()
-            .zip(d.xi)
-            .map(|(i, &z)| i.distribution.to_physical(z))
-            .collect();
+        let x = case.physical(d.xi);
         let donor = scenario_at(case, &x).map_err(|e| Some(format!("donor {}: {e}", d.key)))?;
         networks.push(donor.network);
     }
@@ -424,16 +454,7 @@ fn output_of(case: &Case, sc: &Scenario, sim: &Simulation, elapsed_s: f64) -> Sa
         .iter()
         .map(|&q| QoiValues {
             qoi: q,
-            values: aq
-                .iter()
-                .map(|a| match q {
-                    Qoi::PMean => a.midpoint.p_mean,
-                    Qoi::Pp => a.midpoint.pp,
-                    Qoi::Ad => a.midpoint.ad,
-                    Qoi::Rm => a.midpoint.rm,
-                    Qoi::Af => a.af_pp.unwrap_or(f64::NAN),
-                })
-                .collect(),
+            values: aq.iter().map(|a| q.value(a).unwrap_or(f64::NAN)).collect(),
         })
         .collect();
     let n = case.waveform_samples;

@@ -12,6 +12,7 @@
 //! [`apply_stiffness`]), so that the scenario-editing methods of the model types can take their
 //! place one by one.
 
+use crate::analysis::physiology::{physiology, Physiology};
 use crate::analysis::qoi::{network_quantities, ArteryQuantities};
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
@@ -130,6 +131,8 @@ pub enum ScanError {
     SameParameter { param: &'static str },
     #[error("the grid has {points} points; at most {MAX_POINTS}")]
     TooManyPoints { points: usize },
+    #[error(transparent)]
+    Size(crate::preset::SettingError),
 }
 
 /// The values of the scan parameters (display units: s, ml/s, ml/s, factor).
@@ -203,6 +206,7 @@ impl ScanParams {
         let mut sc = base.clone();
         apply_inflow(&mut sc, self.period_s, self.q_mean_ml_s, self.q_max_ml_s)?;
         apply_stiffness(&mut sc, self.target, self.stiffness)?;
+        sc.check_size().map_err(ScanError::Size)?;
         Ok(sc)
     }
 
@@ -297,20 +301,14 @@ pub struct ScanResult {
     pub cycles: usize,
     pub converged: bool,
     pub elapsed: Duration,
+    /// The network's operating summary at this run (`None` in test fixtures).
+    pub physiology: Option<Physiology>,
 }
 
 impl ScanResult {
     /// Quantity `q` of artery `v` (SI; `None` for an unknown artery, or AF without reference).
     pub fn value(&self, v: usize, q: Qoi) -> Option<f64> {
-        let a = self.quantities.get(v)?;
-        let m = &a.midpoint;
-        match q {
-            Qoi::PMean => Some(m.p_mean),
-            Qoi::Pp => Some(m.pp),
-            Qoi::Ad => Some(m.ad),
-            Qoi::Rm => Some(m.rm),
-            Qoi::Af => a.af_pp,
-        }
+        q.value(self.quantities.get(v)?)
     }
 }
 
@@ -381,6 +379,7 @@ pub fn run_scan_point_from(
         cycles: sim.cycles,
         converged: sim.converged,
         elapsed: t0.elapsed(),
+        physiology: Some(physiology(&sc.network, &sim)),
     };
     Ok((result, sim.end_state))
 }

@@ -170,6 +170,16 @@ impl Case {
         self.inputs.iter().map(|i| i.name.clone()).collect()
     }
 
+    /// The physical input values (units of [`Parameter::unit`]) at reference coordinates `xi`
+    /// in [-1, 1]^d: what a point of the grid runs and its record keeps.
+    pub fn physical(&self, xi: &[f64]) -> Vec<f64> {
+        self.inputs
+            .iter()
+            .zip(xi)
+            .map(|(i, &z)| i.distribution.to_physical(z))
+            .collect()
+    }
+
     /// Checks a requested level against the case: `1..=max_level`.
     pub fn check_level(&self, level: usize) -> Result<usize, CaseError> {
         if (1..=self.max_level).contains(&level) {
@@ -189,15 +199,7 @@ impl Case {
     }
 }
 
-/// FNV-1a 64-bit hash (stable across platforms and versions).
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
+pub use crate::preset::fnv1a64;
 
 /// Loads a built-in case by name, or else a case file.
 pub fn resolve(name_or_path: &str) -> Result<Case, CaseError> {
@@ -257,11 +259,25 @@ fn with_network(text: &str, origin: &str, network: &str) -> Result<String, CaseE
 
 pub use crate::preset::DEFAULT_NETWORK;
 
+/// What a case name (the default study directory's name) may be.
+pub const DIR_NAME_RULE: &str = "1 to 64 ASCII letters, digits, `-`, `_` or `.`, starting with a \
+     letter or digit (the name of its study directory under studies/)";
+
+/// Whether `s` may name a directory under `studies/` (see [`DIR_NAME_RULE`]): no separator,
+/// no `..`, nothing absolute, nothing empty, nothing a terminal or a shell would take apart.
+pub fn is_dir_name(s: &str) -> bool {
+    (1..=64).contains(&s.len())
+        && s.starts_with(|c: char| c.is_ascii_alphanumeric())
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+}
+
 impl Case {
     /// The default study directory name: the case name, followed by the network's name when the
     /// case runs on another network than the built-in case of that name names
-    /// (`studies/inflow`, `studies/inflow-network55`).
-    pub fn dir_name(&self) -> String {
+    /// (`studies/inflow`, `studies/inflow-network55`). Refused (naming the network and what is
+    /// allowed) when the network's name cannot be part of a directory name.
+    pub fn dir_name(&self) -> Result<String, CaseError> {
         let own = builtin(&self.name).and_then(|t| {
             toml::from_str::<toml::Table>(t).ok().map(|t| {
                 t.get("network")
@@ -270,10 +286,20 @@ impl Case {
                     .to_string()
             })
         });
-        match own {
+        let name = match own {
             Some(n) if n == self.network => self.name.clone(),
             None => self.name.clone(),
             Some(_) => format!("{}-{}", self.name, self.scenario.network.name),
+        };
+        if is_dir_name(&name) {
+            Ok(name)
+        } else {
+            Err(PresetError::Invalid {
+                origin: self.origin.clone(),
+                field: "the default study directory (case name and network name)".into(),
+                value: format!("{name:?}"),
+                allowed: format!("{DIR_NAME_RULE}; give the directory with --out"),
+            })
         }
     }
 }
@@ -338,6 +364,9 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<&Path>) -> Result<Case, 
     let name = raw
         .name
         .ok_or_else(|| v.missing("name", "the case's name (a string)"))?;
+    if !is_dir_name(&name) {
+        return Err(v.invalid("name", format!("{name:?}"), DIR_NAME_RULE));
+    }
     let network = raw.network.unwrap_or_else(|| DEFAULT_NETWORK.to_string());
     let mut scenario = network_scenario(&v, &network, base_dir)?;
     let (level, max_level) = grid(&v, raw.grid)?;
@@ -462,10 +491,10 @@ fn grid(v: &V<'_>, grid: Option<RawGrid>) -> Res<(usize, usize)> {
 /// `[output]`: the quantities (each once) and the waveform samples per cycle.
 fn output(v: &V<'_>, output: Option<RawOutput>) -> Res<(Vec<Qoi>, usize)> {
     let Some(o) = output else {
-        return Ok((Qoi::ALL.to_vec(), 64));
+        return Ok((Qoi::DEFAULT.to_vec(), 64));
     };
     let q = match o.quantities {
-        None => Qoi::ALL.to_vec(),
+        None => Qoi::DEFAULT.to_vec(),
         Some(names) => {
             let mut qs = Vec::new();
             for (i, n) in names.into_iter().enumerate() {
@@ -476,7 +505,7 @@ fn output(v: &V<'_>, output: Option<RawOutput>) -> Res<(Vec<Qoi>, usize)> {
                         return Err(v.invalid(
                             &field,
                             format!("\"{n}\""),
-                            "one of p_mean, pp, ad, rm, af",
+                            format!("one of {}", Qoi::names()),
                         ))
                     }
                 };
@@ -493,7 +522,7 @@ fn output(v: &V<'_>, output: Option<RawOutput>) -> Res<(Vec<Qoi>, usize)> {
                 return Err(v.invalid(
                     "output.quantities",
                     "[]",
-                    "at least one of p_mean, pp, ad, rm, af",
+                    format!("at least one of {}", Qoi::names()),
                 ));
             }
             qs
