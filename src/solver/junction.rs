@@ -336,22 +336,21 @@ pub(crate) fn fluxes_lanes<V: Lane, const N: usize>(
     p: usize,
     x: &mut SlotStates<'_>,
 ) -> Result<(), Failure> {
-    let slot = |i: usize| p + i * V::N;
-    let ld = |v: &[f64], i: usize| V::load(t, &v[slot(i)..]);
     let (zero, inf) = (V::splat(t, 0.0), V::splat(t, f64::INFINITY));
     let mut ok = zero.eq_mask(zero);
     let mut w = [zero; N];
     let mut b = [zero; N];
     for i in 0..N {
-        let (ai, ui) = (ld(x.a, i), ld(x.u, i));
+        let q = p + i * V::N;
+        let (ai, ui) = (V::load(t, &x.a[q..]), V::load(t, &x.u[q..]));
         let bt = ai.sqrt().sqrt();
-        let c = ld(&laws.k, i) * bt;
+        let c = V::load(t, &laws.k[q..]) * bt;
         ok = ok
             .and(ai.gt_mask(zero))
             .and(c.lt_mask(inf))
             .and(ui.abs().lt_mask(c));
-        w[i] = ui + ld(&laws.sign4, i) * c;
-        let g = ld(x.guess, i);
+        w[i] = ui + V::load(t, &laws.sign4[q..]) * c;
+        let g = V::load(t, &x.guess[q..]);
         b[i] = g.gt_mask(zero).select(g.sqrt().sqrt(), bt);
     }
     if ok.bits() != V::ALL {
@@ -360,15 +359,28 @@ pub(crate) fn fluxes_lanes<V: Lane, const N: usize>(
     let (bf, uf) = newton_lanes::<V, N>(t, laws, p, &w, b)?;
     let half = V::splat(t, 0.5);
     for i in 0..N {
+        let q = p + i * V::N;
         let b2 = bf[i] * bf[i];
         let ai = b2 * b2;
-        let fu = half * uf[i] * uf[i] + ld(&laws.p0, i) + ld(&laws.bp, i) * b2;
-        let r = slot(i)..slot(i) + V::N;
+        let fu = half * uf[i] * uf[i] + V::load(t, &laws.p0[q..]) + V::load(t, &laws.bp[q..]) * b2;
+        let r = q..q + V::N;
         x.guess[r.clone()].copy_from_slice(&ai.lanes()[..V::N]);
         x.fa[r.clone()].copy_from_slice(&(ai * uf[i]).lanes()[..V::N]);
         x.fu[r].copy_from_slice(&fu.lanes()[..V::N]);
     }
     Ok(())
+}
+
+/// The `N` ends of the lane junctions from slot `p` on: lane `l` of entry `i` is
+/// `v[p + i V::N + l]`. (A function, not a closure, so that it is inlined into the AVX2
+/// context.)
+#[inline(always)]
+fn slot_lanes<V: Lane, const N: usize>(t: V::Token, v: &[f64], p: usize) -> [V; N] {
+    let mut x = [V::splat(t, 0.0); N];
+    for (i, x) in x.iter_mut().enumerate() {
+        *x = V::load(t, &v[p + i * V::N..]);
+    }
+    x
 }
 
 /// [`newton`] in lanes (see [`fluxes_lanes`]): the solutions `b` and upwind velocities.
@@ -386,20 +398,17 @@ fn newton_lanes<V: Lane, const N: usize>(
         V::splat(t, 1e-12),
         V::splat(t, 2.5e-8),
     );
-    let slots = |v: &[f64]| -> [V; N] {
-        let mut x = [zero; N];
-        for (i, x) in x.iter_mut().enumerate() {
-            *x = V::load(t, &v[p + i * V::N..]);
-        }
-        x
-    };
     let (sign, k, k4, inv_k) = (
-        slots(&laws.sign),
-        slots(&laws.k),
-        slots(&laws.k4),
-        slots(&laws.inv_k),
+        slot_lanes::<V, N>(t, &laws.sign, p),
+        slot_lanes::<V, N>(t, &laws.k, p),
+        slot_lanes::<V, N>(t, &laws.k4, p),
+        slot_lanes::<V, N>(t, &laws.inv_k, p),
     );
-    let (s4k, bp, p0) = (slots(&laws.s4k), slots(&laws.bp), slots(&laws.p0));
+    let (s4k, bp, p0) = (
+        slot_lanes::<V, N>(t, &laws.s4k, p),
+        slot_lanes::<V, N>(t, &laws.bp, p),
+        slot_lanes::<V, N>(t, &laws.p0, p),
+    );
     let ptol = V::load(t, &laws.ptol[p..]);
     // Lanes still iterating, and every lane's result once it has stopped.
     let mut active = zero.eq_mask(zero);

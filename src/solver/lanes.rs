@@ -315,10 +315,12 @@ mod avx {
 
         #[inline(always)]
         fn load(s: V3, x: &[f64]) -> Self {
-            let x: &[f64; 4] = x[..4].try_into().expect("four lanes");
+            let x: [f64; 4] = x[..4].try_into().expect("four lanes");
+            // One unaligned load (`_mm256_setr_pd` of four scalars was a call when the
+            // caller was not inlined into the AVX2 context).
             F4 {
                 s,
-                v: s.avx._mm256_setr_pd(x[0], x[1], x[2], x[3]),
+                v: pulp::bytemuck::cast(x),
             }
         }
 
