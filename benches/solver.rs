@@ -7,9 +7,11 @@
 //! (`max_cycles = 1`, no acceleration), so it measures the step loop: mesh set-up and the
 //! mean-flow solve are included but take well under 1 % of the time.
 
-use divan::black_box;
+use divan::{black_box, Bencher};
 use pulsescope::preset;
+use pulsescope::solver::dg::{BlockedRhs, Discretization};
 use pulsescope::solver::simulate;
+use std::num::NonZeroUsize;
 
 fn main() {
     divan::main();
@@ -66,4 +68,36 @@ fn network55_paper_beta_to_periodic_state() -> usize {
     let sc = preset::load_builtin("network55-paper-beta").expect("built-in preset");
     let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
     black_box(sim.cycles)
+}
+
+/// One right-hand side of every vessel of `name` at the state after its first cycle, with
+/// `per_block` vessels a block (`solver::dg::BlockedRhs`; `usize::MAX`: the whole network in
+/// one block).
+fn operator(bencher: Bencher, name: &str, per_block: usize) {
+    let mut sc = preset::load_builtin(name).expect("built-in preset");
+    sc.solver.max_cycles = 1;
+    let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
+    let disc = Discretization::new(&sc.network, &sc.solver).expect("mesh");
+    let per_block = NonZeroUsize::new(per_block.min(disc.n_vessels())).expect("> 0");
+    let blocked = BlockedRhs::new(&disc, per_block);
+    let (y, mut dy, mut ws) = (sim.end_state.y, vec![0.0; disc.n_state], disc.workspace());
+    bencher.bench_local(|| {
+        blocked
+            .eval(&disc, 0.1, &sc.inflow, black_box(&y), &mut dy, &mut ws)
+            .expect("rhs");
+        black_box(dy[0])
+    });
+}
+
+/// The blocked DG operator of network55: vessel by vessel (1) against the whole network as
+/// one block, elements four (AVX2) or two to a lane vector.
+#[divan::bench(args = [1, usize::MAX], sample_count = 50)]
+fn network55_operator_vessels_per_block(bencher: Bencher, per_block: usize) {
+    operator(bencher, "network55", per_block);
+}
+
+/// The same on ADAN56.
+#[divan::bench(args = [1, usize::MAX], sample_count = 50)]
+fn adan56_operator_vessels_per_block(bencher: Bencher, per_block: usize) {
+    operator(bencher, "adan56", per_block);
 }

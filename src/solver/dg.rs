@@ -260,6 +260,11 @@ impl Discretization {
         block.eval(self, t, inflow, y, dy, ws)
     }
 
+    /// The number of vessels.
+    pub fn n_vessels(&self) -> usize {
+        self.nm_v.len()
+    }
+
     /// Whether the operator is compiled for `order` with `nq` quadrature points (the table
     /// `operators::SUPPORTED`).
     pub fn supported(order: usize, nq: usize) -> bool {
@@ -490,4 +495,46 @@ fn junction_laws(
         off.push(laws.len());
     }
     (laws, off)
+}
+
+/// The vessel-local right-hand side of every vessel ([`Discretization::vessel_rhs`]) in the
+/// network's layout, evaluated in blocks of `per_block` consecutive vessels of network order
+/// (`solver::block`): 1 is one vessel at a time, the number of vessels one block for the
+/// whole network. Every grouping gives the same bits; this is the entry of the operator's
+/// benchmarks (`cargo bench --bench solver`) and of the test that checks that claim (the
+/// stepper builds its own blocks, one per group of vessels stepping together).
+pub struct BlockedRhs {
+    blocks: Vec<Block>,
+}
+
+impl BlockedRhs {
+    pub fn new(disc: &Discretization, per_block: std::num::NonZeroUsize) -> Self {
+        let vessels: Vec<usize> = (0..disc.n_vessels()).collect();
+        let blocks = vessels
+            .chunks(per_block.get())
+            .map(|vs| {
+                Block::new(disc, vs, &|el| disc.offset(el), &|k| {
+                    disc.outlets[k].states.start
+                })
+            })
+            .collect();
+        BlockedRhs { blocks }
+    }
+
+    /// Writes every vessel's coefficients of `dy` (and the outlets' 0D rates) at time `t` [s]
+    /// for the state `y`; an error is that of the first block whose checks fail.
+    pub fn eval(
+        &self,
+        disc: &Discretization,
+        t: f64,
+        inflow: &Inflow,
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        for b in &self.blocks {
+            b.eval(disc, t, inflow, y, dy, ws)?;
+        }
+        Ok(())
+    }
 }
