@@ -71,8 +71,8 @@ fn network55_paper_beta_to_periodic_state() -> usize {
 }
 
 /// One right-hand side of every vessel of `name` at the state after its first cycle, with
-/// `per_block` vessels a block (`solver::dg::BlockedRhs`; `usize::MAX`: the whole network in
-/// one block).
+/// `per_block` vessels a block (`solver::dg::BlockedRhs`; 64, more than either network has:
+/// the whole network in one block).
 fn operator(bencher: Bencher, name: &str, per_block: usize) {
     let mut sc = preset::load_builtin(name).expect("built-in preset");
     sc.solver.max_cycles = 1;
@@ -90,14 +90,14 @@ fn operator(bencher: Bencher, name: &str, per_block: usize) {
 }
 
 /// The blocked DG operator of network55: vessel by vessel (1) against the whole network as
-/// one block, elements four (AVX2) or two to a lane vector.
-#[divan::bench(args = [1, usize::MAX], sample_count = 50)]
+/// one block (64), elements four (AVX2) or two to a lane vector.
+#[divan::bench(args = [1, 64], sample_count = 50)]
 fn network55_operator_vessels_per_block(bencher: Bencher, per_block: usize) {
     operator(bencher, "network55", per_block);
 }
 
 /// The same on ADAN56.
-#[divan::bench(args = [1, usize::MAX], sample_count = 50)]
+#[divan::bench(args = [1, 64], sample_count = 50)]
 fn adan56_operator_vessels_per_block(bencher: Bencher, per_block: usize) {
     operator(bencher, "adan56", per_block);
 }
