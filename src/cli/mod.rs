@@ -8,6 +8,7 @@ pub mod output;
 pub mod predict_cmd;
 mod progress;
 pub mod report_cmd;
+mod report_convergence;
 pub mod run_cmd;
 pub mod scan_cmd;
 pub mod slurm_cmd;

@@ -5,11 +5,13 @@
 //! ```
 //!
 //! `report` reads a directory (finished, running or stopped) and prints the statistics of its
-//! last complete level.
+//! last complete level, then their convergence ([`super::report_convergence`]).
 
 use super::output::truncate;
+use super::report_convergence::{self, ConvergenceJson};
 use super::status::{read_notes, status_note, write_status};
 use super::{CliError, Format};
+use crate::study::convergence::{StudyConvergence, Thresholds};
 use crate::study::stats::{QoiStatistics, StudyStatistics};
 use crate::study::store;
 use crate::study::{Qoi, Study};
@@ -35,6 +37,10 @@ pub enum By {
 /// midpoint [m] and the bifurcation generation. Group rows are the statistics of the
 /// group-averaged quantity. RM = P_b / P_f from Parker & Jones wave separation (amplitudes of
 /// the separated waves over the last cycle); AF = PP / PP of artery 5 (right common carotid).
+///
+/// Ends with the convergence of every kept quantity: the step into the last complete level,
+/// judged by the hold-out error and the level change of every statistic, with the thresholds
+/// (a study with one complete level cannot be judged).
 #[derive(Args, Debug)]
 pub struct ReportArgs {
     /// Study directory.
@@ -84,6 +90,7 @@ struct ReportJson<'a> {
     field: Option<FieldInfo>,
     definitions: &'static str,
     statistics: Option<StatsJson<'a>>,
+    convergence: ConvergenceJson,
 }
 
 #[derive(Serialize)]
@@ -203,6 +210,8 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
     } = opened.read()?;
     let (manifest, study) = (&opened.manifest, &opened.study);
     let st = study.statistics(&points)?;
+    let conv = StudyConvergence::of_study(&study.ctx, &points, &Thresholds::DEFAULT)
+        .map_err(|e| CliError::failed(format!("{}: convergence: {e}", a.dir.display())))?;
     let counts = SampleCounts {
         records: stored.len(),
         ok: stored.iter().filter(|s| s.is_ok()).count(),
@@ -251,6 +260,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
                     inputs: &s.inputs,
                     rows: rows(s, a.by, qoi),
                 }),
+                convergence: ConvergenceJson::new(&study.ctx, &conv),
             };
             serde_json::to_writer_pretty(&mut out, &rep)
                 .map_err(|e| CliError::failed(e.to_string()))?;
@@ -277,6 +287,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
             &st,
             qoi,
         )
+        .and_then(|()| report_convergence::write_table(&mut out, &study.ctx, &conv))
         .map_err(io)?,
     }
     Ok(())

@@ -49,6 +49,10 @@
 //! relative to `|E|`). A non-finite value (e.g. RM where no forward wave exists) makes every
 //! check fail, never pass silently.
 
+mod report;
+
+pub use report::{failing_checks, Status, StudyConvergence};
+
 use super::stats::{PointResult, StatsContext};
 use super::Qoi;
 use crate::uq::holdout::holdout_rms;
