@@ -4,7 +4,8 @@
 
 use pulsescope::analysis::Qoi;
 use pulsescope::study::convergence::{
-    fits, last_step, steps, study_steps, summarize, Check, OutputConvergence, Thresholds, Verdict,
+    fits, last_step, steps, study_steps, summarize, Check, IndexVerdicts, OutputConvergence,
+    SobolIndex, Status, Step, Thresholds, Verdict,
 };
 use pulsescope::study::stats::{ArteryInfo, PointResult, StatsContext};
 use pulsescope::study::StudyId;
@@ -187,4 +188,110 @@ fn summary_names_the_kinked_artery() {
         None,
         "one level only"
     );
+}
+
+/// The per-index verdicts a front end reads (`IndexVerdicts`): from a hand-made step whose
+/// index changes are known by construction (S1 of input 1 moves by 0.051 > 0.05, every other
+/// index by at most 0.049), each index gets its own verdict with the numbers in its reason;
+/// from a study, the kinked and constant arteries of the summary above are marked, and a study
+/// of one complete level cannot be judged.
+#[test]
+fn index_verdicts_mark_each_bar() {
+    let th = Thresholds::DEFAULT;
+    let fine = stats(100.0, 10.0, [0.60, 0.30], [0.70, 0.40]);
+    let coarse = stats(100.0, 10.0, [0.649, 0.351], [0.749, 0.40]);
+    let ctx = StatsContext {
+        study: StudyId(2),
+        inputs: vec!["x1".into(), "x2".into()],
+        quantities: vec![Qoi::Rm],
+        arteries: vec![artery(0, 7)],
+        groups: Vec::new(),
+        order: 3,
+        grid: SparseGrid::new(2, 3, Rule::GaussPatterson).expect("grid"),
+    };
+    let step = Step {
+        from_level: 2,
+        from_order: 1,
+        from_points: 5,
+        level: 3,
+        order: 3,
+        points: 17,
+        outputs: vec![OutputConvergence::new(&coarse, &fine, 0.5)],
+    };
+    let v = IndexVerdicts::from_step(&ctx, Status::Judged, Some(&step), &th);
+    assert_eq!(v.level(), Some(3));
+    let s1_x1 = v.get(0, Qoi::Rm, 0, SobolIndex::First);
+    assert!(s1_x1.converged, "{}", s1_x1.reason);
+    assert_eq!(
+        s1_x1.reason,
+        "level 2 -> 3: S1_x1 change 0.049 <= 0.05; hold-out RMS error / std 0.050 <= 0.1"
+    );
+    let s1_x2 = v.get(0, Qoi::Rm, 1, SobolIndex::First);
+    assert!(!s1_x2.converged);
+    assert!(
+        s1_x2.reason.contains("S1_x2 change 0.051 > 0.05"),
+        "{}",
+        s1_x2.reason
+    );
+    assert!(v.get(0, Qoi::Rm, 0, SobolIndex::Total).converged);
+    assert!(v.get(0, Qoi::Rm, 1, SobolIndex::Total).converged);
+    // what the study does not have is named, not a panic
+    assert!(v
+        .get(0, Qoi::Pp, 0, SobolIndex::First)
+        .reason
+        .contains("does not keep pp"));
+    assert!(!v.get(1, Qoi::Rm, 0, SobolIndex::First).converged);
+    assert!(!v.get(0, Qoi::Rm, 2, SobolIndex::First).converged);
+    // the hold-out error gates every index of its output
+    let gated = OutputConvergence::new(&fine, &fine, 1.2);
+    let step = Step {
+        outputs: vec![gated],
+        ..step
+    };
+    let v = IndexVerdicts::from_step(&ctx, Status::Judged, Some(&step), &th);
+    let r = v.get(0, Qoi::Rm, 0, SobolIndex::Total);
+    assert!(
+        !r.converged && r.reason.contains("hold-out RMS error / std 0.120 > 0.1"),
+        "{}",
+        r.reason
+    );
+
+    // From a study: the cubic, |x1| + x2 and constant arteries of `summary_names_the_kinked_artery`.
+    let grid = SparseGrid::new(2, 6, Rule::GaussPatterson).expect("grid");
+    let ctx = StatsContext {
+        quantities: vec![Qoi::Pp],
+        arteries: vec![artery(0, 11), artery(1, 12), artery(2, 13)],
+        grid: grid.clone(),
+        ..ctx
+    };
+    let points: Vec<PointResult> = (0..grid.len())
+        .map(|k| {
+            let x = grid.point(k);
+            PointResult::Ok(vec![1.0 + x[0] * x[1] * x[1], x[0].abs() + x[1], 2.0])
+        })
+        .collect();
+    let v = IndexVerdicts::of_study(&ctx, &points, &th).expect("verdicts");
+    assert_eq!(v.level(), Some(6));
+    for i in 0..2 {
+        for k in [SobolIndex::First, SobolIndex::Total] {
+            assert!(v.get(0, Qoi::Pp, i, k).converged, "cubic {i} {k:?}");
+            let kinked = v.get(1, Qoi::Pp, i, k);
+            assert!(
+                !kinked.converged && kinked.reason.contains("hold-out"),
+                "{}",
+                kinked.reason
+            );
+            let c = v.get(2, Qoi::Pp, i, k);
+            assert!(
+                !c.converged && c.reason.contains("constant"),
+                "{}",
+                c.reason
+            );
+        }
+    }
+    let one = IndexVerdicts::of_study(&ctx, &points[..1], &th).expect("verdicts");
+    assert_eq!(one.level(), None);
+    let r = one.get(0, Qoi::Pp, 0, SobolIndex::First);
+    assert!(!r.converged);
+    assert_eq!(r.reason, "cannot be judged: one level");
 }

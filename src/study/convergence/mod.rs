@@ -49,8 +49,10 @@
 //! relative to `|E|`). A non-finite value (e.g. RM where no forward wave exists) makes every
 //! check fail, never pass silently.
 
+mod index;
 mod report;
 
+pub use index::{IndexVerdict, IndexVerdicts, SobolIndex};
 pub use report::{failing_checks, Status, StudyConvergence};
 
 use super::stats::{PointResult, StatsContext};
