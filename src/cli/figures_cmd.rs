@@ -29,7 +29,9 @@ pub enum FormatArg {
 /// artery by group; group pies; E[q | input] with the runs projected for the chosen arteries;
 /// the correlation with each input along aorta → right leg; group means ± std of PP, AD and RM
 /// (side by side with the --compare studies); the network schematic coloured by mean, std,
-/// each input's first-order index and the dominant input.
+/// each input's first-order index and the dominant input; the Sobol' indices against level at
+/// the four arteries whose indices change most into the last level (with the hold-out error
+/// and the convergence verdict).
 #[derive(Args, Debug)]
 pub struct FiguresArgs {
     /// Study directory.

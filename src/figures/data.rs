@@ -44,6 +44,8 @@ pub struct StudyData {
     pub inputs_at: Vec<Vec<f64>>,
     /// Output vector of the centre point (xi = 0), when the store has it.
     pub nominal: Option<Vec<f64>>,
+    /// Every point of the target grid (for the index-against-level figure).
+    pub points: Vec<PointResult>,
     pub inputs: Vec<InputAxis>,
 }
 
@@ -119,6 +121,7 @@ impl StudyData {
             rows,
             inputs_at,
             nominal,
+            points,
             inputs,
             study,
         })

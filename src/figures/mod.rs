@@ -10,6 +10,7 @@
 //! conditional  E[q | input] with the samples projected, for chosen arteries
 //! groups    group means ± std of PP, AD, RM, side by side for several studies
 //! network   the schematic (preset::layout_of) coloured by a per-artery statistic
+//! convergence  Sobol' indices against level at the arteries whose indices move most
 //! style     palette (Okabe-Ito, viridis), embedded font, backends
 //! ```
 //!
@@ -18,6 +19,7 @@
 //! `E[q | input]` is [`crate::uq::Pce::conditional_mean`] of the same level's chaos.
 
 mod conditional;
+mod convergence;
 mod data;
 mod groups;
 mod network;
@@ -130,6 +132,7 @@ pub fn write_figures(dir: &Path, opts: &FigureOptions) -> Result<Written, Figure
     all.extend(others.iter());
     figures.extend(groups::write(&sink, &all)?);
     figures.extend(network::write(&sink, &data, q)?);
+    figures.extend(convergence::write(&sink, &data, q, &vessels)?);
     let index = out.join("README.md");
     std::fs::write(&index, index_text(&data, &figures)).map_err(|e| FiguresError::Write {
         path: index.display().to_string(),
