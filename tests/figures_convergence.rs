@@ -24,7 +24,7 @@ fn model(q: Qoi, a: usize, xi: &[f64]) -> f64 {
     let k = if a == 44 { 1.0 } else { 0.0 };
     match q {
         Qoi::Pp => 4_000.0 + 500.0 * xi[1] + k * 1_000.0 * xi[0].abs(),
-        Qoi::PMean | Qoi::Ad | Qoi::Rm | Qoi::Af | Qoi::PSys | Qoi::PDia => f64::NAN,
+        Qoi::PMean | Qoi::Ad | Qoi::Rm | Qoi::Af | Qoi::PSys | Qoi::PDia | Qoi::RmRms => f64::NAN,
     }
 }
 

@@ -92,9 +92,15 @@ fn the_value_of_a_run_is_the_field_of_the_same_name() {
     };
     let fields = serde_json::to_value(&a.midpoint).expect("serialises");
     for q in Qoi::ALL {
-        let expect = match fields.get(q.name()) {
-            Some(v) => v.as_f64(),
-            None => a.af_pp,
+        let expect = match (q, fields.get(q.name())) {
+            // The smooth RM needs the separated waves: not a field of a run's result
+            // (`qoi::run_values` computes it; tested below on a study).
+            (Qoi::RmRms, None) => {
+                assert_eq!(q.value(&a), None);
+                continue;
+            }
+            (_, Some(v)) => v.as_f64(),
+            (_, None) => a.af_pp,
         };
         assert!(expect.is_some(), "{q}: no field of that name and not AF");
         assert_eq!(q.value(&a), expect, "{q}");
@@ -336,4 +342,69 @@ fn report_predict_and_figures_show_the_new_quantities_in_mmhg() {
         e.contains("--qoi = ad") && e.contains("pp, p_sys, p_dia"),
         "{e}"
     );
+}
+
+/// A case can keep the smooth RM (`rm_rms`): the record of a one-run study holds, at every
+/// artery, `Separation::rms_reflection_magnitude` of a run of the same scenario computed here
+/// (reference: the definition, applied to an independent run of the deterministic solver; to
+/// 1e-12 relative). The paper's RM stays the default: no built-in case keeps `rm_rms`, nor
+/// does a case that names no quantity.
+#[test]
+fn a_case_can_keep_the_smooth_reflection_magnitude() {
+    use pulsescope::analysis::wave_separation::separate;
+    use pulsescope::study::case;
+    for name in ["inflow", "proximal", "proximal-distal"] {
+        let c = case::resolve(name).expect("built-in case");
+        assert!(!c.quantities.contains(&Qoi::RmRms), "{name} keeps rm_rms");
+    }
+    assert!(!Qoi::DEFAULT.contains(&Qoi::RmRms));
+
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("qoi");
+    std::fs::create_dir_all(&root).expect("temp dir");
+    let text_case = common::small_inflow_case("rmrms", 1, 1, 1, r#""rm", "rm_rms""#, 16);
+    let case_path = root.join("rmrms.toml");
+    std::fs::write(&case_path, &text_case).expect("case written");
+    let dir = root.join("rmrms-study");
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = run(&[
+        "study",
+        "--case",
+        &case_path.display().to_string(),
+        "--out",
+        &dir.display().to_string(),
+        "--threads",
+        "1",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "study failed: {}", text(&o.stderr));
+    let (records, _) = store::read_records(&dir).expect("records");
+    let out = records[0].output().expect("an ok run");
+    let stored = out.values(Qoi::RmRms).expect("rm_rms kept");
+
+    let c = case::parse(&text_case, "rmrms.toml", None).expect("case");
+    let sc = pulsescope::study::sample::scenario_at(&c, &records[0].inputs).expect("scenario");
+    let sim = pulsescope::solver::simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
+    assert_eq!(stored.len(), sim.midpoints.len());
+    for (a, (s, &v)) in sim.midpoints.iter().zip(stored).enumerate() {
+        let sep = separate(&sim.t, &s.p, &s.u, &s.c, sc.network.blood.rho);
+        let want = sep.rms_reflection_magnitude(&sim.t);
+        assert!(
+            (v - want).abs() <= 1e-12 * want.abs(),
+            "artery {a}: stored {v}, definition {want}"
+        );
+        assert!(v > 0.0 && v < 2.0, "artery {a}: RM_rms {v}");
+    }
+    let r = json(&[
+        "report",
+        &dir.display().to_string(),
+        "--format",
+        "json",
+        "--qoi",
+        "rm_rms",
+    ]);
+    let rows = r["statistics"]["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 55);
+    assert!(rows
+        .iter()
+        .all(|x| x["qoi"] == "rm_rms" && x["unit"] == "1"));
 }

@@ -28,7 +28,7 @@ fn model(q: Qoi, a: usize, xi: &[f64]) -> f64 {
     match q {
         Qoi::PMean => 13_000.0 + 10.0 * a + 500.0 * xi[0] + 200.0 * xi[1],
         Qoi::Pp => 4_000.0 + 10.0 * a + 1_000.0 * xi[0].abs(),
-        Qoi::Ad | Qoi::Rm | Qoi::Af | Qoi::PSys | Qoi::PDia => f64::NAN,
+        Qoi::Ad | Qoi::Rm | Qoi::Af | Qoi::PSys | Qoi::PDia | Qoi::RmRms => f64::NAN,
     }
 }
 

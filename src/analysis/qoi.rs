@@ -7,6 +7,7 @@
 //! P_sys = max_t p,   P_dia = min_t p,   PP = P_sys - P_dia
 //! A_sys = max_t A,   A_dia = min_t A,   AD = (A_sys - A_dia) / A_dia
 //! RM    = P_b / P_f                          (wave separation, see super::wave_separation)
+//! RM_rms = rms(P_b - <P_b>) / rms(P_f - <P_f>)   smooth reading of RM, an option (`rm_rms`)
 //! AF_PP = PP_i / PP_ref                      ref = artery of user id 5 (right common carotid)
 //! ```
 //!
@@ -53,6 +54,14 @@ pub enum Qoi {
     PSys,
     /// Diastolic (smallest) pressure over the cycle [Pa].
     PDia,
+    /// Reflection magnitude, smooth reading [1]: the ratio of the separated waves' RMS
+    /// amplitudes about their cycle means
+    /// ([`super::wave_separation::Separation::rms_reflection_magnitude`]; why it exists:
+    /// docs/convergence.md). An option a case names (`"rm_rms"`): the paper's RM stays
+    /// [`Qoi::Rm`], the default, and no built-in case keeps it. Its value needs the separated
+    /// waves, which [`ArteryQuantities`] does not keep: a run's values come from
+    /// [`run_values`].
+    RmRms,
 }
 
 /// The unit a quantity is shown in, with its SI unit and the factor between them.
@@ -108,7 +117,7 @@ impl Unit {
 impl Qoi {
     /// Every quantity, in the default order (the order of [`PerQoi`]'s slots, of the
     /// command-line choices and of the workbench's keys).
-    pub const ALL: [Qoi; 7] = [
+    pub const ALL: [Qoi; 8] = [
         Qoi::PMean,
         Qoi::Pp,
         Qoi::Ad,
@@ -116,6 +125,7 @@ impl Qoi {
         Qoi::Af,
         Qoi::PSys,
         Qoi::PDia,
+        Qoi::RmRms,
     ];
 
     /// The number of quantities.
@@ -136,6 +146,7 @@ impl Qoi {
             Qoi::Af => 4,
             Qoi::PSys => 5,
             Qoi::PDia => 6,
+            Qoi::RmRms => 7,
         }
     }
 
@@ -149,6 +160,7 @@ impl Qoi {
             Qoi::Af => "af",
             Qoi::PSys => "p_sys",
             Qoi::PDia => "p_dia",
+            Qoi::RmRms => "rm_rms",
         }
     }
 
@@ -172,6 +184,7 @@ impl Qoi {
             Qoi::Af => "pulse-pressure amplification",
             Qoi::PSys => "systolic pressure",
             Qoi::PDia => "diastolic pressure",
+            Qoi::RmRms => "reflection magnitude, RMS reading (smooth)",
         }
     }
 
@@ -185,6 +198,7 @@ impl Qoi {
             Qoi::Af => "AF",
             Qoi::PSys => "Psys",
             Qoi::PDia => "Pdia",
+            Qoi::RmRms => "RMrms",
         }
     }
 
@@ -198,6 +212,7 @@ impl Qoi {
             Qoi::Af => "AF = PP/PP(A5)",
             Qoi::PSys => "systolic pressure",
             Qoi::PDia => "diastolic pressure",
+            Qoi::RmRms => "RM_rms = rms(Pb)/rms(Pf)",
         }
     }
 
@@ -206,7 +221,7 @@ impl Qoi {
         match self {
             Qoi::PMean | Qoi::Pp | Qoi::PSys | Qoi::PDia => Unit::Mmhg,
             Qoi::Ad => Unit::Percent,
-            Qoi::Rm | Qoi::Af => Unit::One,
+            Qoi::Rm | Qoi::Af | Qoi::RmRms => Unit::One,
         }
     }
 
@@ -247,7 +262,8 @@ impl Qoi {
     }
 
     /// The value of a run at one artery's midpoint, SI units (`None`: AF of a network
-    /// without the reference artery).
+    /// without the reference artery, and RM_rms, which [`ArteryQuantities`] does not keep:
+    /// [`run_values`] has it).
     pub fn value(self, a: &ArteryQuantities) -> Option<f64> {
         let m = &a.midpoint;
         match self {
@@ -258,6 +274,7 @@ impl Qoi {
             Qoi::Af => a.af_pp,
             Qoi::PSys => Some(m.p_sys),
             Qoi::PDia => Some(m.p_dia),
+            Qoi::RmRms => None,
         }
     }
 }
@@ -394,4 +411,23 @@ pub fn network_quantities(sim: &Simulation, net: &Network) -> Vec<ArteryQuantiti
             midpoint: q,
         })
         .collect()
+}
+
+/// The values of quantity `q` at the midpoint of every artery of a run (network order, SI
+/// units, NaN where undefined): what a study's record keeps. `aq` is
+/// [`network_quantities`] of the same run; RM_rms is computed from the separated waves of
+/// each midpoint over the run's last cycle (the same separation as RM's, every time step).
+pub fn run_values(q: Qoi, sim: &Simulation, net: &Network, aq: &[ArteryQuantities]) -> Vec<f64> {
+    match q {
+        Qoi::RmRms => sim
+            .midpoints
+            .iter()
+            .map(|s| {
+                separate(&sim.t, &s.p, &s.u, &s.c, net.blood.rho).rms_reflection_magnitude(&sim.t)
+            })
+            .collect(),
+        Qoi::PMean | Qoi::Pp | Qoi::Ad | Qoi::Rm | Qoi::Af | Qoi::PSys | Qoi::PDia => {
+            aq.iter().map(|a| q.value(a).unwrap_or(f64::NAN)).collect()
+        }
+    }
 }

@@ -72,7 +72,7 @@ pub struct StoreInfo {
 fn paper_unit(q: Qoi) -> f64 {
     match q {
         Qoi::PMean | Qoi::Pp | Qoi::PSys | Qoi::PDia => pa_to_mmhg(1.0),
-        Qoi::Ad | Qoi::Rm | Qoi::Af => 1.0,
+        Qoi::Ad | Qoi::Rm | Qoi::Af | Qoi::RmRms => 1.0,
     }
 }
 

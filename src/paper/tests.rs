@@ -64,7 +64,7 @@ fn base(id: u32, q: Qoi) -> Stat {
         Qoi::PMean => 95.0,
         Qoi::PSys => 110.0,
         Qoi::PDia => 80.0,
-        Qoi::Rm | Qoi::Af => 0.5 + 0.01 * id as f64,
+        Qoi::Rm | Qoi::Af | Qoi::RmRms => 0.5 + 0.01 * id as f64,
     };
     let std = match (q, g) {
         (Qoi::Ad, Group::Aorta) => 0.02,

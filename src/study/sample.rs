@@ -14,6 +14,7 @@
 use super::case::{C0Field, Case, Parameter};
 use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, StoredState, Waveforms};
 use crate::analysis::network_quantities;
+use crate::analysis::qoi::run_values;
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::dg::Discretization;
@@ -454,7 +455,7 @@ fn output_of(case: &Case, sc: &Scenario, sim: &Simulation, elapsed_s: f64) -> Sa
         .iter()
         .map(|&q| QoiValues {
             qoi: q,
-            values: aq.iter().map(|a| q.value(a).unwrap_or(f64::NAN)).collect(),
+            values: run_values(q, sim, &sc.network, &aq),
         })
         .collect();
     let n = case.waveform_samples;

@@ -18,6 +18,7 @@ pub const fn quantity_key(q: Qoi) -> Option<char> {
         // Not shown: the mean pressure varies little along the tree, and AF is PP relative
         // to one artery (PP itself is shown).
         Qoi::PMean | Qoi::Af => None,
+        Qoi::RmRms => None,
     }
 }
 

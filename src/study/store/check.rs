@@ -82,7 +82,7 @@ pub fn plausible(q: Qoi) -> (f64, f64, &'static str) {
         Qoi::PMean | Qoi::PSys | Qoi::PDia => (-1e4, 1e6),
         Qoi::Pp => (0.0, 1e6),
         Qoi::Ad => (0.0, 100.0),
-        Qoi::Rm | Qoi::Af => (0.0, 1e3),
+        Qoi::Rm | Qoi::Af | Qoi::RmRms => (0.0, 1e3),
     };
     (lo, hi, q.si_unit())
 }
