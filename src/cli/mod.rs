@@ -11,6 +11,7 @@ mod plausible;
 pub mod predict_cmd;
 mod progress;
 pub mod report_cmd;
+mod report_convergence;
 pub mod run_cmd;
 mod run_inputs;
 pub mod scan_cmd;
