@@ -33,8 +33,8 @@ fn loaded() -> App {
         2561,
         &[17, 400],
     );
-    assert_eq!(app.cases[2].done, 2559);
-    let id = app.cases[2].id.unwrap_or(1);
+    assert_eq!(app.cases()[2].done, 2559);
+    let id = app.cases()[2].id.unwrap_or(1);
     app.update(Event::Study(
         id,
         pulsescope::tui::data::StudyMsg::Surrogate(fixture::surrogate("proximal-distal", 3)),
@@ -120,7 +120,7 @@ fn apply_one_sample(b: divan::Bencher) {
     b.with_inputs(|| {
         let mut app = fixture::app(Theme::default());
         app.start();
-        let id = app.cases[0].id.unwrap_or(1);
+        let id = app.cases()[0].id.unwrap_or(1);
         let s = fixture::sample(n, 0, true);
         (app, id, s)
     })

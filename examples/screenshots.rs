@@ -203,7 +203,7 @@ fn workbench(sc: &pulsescope::preset::Scenario, walls: &mut WallTimes) -> Res<Ap
         params,
         Theme::default(),
     );
-    app.live = false; // no engine: nothing starts by itself
+    app.set_live(false); // no engine: nothing starts by itself
     app.update(Event::Input(TermEvent::Resize(120, 40)));
     let nominal = scan(sc, &params, walls)?;
     app.update(Event::Scan(0, Ok(Box::new(nominal))));
@@ -211,7 +211,7 @@ fn workbench(sc: &pulsescope::preset::Scenario, walls: &mut WallTimes) -> Res<Ap
 }
 
 fn select(app: &mut App, name: &str) {
-    if let Some(v) = app.arteries.iter().position(|a| a.name == name) {
+    if let Some(v) = app.arteries().iter().position(|a| a.name == name) {
         app.select_artery(v);
     }
 }
@@ -246,12 +246,12 @@ fn main() -> Res<()> {
     key(&mut app, KeyCode::Right);
     key(&mut app, KeyCode::Right);
     key(&mut app, KeyCode::Char('+'));
-    let r = scan(&sc, &app.scan.params, &mut walls)?;
-    app.update(Event::Scan(app.scan.generation, Ok(Box::new(r))));
+    let r = scan(&sc, &app.scan().params, &mut walls)?;
+    app.update(Event::Scan(app.scan().generation, Ok(Box::new(r))));
     key(&mut app, KeyCode::Char('+'));
     save(&app, "scan-surrogate", 120, 40)?;
-    let r = scan(&sc, &app.scan.params, &mut walls)?;
-    app.update(Event::Scan(app.scan.generation, Ok(Box::new(r))));
+    let r = scan(&sc, &app.scan().params, &mut walls)?;
+    app.update(Event::Scan(app.scan().generation, Ok(Box::new(r))));
     save(&app, "scan", 120, 40)?;
     // 4. The proximal-distal case (six inputs) at level 2 at the smallest size, distensibility.
     let mut app = workbench(&sc, &mut walls)?;

@@ -242,10 +242,13 @@ fn the_workbench_help_shows_the_nominal_summary() {
     let sc = pulsescope::preset::load_builtin("network55").expect("preset");
     let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
     let mut app = pulsescope::tui::fixture::app(pulsescope::tui::theme::Theme::plain());
-    if let Some(n) = app.nominal.as_mut() {
+    if let Some(mut n) = app.nominal().cloned() {
         n.physiology = Some(physiology(&sc.network, &sim));
+        app.set_nominal(Box::new(n));
     }
-    app.help = true;
+    app.update(pulsescope::tui::Event::Input(crossterm::event::Event::Key(
+        crossterm::event::KeyEvent::from(crossterm::event::KeyCode::Char('?')),
+    )));
     let mut t = Terminal::new(TestBackend::new(100, 40)).expect("terminal");
     t.draw(|f| pulsescope::tui::ui::draw(f, &app))
         .expect("draw");

@@ -165,7 +165,7 @@ fn screen(app: &pulsescope::tui::App, w: u16, h: u16) -> String {
 fn every_shown_quantity_has_a_key_a_title_and_a_help_line() {
     let shown: Vec<Qoi> = keys::shown().collect();
     assert!(shown.contains(&Qoi::PSys) && shown.contains(&Qoi::PDia));
-    let help = ui::help();
+    let help = keys::help(pulsescope::tui::engine::CASES);
     let (line_keys, line_text) = keys::quantity_help();
     assert!(help.contains(&(line_keys.clone(), line_text.clone())));
     let mut app = fixture::app(Theme::plain());
@@ -175,7 +175,7 @@ fn every_shown_quantity_has_a_key_a_title_and_a_help_line() {
         assert!(line_keys.split(' ').any(|x| x == k.to_string()), "{q}");
         assert!(line_text.contains(q.label()), "{q}: {line_text}");
         key(&mut app, k);
-        assert_eq!(app.quantity, q, "key {k}");
+        assert_eq!(app.quantity(), q, "key {k}");
         let s = screen(&app, 120, 40);
         let title = format!("· {}{} ·", q.label(), unit_suffix(q));
         assert!(s.contains(&title), "{q}: no `{title}` in\n{s}");

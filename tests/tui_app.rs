@@ -24,7 +24,7 @@ fn ch(app: &mut App, c: char) -> Vec<Effect> {
 fn start_runs_the_visible_case_and_the_nominal_scan() {
     let mut app = fixture::app(Theme::plain());
     let fx = app.start();
-    let id = app.cases[0].id.expect("the first case has a study id");
+    let id = app.cases()[0].id.expect("the first case has a study id");
     assert_eq!(fx.len(), 2);
     assert_eq!(fx[0], Effect::RunStudy { case: 0, id });
     assert!(matches!(fx[1], Effect::StartScan { generation: 0, .. }));
@@ -35,10 +35,10 @@ fn case_switch_pauses_the_hidden_study_and_drops_foreign_events() {
     let mut app = fixture::app(Theme::plain());
     app.start();
     let id0 = fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31], 10, &[]);
-    assert_eq!(app.cases[0].state, CaseState::Running);
+    assert_eq!(app.cases()[0].state, CaseState::Running);
     let fx = key(&mut app, KeyCode::Tab);
-    assert_eq!(app.case, 1);
-    let id1 = app.cases[1].id.expect("the second case got an id");
+    assert_eq!(app.case(), 1);
+    let id1 = app.cases()[1].id.expect("the second case got an id");
     assert_ne!(id0, id1);
     assert_eq!(
         fx,
@@ -48,7 +48,7 @@ fn case_switch_pauses_the_hidden_study_and_drops_foreign_events() {
         ]
     );
     // A late event of the first study lands in its own slot, never in the visible one.
-    let n = app.arteries.len();
+    let n = app.arteries().len();
     app.update(Event::Study(
         id0,
         StudyMsg::SampleDone {
@@ -56,8 +56,8 @@ fn case_switch_pauses_the_hidden_study_and_drops_foreign_events() {
             result: fixture::sample(n, 10, false),
         },
     ));
-    assert_eq!(app.cases[0].done, 11);
-    assert_eq!(app.cases[1].done, 0);
+    assert_eq!(app.cases()[0].done, 11);
+    assert_eq!(app.cases()[1].done, 0);
     // An unknown id is dropped.
     app.update(Event::Study(
         999,
@@ -66,7 +66,7 @@ fn case_switch_pauses_the_hidden_study_and_drops_foreign_events() {
             result: fixture::sample(n, 0, false),
         },
     ));
-    assert_eq!(app.cases[1].done, 0);
+    assert_eq!(app.cases()[1].done, 0);
     // Back to the first: it resumes.
     let fx = ch(&mut app, '1');
     assert_eq!(
@@ -76,8 +76,8 @@ fn case_switch_pauses_the_hidden_study_and_drops_foreign_events() {
             Effect::ResumeStudy { case: 0 }
         ]
     );
-    assert_eq!(app.cases[1].state, CaseState::Paused);
-    assert_eq!(app.cases[0].state, CaseState::Running);
+    assert_eq!(app.cases()[1].state, CaseState::Paused);
+    assert_eq!(app.cases()[0].state, CaseState::Running);
 }
 
 #[test]
@@ -85,10 +85,10 @@ fn failed_samples_are_counted_and_replaced_by_a_later_success() {
     let mut app = fixture::app(Theme::plain());
     app.start();
     let id = fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7], 5, &[2, 3]);
-    let c = &app.cases[0];
+    let c = &app.cases()[0];
     assert_eq!((c.done, c.failures.len()), (3, 2));
     assert!(c.failures[&2].contains("collapse"));
-    let n = app.arteries.len();
+    let n = app.arteries().len();
     app.update(Event::Study(
         id,
         StudyMsg::SampleDone {
@@ -96,7 +96,7 @@ fn failed_samples_are_counted_and_replaced_by_a_later_success() {
             result: fixture::sample(n, 2, false),
         },
     ));
-    let c = &app.cases[0];
+    let c = &app.cases()[0];
     assert_eq!((c.done, c.failures.len()), (4, 1));
     // A duplicate (replayed) sample is not counted twice.
     app.update(Event::Study(
@@ -106,7 +106,7 @@ fn failed_samples_are_counted_and_replaced_by_a_later_success() {
             result: fixture::sample(n, 2, false),
         },
     ));
-    assert_eq!(app.cases[0].done, 4);
+    assert_eq!(app.cases()[0].done, 4);
 }
 
 #[test]
@@ -116,17 +116,17 @@ fn running_statistics_match_a_direct_computation() {
     let mut app = fixture::app(Theme::plain());
     app.start();
     fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31], 20, &[]);
-    let n = app.arteries.len();
+    let n = app.arteries().len();
     let xs: Vec<f64> = (0..20)
         .map(|i| fixture::sample(n, i, false).values[0][Qoi::Pp])
         .collect();
     let mean = xs.iter().sum::<f64>() / 20.0;
     let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 19.0;
-    let r = app.cases[0].running[0][Qoi::Pp];
+    let r = app.cases()[0].running[0][Qoi::Pp];
     assert!((r.mean - mean).abs() <= 1e-9 * mean.abs());
     assert!((r.std() - var.sqrt()).abs() <= 1e-9 * var.sqrt());
     // After level 2 (7 runs) the tree shows the level's statistics instead.
-    let l = app.cases[0].levels.last().expect("level 2 is done");
+    let l = app.cases()[0].levels.last().expect("level 2 is done");
     assert_eq!(l.level, 2);
     let (m, s) = app.figure(0).expect("a figure for artery 0");
     assert_eq!(m, l.arteries[0].mean[Qoi::Pp]);
@@ -142,25 +142,25 @@ fn keys_move_fold_and_pick_the_quantity() {
     assert_eq!(app.selected_artery(), Some(1));
     // h on an artery folds its group and lands on the group's row.
     ch(&mut app, 'h');
-    assert!(app.folded[0]);
-    assert_eq!(app.cursor, 0);
+    assert!(app.folded()[0]);
+    assert_eq!(app.cursor(), 0);
     assert_eq!(app.rows()[1], Row::Group(1));
     key(&mut app, KeyCode::Enter);
-    assert!(!app.folded[0]);
+    assert!(!app.folded()[0]);
     ch(&mut app, 'a');
-    assert_eq!(app.quantity, Qoi::Ad);
+    assert_eq!(app.quantity(), Qoi::Ad);
     ch(&mut app, 'r');
-    assert_eq!(app.quantity, Qoi::Rm);
+    assert_eq!(app.quantity(), Qoi::Rm);
     key(&mut app, KeyCode::End);
-    assert_eq!(app.cursor, app.rows().len() - 1);
+    assert_eq!(app.cursor(), app.rows().len() - 1);
     ch(&mut app, 'k');
-    assert_eq!(app.cursor, app.rows().len() - 2);
+    assert_eq!(app.cursor(), app.rows().len() - 2);
     ch(&mut app, '?');
-    assert!(app.help);
+    assert!(app.help_open());
     ch(&mut app, 'j');
-    assert!(!app.help, "any key closes the help");
+    assert!(!app.help_open(), "any key closes the help");
     ch(&mut app, 'q');
-    assert!(app.quit);
+    assert!(app.quit());
 }
 
 #[test]
@@ -169,7 +169,7 @@ fn ctrl_c_quits_and_pause_toggles() {
     app.start();
     fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7], 3, &[]);
     assert_eq!(ch(&mut app, ' '), vec![Effect::PauseStudy { case: 0 }]);
-    assert_eq!(app.cases[0].state, CaseState::Paused);
+    assert_eq!(app.cases()[0].state, CaseState::Paused);
     // A hidden-then-shown paused study stays paused.
     key(&mut app, KeyCode::Tab);
     let fx = key(&mut app, KeyCode::BackTab);
@@ -179,7 +179,7 @@ fn ctrl_c_quits_and_pause_toggles() {
         KeyCode::Char('c'),
         KeyModifiers::CONTROL,
     ))));
-    assert!(app.quit);
+    assert!(app.quit());
     assert_eq!(fx, vec![Effect::CancelScan]);
 }
 
@@ -188,9 +188,9 @@ fn scan_supersedes_and_drops_stale_results() {
     let mut app = fixture::app(Theme::plain());
     app.start();
     ch(&mut app, 's');
-    assert_eq!(app.mode, Mode::Scan);
+    assert_eq!(app.mode(), Mode::Scan);
     let fx = ch(&mut app, '+');
-    let p1 = app.scan.params;
+    let p1 = app.scan().params;
     assert!((p1.period_s - 0.88).abs() < 1e-12);
     assert_eq!(
         fx,
@@ -200,37 +200,37 @@ fn scan_supersedes_and_drops_stale_results() {
         }]
     );
     ch(&mut app, 'l');
-    assert_eq!(app.scan.selected, ScanParam::QMean);
+    assert_eq!(app.scan().selected, ScanParam::QMean);
     let fx = ch(&mut app, '-');
     assert!(matches!(fx[0], Effect::StartScan { generation: 2, .. }));
     // Generation 1 finishing late is stale: dropped.
-    let n = app.arteries.len();
+    let n = app.arteries().len();
     let stale = fixture::scan_result(n, p1, 1.1);
     app.update(Event::Scan(1, Ok(Box::new(stale))));
-    assert!(app.scan.current.is_none());
-    assert!(app.scan.running);
-    let fresh = fixture::scan_result(n, app.scan.params, 1.2);
+    assert!(app.scan().current.is_none());
+    assert!(app.scan().running);
+    let fresh = fixture::scan_result(n, app.scan().params, 1.2);
     app.update(Event::Scan(2, Ok(Box::new(fresh.clone()))));
-    assert_eq!(app.scan.current.as_deref(), Some(&fresh));
-    assert!(!app.scan.running);
+    assert_eq!(app.scan().current.as_deref(), Some(&fresh));
+    assert!(!app.scan().running);
     // The next result keeps this one as the faint previous curve.
     ch(&mut app, '-');
-    let next = fixture::scan_result(n, app.scan.params, 1.3);
+    let next = fixture::scan_result(n, app.scan().params, 1.3);
     app.update(Event::Scan(3, Ok(Box::new(next))));
-    assert_eq!(app.scan.previous.as_deref(), Some(&fresh));
+    assert_eq!(app.scan().previous.as_deref(), Some(&fresh));
     // g targets the selected artery; 0 resets.
     ch(&mut app, 'g');
-    assert_eq!(app.scan.params.target, StiffnessTarget::Artery(0));
+    assert_eq!(app.scan().params.target, StiffnessTarget::Artery(0));
     ch(&mut app, '0');
-    assert_eq!(app.scan.params, app.scan.nominal_params);
+    assert_eq!(app.scan().params, app.scan().nominal_params);
     // An invalid point is reported, not a panic.
     app.update(Event::Scan(
-        app.scan.generation,
+        app.scan().generation,
         Err("no phase reaches Qmax".into()),
     ));
-    assert_eq!(app.scan.error.as_deref(), Some("no phase reaches Qmax"));
+    assert_eq!(app.scan().error.as_deref(), Some("no phase reaches Qmax"));
     key(&mut app, KeyCode::Esc);
-    assert_eq!(app.mode, Mode::Study);
+    assert_eq!(app.mode(), Mode::Study);
 }
 
 #[test]
@@ -246,7 +246,7 @@ fn rate_and_eta_come_from_the_ticks() {
         &[],
     );
     let t0 = Instant::now();
-    let n = app.arteries.len();
+    let n = app.arteries().len();
     app.update(Event::Tick(t0));
     for i in 0..20 {
         app.update(Event::Study(
@@ -258,7 +258,7 @@ fn rate_and_eta_come_from_the_ticks() {
         ));
     }
     app.update(Event::Tick(t0 + Duration::from_secs(2)));
-    let c = &app.cases[0];
+    let c = &app.cases()[0];
     assert_eq!(c.rate.rate(), Some(10.0));
     assert_eq!(c.eta(), Some(Duration::from_millis(9100))); // 91 left at 10/s
 }

@@ -104,13 +104,13 @@ fn main_screen_colours_at_every_depth() {
         insta::assert_snapshot!(format!("colors_main_{name}_100x30"), color_dump(&buf));
         let mut scan = app.clone();
         key(&mut scan, KeyCode::Char('s'));
-        let n = scan.arteries.len();
+        let n = scan.arteries().len();
         for amp in [1.1, 1.25] {
             key(&mut scan, KeyCode::Char('+'));
-            let g = scan.scan.generation;
+            let g = scan.scan().generation;
             scan.update(Event::Scan(
                 g,
-                Ok(Box::new(fixture::scan_result(n, scan.scan.params, amp))),
+                Ok(Box::new(fixture::scan_result(n, scan.scan().params, amp))),
             ));
         }
         let buf = render(&scan, 100, 30);
@@ -168,7 +168,7 @@ fn sixteen_colours_keep_every_distinction() {
     // On screen: the selected row's cells differ from every other tree row's.
     let app = study(t);
     let buf = render(&app, 100, 30);
-    let areas = ui::layout(buf.area).expect("big enough");
+    let areas = pulsescope::tui::layout::layout(buf.area).expect("big enough");
     let r = areas.tree_rows;
     let sel_y = (r.y..r.y + r.height)
         .find(|&y| buf[(r.x + 2, y)].bg == Color::Blue)

@@ -64,25 +64,22 @@ fn find(buf: &Buffer, s: &str, rows: std::ops::Range<u16>) -> Option<(u16, u16)>
 #[test]
 fn clicking_an_artery_selects_what_the_screen_shows_there() {
     let mut app = app();
-    let areas = ui::layout(Rect::new(0, 0, W, H)).expect("big enough");
+    let areas = pulsescope::tui::layout::layout(Rect::new(0, 0, W, H)).expect("big enough");
     let r = areas.tree_rows;
     // Every row of the tree: clicking on its name selects the artery drawn there.
     for y in r.y..r.y + r.height {
         let buf = render(&app, W, H);
         let text: String = (r.x..r.x + r.width).map(|x| buf[(x, y)].symbol()).collect();
         let rows = app.rows();
-        let offset = pulsescope::tui::widgets::artery_tree::scroll_offset(
-            rows.len(),
-            app.cursor,
-            r.height as usize,
-        );
+        let offset =
+            pulsescope::tui::layout::scroll_offset(rows.len(), app.cursor(), r.height as usize);
         let Some(Row::Artery(v)) = rows.get(offset + (y - r.y) as usize).copied() else {
             continue;
         };
         let fx = click(&mut app, r.x + 6, y);
         assert!(fx.is_empty());
         assert_eq!(app.selected_artery(), Some(v));
-        let name = &app.arteries[v].name;
+        let name = &app.arteries()[v].name;
         let shown: String = name.chars().take(8).collect();
         assert!(
             text.contains(&shown),
@@ -102,16 +99,18 @@ fn clicking_an_artery_selects_what_the_screen_shows_there() {
 fn clicking_a_group_folds_and_unfolds_it() {
     let mut app = app();
     let buf = render(&app, W, H);
-    let r = ui::layout(buf.area).expect("big enough").tree_rows;
+    let r = pulsescope::tui::layout::layout(buf.area)
+        .expect("big enough")
+        .tree_rows;
     let (x, y) = find(&buf, "▾ aorta", r.y..r.y + r.height).expect("the aorta group");
     let before = app.rows().len();
     click(&mut app, x + 2, y);
-    assert!(app.folded[0]);
+    assert!(app.folded()[0]);
     assert!(app.rows().len() < before);
     let buf = render(&app, W, H);
     let (x, y) = find(&buf, "▸ aorta", r.y..r.y + r.height).expect("folded");
     click(&mut app, x, y);
-    assert!(!app.folded[0]);
+    assert!(!app.folded()[0]);
     assert_eq!(app.rows().len(), before);
 }
 
@@ -121,7 +120,7 @@ fn clicking_a_tab_switches_the_case() {
     let buf = render(&app, W, H);
     let (x, y) = find(&buf, "2 proximal", 0..1).expect("the proximal tab");
     let fx = click(&mut app, x + 3, y);
-    assert_eq!(app.case, 1);
+    assert_eq!(app.case(), 1);
     assert!(fx.contains(&Effect::PauseStudy { case: 0 }), "{fx:?}");
     assert!(fx
         .iter()
@@ -129,36 +128,36 @@ fn clicking_a_tab_switches_the_case() {
     let buf = render(&app, W, H);
     let (x, y) = find(&buf, "1 inflow", 0..1).expect("the inflow tab");
     click(&mut app, x, y);
-    assert_eq!(app.case, 0);
+    assert_eq!(app.case(), 0);
     // Between the tabs, and on the title: nothing.
     let (x, _) = find(&buf, "pulsescope", 0..1).expect("the title");
     click(&mut app, x, 0);
-    assert_eq!(app.case, 0);
+    assert_eq!(app.case(), 0);
     // Every tab rectangle is on its label.
-    for (i, rect) in ui::tab_rects(&app, Rect::new(0, 0, W, 1)) {
+    for (i, rect) in pulsescope::tui::layout::tab_rects(&app.tab_widths(), Rect::new(0, 0, W, 1)) {
         let buf = render(&app, W, H);
         let label: String = (rect.x..rect.x + rect.width)
             .map(|x| buf[(x, 0)].symbol())
             .collect();
-        assert!(label.contains(&app.cases[i].name), "tab {i}: {label:?}");
+        assert!(label.contains(&app.cases()[i].name), "tab {i}: {label:?}");
     }
 }
 
 #[test]
 fn the_wheel_scrolls_the_tree_and_other_events_change_nothing() {
     let mut app = app();
-    let r = ui::layout(Rect::new(0, 0, W, H))
+    let r = pulsescope::tui::layout::layout(Rect::new(0, 0, W, H))
         .expect("big enough")
         .tree_rows;
-    let c0 = app.cursor;
+    let c0 = app.cursor();
     mouse(&mut app, MouseEventKind::ScrollDown, r.x + 1, r.y + 1);
-    assert_eq!(app.cursor, c0 + WHEEL_ROWS as usize);
+    assert_eq!(app.cursor(), c0 + WHEEL_ROWS as usize);
     for _ in 0..40 {
         mouse(&mut app, MouseEventKind::ScrollDown, r.x + 1, r.y + 1);
     }
-    assert_eq!(app.cursor, app.rows().len() - 1);
+    assert_eq!(app.cursor(), app.rows().len() - 1);
     let buf = render(&app, W, H);
-    let last = app.arteries[app.selected_artery().expect("an artery")]
+    let last = app.arteries()[app.selected_artery().expect("an artery")]
         .name
         .clone();
     assert!(
@@ -168,7 +167,7 @@ fn the_wheel_scrolls_the_tree_and_other_events_change_nothing() {
     for _ in 0..60 {
         mouse(&mut app, MouseEventKind::ScrollUp, r.x + 1, r.y + 1);
     }
-    assert_eq!(app.cursor, 0);
+    assert_eq!(app.cursor(), 0);
     // Outside the tree, motion, other buttons, releases: nothing changes.
     let before = app.clone();
     mouse(&mut app, MouseEventKind::ScrollDown, W - 5, 10);
@@ -197,12 +196,13 @@ fn a_click_closes_the_help_and_a_too_small_screen_ignores_clicks() {
         KeyCode::Char('?'),
         KeyModifiers::NONE,
     ))));
-    assert!(app.help);
-    let c = app.cursor;
+    assert!(app.help_open());
+    let c = app.cursor();
     click(&mut app, 5, 5);
-    assert!(!app.help);
+    assert!(!app.help_open());
     assert_eq!(
-        app.cursor, c,
+        app.cursor(),
+        c,
         "the click that closes the help selects nothing"
     );
     app.update(Event::Input(TermEvent::Resize(40, 12)));

@@ -66,7 +66,7 @@ fn mid_study(theme: Theme) -> App {
     let id = fixture::load_study(&mut app, 0, &INFLOW, &INFLOW_LEVELS, 20, &[]);
     let t0 = Instant::now();
     app.update(Event::Tick(t0));
-    let n = app.arteries.len();
+    let n = app.arteries().len();
     for i in 20..40 {
         let msg = if i == 33 {
             StudyMsg::SampleFailed {
@@ -106,9 +106,9 @@ fn main_screen_mid_study() {
 fn case_switch_in_the_middle_of_a_study() {
     let mut app = mid_study(Theme::plain());
     key(&mut app, KeyCode::Tab);
-    let proximal = app.cases[1].id.expect("the proximal case was started");
-    let inflow = app.cases[0].id.expect("inflow keeps its id");
-    let n = app.arteries.len();
+    let proximal = app.cases()[1].id.expect("the proximal case was started");
+    let inflow = app.cases()[0].id.expect("inflow keeps its id");
+    let n = app.arteries().len();
     app.update(Event::Study(
         proximal,
         StudyMsg::Planned {
@@ -135,8 +135,8 @@ fn case_switch_in_the_middle_of_a_study() {
             },
         ));
     }
-    assert_eq!(app.cases[0].done, 42);
-    assert_eq!(app.cases[1].done, 3);
+    assert_eq!(app.cases()[0].done, 42);
+    assert_eq!(app.cases()[1].done, 3);
     let (s, _) = screen(&app, 100, 30);
     assert!(s.contains("3/769 runs"));
     insta::assert_snapshot!("case_switch_100x30", s);
@@ -147,7 +147,7 @@ fn failed_sample_and_quantity_switch() {
     let mut app = mid_study(Theme::plain());
     key(&mut app, KeyCode::Char('r'));
     app.update(Event::Study(
-        app.cases[0].id.expect("running"),
+        app.cases()[0].id.expect("running"),
         StudyMsg::SampleFailed {
             index: 41,
             reason: "Newton did not converge at junction 12".into(),
@@ -163,17 +163,17 @@ fn scan_mode_with_previous_curve() {
     let mut app = mid_study(Theme::plain());
     key(&mut app, KeyCode::Char('s'));
     key(&mut app, KeyCode::Char('+'));
-    let n = app.arteries.len();
-    let g = app.scan.generation;
+    let n = app.arteries().len();
+    let g = app.scan().generation;
     app.update(Event::Scan(
         g,
-        Ok(Box::new(fixture::scan_result(n, app.scan.params, 1.1))),
+        Ok(Box::new(fixture::scan_result(n, app.scan().params, 1.1))),
     ));
     key(&mut app, KeyCode::Char('+'));
-    let g = app.scan.generation;
+    let g = app.scan().generation;
     app.update(Event::Scan(
         g,
-        Ok(Box::new(fixture::scan_result(n, app.scan.params, 1.25))),
+        Ok(Box::new(fixture::scan_result(n, app.scan().params, 1.25))),
     ));
     let (s, _) = screen(&app, 100, 30);
     assert!(s.contains("previous"));
@@ -185,7 +185,6 @@ fn smallest_usable_size_with_six_inputs() {
     let mut app = fixture::app(Theme::plain());
     app.start();
     key(&mut app, KeyCode::Char('3'));
-    app.cases[2].id = None;
     fixture::load_study(
         &mut app,
         2,
@@ -262,11 +261,11 @@ fn scan_mode_surrogate_then_run() {
     key(&mut app, KeyCode::Char('s'));
     key(&mut app, KeyCode::Char('+'));
     insta::assert_snapshot!("scan_surrogate_first", screen(&app, 120, 40).0);
-    let n = app.arteries.len();
-    let g = app.scan.generation;
+    let n = app.arteries().len();
+    let g = app.scan().generation;
     app.update(Event::Scan(
         g,
-        Ok(Box::new(fixture::scan_result(n, app.scan.params, 1.05))),
+        Ok(Box::new(fixture::scan_result(n, app.scan().params, 1.05))),
     ));
     insta::assert_snapshot!("scan_surrogate_then_run", screen(&app, 120, 40).0);
 }

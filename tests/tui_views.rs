@@ -10,15 +10,14 @@ use crossterm::event::{
     Event as TermEvent, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
 use pulsescope::study::scan::ScanParam;
-use pulsescope::tui::app::ScanSource;
 use pulsescope::tui::data::{Qoi, StudyMsg};
 use pulsescope::tui::fixture;
+use pulsescope::tui::scan_mode::ScanSource;
 use pulsescope::tui::theme::Theme;
 use pulsescope::tui::widgets::sobol_lower::signed_bar;
 use pulsescope::tui::{ui, App, Event};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
-use std::time::Instant;
 
 const INFLOW: [&str; 3] = ["T", "Qmean", "Qmax"];
 const INFLOW_LEVELS: [usize; 5] = [1, 7, 31, 111, 351];
@@ -68,53 +67,31 @@ fn with_surrogate_at(theme: Theme) -> App {
 }
 
 fn radial(app: &App) -> usize {
-    app.arteries
+    app.arteries()
         .iter()
         .position(|a| a.name == "R. Radial")
         .expect("network55 has the right radial artery")
 }
 
-/// Issue 10's target: the surrogate's answer is on screen < 10 ms after the key (measured
-/// here from applying the key to the end of a 120×40 frame, the work the run loop does; the
-/// terminal write is not included). The figures shown are `Surrogate::predict`'s of the
-/// same fit, labelled as the surrogate's, then the run's with the difference.
+/// The surrogate's answer is on screen in the frame right after the key (issue 10; how fast
+/// is `cargo bench --bench tui`'s `scan_nudge_with_surrogate` and its frames, not a test
+/// here). The figures shown are `Surrogate::predict`'s of the same fit, labelled as the
+/// surrogate's, then the run's with the difference.
 #[test]
 fn the_surrogate_answers_a_nudge_at_once_then_the_run_and_the_difference() {
     let mut app = with_surrogate();
     let v = radial(&app);
     key(&mut app, KeyCode::Char('s'));
-    let mut times = Vec::new();
     for i in 0..9 {
         // Up and down by one step (nine steps up would leave T's range).
-        let t0 = Instant::now();
         key(&mut app, KeyCode::Char(if i % 2 == 0 { '+' } else { '-' }));
-        let t1 = Instant::now();
         let buf = render(&app, 120, 40);
-        let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
-        println!(
-            "key {:.3} ms, frame {:.3} ms",
-            ms(t1 - t0),
-            ms(t1.elapsed())
-        );
-        times.push(ms(t0.elapsed()));
         assert!(
             text(&buf).contains("surrogate L3 of inflow"),
             "{}",
             text(&buf)
         );
     }
-    // The median: on a shared, loaded machine one key in a few loses its core for a time
-    // slice (20 ms seen at load 11 on 2 cores); that is the scheduler, not the work.
-    times.sort_by(f64::total_cmp);
-    let median = times[times.len() / 2];
-    println!(
-        "surrogate key-to-frame over 9 keys: median {median:.3} ms, worst {:.3} ms",
-        times[times.len() - 1]
-    );
-    assert!(
-        median < 10.0,
-        "key to frame {median:.2} ms (target < 10 ms)"
-    );
     // Exactly what `pulsescope predict` computes at these inputs.
     let fit = app
         .visible()
@@ -123,7 +100,7 @@ fn the_surrogate_answers_a_nudge_at_once_then_the_run_and_the_difference() {
         .expect("the surrogate arrived");
     let given = fit
         .0
-        .scan_inputs(&app.scan.params)
+        .scan_inputs(&app.scan().params)
         .expect("inside the ranges");
     let want = fit.0.predict(&given).expect("a prediction");
     let pp = want
@@ -142,9 +119,9 @@ fn the_surrogate_answers_a_nudge_at_once_then_the_run_and_the_difference() {
         pulsescope::study::Qoi::Pp.format(pp)
     )));
     // The run arrives: the tree shows it, the pane the difference run − surrogate.
-    let n = app.arteries.len();
-    let g = app.scan.generation;
-    let run = fixture::scan_result(n, app.scan.params, 1.1);
+    let n = app.arteries().len();
+    let g = app.scan().generation;
+    let run = fixture::scan_result(n, app.scan().params, 1.1);
     let run_pp = run.value(v, pulsescope::study::Qoi::Pp).expect("PP");
     app.update(Event::Scan(g, Ok(Box::new(run))));
     assert_eq!(app.scan_source(), ScanSource::Run);
@@ -166,7 +143,7 @@ fn outside_its_ranges_the_surrogate_is_not_shown_and_the_screen_says_why() {
     let mut app = with_surrogate();
     let v = radial(&app);
     key(&mut app, KeyCode::Char('s'));
-    while app.scan.params.get(ScanParam::Period) <= 1.04 {
+    while app.scan().params.get(ScanParam::Period) <= 1.04 {
         key(&mut app, KeyCode::Char('+'));
     }
     let screen = text(&render(&app, 120, 40));
@@ -181,7 +158,7 @@ fn outside_its_ranges_the_surrogate_is_not_shown_and_the_screen_says_why() {
     );
     key(&mut app, KeyCode::Char('0'));
     assert_eq!(app.scan_source(), ScanSource::Surrogate(3), "back inside");
-    while app.scan.selected != ScanParam::Stiffness {
+    while app.scan().selected != ScanParam::Stiffness {
         key(&mut app, KeyCode::Right);
     }
     key(&mut app, KeyCode::Char('+'));
@@ -216,11 +193,12 @@ fn the_path_view_runs_from_the_root_along_the_parents() {
         "the radial artery is a few generations down"
     );
     assert_eq!(
-        app.topology.parent[pts[0].artery], None,
+        app.topology().parent[pts[0].artery],
+        None,
         "starts at the root"
     );
     for w in pts.windows(2) {
-        assert_eq!(app.topology.parent[w[1].artery], Some(w[0].artery));
+        assert_eq!(app.topology().parent[w[1].artery], Some(w[0].artery));
         assert!(w[1].distance_m > w[0].distance_m);
     }
     assert_eq!(pts.last().map(|p| p.artery), Some(v));
@@ -284,20 +262,30 @@ fn the_network_view_colours_selects_and_cycles() {
     assert!(screen.contains("PP mean mmHg"), "the legend: {screen}");
     // Click the middle of the right femoral artery's polyline.
     let v = app
-        .arteries
+        .arteries()
         .iter()
         .position(|a| a.name.contains("R. Femoral"))
         .expect("a right femoral artery");
-    let layout = app.topology.layout.clone().expect("network55 has a layout");
-    let seg = layout.segment(app.arteries[v].id).expect("its polyline");
+    let layout = app
+        .topology()
+        .layout
+        .clone()
+        .expect("network55 has a layout");
+    let seg = layout.segment(app.arteries()[v].id).expect("its polyline");
     // The middle of its first piece (its ends are junctions shared with other arteries).
     let (x, y) = (0.5 * (seg[0].0 + seg[1].0), 0.5 * (seg[0].1 + seg[1].1));
-    let areas = ui::layout(Rect::new(0, 0, 120, 40)).expect("big enough");
-    let plot = pulsescope::tui::widgets::network::plot_area(areas.tree_rows);
-    let (bx, by) = pulsescope::tui::widgets::network::bounds(&layout);
+    let areas = pulsescope::tui::layout::layout(Rect::new(0, 0, 120, 40)).expect("big enough");
+    let plot = pulsescope::tui::layout::map_plot_area(areas.tree_rows);
+    let (bx, by) = pulsescope::tui::layout::map_bounds(&layout);
     let col = plot.x + ((x - bx[0]) / (bx[1] - bx[0]) * plot.width as f64) as u16;
     let row = plot.y + ((by[1] - y) / (by[1] - by[0]) * plot.height as f64) as u16;
-    app.folded.iter_mut().for_each(|f| *f = true);
+    // Every group folded (the click must unfold the artery's group).
+    key(&mut app, KeyCode::Home);
+    for _ in 0..app.groups().len() {
+        key(&mut app, KeyCode::Char('h'));
+        key(&mut app, KeyCode::Down);
+    }
+    assert!(app.folded().iter().all(|&f| f));
     app.update(Event::Input(TermEvent::Mouse(MouseEvent {
         kind: MouseEventKind::Down(MouseButton::Left),
         column: col,
@@ -306,14 +294,14 @@ fn the_network_view_colours_selects_and_cycles() {
     })));
     assert_eq!(app.selected_artery(), Some(v), "clicked at ({col}, {row})");
     // The wheel over the map moves the tree's cursor, as over the tree.
-    let before = app.cursor;
+    let before = app.cursor();
     app.update(Event::Input(TermEvent::Mouse(MouseEvent {
         kind: MouseEventKind::ScrollDown,
         column: col,
         row,
         modifiers: KeyModifiers::NONE,
     })));
-    assert_eq!(app.cursor, before + 3);
+    assert_eq!(app.cursor(), before + 3);
     let mut labels = Vec::new();
     for _ in 0..5 {
         key(&mut app, KeyCode::Char('c'));
@@ -361,12 +349,11 @@ fn the_new_views_use_the_theme_at_every_depth() {
     }
 }
 
-/// Issue 11's budget: a frame under 16 ms at 120×40 in every view, with the 2561-run
-/// proximal-distal study loaded (the benchmark `cargo bench --bench tui` measures the same
-/// frames precisely; this guards against a view that is orders of magnitude off). Median of
-/// 9 frames, on a machine shared with other builds.
+/// Every view draws with the 2561-run proximal-distal study loaded, each showing what makes
+/// it that view (issue 11's frame budget of 16 ms at 120×40 is measured by
+/// `cargo bench --bench tui`, on a quiet machine, not asserted here).
 #[test]
-fn every_view_draws_a_frame_in_under_16_ms() {
+fn every_view_draws_with_a_large_study() {
     let mut app = fixture::app(Theme::default());
     app.start();
     key(&mut app, KeyCode::Char('3'));
@@ -382,26 +369,21 @@ fn every_view_draws_a_frame_in_under_16_ms() {
         id,
         StudyMsg::Surrogate(fixture::surrogate("proximal-distal", 3)),
     ));
-    for (keys, view) in [
-        ("", "main"),
-        ("v", "path"),
-        ("vn", "network"),
-        ("ccc", "network S1"),
-        ("nvs+", "scan + surrogate"),
-        ("nv", "scan, network, path"),
+    for (keys, shows) in [
+        ("", "Sobol' PP · level 5"),
+        ("v", "PP along the path"),
+        ("vn", "Network · PP mean"),
+        ("ccc", "Network · PP S1 Qmean"),
+        ("nvs+", "surrogate L3 of proximal-distal"),
+        ("nv", "Network · PP S1 Qmean"),
     ] {
         for c in keys.chars() {
             key(&mut app, KeyCode::Char(c));
         }
-        let mut t: Vec<f64> = (0..9)
-            .map(|_| {
-                let t0 = Instant::now();
-                let _ = render(&app, 120, 40);
-                t0.elapsed().as_secs_f64() * 1e3
-            })
-            .collect();
-        t.sort_by(f64::total_cmp);
-        println!("{view}: median {:.3} ms", t[4]);
-        assert!(t[4] < 16.0, "{view}: {:.2} ms a frame", t[4]);
+        let screen = text(&render(&app, 120, 40));
+        assert!(
+            screen.contains(shows),
+            "{keys:?}: no {shows:?} in\n{screen}"
+        );
     }
 }

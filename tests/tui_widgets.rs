@@ -3,10 +3,11 @@
 use pulsescope::tui::data::Sobol;
 use pulsescope::tui::export::to_svg;
 use pulsescope::tui::fixture;
+use pulsescope::tui::layout::scroll_offset;
 use pulsescope::tui::theme::Theme;
-use pulsescope::tui::widgets::artery_tree::{scroll_offset, ArteryTree};
+use pulsescope::tui::widgets::artery_tree::{ArteryTree, TreeLine};
 use pulsescope::tui::widgets::sobol::{bar_cells, SobolChart};
-use pulsescope::tui::widgets::status::{format_duration, StatusBar};
+use pulsescope::tui::widgets::status::format_duration;
 use pulsescope::tui::widgets::waveform::{Curve, Waveform};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -118,9 +119,28 @@ fn waveform_without_data_says_so() {
 
 #[test]
 fn tree_rows_with_figures_and_selection() {
-    let mut app = fixture::app(Theme::plain());
+    let artery = |id, name, fig: &str| TreeLine::Artery {
+        id,
+        name,
+        figure: Some((fig.to_string(), 0.5)),
+    };
+    let rows = [
+        TreeLine::Group {
+            name: "aorta",
+            folded: false,
+            count: 10,
+        },
+        artery(1, "Ascending Aorta", "33.4"),
+        artery(2, "Aortic Arch I", "34.0"),
+        artery(14, "Aortic Arch II", "40.7"),
+    ];
     let mut buf = Buffer::empty(Rect::new(0, 0, 36, 4));
-    ArteryTree { app: &app }.render(buf.area, &mut buf);
+    ArteryTree {
+        rows: &rows,
+        cursor: 1,
+        theme: Theme::plain(),
+    }
+    .render(buf.area, &mut buf);
     let expected = Buffer::with_lines([
         "▾ aorta                           10",
         "   1 Ascending Aorta            33.4",
@@ -132,11 +152,31 @@ fn tree_rows_with_figures_and_selection() {
     assert!(buf[(0, 1)]
         .modifier
         .contains(ratatui::style::Modifier::REVERSED));
-    // With a level done, rows show mean ± std.
+    // A figure with its std, right-aligned; a name cut with an ellipsis where it must be.
+    let rows = [artery(1, "Ascending Aorta", "33.4±4.0")];
+    let mut buf = Buffer::empty(Rect::new(0, 0, 36, 1));
+    ArteryTree {
+        rows: &rows,
+        cursor: 0,
+        theme: Theme::plain(),
+    }
+    .render(buf.area, &mut buf);
+    assert_eq!(lines(&buf)[0], "   1 Ascending Aorta        33.4±4.0");
+}
+
+/// The tree of the fixture's workbench, drawn by the whole screen: the figures are the
+/// nominal run's, then the level's mean ± std.
+#[test]
+fn the_tree_region_shows_the_nominal_then_the_level_figures() {
+    let mut app = fixture::app(Theme::plain());
+    let row = |app: &pulsescope::tui::App| {
+        let mut buf = Buffer::empty(Rect::new(0, 0, 100, 30));
+        pulsescope::tui::ui::render(app, buf.area, &mut buf);
+        lines(&buf)[3].chars().skip(1).take(38).collect::<String>()
+    };
+    assert!(row(&app).ends_with("33.4"), "{}", row(&app));
     fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1], 1, &[]);
-    let mut buf = Buffer::empty(Rect::new(0, 0, 36, 2));
-    ArteryTree { app: &app }.render(buf.area, &mut buf);
-    assert_eq!(lines(&buf)[1], "   1 Ascending Aorta        33.4±4.0");
+    assert!(row(&app).ends_with("33.4±4.0"), "{}", row(&app));
 }
 
 #[test]
@@ -152,11 +192,11 @@ fn status_bar_line() {
     let mut app = fixture::app(Theme::plain());
     app.start();
     fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31], 9, &[4]);
-    let mut buf = Buffer::empty(Rect::new(0, 0, 80, 1));
-    StatusBar { app: &app }.render(buf.area, &mut buf);
+    let mut buf = Buffer::empty(Rect::new(0, 0, 80, 24));
+    pulsescope::tui::ui::render(&app, buf.area, &mut buf);
     // The keys that fit, most important at the right end ("⏎ fold" does not fit).
     assert_eq!(
-        lines(&buf)[0],
+        lines(&buf)[23],
         " inflow L3/3 · 8/31 runs · ✗ 1 failed · ▶ running        Tab case ? help q quit "
     );
     assert_eq!(format_duration(Duration::from_secs(75)), "1:15");

@@ -1,199 +1,29 @@
 //! The workbench's state and its one way of changing: [`App::update`] applies an [`Event`] and
 //! returns the [`Effect`]s the run loop must carry out (start a scan, pause a study, ...).
 //! Nothing here does IO or looks at a clock, so a test drives the whole App with scripted
-//! events, and drawing ([`super::ui::draw`]) is a pure function of `&App`.
+//! events, and drawing ([`super::ui::draw`]) is a pure function of `&App` that reads it
+//! through the accessors here and in `app/query.rs` (the fields are private).
+//!
+//! The keys come from [`super::keys`]'s table; a click is placed with [`super::layout`]'s
+//! geometry (the same the drawing uses), never by asking the renderer.
 
-use super::data::{
-    LevelStats, MidpointWaveforms, PerQoi, Qoi, RunId, SampleResult, StudyMsg, SurrogateFit,
-};
-use super::keys;
-pub use super::running::{RateMeter, Running, RunningWave};
-pub use super::scan_mode::ScanState;
+pub use super::case::{CaseState, CaseView, Row, TreeArtery};
+use super::data::{Qoi, RunId, StudyMsg};
+use super::event::{Effect, Event};
+use super::keys::{self, Action, Fold, Move};
+use super::layout::{self, Hit, LeftPane};
+use super::scan_mode::ScanState;
 use super::theme::Theme;
-pub use super::views::{NetColor, ScanSource, SurrogateAnswer, Topology, Views};
-use crate::study::scan::{ScanParam, ScanParams, ScanResult};
+use super::views::{Topology, Views};
+use crate::study::scan::{ScanParams, ScanResult};
 use crossterm::event::{
     Event as TermEvent, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent,
     MouseEventKind,
 };
 use ratatui::layout::Rect;
-use std::collections::BTreeMap;
-use std::time::{Duration, Instant};
+use ratatui::text::Span;
 
-/// Everything the run loop receives, from the input thread, the ticker, the study workers and
-/// the scan job, over one channel.
-#[derive(Debug)]
-pub enum Event {
-    /// Time to redraw (at most once per tick); carries the time, so rates need no clock here.
-    Tick(Instant),
-    Input(TermEvent),
-    /// A message of the study run `RunId`.
-    Study(RunId, StudyMsg),
-    /// The result of scan job `generation`.
-    Scan(u64, Result<Box<ScanResult>, String>),
-    /// Ctrl-C outside raw mode, SIGTERM, SIGHUP: quit cleanly.
-    Terminate,
-}
-
-/// Work the run loop must start or stop after an update.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Effect {
-    /// Start (or resume from its directory) the study of case `case`, tagging its events `id`.
-    RunStudy {
-        case: usize,
-        id: RunId,
-    },
-    /// Pause the study of `case` (it keeps what it has; [`Effect::ResumeStudy`] goes on).
-    PauseStudy {
-        case: usize,
-    },
-    ResumeStudy {
-        case: usize,
-    },
-    /// Hand the study of `case` to a detached `pulsescope study` process (it outlives the
-    /// workbench and the terminal) and follow its directory as `id`.
-    DetachStudy {
-        case: usize,
-        id: RunId,
-    },
-    /// Run the model for `params`, superseding any scan job that runs.
-    StartScan {
-        generation: u64,
-        params: ScanParams,
-    },
-    /// Stop the scan job that runs, if any.
-    CancelScan,
-}
-
-/// One artery as the tree shows it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TreeArtery {
-    pub id: u32,
-    pub name: String,
-    pub group: usize,
-}
-
-/// A visible row of the artery tree.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Row {
-    Group(usize),
-    Artery(usize),
-}
-
-/// Where a study stands.
-#[derive(Clone, Debug, PartialEq, Eq, Default)]
-pub enum CaseState {
-    /// Not started yet (waiting for its plan).
-    #[default]
-    Waiting,
-    Running,
-    Paused,
-    Finished,
-    /// Following a directory that another process fills.
-    Watching,
-    Error(String),
-}
-
-/// One case's study as the workbench knows it.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct CaseView {
-    pub name: String,
-    /// The study run whose events are accepted; anything else is dropped.
-    pub id: Option<RunId>,
-    pub state: CaseState,
-    /// Whether the user paused it (a hidden case is paused too, but resumes when shown).
-    pub user_paused: bool,
-    pub inputs: Vec<String>,
-    /// Cumulative runs after each level.
-    pub level_runs: Vec<usize>,
-    /// Per sample index, every artery's quantities (None: not done, or failed).
-    pub samples: Vec<Option<Vec<PerQoi<f64>>>>,
-    pub failures: BTreeMap<usize, String>,
-    pub done: usize,
-    /// Per artery, per shown quantity ([`keys::shown`]), over the samples so far.
-    pub running: Vec<PerQoi<Running>>,
-    /// Per artery: p, Q, A.
-    pub waves: Vec<[RunningWave; 3]>,
-    /// Statistics of each completed level, in order.
-    pub levels: Vec<LevelStats>,
-    pub rate: RateMeter,
-    /// The surrogate of the last complete level (from the engine).
-    pub surrogate: Option<SurrogateFit>,
-    /// The engine's last notice about this case ([`StudyMsg::Notice`]), shown in the status bar.
-    pub notice: Option<String>,
-}
-
-impl CaseView {
-    fn new(name: &str) -> Self {
-        CaseView {
-            name: name.to_string(),
-            ..CaseView::default()
-        }
-    }
-
-    /// Planned runs (of the target level).
-    pub fn total(&self) -> usize {
-        self.level_runs.last().copied().unwrap_or(0)
-    }
-
-    /// The level being run (1-based): the first whose runs are not all done or failed.
-    pub fn current_level(&self) -> usize {
-        let finished = self.done + self.failures.len();
-        self.level_runs
-            .iter()
-            .position(|&n| finished < n)
-            .map_or(self.level_runs.len(), |i| i + 1)
-    }
-
-    /// Seconds left at the current rate.
-    pub fn eta(&self) -> Option<Duration> {
-        let left = self.total().saturating_sub(self.done + self.failures.len());
-        if left == 0 {
-            return Some(Duration::ZERO);
-        }
-        let r = self.rate.rate()?;
-        (r > 0.0).then(|| Duration::from_secs_f64(left as f64 / r))
-    }
-
-    /// The latest level's statistics and the one before (for the change since the last level).
-    pub fn last_levels(&self) -> (Option<&LevelStats>, Option<&LevelStats>) {
-        let n = self.levels.len();
-        (
-            self.levels.last(),
-            n.checked_sub(2).and_then(|i| self.levels.get(i)),
-        )
-    }
-
-    fn store(&mut self, index: usize, r: SampleResult) {
-        if self.samples.len() <= index {
-            self.samples.resize(index + 1, None);
-        }
-        if self.samples[index].is_some() {
-            return; // replayed twice (resume): first wins
-        }
-        if self.running.len() < r.values.len() {
-            self.running.resize(r.values.len(), Default::default());
-        }
-        for (acc, v) in self.running.iter_mut().zip(&r.values) {
-            for q in keys::shown() {
-                acc[q].push(v[q]);
-            }
-        }
-        if let Some(w) = &r.waveforms {
-            if self.waves.len() < w.len() {
-                self.waves.resize(w.len(), Default::default());
-            }
-            for (acc, w) in self.waves.iter_mut().zip(w) {
-                for (a, s) in acc.iter_mut().zip(w.series()) {
-                    a.push(s);
-                }
-            }
-        }
-        self.failures.remove(&index);
-        self.samples[index] = Some(r.values);
-        self.done += 1;
-    }
-}
+mod query;
 
 /// Screen modes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -209,39 +39,39 @@ pub enum Mode {
 #[derive(Clone, Debug, PartialEq)]
 pub struct App {
     /// Name of the network the studies run on (shown in the tab line).
-    pub network: String,
-    pub arteries: Vec<TreeArtery>,
-    pub groups: Vec<String>,
+    network: String,
+    arteries: Vec<TreeArtery>,
+    groups: Vec<String>,
     /// Per group, its arteries in network order.
-    pub members: Vec<Vec<usize>>,
-    pub folded: Vec<bool>,
-    pub cursor: usize,
-    pub quantity: Qoi,
-    pub cases: Vec<CaseView>,
-    pub case: usize,
-    pub mode: Mode,
-    pub help: bool,
-    pub quit: bool,
-    pub theme: Theme,
+    members: Vec<Vec<usize>>,
+    folded: Vec<bool>,
+    cursor: usize,
+    quantity: Qoi,
+    cases: Vec<CaseView>,
+    case: usize,
+    mode: Mode,
+    help: bool,
+    quit: bool,
+    theme: Theme,
     /// The nominal run (the preset's parameters), shown in every waveform pane.
-    pub nominal: Option<Box<ScanResult>>,
-    pub scan: ScanState,
+    nominal: Option<Box<ScanResult>>,
+    scan: ScanState,
     /// Whether the engine starts studies itself (false when watching a directory).
-    pub live: bool,
-    /// The latest tick's time.
-    pub now: Option<Instant>,
+    live: bool,
     /// The screen's size, from the terminal's resize events (the run loop sends one at
-    /// start): where the mouse's clicks land ([`super::ui::hit`]).
-    pub area: Option<Rect>,
+    /// start): where the mouse's clicks land ([`layout::hit`]).
+    area: Option<Rect>,
     /// Path view, network view, the network's colour statistic.
-    pub views: Views,
+    views: Views,
     /// Parents, path distances and the schematic layout (empty without a network).
-    pub topology: Topology,
+    topology: Topology,
     next_id: RunId,
 }
 
 /// Rows the mouse wheel moves the tree's cursor per notch.
 pub const WHEEL_ROWS: isize = 3;
+/// Rows PgUp and PgDn move the tree's cursor.
+pub const PAGE_ROWS: isize = 10;
 
 impl App {
     /// A workbench for these arteries (network order) and groups, with one study slot per
@@ -274,19 +104,8 @@ impl App {
             quit: false,
             theme,
             nominal: None,
-            scan: ScanState {
-                params: nominal_params,
-                nominal_params,
-                selected: ScanParam::Period,
-                generation: 0,
-                running: false,
-                current: None,
-                previous: None,
-                error: None,
-                surrogate: None,
-            },
+            scan: ScanState::new(nominal_params),
             live: true,
-            now: None,
             area: None,
             views: Views::default(),
             topology: Topology::default(),
@@ -317,6 +136,24 @@ impl App {
         app
     }
 
+    /// Turns the workbench into a follower of one study directory that another process fills
+    /// (`--watch`): no study starts here, the first case is watched; `network` names the
+    /// study's network in the tab line. Returns the id its events must carry.
+    pub fn watch_first_case(&mut self, network: &str) -> RunId {
+        self.live = false;
+        self.network = network.to_string();
+        let id = self.new_id();
+        self.set_study_id(0, id);
+        self.cases[0].state = CaseState::Watching;
+        id
+    }
+
+    /// Whether the engine starts studies itself; `false` for a workbench without one (the
+    /// screenshots, a watched directory).
+    pub fn set_live(&mut self, live: bool) {
+        self.live = live;
+    }
+
     /// The effects of starting up: the visible case's study and the nominal run.
     pub fn start(&mut self) -> Vec<Effect> {
         let mut fx = Vec::new();
@@ -329,10 +166,7 @@ impl App {
             });
         }
         self.scan.running = true;
-        fx.push(Effect::StartScan {
-            generation: self.scan.generation,
-            params: self.scan.params,
-        });
+        fx.push(self.scan.start());
         fx
     }
 
@@ -351,8 +185,10 @@ impl App {
         self.next_id = self.next_id.max(id + 1);
     }
 
-    pub fn visible(&self) -> &CaseView {
-        &self.cases[self.case]
+    /// The nominal run, as if its scan job had answered (fixtures and tests).
+    #[doc(hidden)]
+    pub fn set_nominal(&mut self, r: Box<ScanResult>) {
+        self.nominal = Some(r);
     }
 
     /// The rows of the tree as it is folded now.
@@ -393,7 +229,6 @@ impl App {
     fn apply(&mut self, ev: Event) -> Vec<Effect> {
         match ev {
             Event::Tick(now) => {
-                self.now = Some(now);
                 for c in &mut self.cases {
                     if c.state == CaseState::Running || c.state == CaseState::Watching {
                         c.rate.tick(now, c.done);
@@ -413,13 +248,12 @@ impl App {
                 Vec::new()
             }
             Event::Scan(generation, result) => {
-                self.scan_result(generation, result);
+                if let Some(n) = self.scan.result(generation, result) {
+                    self.nominal = Some(n);
+                }
                 Vec::new()
             }
-            Event::Terminate => {
-                self.quit = true;
-                vec![Effect::CancelScan]
-            }
+            Event::Terminate => self.quit_now(),
         }
     }
 
@@ -475,76 +309,100 @@ impl App {
         }
     }
 
+    fn quit_now(&mut self) -> Vec<Effect> {
+        self.quit = true;
+        vec![Effect::CancelScan]
+    }
+
     fn key(&mut self, k: KeyEvent) -> Vec<Effect> {
         if k.kind == KeyEventKind::Release {
             return Vec::new();
         }
         let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
         if ctrl && matches!(k.code, KeyCode::Char('c') | KeyCode::Char('d')) {
-            self.quit = true;
-            return vec![Effect::CancelScan];
+            return self.quit_now();
         }
         if self.help {
             // Any key closes the help; q still quits.
             self.help = false;
             if k.code == KeyCode::Char('q') {
-                self.quit = true;
-                return vec![Effect::CancelScan];
+                return self.quit_now();
             }
             return Vec::new();
         }
-        if self.view_key(&k).is_some() {
-            return Vec::new();
+        match keys::action(k.code, self.mode == Mode::Scan, self.cases.len()) {
+            Some(a) => self.act(a),
+            None => Vec::new(),
         }
-        match k.code {
-            KeyCode::Char('q') => {
-                self.quit = true;
-                return vec![Effect::CancelScan];
-            }
-            KeyCode::Char('?') => self.help = true,
-            KeyCode::Esc if self.mode == Mode::Scan => self.mode = Mode::Study,
-            KeyCode::Tab => return self.switch_case((self.case + 1) % self.cases.len()),
-            KeyCode::BackTab => {
+    }
+
+    /// Carries out a key's action.
+    fn act(&mut self, a: Action) -> Vec<Effect> {
+        match a {
+            Action::Quit => return self.quit_now(),
+            Action::Help => self.help = true,
+            Action::NextCase => return self.switch_case((self.case + 1) % self.cases.len()),
+            Action::PrevCase => {
                 let n = self.cases.len();
                 return self.switch_case((self.case + n - 1) % n);
             }
-            KeyCode::Char(c @ '1'..='9') => {
-                let i = c as usize - '1' as usize;
-                if i < self.cases.len() {
-                    return self.switch_case(i);
-                }
-            }
-            KeyCode::Down | KeyCode::Char('j') => self.move_cursor(1),
-            KeyCode::Up | KeyCode::Char('k') => self.move_cursor(-1),
-            KeyCode::PageDown => self.move_cursor(10),
-            KeyCode::PageUp => self.move_cursor(-10),
-            KeyCode::Home => self.cursor = 0,
-            KeyCode::End | KeyCode::Char('G') => self.cursor = self.rows().len().saturating_sub(1),
-            KeyCode::Enter => self.toggle_fold(None),
-            KeyCode::Char(c) if keys::quantity_for_key(c).is_some() => {
-                self.quantity = keys::quantity_for_key(c).unwrap_or(self.quantity);
-            }
-            KeyCode::Char(' ') => return self.toggle_pause(),
-            KeyCode::Char('D') if self.live => {
-                let case = self.case;
-                let id = self.new_id();
-                self.set_study_id(case, id);
-                self.cases[case].state = CaseState::Watching;
-                self.cases[case].notice = None;
-                return vec![Effect::DetachStudy { case, id }];
-            }
-            KeyCode::Char('s') => {
+            Action::Case(i) => return self.switch_case(i),
+            Action::Quantity(q) => self.quantity = q,
+            Action::Pause => return self.toggle_pause(),
+            Action::Detach => return self.detach(),
+            Action::ScanMode => {
                 self.mode = match self.mode {
                     Mode::Study => Mode::Scan,
                     Mode::Scan => Mode::Study,
                 }
             }
-            _ if self.mode == Mode::Scan => return self.scan_key(k),
-            KeyCode::Left | KeyCode::Char('h') => self.toggle_fold(Some(true)),
-            KeyCode::Right | KeyCode::Char('l') => self.toggle_fold(Some(false)),
-            _ => {}
+            Action::LeaveScan => self.mode = Mode::Study,
+            Action::Move(m) => self.move_key(m),
+            Action::Fold(Fold::Toggle) => self.toggle_fold(None),
+            Action::Fold(Fold::Close) => self.toggle_fold(Some(true)),
+            Action::Fold(Fold::Open) => self.toggle_fold(Some(false)),
+            Action::View(v) => {
+                let inputs = self.visible().inputs.len();
+                self.views.act(v, inputs);
+            }
+            Action::Scan(s) => {
+                let selected = self.selected_artery();
+                return self.scan.act(s, selected);
+            }
         }
         Vec::new()
+    }
+
+    fn move_key(&mut self, m: Move) {
+        match m {
+            Move::Down => self.move_cursor(1),
+            Move::Up => self.move_cursor(-1),
+            Move::PageDown => self.move_cursor(PAGE_ROWS),
+            Move::PageUp => self.move_cursor(-PAGE_ROWS),
+            Move::Home => self.cursor = 0,
+            Move::End => self.cursor = self.rows().len().saturating_sub(1),
+        }
+    }
+
+    fn detach(&mut self) -> Vec<Effect> {
+        if !self.live {
+            return Vec::new();
+        }
+        let case = self.case;
+        let id = self.new_id();
+        self.set_study_id(case, id);
+        self.cases[case].state = CaseState::Watching;
+        self.cases[case].notice = None;
+        vec![Effect::DetachStudy { case, id }]
+    }
+
+    /// The widths of the tabs' labels, for the tab line's geometry ([`layout::tab_rects`]).
+    pub fn tab_widths(&self) -> Vec<u16> {
+        self.cases
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Span::raw(c.tab_label(i)).width() as u16)
+            .collect()
     }
 
     /// A left click selects the artery (or folds the group) under it, or switches to the case
@@ -561,28 +419,49 @@ impl App {
             }
             return Vec::new();
         }
-        let hit = super::ui::hit(self, area, m.column, m.row);
-        let in_tree = matches!(
-            hit,
-            super::ui::Hit::Tree | super::ui::Hit::TreeRow(_) | super::ui::Hit::Artery(_)
-        );
+        let ids = self.artery_ids();
+        let left = if self.views.network {
+            LeftPane::Map {
+                schematic: self.topology.layout.as_ref(),
+                ids: &ids,
+            }
+        } else {
+            LeftPane::Tree {
+                rows: self.rows().len(),
+                cursor: self.cursor,
+            }
+        };
+        let hit = layout::hit(area, &self.tab_widths(), left, m.column, m.row);
         match m.kind {
-            MouseEventKind::ScrollDown if in_tree => self.move_cursor(WHEEL_ROWS),
-            MouseEventKind::ScrollUp if in_tree => self.move_cursor(-WHEEL_ROWS),
+            MouseEventKind::ScrollDown if hit.in_tree() => self.move_cursor(WHEEL_ROWS),
+            MouseEventKind::ScrollUp if hit.in_tree() => self.move_cursor(-WHEEL_ROWS),
             _ if !click => {}
             _ => match hit {
-                super::ui::Hit::Tab(i) => return self.switch_case(i),
-                super::ui::Hit::TreeRow(i) => {
+                Hit::Tab(i) => return self.switch_case(i),
+                Hit::TreeRow(i) => {
                     self.cursor = i;
                     if matches!(self.rows().get(i), Some(Row::Group(_))) {
                         self.toggle_fold(None);
                     }
                 }
-                super::ui::Hit::Artery(v) => self.select_artery(v),
-                super::ui::Hit::Tree | super::ui::Hit::Elsewhere => {}
+                Hit::Artery(v) => self.select_artery(v),
+                Hit::Tree | Hit::Elsewhere => {}
             },
         }
         Vec::new()
+    }
+
+    /// Puts the cursor on artery `v`'s row (unfolding its group).
+    pub fn select_artery(&mut self, v: usize) {
+        let Some(a) = self.arteries.get(v) else {
+            return;
+        };
+        if let Some(f) = self.folded.get_mut(a.group) {
+            *f = false;
+        }
+        if let Some(i) = self.rows().iter().position(|r| *r == Row::Artery(v)) {
+            self.cursor = i;
+        }
     }
 
     fn move_cursor(&mut self, d: isize) {
@@ -637,15 +516,14 @@ impl App {
             fx.push(Effect::PauseStudy { case: from });
             self.cases[from].state = CaseState::Paused;
         }
-        let c = &mut self.cases[to];
-        match c.id {
+        match self.cases[to].id {
             None => {
-                let id = self.next_id;
-                self.next_id += 1;
+                let id = self.new_id();
                 self.cases[to].id = Some(id);
                 fx.push(Effect::RunStudy { case: to, id });
             }
-            Some(_) if c.state == CaseState::Paused && !c.user_paused => {
+            Some(_) if self.cases[to].state == CaseState::Paused && !self.cases[to].user_paused => {
+                let c = &mut self.cases[to];
                 c.state = if c.level_runs.is_empty() {
                     CaseState::Waiting
                 } else {
@@ -685,49 +563,7 @@ impl App {
                     vec![Effect::ResumeStudy { case }]
                 }
             }
-            _ => Vec::new(),
+            CaseState::Finished | CaseState::Watching | CaseState::Error(_) => Vec::new(),
         }
-    }
-
-    /// The figure the tree shows for artery `v`: mean and (when known) std of the selected
-    /// quantity, SI units, and where it comes from.
-    pub fn figure(&self, v: usize) -> Option<(f64, Option<f64>)> {
-        let q = self.quantity;
-        if self.mode == Mode::Scan {
-            return self.scan_value(v, q).map(|(x, _)| (x, None));
-        }
-        let c = self.visible();
-        if let (Some(l), _) = c.last_levels() {
-            if let Some(a) = l.arteries.get(v) {
-                return Some((a.mean[q], Some(a.std[q])));
-            }
-        }
-        if let Some(r) = c.running.get(v).map(|r| &r[q]).filter(|r| r.n > 0) {
-            return Some((r.mean, (r.n > 1).then(|| r.std())));
-        }
-        self.nominal
-            .as_ref()
-            .and_then(|r| r.value(v, q))
-            .map(|x| (x, None))
-    }
-
-    /// Where [`App::figure`] comes from, for the tree's title.
-    pub fn figure_source(&self) -> String {
-        if self.mode == Mode::Scan {
-            return self.scan_source().label();
-        }
-        let c = self.visible();
-        if let (Some(l), _) = c.last_levels() {
-            return format!("level {}", l.level);
-        }
-        if c.done > 0 {
-            return format!("{} runs", c.done);
-        }
-        "nominal".into()
-    }
-
-    /// The nominal waveforms of artery `v`.
-    pub fn nominal_waves(&self, v: usize) -> Option<&MidpointWaveforms> {
-        self.nominal.as_ref().and_then(|r| r.waveforms.get(v))
     }
 }

@@ -6,10 +6,10 @@
 //! own per-run id ([`RunId`]), so a case switch or a restart never mixes two runs.
 
 use super::adapter::{level_stats, sample_msg_at, Adapter};
-use super::app::{Effect, Event};
 use super::data::{RunId, StudyMsg, SurrogateFit};
+use super::event::{Effect, Event};
+use super::run_loop::Engine;
 use super::scan::ScanJobs;
-use super::Engine;
 use crate::preset::Scenario;
 use crate::study::case::CaseError;
 use crate::study::invocation::{StudyInvocation, ThreadsArg};

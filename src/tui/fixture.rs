@@ -2,10 +2,11 @@
 //! 55-artery network's names and groups with made-up (but plausibly shaped) waveforms and
 //! statistics, so pictures and snapshots do not change when the solver does.
 
-use super::app::{App, Event};
+use super::app::App;
 use super::data::{
     ArteryStats, LevelStats, MidpointWaveforms, PerQoi, RunId, SampleResult, Sobol, StudyMsg,
 };
+use super::event::Event;
 use super::theme::Theme;
 use crate::analysis::qoi::{ArteryQuantities, Quantities, Unit};
 use crate::study::scan::{ScanParams, ScanResult};
@@ -191,8 +192,8 @@ pub fn app(theme: Theme) -> App {
     let sc = crate::preset::resolve("network55").expect("the built-in network55 preset loads");
     let params = ScanParams::nominal(&sc);
     let mut app = App::for_network(&sc.network, crate::tui::engine::CASES, params, theme);
-    let n = app.arteries.len();
-    app.nominal = Some(Box::new(nominal(n, params)));
+    let n = app.arteries().len();
+    app.set_nominal(Box::new(nominal(n, params)));
     app
 }
 
@@ -208,11 +209,11 @@ pub fn load_study(
 ) -> RunId {
     let id = app.new_id();
     app.set_study_id(case, id);
-    let n = app.arteries.len();
+    let n = app.arteries().len();
     app.update(Event::Study(
         id,
         StudyMsg::Planned {
-            case: app.cases[case].name.clone(),
+            case: app.cases()[case].name.clone(),
             inputs: inputs.iter().map(|s| s.to_string()).collect(),
             level_runs: level_runs.to_vec(),
             resumed: 0,

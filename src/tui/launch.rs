@@ -1,7 +1,10 @@
 //! The workbench's front door: its [`Options`] and [`launch`].
 
+use super::app::App;
 use super::data::RunId;
 use super::engine::{StudyConfig, Workers, CASES};
+use super::run_loop::{channel, run, Exit};
+use super::theme::{ColorChoice, Theme};
 use crate::study::scan::ScanParams;
 use crate::study::store;
 use std::path::PathBuf;
@@ -19,7 +22,7 @@ pub struct Options {
     /// Target level of every case (`None`: each case's own).
     pub level: Option<usize>,
     /// The colour depth (`Auto`: detected from `NO_COLOR`, `COLORTERM`, `TERM`).
-    pub color: super::theme::ColorChoice,
+    pub color: ColorChoice,
     /// Capture the mouse (off: the terminal's own text selection works).
     pub mouse: bool,
     /// The network the cases run on (`None`: each case's own, [`crate::preset::DEFAULT_NETWORK`]
@@ -35,7 +38,7 @@ impl Default for Options {
             studies: PathBuf::from("studies"),
             threads: None,
             level: None,
-            color: super::theme::ColorChoice::Auto,
+            color: ColorChoice::Auto,
             mouse: true,
             network: None,
         }
@@ -73,7 +76,7 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
             .unwrap_or(crate::preset::DEFAULT_NETWORK),
     )?;
     let params = ScanParams::nominal(&sc);
-    let theme = super::theme::Theme::for_choice(options.color);
+    let theme = Theme::for_choice(options.color);
     let threads = options
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -83,7 +86,7 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
         threads: threads.max(1),
         network: options.network.clone(),
     };
-    let (tx, rx) = super::channel();
+    let (tx, rx) = channel();
     let scenario = Arc::new(sc);
     if let Some(dir) = &options.watch {
         let opened = store::open(dir).map_err(|e| match e {
@@ -99,25 +102,21 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
         let name = dir
             .file_name()
             .map_or("study".to_string(), |n| n.to_string_lossy().into_owned());
-        let mut app = super::App::for_network(&scenario.network, &[&name], params, theme);
-        app.live = false;
-        app.network = opened.study.case.scenario.network.name.clone();
-        let id: RunId = app.new_id();
-        app.set_study_id(0, id);
-        app.cases[0].state = super::app::CaseState::Watching;
+        let mut app = App::for_network(&scenario.network, &[&name], params, theme);
+        let id: RunId = app.watch_first_case(&opened.study.case.scenario.network.name);
         let mut workers = Workers::new(tx.clone(), Arc::clone(&scenario), config, &[]);
         workers.watch(dir.clone(), id);
-        return ended(super::run(app, tx, rx, &mut workers, options.mouse)?);
+        return ended(run(app, tx, rx, &mut workers, options.mouse)?);
     }
-    let app = super::App::for_network(&scenario.network, CASES, params, theme);
+    let app = App::for_network(&scenario.network, CASES, params, theme);
     let mut workers = Workers::new(tx.clone(), scenario, config, CASES);
-    ended(super::run(app, tx, rx, &mut workers, options.mouse)?)
+    ended(run(app, tx, rx, &mut workers, options.mouse)?)
 }
 
 /// `Ok` when the user quit, [`LaunchError::Signal`] when a signal ended the workbench.
-fn ended(exit: super::Exit) -> Result<(), LaunchError> {
+fn ended(exit: Exit) -> Result<(), LaunchError> {
     match exit {
-        super::Exit::Quit => Ok(()),
-        super::Exit::Signal(n) => Err(LaunchError::Signal(n)),
+        Exit::Quit => Ok(()),
+        Exit::Signal(n) => Err(LaunchError::Signal(n)),
     }
 }

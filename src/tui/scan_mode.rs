@@ -1,10 +1,10 @@
 //! Scan mode's state and keys: the parameters, the job generation, the last two runs and the
-//! surrogate's answer ([`super::views`]).
+//! surrogate's answer at the current parameters ([`SurrogateAnswer`]).
 
-use super::app::{App, Effect};
-use super::views::SurrogateAnswer;
+use super::data::{PerQoi, SurrogateFit};
+use super::event::Effect;
+use super::keys::ScanKey;
 use crate::study::scan::{ScanParam, ScanParams, ScanResult, StiffnessTarget};
-use crossterm::event::{KeyCode, KeyEvent};
 
 /// The interactive scan.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,80 +24,142 @@ pub struct ScanState {
     pub surrogate: Option<SurrogateAnswer>,
 }
 
-impl App {
-    pub(super) fn scan_result(&mut self, generation: u64, result: Result<Box<ScanResult>, String>) {
-        if generation == 0 {
-            if let Ok(r) = &result {
-                if r.params == self.scan.nominal_params {
-                    self.nominal = Some(r.clone());
-                }
-            }
-        }
-        if generation != self.scan.generation {
-            return; // superseded
-        }
-        self.scan.running = false;
-        match result {
-            Ok(r) => {
-                self.scan.error = None;
-                if let Some(cur) = self.scan.current.take() {
-                    self.scan.previous = Some(cur);
-                }
-                self.scan.current = Some(r);
-            }
-            Err(e) => self.scan.error = Some(e),
+impl ScanState {
+    /// A scan at the nominal parameters, nothing run yet.
+    pub fn new(nominal_params: ScanParams) -> ScanState {
+        ScanState {
+            params: nominal_params,
+            nominal_params,
+            selected: ScanParam::Period,
+            generation: 0,
+            running: false,
+            current: None,
+            previous: None,
+            error: None,
+            surrogate: None,
         }
     }
 
-    pub(super) fn scan_key(&mut self, k: KeyEvent) -> Vec<Effect> {
-        let all = ScanParam::ALL;
-        let pos = all
-            .iter()
-            .position(|p| *p == self.scan.selected)
-            .unwrap_or(0);
-        match k.code {
-            KeyCode::Left | KeyCode::Char('h') => {
-                self.scan.selected = all[(pos + all.len() - 1) % all.len()]
+    /// Takes the result of job `generation`; returns it again when it is the nominal run
+    /// (generation 0 at the nominal parameters), which every waveform pane shows.
+    pub fn result(
+        &mut self,
+        generation: u64,
+        result: Result<Box<ScanResult>, String>,
+    ) -> Option<Box<ScanResult>> {
+        let nominal = match &result {
+            Ok(r) if generation == 0 && r.params == self.nominal_params => Some(r.clone()),
+            _ => None,
+        };
+        if generation != self.generation {
+            return nominal; // superseded
+        }
+        self.running = false;
+        match result {
+            Ok(r) => {
+                self.error = None;
+                if let Some(cur) = self.current.take() {
+                    self.previous = Some(cur);
+                }
+                self.current = Some(r);
             }
-            KeyCode::Right | KeyCode::Char('l') => self.scan.selected = all[(pos + 1) % all.len()],
-            KeyCode::Char('+') | KeyCode::Char('=') | KeyCode::Char(']') => return self.nudge(1),
-            KeyCode::Char('-') | KeyCode::Char('_') | KeyCode::Char('[') => return self.nudge(-1),
-            KeyCode::Char('g') => {
-                self.scan.params.target = match self.scan.params.target {
-                    StiffnessTarget::Aorta => match self.selected_artery() {
+            Err(e) => self.error = Some(e),
+        }
+        nominal
+    }
+
+    /// Applies a scan key; `selected` is the artery the panes show (the target of `g`).
+    pub fn act(&mut self, k: ScanKey, selected: Option<usize>) -> Vec<Effect> {
+        let all = ScanParam::ALL;
+        let pos = all.iter().position(|p| *p == self.selected).unwrap_or(0);
+        match k {
+            ScanKey::PrevParam => self.selected = all[(pos + all.len() - 1) % all.len()],
+            ScanKey::NextParam => self.selected = all[(pos + 1) % all.len()],
+            ScanKey::NudgeUp => return self.nudge(1),
+            ScanKey::NudgeDown => return self.nudge(-1),
+            ScanKey::Target => {
+                self.params.target = match self.params.target {
+                    StiffnessTarget::Aorta => match selected {
                         Some(v) => StiffnessTarget::Artery(v),
                         None => StiffnessTarget::Aorta,
                     },
                     StiffnessTarget::Artery(_) => StiffnessTarget::Aorta,
                 };
-                if self.scan.params.stiffness != 1.0 {
+                if self.params.stiffness != 1.0 {
                     return self.rescan();
                 }
             }
-            KeyCode::Char('0') => {
-                self.scan.params = self.scan.nominal_params;
+            ScanKey::Reset => {
+                self.params = self.nominal_params;
                 return self.rescan();
             }
-            _ => {}
         }
         Vec::new()
     }
 
     fn nudge(&mut self, steps: i32) -> Vec<Effect> {
-        let before = self.scan.params;
-        self.scan.params.nudge(self.scan.selected, steps);
-        if self.scan.params == before {
+        let before = self.params;
+        self.params.nudge(self.selected, steps);
+        if self.params == before {
             return Vec::new();
         }
         self.rescan()
     }
 
     fn rescan(&mut self) -> Vec<Effect> {
-        self.scan.generation += 1;
-        self.scan.running = true;
-        vec![Effect::StartScan {
-            generation: self.scan.generation,
-            params: self.scan.params,
-        }]
+        self.generation += 1;
+        self.running = true;
+        vec![self.start()]
+    }
+
+    /// The effect that runs the current parameters as the current generation.
+    pub fn start(&self) -> Effect {
+        Effect::StartScan {
+            generation: self.generation,
+            params: self.params,
+        }
+    }
+}
+
+/// The surrogate's answer for one scan state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurrogateAnswer {
+    /// The scan's inputs it answers.
+    pub params: ScanParams,
+    /// The case whose surrogate it is, and the fit.
+    pub case: usize,
+    pub fit: SurrogateFit,
+    /// Per artery PP, AD, RM (SI), or why the surrogate cannot answer (inputs outside the
+    /// study's ranges, a scan parameter the study has no input for).
+    pub values: Result<Vec<PerQoi<f64>>, String>,
+}
+
+impl SurrogateAnswer {
+    /// The level the surrogate projects.
+    pub fn level(&self) -> usize {
+        self.fit.0.level
+    }
+}
+
+/// Where a scan-mode figure comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScanSource {
+    /// The deterministic run at the current inputs.
+    Run,
+    /// The surrogate of level `l` at the current inputs (the run is not in yet).
+    Surrogate(usize),
+    /// An older run (other inputs), while neither answer for the current ones is there.
+    Stale,
+    Nominal,
+}
+
+impl ScanSource {
+    pub fn label(self) -> String {
+        match self {
+            ScanSource::Run => "run".into(),
+            ScanSource::Surrogate(l) => format!("surrogate L{l}"),
+            ScanSource::Stale => "previous run".into(),
+            ScanSource::Nominal => "nominal".into(),
+        }
     }
 }

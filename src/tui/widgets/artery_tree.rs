@@ -1,85 +1,79 @@
 //! The artery tree: the network's groups (foldable) and their arteries, each row with a
-//! compact figure of the selected quantity (mean ± std, coloured by where the mean lies in the
-//! range over all arteries).
+//! compact figure of the selected quantity (coloured by where it lies in the range over all
+//! arteries), the cursor's row highlighted and kept in view.
 
 use super::truncate;
-use crate::tui::app::{App, Row};
+use crate::tui::layout::scroll_offset;
+use crate::tui::theme::Theme;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::widgets::Widget;
 
-/// Renders [`App::rows`] with the cursor kept in view.
+/// One row of the tree, as drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TreeLine<'a> {
+    Group {
+        name: &'a str,
+        folded: bool,
+        /// Arteries in the group.
+        count: usize,
+    },
+    Artery {
+        id: u32,
+        name: &'a str,
+        /// The figure's text and where its value lies in the range shown, in [0, 1].
+        figure: Option<(String, f64)>,
+    },
+}
+
+/// Renders every row of the tree, scrolled so that the cursor's row is visible.
 pub struct ArteryTree<'a> {
-    pub app: &'a App,
+    pub rows: &'a [TreeLine<'a>],
+    pub cursor: usize,
+    pub theme: Theme,
 }
 
-/// The first row shown so that `cursor` is visible, roughly centred, in `height` rows.
-pub fn scroll_offset(rows: usize, cursor: usize, height: usize) -> usize {
-    if rows <= height || height == 0 {
-        return 0;
-    }
-    cursor.saturating_sub(height / 2).min(rows - height)
-}
-
-/// `mean±std` (or the mean alone) in display units.
-pub fn format_figure(app: &App, mean: f64, std: Option<f64>) -> String {
-    let q = app.quantity;
-    match std {
-        Some(s) => format!("{}±{}", q.format(mean), q.format(s)),
-        None => q.format(mean),
-    }
-}
+/// Width of the figure column: `mean±std` of the widest quantity.
+const FIGURE_W: usize = 13;
 
 impl Widget for ArteryTree<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let app = self.app;
-        let theme = app.theme;
-        let rows = app.rows();
+        let theme = self.theme;
         let h = area.height as usize;
         let w = area.width as usize;
         if h == 0 || w < 8 {
             return;
         }
-        let figures: Vec<Option<(f64, Option<f64>)>> =
-            (0..app.arteries.len()).map(|v| app.figure(v)).collect();
-        let (lo, hi) = figures
-            .iter()
-            .flatten()
-            .map(|f| f.0)
-            .filter(|x| x.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-                (a.min(x), b.max(x))
-            });
-        let span = if hi > lo { hi - lo } else { 1.0 };
-        let fig_w = 13.min(w.saturating_sub(10));
-        let offset = scroll_offset(rows.len(), app.cursor, h);
-        for (k, row) in rows.iter().skip(offset).take(h).enumerate() {
+        let fig_w = FIGURE_W.min(w.saturating_sub(10));
+        let offset = scroll_offset(self.rows.len(), self.cursor, h);
+        for (k, row) in self.rows.iter().skip(offset).take(h).enumerate() {
             let y = area.y + k as u16;
-            let selected = offset + k == app.cursor;
-            match *row {
-                Row::Group(g) => {
-                    let mark = if app.folded[g] { "▸" } else { "▾" };
-                    let count = format!("{}", app.members[g].len());
+            match row {
+                TreeLine::Group {
+                    name,
+                    folded,
+                    count,
+                } => {
+                    let mark = if *folded { "▸" } else { "▾" };
+                    let count = format!("{count}");
                     let name_w = w.saturating_sub(count.len() + 3);
-                    let text = format!("{mark} {}", truncate(&app.groups[g], name_w));
+                    let text = format!("{mark} {}", truncate(name, name_w));
                     buf.set_stringn(area.x, y, &text, w, theme.group());
                     let cx = area.x + (w - count.len()) as u16;
                     buf.set_string(cx, y, &count, theme.dim());
                 }
-                Row::Artery(v) => {
-                    let a = &app.arteries[v];
+                TreeLine::Artery { id, name, figure } => {
                     let name_w = w.saturating_sub(fig_w + 6);
-                    let text = format!("  {:>2} {}", a.id, truncate(&a.name, name_w));
+                    let text = format!("  {id:>2} {}", truncate(name, name_w));
                     buf.set_stringn(area.x, y, &text, w, theme.text());
-                    if let Some((m, s)) = figures[v] {
-                        let f = format_figure(app, m, s);
-                        let f = truncate(&f, fig_w);
+                    if let Some((f, frac)) = figure {
+                        let f = truncate(f, fig_w);
                         let fx = area.x + (w - f.chars().count()) as u16;
-                        buf.set_string(fx, y, &f, theme.value((m - lo) / span));
+                        buf.set_string(fx, y, &f, theme.value(*frac));
                     }
                 }
             }
-            if selected {
+            if offset + k == self.cursor {
                 let r = Rect::new(area.x, y, area.width, 1);
                 buf.set_style(r, theme.selected());
             }

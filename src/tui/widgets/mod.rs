@@ -9,6 +9,19 @@ pub mod sobol_lower;
 pub mod status;
 pub mod waveform;
 
+use crate::tui::theme::Theme;
+use ratatui::text::Line;
+use ratatui::widgets::{Block, BorderType, Borders};
+
+/// A pane's frame: rounded borders in the theme's border colour, with `title`.
+pub fn pane(theme: Theme, title: Line<'static>) -> Block<'static> {
+    Block::default()
+        .borders(Borders::ALL)
+        .border_type(BorderType::Rounded)
+        .border_style(theme.border())
+        .title(title)
+}
+
 /// Truncates `s` to `w` characters, ending with `…` when cut.
 pub use crate::text::ellipsize as truncate;
 

@@ -11,6 +11,7 @@
 //! ```
 
 use crate::preset::Layout;
+use crate::tui::layout::{map_bounds, map_plot_area};
 use crate::tui::theme::Theme;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -33,73 +34,14 @@ pub struct NetworkMap<'a> {
     pub theme: Theme,
 }
 
-/// The canvas bounds of a layout: its bounding box with a 4 % margin.
-pub fn bounds(layout: &Layout) -> ([f64; 2], [f64; 2]) {
-    let ((x0, x1), (y0, y1)) = layout.bounds();
-    let pad = |a: f64, b: f64| 0.04 * (b - a).max(1e-9);
-    (
-        [x0 - pad(x0, x1), x1 + pad(x0, x1)],
-        [y0 - pad(y0, y1), y1 + pad(y0, y1)],
-    )
-}
-
-/// The map's plot area in a pane `area` (all rows but the legend's).
-pub fn plot_area(area: Rect) -> Rect {
-    Rect::new(area.x, area.y, area.width, area.height.saturating_sub(1))
-}
-
-/// The artery nearest to the centre of cell (`col`, `row`) of `plot`, within two cells.
-pub fn artery_at(layout: &Layout, ids: &[u32], plot: Rect, col: u16, row: u16) -> Option<usize> {
-    if plot.width == 0 || plot.height == 0 || !plot.contains((col, row).into()) {
-        return None;
-    }
-    let (bx, by) = bounds(layout);
-    // Canvas coordinates of the cell's centre; distances in cell units (a cell is about
-    // twice as tall as wide, so y counts double).
-    let sx = (bx[1] - bx[0]) / plot.width as f64;
-    let sy = (by[1] - by[0]) / plot.height as f64;
-    let px = (col - plot.x) as f64 + 0.5;
-    let py = (row - plot.y) as f64 + 0.5;
-    let to_cell = |(x, y): (f64, f64)| ((x - bx[0]) / sx, (by[1] - y) / sy);
-    let mut best: Option<(f64, usize)> = None;
-    for (v, id) in ids.iter().enumerate() {
-        let Some(seg) = layout.segment(*id) else {
-            continue;
-        };
-        for w in seg.windows(2) {
-            let (a, b) = (to_cell(w[0]), to_cell(w[1]));
-            let d = seg_distance((px, py), a, b);
-            if best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((d, v));
-            }
-        }
-    }
-    best.filter(|(d, _)| *d <= 2.0).map(|(_, v)| v)
-}
-
-/// Distance from `p` to the segment `a`-`b`, with y weighted by 2 (cell aspect).
-fn seg_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
-    let scale = |q: (f64, f64)| (q.0, 2.0 * q.1);
-    let (p, a, b) = (scale(p), scale(a), scale(b));
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let (cx, cy) = (a.0 + t * dx, a.1 + t * dy);
-    ((p.0 - cx).powi(2) + (p.1 - cy).powi(2)).sqrt()
-}
-
 impl Widget for NetworkMap<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         if area.width < 8 || area.height < 4 {
             return;
         }
         let t = self.theme;
-        let plot = plot_area(area);
-        let (bx, by) = bounds(self.layout);
+        let plot = map_plot_area(area);
+        let (bx, by) = map_bounds(self.layout);
         let frac = |x: f64| match self.range {
             Some((lo, hi)) if hi > lo => (x - lo) / (hi - lo),
             Some(_) => 0.5,

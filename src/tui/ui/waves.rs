@@ -1,0 +1,274 @@
+//! The waveform pane: p, Q and A of the selected artery over one cycle (the nominal run, the
+//! study's mean ± std band, the scan's runs), or in the path view the selected quantity along
+//! the path from the aortic root.
+
+use crate::tui::app::{App, Mode};
+use crate::tui::data::unit_suffix;
+use crate::tui::running::RunningWave;
+use crate::tui::theme::Theme;
+use crate::tui::views::PathPoint;
+use crate::tui::widgets::pane;
+use crate::tui::widgets::path::{PathChart, Series};
+use crate::tui::widgets::waveform::{Curve, Waveform};
+use crate::units::{m3s_to_mls, pa_to_mmhg};
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Widget;
+
+/// Display conversion of the three waveforms: pressure mmHg, flow ml/s, area cm².
+const SERIES: [(&str, &str); 3] = [("p", "mmHg"), ("Q", "ml/s"), ("A", "cm²")];
+
+fn to_display(k: usize, v: f64) -> f64 {
+    match k {
+        0 => pa_to_mmhg(v),
+        1 => m3s_to_mls(v),
+        _ => v * 1e4,
+    }
+}
+
+fn conv(k: usize, d: &[f64]) -> Vec<f64> {
+    d.iter().map(|&v| to_display(k, v)).collect()
+}
+
+pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
+    let t = app.theme();
+    let v = app.selected_artery();
+    let title = match v.and_then(|v| app.arteries().get(v)) {
+        Some(a) => Line::from(vec![
+            Span::styled(format!(" {} ", a.name), t.title()),
+            Span::styled(
+                format!(
+                    "#{} · {} ",
+                    a.id,
+                    app.groups().get(a.group).map_or("", |s| s.as_str())
+                ),
+                t.dim(),
+            ),
+        ]),
+        None => Line::styled(" Waveforms ", t.title()),
+    };
+    let title = match v {
+        Some(v) if app.views().path => path_title(app, v),
+        _ => title,
+    };
+    let b = pane(t, title);
+    let inner = b.inner(area);
+    b.render(area, buf);
+    let Some(v) = v else { return };
+    if inner.height < 4 {
+        return;
+    }
+    if app.views().path {
+        render_path(app, v, inner, buf);
+        return;
+    }
+    let c = app.visible();
+    let waves = c.waves.get(v).filter(|w| w[0].n() > 0);
+    let legend = waves_legend(app, waves, c.done);
+    let units = SERIES
+        .iter()
+        .map(|(n, u)| format!("{n} {u}"))
+        .collect::<Vec<_>>()
+        .join(" · ");
+    let lw: usize = legend.iter().map(|s| s.width()).sum();
+    buf.set_line(inner.x, inner.y, &Line::from(legend), inner.width);
+    if lw + units.chars().count() + 1 < inner.width as usize {
+        let x = inner.x + inner.width - units.chars().count() as u16;
+        buf.set_string(x, inner.y, &units, t.dim());
+    }
+    let plots = Rect::new(inner.x, inner.y + 1, inner.width, inner.height - 1);
+    let each = plots.height / 3;
+    for k in 0..3 {
+        let extra = if k == 2 { plots.height - 3 * each } else { 0 };
+        let r = Rect::new(
+            plots.x,
+            plots.y + k as u16 * each,
+            plots.width,
+            each + extra,
+        );
+        let (curves, band) = waves_curves(app, v, waves, k);
+        Waveform {
+            label: SERIES[k].0,
+            curves,
+            band,
+            theme: t,
+        }
+        .render(r, buf);
+    }
+}
+
+/// The legend of the waveform pane: which curves and band are drawn.
+fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec<Span<'static>> {
+    let t = app.theme();
+    let mut legend = vec![Span::styled(
+        "━ nominal ",
+        Style::default().fg(t.curve(Theme::NOMINAL)),
+    )];
+    match app.mode() {
+        Mode::Study => {
+            if let Some(w) = waves {
+                legend.push(Span::styled(
+                    "━ mean ",
+                    Style::default().fg(t.curve(Theme::MEAN)),
+                ));
+                let band = match t.band() {
+                    Some(bg) => Span::styled("  ", Style::default().bg(bg)),
+                    None => Span::styled("░░", t.band_fill()),
+                };
+                legend.push(band);
+                legend.push(Span::raw(format!(" ±std, n={} ", w[0].n())));
+            } else if done > 0 {
+                legend.push(Span::styled("(no waveforms in this study)", t.dim()));
+            }
+        }
+        Mode::Scan => {
+            legend.push(Span::styled(
+                "━ scan ",
+                Style::default().fg(t.curve(Theme::SCAN)),
+            ));
+            if app.scan().previous.is_some() {
+                legend.push(Span::styled(
+                    "━ previous ",
+                    Style::default().fg(t.curve(Theme::PREVIOUS)),
+                ));
+            }
+        }
+    }
+    legend
+}
+
+/// Lower and upper edges of a ±std band.
+type Band = (Vec<f64>, Vec<f64>);
+
+/// The curves (and band) of series `k` (p, Q, A) of artery `v` in the waveform pane.
+fn waves_curves(
+    app: &App,
+    v: usize,
+    waves: Option<&[RunningWave; 3]>,
+    k: usize,
+) -> (Vec<Curve>, Option<Band>) {
+    let mut curves = Vec::new();
+    let mut band = None;
+    let series = |w: &crate::study::scan::MidpointWaveforms| conv(k, w.series()[k]);
+    match app.mode() {
+        Mode::Study => {
+            if let Some(n) = app.nominal_waves(v) {
+                curves.push(Curve {
+                    data: series(n),
+                    color: app.theme().curve(Theme::NOMINAL),
+                });
+            }
+            if let Some(w) = waves {
+                let m = w[k].mean();
+                let s = w[k].std();
+                let lo: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m - s).collect();
+                let hi: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m + s).collect();
+                band = Some((conv(k, &lo), conv(k, &hi)));
+                curves.push(Curve {
+                    data: conv(k, &m),
+                    color: app.theme().curve(Theme::MEAN),
+                });
+            }
+        }
+        Mode::Scan => {
+            if let Some(w) = app
+                .scan()
+                .previous
+                .as_ref()
+                .and_then(|r| r.waveforms.get(v))
+            {
+                curves.push(Curve {
+                    data: series(w),
+                    color: app.theme().curve(Theme::PREVIOUS),
+                });
+            }
+            if let Some(n) = app.nominal_waves(v) {
+                curves.push(Curve {
+                    data: series(n),
+                    color: app.theme().curve(Theme::NOMINAL),
+                });
+            }
+            if let Some(w) = app.scan().current.as_ref().and_then(|r| r.waveforms.get(v)) {
+                curves.push(Curve {
+                    data: series(w),
+                    color: app.theme().curve(Theme::SCAN),
+                });
+            }
+        }
+    }
+    (curves, band)
+}
+
+/// The waveform pane as the path view of artery `v`.
+fn render_path(app: &App, v: usize, inner: Rect, buf: &mut Buffer) {
+    let t = app.theme();
+    let q = app.quantity();
+    let pts = app.path_points(v);
+    let x = |p: &PathPoint| 100.0 * p.distance_m;
+    let d = |y: f64| q.to_display(y);
+    let mut series = Vec::new();
+    let nominal: Vec<(f64, f64)> = pts
+        .iter()
+        .filter_map(|p| p.nominal.map(|y| (x(p), d(y))))
+        .collect();
+    let with_std: Vec<_> = pts
+        .iter()
+        .filter_map(|p| Some((x(p), p.mean?, p.std?)))
+        .collect();
+    if !with_std.is_empty() {
+        for (name, sign) in [("mean-std", -1.0), ("mean+std", 1.0)] {
+            series.push(Series {
+                name,
+                points: with_std
+                    .iter()
+                    .map(|&(x, m, s)| (x, d(m + sign * s)))
+                    .collect(),
+                color: t.band_edge(),
+            });
+        }
+    }
+    series.push(Series {
+        name: "nominal",
+        points: nominal,
+        color: t.curve(Theme::NOMINAL),
+    });
+    let (name, tone) = match app.mode() {
+        Mode::Study => ("mean", Theme::MEAN),
+        Mode::Scan => ("scan", Theme::SCAN),
+    };
+    series.push(Series {
+        name,
+        points: pts
+            .iter()
+            .filter_map(|p| p.mean.map(|y| (x(p), d(y))))
+            .collect(),
+        color: t.curve(tone),
+    });
+    let unit = unit_suffix(q);
+    PathChart {
+        series,
+        y_title: format!("{}{unit}", q.label()),
+        theme: t,
+    }
+    .render(inner, buf);
+}
+
+/// The path view's title: the path's ends and its length in arteries.
+fn path_title(app: &App, v: usize) -> Line<'static> {
+    let t = app.theme();
+    let path = app.topology().path_to(v);
+    let name = |i: usize| app.arteries().get(i).map_or("?".into(), |a| a.name.clone());
+    let first = path.first().map_or_else(String::new, |&i| name(i));
+    Line::from(vec![
+        Span::styled(
+            format!(" {} along the path ", app.quantity().label()),
+            t.title(),
+        ),
+        Span::styled(
+            format!("· {first} → {} · {} arteries ", name(v), path.len()),
+            t.dim(),
+        ),
+    ])
+}
