@@ -1,5 +1,9 @@
 //! The workbench's state machine, driven by scripted events only (no terminal, no threads).
 
+#[path = "common/close.rs"]
+mod close;
+use close::assert_close;
+
 use crossterm::event::{Event as TermEvent, KeyCode, KeyEvent, KeyModifiers};
 use pulsescope::study::scan::{ScanParam, StiffnessTarget};
 use pulsescope::tui::app::{CaseState, Mode, Row};
@@ -123,8 +127,8 @@ fn running_statistics_match_a_direct_computation() {
     let mean = xs.iter().sum::<f64>() / 20.0;
     let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 19.0;
     let r = app.cases()[0].running[0][Qoi::Pp];
-    assert!((r.mean - mean).abs() <= 1e-9 * mean.abs());
-    assert!((r.std() - var.sqrt()).abs() <= 1e-9 * var.sqrt());
+    assert_close(r.mean, mean, 1e-9, 0.0);
+    assert_close(r.std(), var.sqrt(), 1e-9, 0.0);
     // After level 2 (7 runs) the tree shows the level's statistics instead.
     let l = app.cases()[0].levels.last().expect("level 2 is done");
     assert_eq!(l.level, 2);
@@ -191,7 +195,7 @@ fn scan_supersedes_and_drops_stale_results() {
     assert_eq!(app.mode(), Mode::Scan);
     let fx = ch(&mut app, '+');
     let p1 = app.scan().params;
-    assert!((p1.period_s - 0.88).abs() < 1e-12);
+    assert_close(p1.period_s, 0.88, 0.0, 1e-12);
     assert_eq!(
         fx,
         vec![Effect::StartScan {

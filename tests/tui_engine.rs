@@ -3,6 +3,10 @@
 //! directory must each deliver the plan, the sample and the level's statistics, tagged with
 //! the workbench's id.
 
+#[path = "common/close.rs"]
+mod close;
+use close::assert_close;
+
 use pulsescope::tui::data::StudyMsg;
 use pulsescope::tui::engine::{StudyConfig, Workers, CASES};
 use pulsescope::tui::{channel, Effect, Engine, Event};
@@ -73,10 +77,7 @@ fn run_resume_and_watch_a_one_point_study() {
         .value(&fit.0.quantities, 0, pulsescope::study::Qoi::Pp)
         .expect("PP kept");
     let run_pp = result.values[0][pulsescope::study::Qoi::Pp];
-    assert!(
-        (sur_pp - run_pp).abs() <= 1e-9 * run_pp.abs(),
-        "surrogate {sur_pp} vs run {run_pp}"
-    );
+    assert_close(sur_pp, run_pp, 1e-9, 0.0);
     assert!(matches!(kinds.last(), Some(StudyMsg::Finished)));
     w.shutdown();
     assert!(root.join("inflow").join("manifest.json").is_file());

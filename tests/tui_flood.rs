@@ -6,31 +6,28 @@
 //! waveform phases and a stored end state, ~71 kB a line, ~180 MB in all) and go through the same path as a study
 //! another process writes: `Follower` -> `watch_dir` -> the channel -> `App`.
 //!
-//! The workbench logs every frame (`PULSESCOPE_FRAME_LOG`, see src/tui/frame_log.rs). Checked:
+//! The workbench logs every frame (`PULSESCOPE_FRAME_LOG`, see src/tui/frame_log.rs). Checked,
+//! with counts only (no wall-clock bound: how fast the frames are is `cargo bench --bench tui`'s
+//! business, and on a shared machine a frame waits for a core for reasons outside the
+//! workbench):
 //! - no input lost: the frames applied exactly as many input events as tmux sent keys;
-//! - no input delayed past one frame: 99 % of the keys are answered by a frame within
-//!   [`FRAME_BUDGET_MS`] of the input thread reading them, and none later than three frames;
-//! - frames are short: 99 % render in less than [`FRAME_BUDGET_MS`], none beyond three;
+//! - no input held back behind the flood: every frame that answers input applied at most
+//!   [`EVENTS_WITH_INPUT`] study events after the keys (the fair drain; the old loop applied
+//!   every pending event before the frame, a whole poll's batch of up to ~115 records);
 //! - memory stays bounded: the peak resident set (VmHWM) stays below [`RSS_LIMIT_MB`], and
 //!   the last records all arrive (2561/2561 on screen).
 //!
-//! Wall times on a loaded machine are noisy: a ~1 ms frame that waits for a core is late for
-//! reasons outside the workbench. The budget therefore grows by the scheduling delay the test
-//! measures meanwhile (how late its own 20 ms sleeps wake; ~0.1 ms on an idle machine) or by
-//! `PULSESCOPE_FLOOD_SLACK_MS`; the figures are printed either way (`--nocapture`). The old
-//! loop (every pending event applied before the frame, keys in line behind a burst) fails
-//! even so: keys waited up to 0.7 s on the machine where this was written.
+//! Render times and key-to-frame latencies are printed (`--nocapture`), not asserted.
 //! Skipped (with a message) without tmux; CI installs it.
 
 use pulsescope::solver::PeriodicState;
 use pulsescope::study::record::{QoiValues, StoredState};
 use pulsescope::study::{case, store, SampleOutcome, SampleOutput, SampleRecord, Study, Waveforms};
+use pulsescope::tui::EVENTS_WITH_INPUT;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-/// One frame at 60 Hz.
-const FRAME_BUDGET_MS: f64 = 16.0;
 /// The bound on the workbench's peak memory [MB]. Measured: 47 MB for the 181 MB store (with
 /// warm-start end states), because the follower reads at most `Follower::POLL_BYTES` (8 MiB)
 /// of a file per poll (`study::store::Follower::poll`) and the App keeps ~1.3 kB a sample.
@@ -172,8 +169,18 @@ fn fill(lines: &[Vec<u8>], dir: &Path) -> u64 {
     bytes
 }
 
-/// The frame log's lines as (render ms, keys, latency ms, backlog).
-fn frames(log: &Path) -> Vec<(f64, usize, f64, usize)> {
+/// One line of the frame log.
+struct Frame {
+    render_ms: f64,
+    keys: usize,
+    /// Study events applied after the keys, before this frame.
+    after_keys: usize,
+    latency_ms: f64,
+    backlog: usize,
+}
+
+/// The frame log's lines.
+fn frames(log: &Path) -> Vec<Frame> {
     let text = std::fs::read_to_string(log).unwrap_or_default();
     text.lines()
         .filter_map(|l| {
@@ -182,12 +189,13 @@ fn frames(log: &Path) -> Vec<(f64, usize, f64, usize)> {
                     .find_map(|f| f.strip_prefix(k))
                     .and_then(|v| v.parse::<f64>().ok())
             };
-            Some((
-                get("render_ms=")?,
-                get("keys=")? as usize,
-                get("latency_ms=")?,
-                get("backlog=")? as usize,
-            ))
+            Some(Frame {
+                render_ms: get("render_ms=")?,
+                keys: get("keys=")? as usize,
+                after_keys: get("after_keys=")? as usize,
+                latency_ms: get("latency_ms=")?,
+                backlog: get("backlog=")? as usize,
+            })
         })
         .collect()
 }
@@ -252,7 +260,7 @@ fn flood_of_samples_and_keys() {
     wait_for(&name, &|s| s.contains("Arteries"), 30).expect("the workbench starts");
     let pid = workbench_pid(&name).expect("the workbench's pid");
     let (rss0, _) = memory_mb(&pid).expect("memory before");
-    let keys_before: usize = frames(&log).iter().map(|f| f.1).sum();
+    let keys_before: usize = frames(&log).iter().map(|f| f.keys).sum();
 
     // The flood: the store fills at full speed while keys are held down.
     let t0 = Instant::now();
@@ -264,8 +272,6 @@ fn flood_of_samples_and_keys() {
     let mut peak = (0.0f64, 0.0f64);
     let mut rounds = 0;
     let mut all_in = None;
-    // How late this process wakes from a 20 ms sleep: the machine's scheduling delay now.
-    let mut overshoot = Vec::new();
     // Keys held down until every record is on screen (the follower's last polls and the
     // level statistics included), at most 90 s.
     while all_in.is_none() && t0.elapsed() < Duration::from_secs(90) {
@@ -277,26 +283,34 @@ fn flood_of_samples_and_keys() {
         if let Some((rss, hwm)) = memory_mb(&pid) {
             peak = (peak.0.max(rss), peak.1.max(hwm));
         }
-        let slept = Instant::now();
         std::thread::sleep(Duration::from_millis(20));
-        overshoot.push(slept.elapsed().as_secs_f64() * 1e3 - 20.0);
         if writer.is_finished() && rounds % 10 == 0 {
             all_in = tmux(&["capture-pane", "-t", &name, "-p"]).filter(|s| s.contains("2561/2561"));
         }
     }
     let flood_s = t0.elapsed().as_secs_f64();
     let bytes = writer.join().expect("the writer");
-    // Let the last keys and records be applied, then read the figures.
-    std::thread::sleep(Duration::from_millis(1500));
+    // The last keys are applied within a frame or two; wait for them (up to the time a
+    // round of the loop may take at most under this load: generous, it only bounds a hang).
+    let applied = |log: &Path| frames(log).iter().map(|f| f.keys).sum::<usize>() - keys_before;
+    let t_keys = Instant::now();
+    while applied(&log) < sent && t_keys.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(50));
+    }
     let (rss_after, hwm) = memory_mb(&pid).expect("memory after");
     let log_frames = frames(&log);
     tmux(&["send-keys", "-t", &name, "q"]).expect("send q");
     let quit = wait_for(&name, &|s| s.contains("workbench exited:"), 10);
 
-    let renders: Vec<f64> = log_frames.iter().map(|f| f.0).collect();
-    let latencies: Vec<f64> = log_frames.iter().filter(|f| f.1 > 0).map(|f| f.2).collect();
-    let keys: usize = log_frames.iter().map(|f| f.1).sum::<usize>() - keys_before;
-    let max_backlog = log_frames.iter().map(|f| f.3).max().unwrap_or(0);
+    let renders: Vec<f64> = log_frames.iter().map(|f| f.render_ms).collect();
+    let latencies: Vec<f64> = log_frames
+        .iter()
+        .filter(|f| f.keys > 0)
+        .map(|f| f.latency_ms)
+        .collect();
+    let keys: usize = log_frames.iter().map(|f| f.keys).sum::<usize>() - keys_before;
+    let max_backlog = log_frames.iter().map(|f| f.backlog).max().unwrap_or(0);
+    let max_after_keys = log_frames.iter().map(|f| f.after_keys).max().unwrap_or(0);
     let max = |xs: &[f64]| xs.iter().copied().fold(0.0, f64::max);
     eprintln!(
         "flood: {} records ({:.0} MB) written and followed in {flood_s:.1} s; {sent} keys sent, {keys} applied; \
@@ -321,35 +335,13 @@ fn flood_of_samples_and_keys() {
         "the workbench quits cleanly after the flood"
     );
     assert_eq!(keys, sent, "every key sent was applied (none lost)");
-    // A frame cannot come sooner than the scheduler runs the workbench: on a loaded machine
-    // the budget grows by the scheduling delay measured meanwhile (p99 of the sleep
-    // overshoot; ~0.1 ms on an idle machine), or by PULSESCOPE_FLOOD_SLACK_MS if larger.
-    let sched = percentile(overshoot, 0.99).max(0.0);
-    let slack: f64 = std::env::var("PULSESCOPE_FLOOD_SLACK_MS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0.0f64)
-        .max(sched);
-    eprintln!(
-        "flood: scheduling delay p99 {sched:.2} ms; budget {:.1} ms",
-        FRAME_BUDGET_MS + slack
+    // The fair drain, counted: a frame that answers keys applied at most EVENTS_WITH_INPUT
+    // study events after them, however large the backlog was.
+    eprintln!("flood: at most {max_after_keys} study events between keys and their frame");
+    assert!(
+        max_after_keys <= EVENTS_WITH_INPUT,
+        "{max_after_keys} study events applied between keys and their frame (at most {EVENTS_WITH_INPUT})"
     );
-    // 99 % of the frames and of the keys within one frame; none beyond three (a frame
-    // preempted by other processes on a loaded machine; see the module doc).
-    let budget = FRAME_BUDGET_MS + slack;
-    for (what, xs) in [
-        ("frame render", &renders),
-        ("key-to-frame latency", &latencies),
-    ] {
-        let p99 = percentile(xs.to_vec(), 0.99);
-        assert!(p99 < budget, "{what}: p99 {p99:.2} ms (budget {budget} ms)");
-        assert!(
-            max(xs) < 3.0 * budget,
-            "{what}: max {:.2} ms (limit {} ms)",
-            max(xs),
-            3.0 * budget
-        );
-    }
     assert!(
         hwm < RSS_LIMIT_MB,
         "peak memory {hwm:.0} MB (limit {RSS_LIMIT_MB} MB, store {:.0} MB)",

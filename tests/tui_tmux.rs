@@ -3,6 +3,7 @@
 //! is back on the main screen with the shell's output. Skipped (with a message) without tmux;
 //! CI installs it.
 
+use pulsescope::tui::engine::SHUTDOWN_DEADLINE;
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -401,9 +402,13 @@ fn a_detached_study_outlives_the_workbench_and_is_followed_on_reopening() {
     tmux(&["send-keys", "-t", &name, "D"]).expect("send D again");
     wait_for(&name, &|s| s.contains("D refused"), 20).expect("the second D is refused on screen");
     assert_eq!(holder(&wb).as_deref(), Some(detached.as_str()));
-    // The terminal goes away (as with a dropped SSH session).
+    // The terminal goes away (as with a dropped SSH session): the workbench ends within its
+    // own shutdown deadline (polled up to twice that, which bounds a hang without racing it).
     drop(session);
-    std::thread::sleep(Duration::from_secs(2));
+    let t_end = Instant::now();
+    while alive(&wb) && t_end.elapsed() < 2 * SHUTDOWN_DEADLINE {
+        std::thread::sleep(Duration::from_millis(50));
+    }
     assert!(!alive(&wb), "the workbench outlived its terminal");
     assert!(
         alive(&detached),

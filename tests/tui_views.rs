@@ -1,10 +1,14 @@
-//! The workbench's extra views on a buffer: the surrogate in scan mode (and how fast it
-//! answers), the path view, the lower half of the Sobol' pane, the network view and its
-//! mouse selection.
+//! The workbench's extra views on a buffer: the surrogate in scan mode, the path view, the
+//! lower half of the Sobol' pane, the network view and its mouse selection (how fast they
+//! draw is `cargo bench --bench tui`'s, not a test's).
 //!
 //! References: the surrogate's numbers are checked against `Surrogate::predict` of the same
 //! fit (the workbench must show exactly what `pulsescope predict` computes), the path against
 //! the network's parent chain, the correlation bars against their values.
+
+#[path = "common/close.rs"]
+mod close;
+use close::assert_close;
 
 use crossterm::event::{
     Event as TermEvent, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
@@ -110,7 +114,7 @@ fn the_surrogate_answers_a_nudge_at_once_then_the_run_and_the_difference() {
         .scan_value(v, pulsescope::study::Qoi::Pp)
         .expect("a value");
     assert_eq!(src, ScanSource::Surrogate(3));
-    assert!((got - pp).abs() <= 1e-12 * pp.abs(), "{got} vs {pp}");
+    assert_close(got, pp, 1e-12, 0.0);
     assert!(app.figure_source().starts_with("surrogate L3"));
     let screen = text(&render(&app, 120, 40));
     assert!(screen.contains("· PP mmHg · surrogate L3"), "{screen}");

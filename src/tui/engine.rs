@@ -278,7 +278,7 @@ impl Engine for Workers {
         }
         // Running samples stop at their next poll (milliseconds); wait a little so that the
         // stores are left tidy, but never hang the way out.
-        let deadline = Instant::now() + Duration::from_secs(3);
+        let deadline = Instant::now() + SHUTDOWN_DEADLINE;
         let mut handles: Vec<JoinHandle<()>> = self
             .runs
             .iter_mut()
@@ -292,6 +292,10 @@ impl Engine for Workers {
         }
     }
 }
+
+/// The longest [`Workers::shutdown`] waits for the studies' threads to stop (running samples
+/// stop at their next poll, milliseconds; this only bounds a stuck one).
+pub const SHUTDOWN_DEADLINE: Duration = Duration::from_secs(3);
 
 /// One run (or resume) of one case's study in its directory.
 struct CaseJob<'a> {

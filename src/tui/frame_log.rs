@@ -2,13 +2,16 @@
 //! `PULSESCOPE_FRAME_LOG=PATH` the workbench appends one line per frame it renders:
 //!
 //! ```text
-//! t_ms=1234.5 render_ms=0.81 sent=1 keys=3 latency_ms=2.40 backlog=0
+//! t_ms=1234.5 render_ms=0.81 sent=1 keys=3 after_keys=16 latency_ms=2.40 backlog=0
 //! ```
 //!
 //! - `render_ms`: rendering the screen into a buffer, comparing it with the last frame and
 //!   writing the changed cells to the terminal;
 //! - `sent`: whether the frame differed from the last one (and so went to the terminal);
 //! - `keys`: terminal input events (keys, clicks, resizes) applied since the previous frame;
+//! - `after_keys`: other events (study, scan, ticks) applied after those inputs and before
+//!   this frame: at most [`super::run_loop::EVENTS_WITH_INPUT`] (the fair drain; a count, so
+//!   a test of it does not depend on the machine's load);
 //! - `latency_ms`: for the oldest of those, the time from the input thread reading it to the
 //!   end of this frame (key-to-frame latency; 0 without input);
 //! - `backlog`: study events received but not applied yet (see `run`'s fair drain).
@@ -28,6 +31,7 @@ pub(super) struct FrameLog {
     out: BufWriter<File>,
     reads: ReadTimes,
     applied: usize,
+    after_keys: usize,
     t0: Instant,
 }
 
@@ -40,6 +44,7 @@ impl FrameLog {
             out: BufWriter::new(file),
             reads: ReadTimes::default(),
             applied: 0,
+            after_keys: 0,
             t0: Instant::now(),
         })
     }
@@ -52,6 +57,13 @@ impl FrameLog {
     /// One input event was applied to the App.
     pub(super) fn input_applied(&mut self) {
         self.applied += 1;
+    }
+
+    /// One other event (study, scan, tick) was applied to the App.
+    pub(super) fn event_applied(&mut self) {
+        if self.applied > 0 {
+            self.after_keys += 1;
+        }
     }
 
     /// A frame was rendered in `render` (and sent if `sent`); `backlog` events wait.
@@ -71,15 +83,17 @@ impl FrameLog {
         let latency = oldest.map_or(0.0, |t| now.duration_since(t).as_secs_f64() * 1e3);
         let _ = writeln!(
             self.out,
-            "t_ms={:.1} render_ms={:.3} sent={} keys={} latency_ms={:.3} backlog={}",
+            "t_ms={:.1} render_ms={:.3} sent={} keys={} after_keys={} latency_ms={:.3} backlog={}",
             now.duration_since(self.t0).as_secs_f64() * 1e3,
             render.as_secs_f64() * 1e3,
             u8::from(sent),
             self.applied,
+            self.after_keys,
             latency,
             backlog
         );
         let _ = self.out.flush();
         self.applied = 0;
+        self.after_keys = 0;
     }
 }

@@ -45,4 +45,6 @@ pub mod widgets;
 pub use app::App;
 pub use event::{Effect, Event};
 pub use launch::{launch, LaunchError, Options};
-pub use run_loop::{channel, restore_terminal, run, Engine, Exit, TerminalGuard, FRAME, TICK};
+pub use run_loop::{
+    channel, restore_terminal, run, Engine, Exit, TerminalGuard, EVENTS_WITH_INPUT, FRAME, TICK,
+};

@@ -208,7 +208,7 @@ impl Frames {
 const APPLY_BUDGET: Duration = Duration::from_millis(8);
 
 /// Study events applied in a round that has input (see [`apply_backlog`]).
-const EVENTS_WITH_INPUT: usize = 16;
+pub const EVENTS_WITH_INPUT: usize = 16;
 
 /// Applies `backlog`: terminal input if there is any (in order; the frame follows at once, so
 /// a key held down during a burst is answered by the next frame, with at most
@@ -243,6 +243,9 @@ fn apply_backlog(
         // Draw the keys' frame now; a few study events go along (each takes microseconds),
         // so that unbroken input (a held key, a wheel burst, a paste) cannot starve the study.
         for ev in backlog.drain(..backlog.len().min(EVENTS_WITH_INPUT)) {
+            if let Some(l) = log.as_mut() {
+                l.event_applied();
+            }
             for fx in app.update(ev) {
                 engine.apply(fx);
             }
@@ -252,6 +255,9 @@ fn apply_backlog(
     let t0 = Instant::now();
     let mut applied = 0usize;
     while let Some(ev) = backlog.pop_front() {
+        if let Some(l) = log.as_mut() {
+            l.event_applied();
+        }
         for fx in app.update(ev) {
             engine.apply(fx);
         }

@@ -8,6 +8,10 @@ use pulsescope::network::{Blood, End, Group, Junction, Network, Outlet, Start, S
 use pulsescope::solver::SolverConfig;
 use std::process::{Command, Output};
 
+pub mod close;
+#[allow(unused_imports)]
+pub use close::assert_close;
+
 pub const RHO: f64 = 1050.0;
 
 /// The program under test, as a command to add arguments to.

@@ -18,8 +18,9 @@ use std::path::{Path, PathBuf};
 /// last read ended. A line that is not a good record (torn by a kill, foreign, or failing a
 /// check of [`super::check`], as [`super::StudyDir::read`] would) is skipped and counted
 /// ([`Follower::rejected`]); so is a line longer than [`MAX_LINE`]. Only regular files are
-/// read. A file cut shorter (a writer cutting a torn tail when it starts) is read on from its
-/// last good line.
+/// read. A file cut back (a writer cutting a torn tail when it starts: shorter now, or no longer
+/// holding the last bytes read, when the writer appended past them before this poll) is read
+/// on from its last good line.
 ///
 /// A poll reads at most [`Follower::POLL_BYTES`] of each file (more only when one line is
 /// longer), so following a large store that is already on disk (a 2561-run store is ~160 MB)
@@ -44,6 +45,35 @@ struct Position {
     skipping: bool,
     /// A record with a checksum was read: every later one must have one.
     sealed: bool,
+    /// The last bytes read, ending at `offset` (`tail_len` of them): a file that no longer
+    /// has them there was cut and written again since (a writer that resumes cuts a torn or
+    /// bad tail, then appends, possibly past `offset` before the next poll).
+    tail: [u8; TAIL],
+    tail_len: usize,
+}
+
+/// Bytes of a file's last read kept to recognise a cut file.
+const TAIL: usize = 16;
+
+impl Position {
+    /// Whether the file still holds the bytes last read before `offset`.
+    fn still_there(&self, path: &Path) -> bool {
+        if self.tail_len == 0 {
+            return true;
+        }
+        let start = self.offset - self.tail_len as u64;
+        matches!(
+            read_from(path, start, self.tail_len as u64),
+            Ok((b, _)) if b[..] == self.tail[..self.tail_len]
+        )
+    }
+
+    /// Remembers the end of `bytes`, which ends at `offset`.
+    fn keep_tail(&mut self, bytes: &[u8]) {
+        let n = bytes.len().min(TAIL);
+        self.tail[..n].copy_from_slice(&bytes[bytes.len() - n..]);
+        self.tail_len = n;
+    }
 }
 
 impl Follower {
@@ -80,9 +110,11 @@ impl Follower {
         self.caught_up = true;
         for path in files {
             let mut pos = self.files.get(&path).copied().unwrap_or_default();
-            if std::fs::metadata(&path).is_ok_and(|m| m.len() < pos.offset) {
+            let cut = std::fs::metadata(&path).is_ok_and(|m| m.len() < pos.offset);
+            if cut || !pos.still_there(&path) {
                 pos.offset = pos.good_end;
                 pos.skipping = false;
+                pos.tail_len = 0;
             }
             let mut cap = Self::POLL_BYTES;
             let (bytes, at_eof) = loop {
@@ -103,6 +135,7 @@ impl Follower {
                 if bytes.len() as u64 >= MAX_LINE as u64 {
                     // Not a record: skip what was read, and the rest of the line next time.
                     pos.offset += bytes.len() as u64;
+                    pos.tail_len = 0;
                     self.rejected += usize::from(!pos.skipping);
                     pos.skipping = true;
                 }
@@ -125,6 +158,7 @@ impl Follower {
                 }
             }
             pos.offset += end as u64 + 1;
+            pos.keep_tail(&bytes[..=end]);
             self.files.insert(path, pos);
         }
         Ok(out)
@@ -217,6 +251,51 @@ mod tests {
             vec![record(&s, 1), record(&s, 2)]
         );
         assert_eq!(follower.rejected(), 1);
+        assert_eq!(follower.poll().expect("poll"), Vec::new());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A writer that starts cuts a torn tail and a last line that is not a record off the
+    /// file (`store::files`): the follower, which had read past the bad line, reads on from
+    /// its last good record, so the record written after the cut is read whole and nothing
+    /// is read twice.
+    #[test]
+    fn a_file_cut_back_to_its_last_good_record_is_read_on_from_there() {
+        let s = study();
+        let check = RecordCheck::new(&s.case, &s.grid, &format!("{:016x}", s.case.hash));
+        let dir =
+            std::env::temp_dir().join(format!("pulsescope-follow-cut-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("dir");
+        let path = dir.join("samples.jsonl");
+        let first = line(&s, 0);
+        let torn = line(&s, 1);
+        let mut f = std::fs::File::create(&path).expect("record file");
+        f.write_all(&first).expect("write");
+        f.write_all(b"{not a record}\n").expect("write");
+        f.write_all(&torn[..torn.len() / 3]).expect("write");
+        drop(f);
+        let mut follower = Follower::new(&dir, check);
+        assert_eq!(follower.poll().expect("poll"), vec![record(&s, 0)]);
+        assert_eq!(
+            follower.rejected(),
+            1,
+            "the bad line is skipped and counted"
+        );
+        // The resuming writer cuts everything after the last good record, then appends.
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&path)
+            .expect("reopen");
+        f.set_len(first.len() as u64).expect("cut");
+        drop(f);
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .expect("append");
+        f.write_all(&line(&s, 2)).expect("write");
+        assert_eq!(follower.poll().expect("poll"), vec![record(&s, 2)]);
+        assert_eq!(follower.rejected(), 1, "nothing new rejected");
         assert_eq!(follower.poll().expect("poll"), Vec::new());
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{run, text};
+use common::{assert_close, run, text};
 use pulsescope::study::case;
 use pulsescope::study::stats::PointResult;
 use pulsescope::study::surrogate::{Surrogate, SurrogateError};
@@ -62,16 +62,13 @@ fn the_surrogate_reproduces_a_cubic_at_off_grid_points() {
             (qx - 650.0) / 65.0,
         ];
         for (a, b) in p.xi.iter().zip(&xi) {
-            assert!((a - b).abs() < 1e-12, "xi {:?} vs {:?}", p.xi, xi);
+            assert_close(*a, *b, 0.0, 1e-12);
         }
         for q in 0..sur.quantities.len() {
             for a in 0..na {
                 let want = poly(&xi, q * na + a);
                 let got = p.values[q][a];
-                assert!(
-                    (got - want).abs() < 1e-9 * want.abs(),
-                    "q {q} a {a}: {got} vs {want}"
-                );
+                assert_close(got, want, 1e-9, 0.0);
             }
         }
     }
