@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 
 pub mod figures_cmd;
 pub mod output;
+mod parameters;
 pub mod predict_cmd;
 mod progress;
 pub mod report_cmd;

@@ -51,6 +51,10 @@ pub struct RunArgs {
     /// Write the last-cycle midpoint waveforms of every artery to this CSV file.
     #[arg(long)]
     pub waveforms: Option<PathBuf>,
+    /// Print every nominal value a case input can refer to (with its name in case files)
+    /// instead of running.
+    #[arg(long)]
+    pub show_parameters: bool,
 }
 
 /// Initial state of a run.
@@ -174,6 +178,9 @@ struct RunSummary<'a> {
 pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let mut sc = preset::resolve(&a.preset).map_err(|e| CliError::input(e.to_string()))?;
     apply_overrides(&mut sc, a)?;
+    if a.show_parameters {
+        return super::parameters::show(&sc, a.format);
+    }
     let t0 = std::time::Instant::now();
     let sim = simulate(&sc.network, &sc.inflow, &sc.solver)
         .map_err(|e| CliError::failed(format!("run failed: {e}")))?;

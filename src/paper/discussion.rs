@@ -74,9 +74,11 @@ pub fn cv_band(v: &View) -> Scored<(f64, f64)> {
     let mut cvs = Vec::new();
     for i in &v.study.inputs {
         match i.parameter {
-            Parameter::Period | Parameter::QMean | Parameter::QMax | Parameter::C0 { .. } => {
-                cvs.push(i.cv())
-            }
+            Parameter::Period
+            | Parameter::QMean
+            | Parameter::QMax
+            | Parameter::C0 { .. }
+            | Parameter::Setting(_) => cvs.push(i.cv()),
             Parameter::KlMode { .. } => {
                 let (a, b) = v.study.field_cv.ok_or_else(|| {
                     Unscorable::new(format!(

@@ -43,7 +43,7 @@ impl X {
             Parameter::Period => self == X::T,
             Parameter::QMean => self == X::Qmean,
             Parameter::QMax => self == X::Qmax,
-            Parameter::C0 { .. } => false,
+            Parameter::C0 { .. } | Parameter::Setting(_) => false,
             Parameter::KlMode { mode } => self == X::Xi(mode + 1),
         }
     }

@@ -11,10 +11,13 @@
 //! A point whose inputs give c0 <= 0 or no Stevens phase, or whose run fails, is a failed
 //! sample with the reason; a run that hits the cycle cap is kept (flagged `converged: false`).
 
-use super::case::{C0Field, Case, Parameter};
+use super::case::apply::{self, ApplyError, Stage};
+use super::case::setting::LargestRun;
+use super::case::{C0Field, Case, FieldQuantity, Parameter, Setting};
 use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, StoredState, Waveforms};
 use crate::analysis::network_quantities;
 use crate::inflow::{Inflow, InflowError};
+use crate::network::Stiffness;
 use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::dg::Discretization;
 use crate::solver::init::{predict_state, WeightedState};
@@ -33,8 +36,20 @@ pub enum SampleError {
     /// A scenario edit was refused (e.g. c0 <= 0 for an artery).
     #[error("{0}")]
     Edit(#[source] EditError),
-    #[error("the c0 field is {c0:.4} m/s (not > 0) in artery {artery} at x = {x_m:.3} m")]
-    FieldNonPositive { c0: f64, artery: u32, x_m: f64 },
+    /// The field's value (c0 [m/s] or beta [Pa/m], `quantity`) is not > 0 at a table node.
+    #[error(
+        "the {quantity} field is {c0:.4} {unit} (not > 0) in artery {artery} at x = {x_m:.3} m"
+    )]
+    FieldNonPositive {
+        quantity: &'static str,
+        unit: &'static str,
+        c0: f64,
+        artery: u32,
+        x_m: f64,
+    },
+    /// A setting's value could not be written.
+    #[error("{0}")]
+    Setting(#[source] ApplyError),
 }
 
 impl From<EditError> for SampleError {
@@ -47,8 +62,27 @@ impl From<EditError> for SampleError {
 }
 
 /// The scenario of one point: physical inputs `x` (the case's units).
+///
+/// The settings are applied in the stages of [`crate::study::case::apply`]: blood, geometry
+/// and stiffness factors first, then the c0 inputs and the field, then the outlets, then the
+/// inflow ((T, Qmean, Qmax), its scale, its shift).
 pub fn scenario_at(case: &Case, x: &[f64]) -> Result<Scenario, SampleError> {
     let mut sc = case.scenario.clone();
+    let mut settings: Vec<(&Setting, f64)> = Vec::new();
+    for (input, &v) in case.inputs.iter().zip(x) {
+        if let Parameter::Setting(s) = &input.parameter {
+            settings.push((s, v));
+        }
+    }
+    // A stable sort: settings of one stage keep the file's order.
+    settings.sort_by_key(|(s, _)| s.stage());
+    let apply = |sc: &mut Scenario, stages: &[Stage]| -> Result<(), SampleError> {
+        for (s, v) in settings.iter().filter(|(s, _)| stages.contains(&s.stage())) {
+            apply::apply(sc, s, *v).map_err(SampleError::Setting)?;
+        }
+        Ok(())
+    };
+    apply(&mut sc, &[Stage::Blood, Stage::Geometry, Stage::Stiffness])?;
     let mut inflow = StevensEdit::default();
     let mut kl_xi = vec![0.0; case.field.as_ref().map_or(0, |f| f.modes)];
     for (input, &v) in case.inputs.iter().zip(x) {
@@ -58,15 +92,18 @@ pub fn scenario_at(case: &Case, x: &[f64]) -> Result<Scenario, SampleError> {
             Parameter::QMax => inflow.q_max_m3_s = Some(mls_to_m3s(v)),
             Parameter::C0 { vessel, .. } => sc.set_c0(*vessel, v)?,
             Parameter::KlMode { mode } => kl_xi[*mode] = v,
+            Parameter::Setting(_) => {}
         }
-    }
-    // The loader admits inflow inputs only for Stevens inflows.
-    if !inflow.is_empty() && matches!(sc.inflow, Inflow::Stevens(_)) {
-        sc.set_stevens(inflow)?;
     }
     if let Some(f) = case.field.as_ref().filter(|f| f.applied) {
         apply_field(&mut sc, f, &kl_xi)?;
     }
+    apply(&mut sc, &[Stage::Outlets])?;
+    // The loader admits inflow inputs only for Stevens inflows.
+    if !inflow.is_empty() && matches!(sc.inflow, Inflow::Stevens(_)) {
+        sc.set_stevens(inflow)?;
+    }
+    apply(&mut sc, &[Stage::Inflow])?;
     Ok(sc)
 }
 
@@ -80,9 +117,15 @@ pub fn check_size(case: &Case) -> Result<(), crate::preset::PresetError> {
         .iter()
         .map(|i| {
             let (low, high) = i.distribution.support();
-            match i.parameter {
+            let mid = 0.5 * (low + high);
+            match &i.parameter {
                 Parameter::Period | Parameter::C0 { .. } => high,
-                Parameter::QMean | Parameter::QMax | Parameter::KlMode { .. } => 0.5 * (low + high),
+                Parameter::QMean | Parameter::QMax | Parameter::KlMode { .. } => mid,
+                Parameter::Setting(s) => match s.largest_run() {
+                    LargestRun::High => high,
+                    LargestRun::Low => low,
+                    LargestRun::Mean => mid,
+                },
             }
         })
         .collect();
@@ -109,7 +152,8 @@ pub fn check_size(case: &Case) -> Result<(), crate::preset::PresetError> {
     })
 }
 
-/// Writes the c0 field at `xi` into the arteries of its path.
+/// Writes the field at `xi` into the arteries of its path (c0 through beta = 2 rho c0^2 /
+/// sqrt(A0), or beta itself).
 fn apply_field(sc: &mut Scenario, f: &C0Field, xi: &[f64]) -> Result<(), SampleError> {
     let rho = sc.network.blood.rho;
     for (k, tab) in f.tables.iter().enumerate() {
@@ -119,6 +163,8 @@ fn apply_field(sc: &mut Scenario, f: &C0Field, xi: &[f64]) -> Result<(), SampleE
             let c0 = tab.mu[j] + tab.sigma[j] * fl;
             if !(c0 > 0.0) {
                 return Err(SampleError::FieldNonPositive {
+                    quantity: f.quantity.name(),
+                    unit: f.quantity.unit(),
                     c0,
                     artery: f.arteries[k],
                     x_m: tab.x_m[j],
@@ -126,7 +172,16 @@ fn apply_field(sc: &mut Scenario, f: &C0Field, xi: &[f64]) -> Result<(), SampleE
             }
             c0s.push(c0);
         }
-        sc.network.vessels[tab.vessel].set_c0_table(rho, tab.x_m.clone(), &c0s);
+        let vessel = &mut sc.network.vessels[tab.vessel];
+        match f.quantity {
+            FieldQuantity::C0 => vessel.set_c0_table(rho, tab.x_m.clone(), &c0s),
+            FieldQuantity::Beta => {
+                vessel.stiffness = Stiffness::Table {
+                    x_m: tab.x_m.clone(),
+                    beta: c0s,
+                }
+            }
+        }
     }
     Ok(())
 }

@@ -127,7 +127,7 @@ fn scan_param_of(p: &Parameter) -> Option<ScanParam> {
         Parameter::Period => Some(ScanParam::Period),
         Parameter::QMean => Some(ScanParam::QMean),
         Parameter::QMax => Some(ScanParam::QMax),
-        Parameter::C0 { .. } | Parameter::KlMode { .. } => None,
+        Parameter::C0 { .. } | Parameter::KlMode { .. } | Parameter::Setting(_) => None,
     }
 }
 

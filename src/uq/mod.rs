@@ -14,7 +14,9 @@
 //! - [`quadrature`]: Gauss-Legendre and nested Gauss-Patterson rules (Patterson 1968).
 //! - [`sparse_grid`]: Smolyak combination of nested rules (Smolyak 1963; Gerstner & Griebel
 //!   1998), stable integer keys, level-by-level ordering; Gauss-Legendre tensor grids.
-//! - [`distribution`]: input marginals and their map to the reference variable.
+//! - [`distribution`]: input marginals (uniform, normal, truncated normal, lognormal, beta)
+//!   and their isoprobabilistic map to the one reference variable U(-1, 1);
+//!   [`special`]: the normal and incomplete-beta functions it needs.
 //! - [`legendre`], [`multi_index`]: orthonormal Legendre polynomials, total-degree sets.
 //! - [`pce`]: pseudo-spectral projection, surrogate evaluation, sampling, densities.
 //! - [`sobol`]: moments, Sobol' indices and correlations from coefficients (Sudret 2008),
@@ -34,6 +36,7 @@ pub mod quadrature;
 pub mod rng;
 pub mod sobol;
 pub mod sparse_grid;
+pub mod special;
 
 pub use distribution::Distribution;
 pub use kl::{KarhunenLoeve, Kernel};

@@ -1,14 +1,58 @@
-//! The random c0 field along a path of arteries (`[field]`; see the module docs of
-//! [`super`]): its type, its validation and its precomputed tables.
+//! The random field along a path of arteries (`[field]`; see the module docs of [`super`]):
+//! its type, its validation and its precomputed tables. The field is on the wave speed c0
+//! (`quantity = "c0"`, the default: beta = 2 rho c0^2 / sqrt(A0) at each table node) or on the
+//! wall parameter beta itself (`quantity = "beta"`, Pa/m). A field on A0 is not offered: an
+//! artery's reference area is a linear taper of its radius (no table of A0(x) the solver
+//! reads), so a random A0(x) would need a new wall description in the network and the solver.
 
 use super::raw::{Closed, KernelName, NamedMean, RawField, RawMean};
 use super::{num, Res, V};
 use crate::network::{End, Network, Start, VesselIdx};
 use crate::uq::{KarhunenLoeve, Kernel};
 
-/// The random c0 field along a path of arteries (see the module docs).
+/// The quantity a field is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FieldQuantity {
+    /// Wave speed at rest c0 [m/s].
+    C0,
+    /// Wall parameter beta [Pa/m].
+    Beta,
+}
+
+impl FieldQuantity {
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            FieldQuantity::C0 => "c0",
+            FieldQuantity::Beta => "beta",
+        }
+    }
+
+    /// The unit of the field's values.
+    pub fn unit(self) -> &'static str {
+        match self {
+            FieldQuantity::C0 => "m/s",
+            FieldQuantity::Beta => "Pa/m",
+        }
+    }
+
+    /// The nominal value of the quantity at `x` along a vessel.
+    fn nominal(self, v: &crate::network::Vessel, x: f64, rho: f64) -> f64 {
+        match self {
+            FieldQuantity::C0 => v.c0_at(x, rho),
+            FieldQuantity::Beta => v.stiffness.beta_at(x),
+        }
+    }
+}
+
+/// The random field along a path of arteries (see the module docs). The values (mean,
+/// sigma) are in the unit of its [`FieldQuantity`] (m/s for c0, Pa/m for beta), whatever the
+/// `_m_s` of their names says.
 #[derive(Clone, Debug)]
 pub struct C0Field {
+    /// What the field is on.
+    pub quantity: FieldQuantity,
     /// User ids along the path.
     pub arteries: Vec<u32>,
     /// Their vessel indices.
@@ -101,7 +145,17 @@ pub(super) fn field(v: &V<'_>, mut f: RawField, net: &Network, applied: bool) ->
         )
     })?;
     let path = path(v, &ids, net)?;
-    let (mean_s, mean_c0) = mean_profile(v, f.mean.take(), &path, net)?;
+    let quantity = match f.quantity.take().unwrap_or(Closed::Known(FieldQuantity::C0)) {
+        Closed::Known(q) => q,
+        Closed::Unknown(q) => {
+            return Err(v.invalid(
+                "field.quantity",
+                format!("\"{q}\""),
+                "\"c0\" or \"beta\" (a field on A0 is not offered: arteries have a linear radius taper, no A0 table)",
+            ))
+        }
+    };
+    let (mean_s, mean_c0) = mean_profile(v, f.mean.take(), &path, net, quantity)?;
     let mu = |s: f64| crate::network::interp_linear(&mean_s, &mean_c0, s);
     let (p0, p1) = sigma_percents(v, &f)?;
     let corr = correlation_length(v, &f, path.length)?;
@@ -129,6 +183,7 @@ pub(super) fn field(v: &V<'_>, mut f: RawField, net: &Network, applied: bool) ->
         )
     })?;
     let mut fld = C0Field {
+        quantity,
         arteries: ids,
         vessels: path.vessels,
         starts_m: path.starts,
@@ -193,6 +248,7 @@ fn mean_profile(
     mean: Option<RawMean>,
     path: &Path,
     net: &Network,
+    quantity: FieldQuantity,
 ) -> Res<(Vec<f64>, Vec<f64>)> {
     let rho = net.blood.rho;
     match mean.unwrap_or(RawMean::Named(Closed::Known(NamedMean::Nominal))) {
@@ -200,7 +256,10 @@ fn mean_profile(
             let c0s: Vec<f64> = path
                 .vessels
                 .iter()
-                .map(|&vi| net.vessels[vi].c0_at(0.5 * net.vessels[vi].length_m, rho))
+                .map(|&vi| {
+                    let vessel = &net.vessels[vi];
+                    quantity.nominal(vessel, 0.5 * vessel.length_m, rho)
+                })
                 .collect();
             let lengths: Vec<f64> = path
                 .vessels
@@ -213,6 +272,14 @@ fn mean_profile(
             "field.mean",
             format!("\"{n}\""),
             "\"nominal\" or a table { s_m = [..], c0_m_s = [..] }",
+        )),
+        RawMean::Table { .. } if quantity != FieldQuantity::C0 => Err(v.invalid(
+            "field.mean",
+            "a table { s_m, c0_m_s }",
+            format!(
+                "\"nominal\" for a field on {} (a mean table gives c0)",
+                quantity.name()
+            ),
         )),
         RawMean::Table { s_m, c0_m_s } => {
             if s_m.len() != c0_m_s.len() || s_m.is_empty() {
@@ -352,7 +419,8 @@ fn tables(v: &V<'_>, f: &C0Field, net: &Network, p0: f64) -> Res<Vec<FieldTable>
                 let amp: f64 = (0..modes).map(|i| scaled[i][j].abs()).sum::<f64>();
                 let low = mus[j] - bound * sig[j] * amp;
                 if !(low > 0.0) {
-                    return Err(v.invalid("field.sigma_start_percent", num(p0), format!("a sigma profile that keeps c0 > 0 for every xi in [-sqrt 3, sqrt 3]^{modes}: at s = {:.3} m (artery {}) c0 can reach {:.3} m/s", ss[j], f.arteries[k], low)));
+                    let q = f.quantity;
+                    return Err(v.invalid("field.sigma_start_percent", num(p0), format!("a sigma profile that keeps {q} > 0 for every xi in [-sqrt 3, sqrt 3]^{modes}: at s = {:.3} m (artery {}) {q} can reach {:.3} {}", ss[j], f.arteries[k], low, q.unit(), q = q.name())));
                 }
             }
         }

@@ -1,9 +1,12 @@
 //! The `[[input]]` tables: which parameter each input sets and its distribution.
 
-use super::field::C0Field;
-use super::raw::{Closed, ParameterName, RawInput};
+use super::field::{C0Field, FieldQuantity};
+use super::raw::{Closed, Family, ParameterName, RawInput};
+use super::setting::{Domain, Setting};
+use super::targets::{self, target_key};
 use super::{num, Input, Parameter, Res, V};
 use crate::inflow::Inflow;
+use crate::network::Network;
 use crate::preset::Scenario;
 use crate::units::mls_to_m3s;
 use crate::uq::Distribution;
@@ -63,12 +66,12 @@ fn input(
         ));
     }
     let pname = match &r.parameter {
-        None => return Err(v.missing(&at("parameter"), ParameterName::ALLOWED)),
+        None => return Err(v.missing(&at("parameter"), &ParameterName::allowed())),
         Some(Closed::Unknown(other)) => {
             return Err(v.invalid(
                 &at("parameter"),
                 format!("\"{other}\""),
-                ParameterName::ALLOWED,
+                ParameterName::allowed(),
             ))
         }
         Some(Closed::Known(p)) => *p,
@@ -87,26 +90,7 @@ fn input(
         }
     }
     let distribution = input_distribution(v, i, r, &parameter, field)?;
-    let (lo, _) = distribution.support();
-    if !matches!(parameter, Parameter::KlMode { .. }) && !(lo > 0.0) {
-        // Name what the file says: `min` when it is written, else the fields the lower
-        // bound was derived from (mean with std or half_width_percent, or the field).
-        let (field, value) = match r.min {
-            Some(_) => (at("min"), num(lo)),
-            None => (
-                format!("input[{i}] ({})", written(r)),
-                format!("a lower bound {}", num(lo)),
-            ),
-        };
-        return Err(v.invalid(
-            &field,
-            value,
-            format!(
-                "a lower bound > 0 ({} must stay positive at every grid point)",
-                pname.name()
-            ),
-        ));
-    }
+    check_domain(v, i, r, pname, &parameter, &distribution, &scenario.network)?;
     Ok(Input {
         name,
         parameter,
@@ -149,6 +133,33 @@ fn parameter(
             }
             Parameter::C0 { vessel, id }
         }
+        ParameterName::Vessel(factor) => {
+            let target = targets::vessels(v, i, r, &scenario.network)?;
+            let clash = field.filter(|f| f.applied).and_then(|f| {
+                target
+                    .members
+                    .iter()
+                    .find(|m| f.vessels.contains(m))
+                    .map(|&m| scenario.network.vessels[m].id)
+            });
+            if let Some(id) = clash {
+                return Err(v.invalid(
+                    &at(target_key(&target.scope)),
+                    target.scope.written(),
+                    format!("arteries outside the applied [field] path (artery {id} is on it: the field sets its wall)"),
+                ));
+            }
+            Parameter::Setting(Setting::Vessel { factor, target })
+        }
+        ParameterName::Outlet(factor) => {
+            let target = targets::outlets(v, i, r, factor, &scenario.network)?;
+            Parameter::Setting(Setting::Outlet { factor, target })
+        }
+        ParameterName::Network(s) => {
+            let setting = s.setting();
+            targets::none(v, i, r, &setting, scenario)?;
+            Parameter::Setting(setting)
+        }
         ParameterName::KlMode => {
             let f =
                 field.ok_or_else(|| v.missing("field", "a [field] table for kl_mode inputs"))?;
@@ -171,6 +182,70 @@ fn parameter(
             Parameter::KlMode { mode: m - 1 }
         }
     })
+}
+
+/// Every grid point of input `i` must be a value its parameter admits (a positive flow, a
+/// factor > 0, a total-resistance factor above R1 / (R1 + R2) of every outlet it scales):
+/// refused here, before a study starts, rather than by a failing run.
+fn check_domain(
+    v: &V<'_>,
+    i: usize,
+    r: &RawInput,
+    pname: ParameterName,
+    parameter: &Parameter,
+    distribution: &Distribution,
+    net: &Network,
+) -> Res<()> {
+    let at = |f: &str| format!("input[{i}].{f}");
+    let (lo, hi) = distribution.support();
+    let (domain, floor, why) = match parameter {
+        Parameter::KlMode { .. } => return Ok(()),
+        Parameter::Period | Parameter::QMean | Parameter::QMax | Parameter::C0 { .. } => {
+            (Domain::Positive, None, String::new())
+        }
+        Parameter::Setting(s) => {
+            let floor = match s {
+                Setting::Outlet { factor, target } => target
+                    .members
+                    .iter()
+                    .map(|&k| (factor.lower_limit(&net.outlets[k].1), k))
+                    .filter(|(l, _)| *l > 0.0)
+                    .max_by(|a, b| a.0.total_cmp(&b.0)),
+                _ => None,
+            };
+            let why = floor.map_or(String::new(), |(l, k)| {
+                format!(
+                    "; above R1 / (R1 + R2) = {} of the outlet of artery {} (R2 = x (R1 + R2) - R1 must stay > 0)",
+                    num(l),
+                    net.vessels[net.outlets[k].0].id
+                )
+            });
+            (s.domain(), floor.map(|f| f.0), why)
+        }
+    };
+    let ok = domain.admits(lo) && domain.admits(hi) && floor.is_none_or(|f| lo > f);
+    if ok {
+        return Ok(());
+    }
+    // Name what the file says: `min` when it is written, else the fields the lower
+    // bound was derived from (mean with std or half_width_percent, or the field).
+    let (field, value) = match r.min {
+        Some(_) => (at("min"), num(lo)),
+        None => (
+            format!("input[{i}] ({})", written(r)),
+            format!("a range [{}, {}] of its grid points", num(lo), num(hi)),
+        ),
+    };
+    Err(v.invalid(
+        &field,
+        value,
+        format!(
+            "values {} at every grid point ({} must stay {}{why})",
+            domain.describe(),
+            pname.name(),
+            domain.describe()
+        ),
+    ))
 }
 
 /// The distribution of input `i`: U(-sqrt 3, sqrt 3) for a KL variable, the field's
@@ -197,6 +272,16 @@ fn input_distribution(
         Parameter::C0 { id, .. } if r.match_field == Some(true) => {
             let f = field
                 .ok_or_else(|| v.missing("field", "a [field] table for match_field = true"))?;
+            if f.quantity != FieldQuantity::C0 {
+                return Err(v.invalid(
+                    &at("match_field"),
+                    "true",
+                    format!(
+                        "a [field] on c0 (this one is on {}): match_field sets c0 from the field",
+                        f.quantity.name()
+                    ),
+                ));
+            }
             let k = f.arteries.iter().position(|a| a == id).ok_or_else(|| {
                 v.invalid(
                     &at("artery"),
@@ -249,16 +334,18 @@ fn check_modes(v: &V<'_>, field: Option<&C0Field>, inputs: &[Input]) -> Res<()> 
 /// The distribution fields of an input as written, for messages about a bound derived from
 /// them (`mean = 296, half_width_percent = 10`).
 fn written(r: &RawInput) -> String {
-    let fields = [
-        ("min", r.min),
-        ("max", r.max),
-        ("mean", r.mean),
-        ("std", r.std),
-        ("half_width_percent", r.half_width_percent),
-    ];
-    let parts: Vec<String> = fields
-        .iter()
-        .filter_map(|(k, x)| x.map(|x| format!("{k} = {}", num(x))))
+    let family = match &r.distribution {
+        Some(Closed::Known(f)) => Some(format!("distribution = \"{}\"", f.name())),
+        Some(Closed::Unknown(f)) => Some(format!("distribution = {f:?}")),
+        None => None,
+    };
+    let parts: Vec<String> = family
+        .into_iter()
+        .chain(
+            given(r)
+                .iter()
+                .filter_map(|(k, x)| x.map(|x| format!("{k} = {}", num(x)))),
+        )
         .chain(r.match_field.map(|m| format!("match_field = {m}")))
         .collect();
     if parts.is_empty() {
@@ -313,6 +400,108 @@ fn check_inflow_corner(
 
 pub(super) fn distribution(v: &V<'_>, r: &RawInput, i: usize) -> Res<Distribution> {
     let at = |f: &str| format!("input[{i}].{f}");
+    let family = match &r.distribution {
+        None => Family::Uniform,
+        Some(Closed::Known(f)) => *f,
+        Some(Closed::Unknown(f)) => {
+            return Err(v.invalid(
+                &at("distribution"),
+                format!("\"{f}\""),
+                "\"uniform\" (the default), \"normal\", \"truncated_normal\", \"lognormal\" or \"beta\"",
+            ))
+        }
+    };
+    let d = match family {
+        Family::Uniform => return uniform(v, r, i),
+        Family::Normal => {
+            let [m, s] = fields(v, r, i, "normal", ["mean", "std"])?;
+            Distribution::normal(m, v.positive(s, &at("std"))?)
+        }
+        Family::TruncatedNormal => {
+            let [m, s, a, b] = fields(v, r, i, "truncated_normal", ["mean", "std", "min", "max"])?;
+            Distribution::truncated_normal(m, v.positive(s, &at("std"))?, a, b)
+        }
+        Family::Lognormal => {
+            let [m, s] = fields(v, r, i, "lognormal", ["mean", "std"])?;
+            Distribution::lognormal_mean_std(
+                v.positive(m, &at("mean"))?,
+                v.positive(s, &at("std"))?,
+            )
+        }
+        Family::Beta => {
+            let [p, q, a, b] = fields(v, r, i, "beta", ["shape_a", "shape_b", "min", "max"])?;
+            Distribution::beta(
+                v.positive(p, &at("shape_a"))?,
+                v.positive(q, &at("shape_b"))?,
+                a,
+                b,
+            )
+        }
+    };
+    d.map_err(|e| {
+        v.invalid(
+            &format!("input[{i}] ({})", written(r)),
+            written(r),
+            e.to_string(),
+        )
+    })
+}
+
+/// The distribution fields of input `i` as written, by name.
+fn given(r: &RawInput) -> [(&'static str, Option<f64>); 7] {
+    [
+        ("min", r.min),
+        ("max", r.max),
+        ("mean", r.mean),
+        ("std", r.std),
+        ("half_width_percent", r.half_width_percent),
+        ("shape_a", r.shape_a),
+        ("shape_b", r.shape_b),
+    ]
+}
+
+/// Exactly the fields `names` of a `family` distribution, in that order.
+fn fields<const N: usize>(
+    v: &V<'_>,
+    r: &RawInput,
+    i: usize,
+    family: &str,
+    names: [&str; N],
+) -> Res<[f64; N]> {
+    let at = |f: &str| format!("input[{i}].{f}");
+    let all = given(r);
+    let list = names.join(" + ");
+    if let Some((k, Some(x))) = all.iter().find(|(k, x)| x.is_some() && !names.contains(k)) {
+        return Err(v.invalid(
+            &at(k),
+            num(*x),
+            format!("no {k} for a {family} distribution: it takes {list}"),
+        ));
+    }
+    let mut out = [0.0; N];
+    for (o, n) in out.iter_mut().zip(names) {
+        let x = all.iter().find(|(k, _)| *k == n).and_then(|(_, x)| *x);
+        *o = x.ok_or_else(|| v.missing(&at(n), &format!("{list} (a {family} distribution)")))?;
+        if !o.is_finite() {
+            return Err(v.invalid(&at(n), num(*o), "a finite number"));
+        }
+    }
+    Ok(out)
+}
+
+/// A uniform input: min + max, mean + std or mean + half_width_percent.
+fn uniform(v: &V<'_>, r: &RawInput, i: usize) -> Res<Distribution> {
+    let at = |f: &str| format!("input[{i}].{f}");
+    if let Some((k, Some(x))) = [("shape_a", r.shape_a), ("shape_b", r.shape_b)]
+        .iter()
+        .find(|(_, x)| x.is_some())
+    {
+        return Err(v.invalid(
+            &at(k),
+            num(*x),
+            "no shape for a uniform input (shape_a and shape_b go with distribution = \"beta\")",
+        ));
+    }
     let d = match (r.min, r.max, r.mean, r.std, r.half_width_percent) {
         (Some(a), Some(b), None, None, None) => {
             if !(a.is_finite() && b.is_finite() && a < b) {

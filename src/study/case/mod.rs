@@ -52,11 +52,16 @@
 //! case). The case is rejected if some point of the grid could make c0 <= 0: the bound
 //! `mu(s) - sqrt(3) sigma(s) sum_i sqrt(lambda_i) |r_i(s)| > 0` is checked at every table node.
 
+pub mod apply;
 mod field;
 mod inputs;
+pub mod nominal;
 mod raw;
+pub mod setting;
+mod targets;
 
-pub use field::{C0Field, FieldTable};
+pub use field::{C0Field, FieldQuantity, FieldTable};
+pub use setting::Setting;
 
 use crate::analysis::Qoi;
 use crate::inflow::{Inflow, Stevens};
@@ -106,6 +111,9 @@ pub enum Parameter {
     C0 { vessel: VesselIdx, id: u32 },
     /// KL variable xi_mode of the case's field (0-based mode).
     KlMode { mode: usize },
+    /// Any other model setting: a factor on arteries or outlets, a network or inflow value
+    /// ([`setting`]).
+    Setting(Setting),
 }
 
 impl Parameter {
@@ -116,6 +124,7 @@ impl Parameter {
             Parameter::QMean | Parameter::QMax => "ml/s",
             Parameter::C0 { .. } => "m/s",
             Parameter::KlMode { .. } => "1",
+            Parameter::Setting(s) => s.unit(),
         }
     }
 }

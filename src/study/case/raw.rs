@@ -2,6 +2,8 @@
 //! is kept as [`Closed::Unknown`] so the validator can name the field, the value and the
 //! allowed values.
 
+use super::field::FieldQuantity;
+use super::setting::{OutletFactor, Setting, VesselFactor};
 use crate::analysis::Qoi;
 use crate::preset::SolverSettings;
 use serde::de::{DeserializeOwned, IntoDeserializer};
@@ -27,23 +29,73 @@ impl<'de, T: DeserializeOwned> Deserialize<'de> for Closed<T> {
 }
 
 /// `[[input]] parameter`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum ParameterName {
-    #[serde(rename = "period_s")]
     Period,
-    #[serde(rename = "q_mean_ml_s")]
     QMean,
-    #[serde(rename = "q_max_ml_s")]
     QMax,
-    #[serde(rename = "c0_m_s")]
     C0,
-    #[serde(rename = "kl_mode")]
     KlMode,
+    Vessel(VesselFactor),
+    Outlet(OutletFactor),
+    /// A network-wide setting (a unit variant of [`Setting`]).
+    Network(NetworkSetting),
+}
+
+/// The settings of the whole network or of the inflow (no target).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum NetworkSetting {
+    PeripheralCompliance,
+    VenousPressure,
+    BloodViscosity,
+    BloodDensity,
+    InflowScale,
+    InflowShift,
+}
+
+impl NetworkSetting {
+    pub(super) fn setting(self) -> Setting {
+        match self {
+            NetworkSetting::PeripheralCompliance => Setting::PeripheralCompliance,
+            NetworkSetting::VenousPressure => Setting::VenousPressure,
+            NetworkSetting::BloodViscosity => Setting::BloodViscosity,
+            NetworkSetting::BloodDensity => Setting::BloodDensity,
+            NetworkSetting::InflowScale => Setting::InflowScale,
+            NetworkSetting::InflowShift => Setting::InflowShift,
+        }
+    }
 }
 
 impl ParameterName {
-    pub(super) const ALLOWED: &'static str =
-        "one of period_s, q_mean_ml_s, q_max_ml_s, c0_m_s, kl_mode";
+    /// Every parameter, in the order the errors and the docs list them.
+    pub(super) const ALL: [ParameterName; 20] = [
+        ParameterName::Period,
+        ParameterName::QMean,
+        ParameterName::QMax,
+        ParameterName::C0,
+        ParameterName::KlMode,
+        ParameterName::Vessel(VesselFactor::Beta),
+        ParameterName::Vessel(VesselFactor::C0),
+        ParameterName::Vessel(VesselFactor::A0),
+        ParameterName::Vessel(VesselFactor::Radius),
+        ParameterName::Vessel(VesselFactor::Length),
+        ParameterName::Outlet(OutletFactor::R1),
+        ParameterName::Outlet(OutletFactor::R2),
+        ParameterName::Outlet(OutletFactor::RTotal),
+        ParameterName::Outlet(OutletFactor::C),
+        ParameterName::Network(NetworkSetting::PeripheralCompliance),
+        ParameterName::Network(NetworkSetting::VenousPressure),
+        ParameterName::Network(NetworkSetting::BloodViscosity),
+        ParameterName::Network(NetworkSetting::BloodDensity),
+        ParameterName::Network(NetworkSetting::InflowScale),
+        ParameterName::Network(NetworkSetting::InflowShift),
+    ];
+
+    /// What `parameter` may be, for errors.
+    pub(super) fn allowed() -> String {
+        let names: Vec<&str> = Self::ALL.iter().map(|p| p.name()).collect();
+        format!("one of {}", names.join(", "))
+    }
 
     /// The name as written in files.
     pub(super) fn name(self) -> &'static str {
@@ -53,6 +105,44 @@ impl ParameterName {
             ParameterName::QMax => "q_max_ml_s",
             ParameterName::C0 => "c0_m_s",
             ParameterName::KlMode => "kl_mode",
+            ParameterName::Vessel(f) => f.name(),
+            ParameterName::Outlet(f) => f.name(),
+            ParameterName::Network(s) => s.setting().name(),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ParameterName {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let s = String::deserialize(d)?;
+        ParameterName::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| D::Error::custom(format!("unknown parameter {s:?}")))
+    }
+}
+
+/// `[[input]] distribution`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(super) enum Family {
+    Uniform,
+    Normal,
+    TruncatedNormal,
+    Lognormal,
+    Beta,
+}
+
+impl Family {
+    /// The name as written in files.
+    pub(super) fn name(self) -> &'static str {
+        match self {
+            Family::Uniform => "uniform",
+            Family::Normal => "normal",
+            Family::TruncatedNormal => "truncated_normal",
+            Family::Lognormal => "lognormal",
+            Family::Beta => "beta",
         }
     }
 }
@@ -122,7 +212,12 @@ pub(super) struct RawInput {
     pub(super) name: Option<String>,
     pub(super) parameter: Option<Closed<ParameterName>>,
     pub(super) artery: Option<u32>,
+    pub(super) group: Option<String>,
+    pub(super) all: Option<bool>,
     pub(super) mode: Option<usize>,
+    pub(super) distribution: Option<Closed<Family>>,
+    pub(super) shape_a: Option<f64>,
+    pub(super) shape_b: Option<f64>,
     pub(super) min: Option<f64>,
     pub(super) max: Option<f64>,
     pub(super) mean: Option<f64>,
@@ -139,6 +234,9 @@ impl RawInput {
             || self.mean.is_some()
             || self.std.is_some()
             || self.half_width_percent.is_some()
+            || self.distribution.is_some()
+            || self.shape_a.is_some()
+            || self.shape_b.is_some()
     }
 }
 
@@ -198,6 +296,7 @@ impl<'de> Deserialize<'de> for RawMean {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawField {
     pub(super) arteries: Option<Vec<u32>>,
+    pub(super) quantity: Option<Closed<FieldQuantity>>,
     pub(super) mean: Option<RawMean>,
     pub(super) sigma_start_percent: Option<f64>,
     pub(super) sigma_end_percent: Option<f64>,
