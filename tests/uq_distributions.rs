@@ -38,7 +38,9 @@ fn stats(ds: &[Distribution], l: usize, p: usize, f: &dyn Fn(&[f64]) -> f64) -> 
 fn index_error(st: &OutputStatistics, first: &[f64], total: &[f64], s01: f64) -> f64 {
     let f = first.iter().zip(&st.first).map(|(a, b)| (a - b).abs());
     let t = total.iter().zip(&st.total).map(|(a, b)| (a - b).abs());
-    f.chain(t).fold((st.second[0][1] - s01).abs(), f64::max)
+    let e = f.chain(t).fold((st.second[0][1] - s01).abs(), f64::max);
+    eprintln!("largest index error {e:.3e}");
+    e
 }
 
 /// Mean and std of each family against its closed form, by the 127-point Gauss-Patterson
@@ -59,6 +61,12 @@ fn moments_and_round_trip() {
     for (d, tol) in cases {
         let m = 0.5 * rule.integrate(|z| d.to_physical(z));
         let m2 = 0.5 * rule.integrate(|z| (d.to_physical(z) - d.mean()).powi(2));
+        eprintln!(
+            "{}: mean error {:.2e}, std error {:.2e}",
+            d.family(),
+            (m - d.mean()).abs() / d.mean().abs(),
+            (m2.sqrt() / d.std() - 1.0).abs()
+        );
         assert!(
             (m - d.mean()).abs() < tol * d.mean().abs(),
             "{d:?}: mean {m} vs {}",
@@ -113,8 +121,9 @@ fn linear_with_interaction_normal() {
         .collect();
     let f = |x: &[f64]| a1 * x[0] + a2 * x[1] + a3 * x[2] + a12 * x[0] * x[1];
     let mut last = f64::INFINITY;
-    // The transform's algebraic convergence: (level, order, tolerance on the indices).
-    for (l, p, tol) in [(5, 5, 2e-2), (6, 8, 8e-3)] {
+    // The transform's algebraic convergence: (level, order, tolerance on the indices);
+    // observed 7.2e-4 and 1.3e-4.
+    for (l, p, tol) in [(5, 5, 2e-3), (6, 8, 4e-4)] {
         let st = stats(&ds, l, p, &f);
         let err = index_error(
             &st,
@@ -154,9 +163,11 @@ fn product_of_exponentials_normal_and_lognormal() {
         &[(e1 + e1 * e2) / d, (e2 + e1 * e2) / d],
         e1 * e2 / d,
     );
-    assert!(err < 5e-3, "{err}");
+    // Observed 3.8e-4 (indices) and 9.4e-6 (mean).
+    assert!(err < 1e-3, "{err}");
     let mean = (0.5 * c * c).exp();
-    assert!((st.mean / mean - 1.0).abs() < 1e-4, "{} vs {mean}", st.mean);
+    eprintln!("mean error {:.2e}", (st.mean / mean - 1.0).abs());
+    assert!((st.mean / mean - 1.0).abs() < 3e-5, "{} vs {mean}", st.mean);
 }
 
 /// y = x1 x2 + x3^2 with x_j ~ Beta(p_j, q_j) on [0, 1]; moments E x^k = prod_{i<k} (p+i)/(p+q+i):

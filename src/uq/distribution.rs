@@ -43,8 +43,8 @@
 
 use super::quadrature::{gp_node, GP_MAX_POINTS};
 use super::special::{
-    incomplete_beta, incomplete_beta_inverse, normal_cdf, normal_lower_quantile,
-    normal_of_reference, normal_pdf, reference_of_normal,
+    beta_of_reference, incomplete_beta, normal_cdf, normal_lower_quantile, normal_of_reference,
+    normal_pdf, reference_of_normal,
 };
 use super::UqError;
 
@@ -241,9 +241,7 @@ impl Distribution {
                 };
                 (mean + std * zz).clamp(a, b)
             }
-            Distribution::Beta { p, q, a, b } => {
-                a + (b - a) * incomplete_beta_inverse(p, q, 0.5 * (1.0 + xi))
-            }
+            Distribution::Beta { p, q, a, b } => a + (b - a) * beta_of_reference(p, q, xi),
         }
     }
 

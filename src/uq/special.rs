@@ -144,6 +144,17 @@ pub fn incomplete_beta_inverse(a: f64, b: f64, p: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// `I^-1_{(1 + xi)/2}(a, b)` for `xi` in [-1, 1]: the upper half through the complement
+/// `I_x(a, b) = 1 - I_{1-x}(b, a)`, so that each tail is inverted from its own small
+/// probability `(1 -+ xi) / 2`.
+pub fn beta_of_reference(a: f64, b: f64, xi: f64) -> f64 {
+    if xi > 0.0 {
+        1.0 - incomplete_beta_inverse(b, a, 0.5 * (1.0 - xi))
+    } else {
+        incomplete_beta_inverse(a, b, 0.5 * (1.0 + xi))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -169,8 +180,20 @@ mod tests {
             assert!((incomplete_beta(1.0, 3.5, x) - e1).abs() < 1e-14, "{x}");
             let e2 = 3.0 * x * x - 2.0 * x * x * x;
             assert!((incomplete_beta(2.0, 2.0, x) - e2).abs() < 1e-14, "{x}");
-            let inv = incomplete_beta_inverse(2.0, 5.0, incomplete_beta(2.0, 5.0, x));
-            assert!((inv - x).abs() < 1e-13, "{x}: {inv}");
         }
+        // Round trip in the reference coordinate, the tails included (absolute 1e-14).
+        for xi in [-0.999, -0.5, 0.0, 0.5, 0.999, 1.0 - 2e-12] {
+            let back = 2.0 * incomplete_beta(2.0, 5.0, beta_of_reference(2.0, 5.0, xi)) - 1.0;
+            assert!((back - xi).abs() < 1e-14, "{xi}: {back}");
+        }
+        // Each tail inverted from its own probability: 1 - I_x(2, 5) = P(Bin(6, x) <= 1) =
+        // (1 - x)^5 (1 + 5 x) (A&S 26.5.24 for integer shapes): the upper-tail probability
+        // 1e-12 is met to 1e-9 relative (through 1 - I it would be lost to rounding).
+        let xi = 1.0 - 2e-12;
+        // The tail the rounded xi stands for (1 - 2e-12 is not exact in f64).
+        let q = 0.5 * (1.0 - xi);
+        let x = beta_of_reference(2.0, 5.0, xi);
+        let tail = (1.0 - x).powi(5) * (1.0 + 5.0 * x);
+        assert!((tail / q - 1.0).abs() < 1e-9, "{x}: {tail} vs {q}");
     }
 }

@@ -12,12 +12,21 @@
 //! [output] quantities = ["p_mean", "pp", "ad", "rm", "af"], waveform_samples (per cycle)
 //! [solver] overrides of the network preset's solver settings: the same keys and rules as a
 //!          preset's [solver] table ([`crate::preset::SolverSettings`])
-//! [[input]] name, parameter = period_s | q_mean_ml_s | q_max_ml_s | c0_m_s | kl_mode,
-//!           artery (c0_m_s), mode (kl_mode, 1-based),
-//!           distribution: min + max | mean + std | mean + half_width_percent
-//!                         | match_field = true (c0_m_s: mean and std of the [field] over the artery)
+//! [[input]] name, parameter = period_s | q_mean_ml_s | q_max_ml_s | c0_m_s | kl_mode
+//!                              | a setting of [`setting`] (beta_factor, r_total_factor, ...),
+//!           artery (c0_m_s; a setting's target, or group = "NAME" or all = true),
+//!           mode (kl_mode, 1-based),
+//!           distribution = "uniform" (default) | "normal" | "truncated_normal" | "lognormal"
+//!                          | "beta", with
+//!             uniform:           min + max | mean + std | mean + half_width_percent
+//!                                | match_field = true (c0_m_s: mean and std of the [field]
+//!                                  over the artery)
+//!             normal, lognormal: mean + std (of the value itself)
+//!             truncated_normal:  mean + std (before truncation) + min + max
+//!             beta:              shape_a + shape_b + min + max
 //!           kl_mode inputs are xi_i ~ U(-sqrt 3, sqrt 3) and take no distribution fields.
-//! [field]  (random c0 field along a path of arteries, SPEC §3)
+//! [field]  (random c0 or beta field along a path of arteries, SPEC §3)
+//!          quantity = "c0" (default) | "beta"
 //!          arteries = [1, 2, 14, ...]            contiguous, each starting where the last ends
 //!          mean = "nominal" | { s_m = [..], c0_m_s = [..] }
 //!          sigma_start_percent, sigma_end_percent   sigma linear in s between these % of the
@@ -26,9 +35,13 @@
 //!          kernel = "gaussian" | "exponential", modes, nystrom_nodes, table_spacing_m
 //! ```
 //!
-//! Every uniform input is `U(a, b)`; `mean + std` means `mean ± sqrt(3) std`, `mean +
-//! half_width_percent` means `mean (1 ± h/100)`. Inputs become the dimensions of the grid in
-//! file order.
+//! A uniform input is `U(a, b)`; `mean + std` means `mean ± sqrt(3) std`, `mean +
+//! half_width_percent` means `mean (1 ± h/100)`. Every family maps to the grid's reference
+//! coordinate in [-1, 1] by its CDF ([`crate::uq::distribution`]). Inputs become the
+//! dimensions of the grid in file order; a point applies them in the fixed stages of
+//! [`apply`]. Every grid point of an input must be a value its parameter admits
+//! ([`setting::Domain`]; a total-resistance factor above R1 / (R1 + R2) of each outlet it
+//! scales): a range that breaks this is refused when the case loads.
 //!
 //! # The c0 field
 //!
