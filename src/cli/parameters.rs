@@ -2,7 +2,6 @@
 //! input can refer to, with its `parameter` name and target as case files write them
 //! ([`crate::study::case::nominal`]).
 
-use super::output::write_aligned;
 use super::{CliError, Format};
 use crate::preset::Scenario;
 use crate::study::case::nominal::nominal_rows;
@@ -34,14 +33,10 @@ pub fn show(sc: &Scenario, format: Format) -> Result<(), CliError> {
                 .map_err(|e| e.to_string())
         }
         Format::Table => {
-            let header: Vec<String> = ["parameter", "target", "nominal", "unit", "what"]
-                .iter()
-                .map(|s| s.to_string())
-                .collect();
-            let body: Vec<Vec<String>> = rows
+            let cells: Vec<[String; 5]> = rows
                 .iter()
                 .map(|r| {
-                    vec![
+                    [
                         r.parameter.clone(),
                         r.target.clone(),
                         shown(r.value),
@@ -50,12 +45,35 @@ pub fn show(sc: &Scenario, format: Format) -> Result<(), CliError> {
                     ]
                 })
                 .collect();
+            let header = ["parameter", "target", "nominal", "unit", "what"].map(String::from);
+            let mut width = [0usize; 5];
+            for c in cells.iter().chain(std::iter::once(&header)) {
+                for (w, x) in width.iter_mut().zip(c) {
+                    *w = (*w).max(x.chars().count());
+                }
+            }
             let mut s = format!(
                 "Nominal values of `{}` that case inputs refer to (a *_factor multiplies the \
                  value of its target; absolute inputs replace it)\n",
                 sc.name
             );
-            write_aligned(&mut s, &header, &body);
+            for c in std::iter::once(&header).chain(&cells) {
+                // Names left, numbers right.
+                let line = format!(
+                    "{:<w0$}  {:<w1$}  {:>w2$}  {:<w3$}  {}",
+                    c[0],
+                    c[1],
+                    c[2],
+                    c[3],
+                    c[4],
+                    w0 = width[0],
+                    w1 = width[1],
+                    w2 = width[2],
+                    w3 = width[3]
+                );
+                s.push_str(line.trim_end());
+                s.push('\n');
+            }
             w.write_all(s.as_bytes()).map_err(|e| e.to_string())
         }
     };

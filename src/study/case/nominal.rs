@@ -127,7 +127,7 @@ fn network_rows(net: &Network) -> Vec<NominalRow> {
     ];
     if let Some(r) = net.total_resistance() {
         rows.push(row(
-            &format!("{} (all = true)", OutletFactor::RTotal.name()),
+            OutletFactor::RTotal.name(),
             "all = true".into(),
             pa_to_mmhg(r) * 1e-6,
             "mmHg s/ml",
