@@ -7,6 +7,7 @@ pub mod compare_cmd;
 pub mod export_cmd;
 pub mod figures_cmd;
 pub mod output;
+mod parameters;
 mod plausible;
 pub mod predict_cmd;
 mod progress;

@@ -59,6 +59,11 @@ pub struct RunArgs {
     /// 100-2000 ml/s), which are otherwise refused before the run.
     #[arg(long)]
     pub force: bool,
+
+    /// Print every nominal value a case input can refer to (with its name in case files)
+    /// instead of running.
+    #[arg(long)]
+    pub show_parameters: bool,
 }
 
 /// Initial state of a run.
@@ -213,6 +218,9 @@ struct RunSummary<'a> {
 pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let mut sc = preset::resolve(&a.preset).map_err(|e| CliError::input(e.to_string()))?;
     apply_overrides(&mut sc, a)?;
+    if a.show_parameters {
+        return super::parameters::show(&sc, a.format);
+    }
     let inputs = RunInputs::new(a, &sc)?;
     let t0 = std::time::Instant::now();
     let progress = RunProgress::new(format!(
