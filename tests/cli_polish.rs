@@ -126,6 +126,6 @@ fn study_summary_names_the_indices_and_figures_name_the_id_range() {
     let o = run(&["figures", &d, "--arteries", "1,99"]);
     assert_eq!(o.status.code(), Some(2));
     let e = text(&o.stderr);
-    assert!(e.contains("--arteries 99") && e.contains("1..55"), "{e}");
+    assert!(e.contains("--arteries = 99") && e.contains("1..55"), "{e}");
     assert!(!e.contains("2, 3, 4"), "{e}");
 }

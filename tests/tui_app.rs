@@ -266,3 +266,65 @@ fn rate_and_eta_come_from_the_ticks() {
     assert_eq!(c.rate.rate(), Some(10.0));
     assert_eq!(c.eta(), Some(Duration::from_millis(9100))); // 91 left at 10/s
 }
+
+/// Issue 19: the Sobol' pane marks an index whose step from the previous level fails
+/// (`~` before it), and `?` says why for the selected artery and quantity. The verdicts are
+/// given by hand (as the engine would send them): artery 1's PP fails by a hold-out error of
+/// 0.23 > 0.1 at T's first-order index; the text is the core's `OutputConvergence::explain`.
+#[test]
+fn an_unconverged_index_is_marked_and_help_says_why() {
+    use pulsescope::tui::convergence::{LevelConvergence, OutputMarks};
+    use pulsescope::tui::data::PerQoi;
+    use ratatui::backend::TestBackend;
+    use ratatui::Terminal;
+    let mut app = fixture::app(Theme::plain());
+    let id = fixture::load_study(&mut app, 0, &["T", "Qmean", "Qmax"], &[1, 7, 31], 31, &[]);
+    let n = app.arteries().len();
+    let why = "hold-out RMS error / std 0.230 > 0.1";
+    let conv = LevelConvergence {
+        from_level: 2,
+        level: 3,
+        arteries: (0..n)
+            .map(|a| {
+                PerQoi::from_fn(|_| {
+                    Some(OutputMarks {
+                        first: vec![a != 0, true, true],
+                        total: vec![true; 3],
+                        why: if a == 0 { why.into() } else { String::new() },
+                    })
+                })
+            })
+            .collect(),
+    };
+    app.update(Event::Study(id, StudyMsg::Convergence(conv)));
+    let draw = |app: &App| {
+        let mut t = Terminal::new(TestBackend::new(120, 40)).expect("terminal");
+        t.draw(|f| pulsescope::tui::ui::draw(f, app)).expect("draw");
+        let buf = t.backend().buffer().clone();
+        (0..40)
+            .map(|y| (0..120).map(|x| buf[(x, y)].symbol()).collect::<String>() + "\n")
+            .collect::<String>()
+    };
+    assert_eq!(app.selected_artery(), Some(0));
+    let screen = draw(&app);
+    assert!(
+        screen.lines().any(|l| l.contains("~0.")),
+        "no marked index:\n{screen}"
+    );
+    ch(&mut app, '?');
+    let help = draw(&app);
+    assert!(
+        help.contains("not converged (level 2 -> 3): hold-out RMS error"),
+        "{help}"
+    );
+    // Another artery passes: help says converged.
+    ch(&mut app, '?');
+    key(&mut app, KeyCode::Down);
+    key(&mut app, KeyCode::Down);
+    let v = app.selected_artery().expect("an artery");
+    assert_ne!(v, 0);
+    ch(&mut app, '?');
+    let help = draw(&app);
+    assert!(help.contains(": converged (level 2 -> 3)"), "{help}");
+    assert!(!help.contains("not converged (level"), "{help}");
+}

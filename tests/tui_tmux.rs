@@ -437,12 +437,23 @@ fn a_detached_study_outlives_the_workbench_and_is_followed_on_reopening() {
         &script,
     ])
     .expect("tmux starts a session");
-    let screen = wait_for(&name2, &|s| s.contains("Arteries"), 20).expect("reopened");
-    std::thread::sleep(Duration::from_secs(2));
-    let screen = tmux(&["capture-pane", "-t", &name2, "-p"]).unwrap_or(screen);
+    // It says it follows the study another process runs (issue 23: not `▶ running` with a
+    // rate of the records already on disk), and space says why it cannot pause it.
+    let screen = wait_for(
+        &name2,
+        &|s| status_line(s).contains("◉ watching") && s.contains("followed: pid"),
+        30,
+    )
+    .expect("the reopened workbench watches the detached study");
     assert!(
-        !screen.contains("being written by another process"),
+        !screen.contains("being written by another process") && !screen.contains("▶ running"),
         "{screen}"
+    );
+    tmux(&["send-keys", "-t", &name2, "Space"]).expect("send space");
+    wait_for(&name2, &|s| s.contains("cannot pause"), 10).expect("space says why not");
+    assert!(
+        status_line(&tmux(&["capture-pane", "-t", &name2, "-p"]).unwrap_or_default())
+            .contains("◉ watching")
     );
     assert!(alive(&detached));
     assert_eq!(holder("").as_deref(), Some(detached.as_str()));

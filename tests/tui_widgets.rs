@@ -57,6 +57,7 @@ fn sobol_chart_lines() {
         inputs: &inputs,
         sobol: &s,
         previous: Some(&prev),
+        converged: None,
         theme: Theme::plain(),
     }
     .render(buf.area, &mut buf);
@@ -66,6 +67,23 @@ fn sobol_chart_lines() {
         "Qmean           0.00 0.00 +0.00 ",
         "Qmax   ██       0.25 0.25 +0.00 ",
         "S_ij Σ0.04 T×Qmax 0.03          ",
+    ]);
+    assert_eq!(lines(&buf), lines(&expected));
+    // Without a previous level the change is `–`; an unconverged index is marked `~`
+    // (issue 19: T's first-order index and Qmax's total here).
+    let mut buf = Buffer::empty(Rect::new(0, 0, 32, 3));
+    SobolChart {
+        inputs: &inputs,
+        sobol: &s,
+        previous: None,
+        converged: Some((&[false, true, true], &[true, true, false])),
+        theme: Theme::plain(),
+    }
+    .render(buf.area, &mut buf);
+    let expected = Buffer::with_lines([
+        "T      ████░░  ~0.50 0.75     – ",
+        "Qmean           0.00 0.00     – ",
+        "Qmax   ██       0.25~0.25     – ",
     ]);
     assert_eq!(lines(&buf), lines(&expected));
 }

@@ -64,7 +64,7 @@ fn check_arteries(a: &FiguresArgs) -> Result<(), CliError> {
     match a.arteries.iter().find(|&&id| net.index_of(id).is_none()) {
         None => Ok(()),
         Some(id) => Err(CliError::input(format!(
-            "--arteries {id}: network `{}` has no artery {id}; allowed: artery ids {}",
+            "--arteries = {id}: network `{}` has no artery {id}; allowed: artery ids {}",
             net.name,
             id_ranges(net.vessels.iter().map(|v| v.id))
         ))),

@@ -58,7 +58,9 @@ pub fn problem(p: ScanParam, v: f64) -> Option<String> {
             round(60.0 / hi),
             round(60.0 / lo)
         ),
-        _ => format!("{lo} to {hi} {}", unit(p)),
+        ScanParam::QMean | ScanParam::QMax | ScanParam::Stiffness => {
+            format!("{lo} to {hi} {}", unit(p))
+        }
     };
     let hint = slip(p, v).map_or(String::new(), |(u, x)| {
         format!("; if it was in {u}, that is {} {}", round(x), unit(p))

@@ -12,13 +12,20 @@
 //! 1e-9 of its scale is constant by construction (AF at its own reference artery 5, AF = 1):
 //! only its mean is compared.
 //!
-//! Criteria are a closed set ([`Criterion`]); a per-surrogate hold-out error joins as a second
-//! variant with its own row measure when the report carries it.
+//! The second criterion is the hold-out error of every surrogate
+//! ([`crate::study::convergence`]): the previous complete level's chaos evaluated at the runs
+//! this level adds, RMS residual / std, at most [`Thresholds::DEFAULT`]'s `holdout` (0.10; the
+//! reason for that number is in that module's docs). A constant row is not judged by it (its
+//! std is round-off). A finding's statistics are converged when both criteria pass at every
+//! row it reads.
+//!
+//! Criteria are a closed set ([`Criterion`]).
 
 use super::check::{Check, Op};
 use super::data::{Level, Stat, Studies, Tag};
 use super::scope::Used;
 use crate::analysis::Qoi;
+use crate::study::convergence::Thresholds;
 use serde::Serialize;
 
 /// A test of convergence of one row of statistics.
@@ -27,14 +34,17 @@ use serde::Serialize;
 pub enum Criterion {
     /// The change fields against the previous complete level (the readings table's).
     LevelChange,
+    /// The hold-out error of the step into the level (RMS / std <= 0.10).
+    Holdout,
 }
 
 impl Criterion {
-    pub const ALL: [Criterion; 1] = [Criterion::LevelChange];
+    pub const ALL: [Criterion; 2] = [Criterion::LevelChange, Criterion::Holdout];
 
     pub fn name(self) -> &'static str {
         match self {
             Criterion::LevelChange => "level change",
+            Criterion::Holdout => "hold-out error",
         }
     }
 
@@ -52,6 +62,18 @@ impl Criterion {
                     m.push(("change_std/sd", ratio(c.std, s.std), Op::Le(0.05)));
                 }
                 Some(m)
+            }
+            Criterion::Holdout => {
+                let h = s.holdout?;
+                if s.std > 1e-9 * s.mean.abs().max(1e-300) {
+                    Some(vec![(
+                        "holdout RMS/sd",
+                        h,
+                        Op::Le(Thresholds::DEFAULT.holdout),
+                    )])
+                } else {
+                    Some(Vec::new())
+                }
             }
         }
     }

@@ -71,6 +71,11 @@ pub struct Stat {
     pub correlation: Vec<f64>,
     /// `None` at the first complete level.
     pub change: Option<Change>,
+    /// Hold-out error of the step into this level: the previous complete level's chaos at the
+    /// runs this level adds, RMS residual / this level's std
+    /// ([`crate::study::convergence::OutputConvergence::holdout`]); `None` at the first
+    /// complete level.
+    pub holdout: Option<f64>,
 }
 
 /// One artery of a level: where it sits and its statistics per kept quantity.

@@ -14,7 +14,8 @@ use crate::analysis::Qoi;
 use crate::preset::Scenario;
 use crate::solver::{simulate, InitialState};
 use crate::study::case::{self, Case, Parameter};
-use crate::study::stats::{LevelStatistics, PointResult, StudyStatistics};
+use crate::study::convergence::{last_step, Step};
+use crate::study::stats::{LevelStatistics, PointResult, StatsContext, StudyStatistics};
 use crate::study::store::{self, StoredSample};
 use crate::study::surrogate::Surrogate;
 use crate::study::Study as LibStudy;
@@ -127,8 +128,15 @@ fn at_level(
     Ok((study, points, st))
 }
 
-/// A library level's statistics in the paper's units.
-fn level_of(st: &StudyStatistics, l: &LevelStatistics) -> Level {
+/// A library level's statistics in the paper's units, with the hold-out errors of `step` (the
+/// step into that level, [`crate::study::convergence::last_step`]) read from the output
+/// columns of `ctx`.
+fn level_of(
+    st: &StudyStatistics,
+    l: &LevelStatistics,
+    ctx: &StatsContext,
+    step: Option<&Step>,
+) -> Level {
     let order_of = |lv: usize| st.levels.iter().find(|s| s.level == lv).map(|s| s.order);
     Level {
         level: l.level,
@@ -138,7 +146,8 @@ fn level_of(st: &StudyStatistics, l: &LevelStatistics) -> Level {
         arteries: l
             .arteries
             .iter()
-            .map(|a| Artery {
+            .enumerate()
+            .map(|(ai, a)| Artery {
                 id: a.info.id,
                 name: a.info.name.clone(),
                 group: a.info.group.clone(),
@@ -147,7 +156,8 @@ fn level_of(st: &StudyStatistics, l: &LevelStatistics) -> Level {
                 stats: a
                     .quantities
                     .iter()
-                    .map(|q| {
+                    .enumerate()
+                    .map(|(qi, q)| {
                         let f = paper_unit(q.qoi);
                         let s = &q.stats;
                         let stat = Stat {
@@ -162,6 +172,10 @@ fn level_of(st: &StudyStatistics, l: &LevelStatistics) -> Level {
                                 first: c.first,
                                 total: c.total,
                             }),
+                            holdout: step
+                                .filter(|s| s.level == l.level)
+                                .and_then(|s| s.outputs.get(ctx.artery_column(qi, ai)))
+                                .map(|o| o.holdout),
                         };
                         (q.qoi, stat)
                     })
@@ -267,7 +281,8 @@ pub fn study(dir: &Path, tag: Tag) -> Result<(Study, StoreInfo, Scenario), LoadE
             .ok_or_else(|| LoadError::NoCompleteLevel {
                 dir: dir.display().to_string(),
             })?;
-        levels.push(level_of(&st, ls));
+        let step = last_step(&lib.ctx, &points).map_err(|e| store_err(dir, e))?;
+        levels.push(level_of(&st, ls, &lib.ctx, step.as_ref()));
         if k == 0 {
             let sur = Surrogate::from_points(&lib, &points).map_err(|e| store_err(dir, e))?;
             predictor = Some(Box::new(SurrogatePredictor(sur)) as Box<dyn Predictor>);

@@ -5,10 +5,14 @@
 //!
 //! The findings tables have one row per sub-point, in this column order (the notes' resolver
 //! reads them back): finding | sub-point | criterion | numbers that decide | margin |
-//! sub-point status | finding verdict | converged at the scoring levels | at the highest levels.
+//! sub-point status | finding verdict | converged at the scoring levels | at the highest levels |
+//! hold-out error. "Converged" needs every criterion of [`super::convergence::Criterion`] (the
+//! level change and the hold-out error); the last column shows the worst hold-out error read,
+//! passing or not, at the scoring levels (the paper's resolution: ref and C1 at level 5, C2 at
+//! level 4, 545 runs) and at the highest levels.
 
 use super::check::{Check, Op, Status, SubPoint, Verdict};
-use super::convergence::{Assessment, Convergence};
+use super::convergence::{Assessment, Convergence, Criterion};
 use super::load::StoreInfo;
 use super::{FindingResult, Scorecard};
 use std::fmt::Write as _;
@@ -155,6 +159,33 @@ pub fn convergence_cells(c: &Convergence) -> (String, String) {
     (scoring, highest)
 }
 
+/// The worst hold-out error of one assessment, with its verdict.
+fn holdout_text(a: &Assessment) -> String {
+    let Some(r) = a
+        .criteria
+        .iter()
+        .find(|r| r.criterion == Criterion::Holdout)
+    else {
+        return "—".into();
+    };
+    match (&r.missing, r.worst.first()) {
+        (Some(m), _) => format!("not assessable: {m}"),
+        (None, Some(w)) if w.pass => check_text(w),
+        (None, Some(w)) => format!("**no**: {}", check_text(w)),
+        (None, None) => "constant rows only".into(),
+    }
+}
+
+/// The hold-out cell of a finding: at the scoring levels, then at the highest ones.
+pub fn holdout_cell(c: &Convergence) -> String {
+    let scoring = c.scoring.as_ref().map_or("—".into(), holdout_text);
+    match (&c.highest, &c.scoring) {
+        (Some(h), _) => format!("{scoring}; highest: {}", holdout_text(h)),
+        (None, Some(_)) => format!("{scoring}; highest: the same levels"),
+        (None, None) => scoring,
+    }
+}
+
 fn cell(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
@@ -163,21 +194,22 @@ fn cell(s: &str) -> String {
 pub fn findings_table(w: &mut String, card: &Scorecard) {
     let _ = writeln!(
         w,
-        "| finding | sub-point | criterion | numbers that decide | margin | sub-point | finding | converged at the scoring levels | at the highest levels |"
+        "| finding | sub-point | criterion | numbers that decide | margin | sub-point | finding | converged at the scoring levels | at the highest levels | hold-out error (RMS / std <= {}) |",
+        crate::study::convergence::Thresholds::DEFAULT.holdout
     );
-    let _ = writeln!(w, "|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(w, "|---|---|---|---|---|---|---|---|---|---|");
     for f in &card.findings {
         for (k, s) in f.subpoints.iter().enumerate() {
             let margin = s.deciding().map_or("—".into(), |c| number(c.margin, 3));
-            let (verdict, conv) = if k == 0 {
+            let (verdict, conv, holdout) = if k == 0 {
                 let (a, b) = convergence_cells(&f.convergence);
-                (verdict_cell(f), (a, b))
+                (verdict_cell(f), (a, b), holdout_cell(&f.convergence))
             } else {
-                (String::new(), (String::new(), String::new()))
+                (String::new(), (String::new(), String::new()), String::new())
             };
             let _ = writeln!(
                 w,
-                "| F{} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| F{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 f.number,
                 sub_label(s.id),
                 cell(s.criterion),
@@ -186,7 +218,8 @@ pub fn findings_table(w: &mut String, card: &Scorecard) {
                 status_cell(s.status()),
                 verdict,
                 cell(&conv.0),
-                cell(&conv.1)
+                cell(&conv.1),
+                cell(&holdout)
             );
         }
     }

@@ -83,6 +83,7 @@ fn base(id: u32, q: Qoi) -> Stat {
             first: 0.01,
             total: 0.01,
         }),
+        holdout: Some(0.01),
     }
 }
 
@@ -333,6 +334,58 @@ fn level_change_decides_convergence() {
         .as_ref()
         .expect("assessed");
     assert_eq!(conv.converged, Some(true));
+}
+
+/// The hold-out criterion: a hold-out error of 0.23 (> 0.10, `Thresholds::DEFAULT`) at RM of
+/// artery 14 fails by 0.13 while every level change passes; a finding reading it is then not
+/// converged, one reading only PP is; a level without hold-out errors (the first complete
+/// one) cannot be assessed by it.
+#[test]
+fn holdout_decides_convergence() {
+    use super::convergence::Criterion;
+    let card = score(&studies(|id, q| {
+        let mut s = base(id, q);
+        if id == 14 && q == Qoi::Rm {
+            s.holdout = Some(0.23);
+        }
+        s
+    }));
+    let conv = finding(&card, 33)
+        .convergence
+        .scoring
+        .as_ref()
+        .expect("assessed");
+    assert_eq!(conv.converged, Some(false));
+    let h = conv
+        .criteria
+        .iter()
+        .find(|c| c.criterion == Criterion::Holdout)
+        .expect("hold-out criterion");
+    assert_eq!(h.pass, Some(false));
+    close(h.worst[0].value, 0.23, 1e-12);
+    close(h.worst[0].margin, 0.10 - 0.23, 1e-12);
+    let lc = conv
+        .criteria
+        .iter()
+        .find(|c| c.criterion == Criterion::LevelChange)
+        .expect("level-change criterion");
+    assert_eq!(lc.pass, Some(true));
+    let pp_only = finding(&card, 20)
+        .convergence
+        .scoring
+        .as_ref()
+        .expect("assessed");
+    assert_eq!(pp_only.converged, Some(true));
+    let card = score(&studies(|id, q| Stat {
+        holdout: None,
+        ..base(id, q)
+    }));
+    let conv = finding(&card, 20)
+        .convergence
+        .scoring
+        .as_ref()
+        .expect("assessed");
+    assert_eq!(conv.converged, None);
 }
 
 /// The CV band (F52): the inflow inputs' std / mean are 0.2/√3 = 11.547 % and 0.1/√3 =

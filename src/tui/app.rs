@@ -230,7 +230,7 @@ impl App {
         match ev {
             Event::Tick(now) => {
                 for c in &mut self.cases {
-                    if c.state == CaseState::Running || c.state == CaseState::Watching {
+                    if c.counting() {
                         c.rate.tick(now, c.done);
                     }
                 }
@@ -298,14 +298,22 @@ impl App {
                     c.state = CaseState::Paused;
                 }
             }
-            StudyMsg::Finished => {
-                if c.state != CaseState::Watching {
-                    c.state = CaseState::Finished;
-                }
-            }
+            // Watched or run here: a study whose every point is in is done.
+            StudyMsg::Finished => c.state = CaseState::Finished,
             StudyMsg::Error(e) => c.state = CaseState::Error(e),
             StudyMsg::Notice(n) => c.notice = Some(n),
             StudyMsg::Surrogate(f) => c.surrogate = Some(f),
+            StudyMsg::Following(holder) => {
+                c.state = CaseState::Watching;
+                c.caught_up = false;
+                c.rate.reset();
+                c.notice = Some(format!("followed: {holder} runs it"));
+            }
+            StudyMsg::CaughtUp => {
+                c.caught_up = true;
+                c.rate.reset();
+            }
+            StudyMsg::Convergence(v) => c.convergence = Some(v),
         }
     }
 
@@ -385,7 +393,16 @@ impl App {
     }
 
     fn detach(&mut self) -> Vec<Effect> {
-        if !self.live {
+        let c = &mut self.cases[self.case];
+        let why = if c.state == CaseState::Finished {
+            Some("D: the study is complete; nothing to detach")
+        } else if !self.live {
+            Some("D: this study runs in another process; it is only followed here")
+        } else {
+            None
+        };
+        if let Some(why) = why {
+            c.notice = Some(why.to_string());
             return Vec::new();
         }
         let case = self.case;
@@ -538,11 +555,24 @@ impl App {
     }
 
     fn toggle_pause(&mut self) -> Vec<Effect> {
+        let case = self.case;
+        let c = &mut self.cases[case];
+        // What space cannot do, it says (never a frozen screen over a running study).
+        let why = match c.state {
+            CaseState::Watching => Some(
+                "␣ cannot pause: another process runs this study and the workbench only follows it (stop that process to pause it)",
+            ),
+            CaseState::Finished => Some("␣: the study is complete; nothing to pause"),
+            CaseState::Error(_) => Some("␣: the study stopped with an error (below)"),
+            CaseState::Waiting | CaseState::Running | CaseState::Paused => None,
+        };
+        if let Some(why) = why {
+            c.notice = Some(why.to_string());
+            return Vec::new();
+        }
         if !self.live {
             return Vec::new();
         }
-        let case = self.case;
-        let c = &mut self.cases[case];
         match c.state {
             CaseState::Running => {
                 c.user_paused = true;
@@ -565,5 +595,21 @@ impl App {
             }
             CaseState::Finished | CaseState::Watching | CaseState::Error(_) => Vec::new(),
         }
+    }
+
+    /// Every case that stopped with an error, as `case: message` (printed when the workbench
+    /// closes, which then exits with a failure).
+    pub fn errors(&self) -> Vec<String> {
+        self.cases
+            .iter()
+            .filter_map(|c| match &c.state {
+                CaseState::Error(e) => Some(format!("{}: {e}", c.name)),
+                CaseState::Waiting
+                | CaseState::Running
+                | CaseState::Paused
+                | CaseState::Finished
+                | CaseState::Watching => None,
+            })
+            .collect()
     }
 }

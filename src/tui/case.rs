@@ -76,9 +76,15 @@ pub struct CaseView {
     pub rate: RateMeter,
     /// The surrogate of the last complete level (from the engine).
     pub surrogate: Option<SurrogateFit>,
-    /// The engine's last notice about this case ([`super::data::StudyMsg::Notice`]), shown in
-    /// the status bar.
+    /// The engine's last notice about this case ([`super::data::StudyMsg::Notice`]), or why a
+    /// key could not act on it, shown in the status bar.
     pub notice: Option<String>,
+    /// For a watched study: whether the records on disk have all been read (the rate then
+    /// counts only records that arrive while watching).
+    pub caught_up: bool,
+    /// Whether the last level's indices are converged (from the engine; `None` before two
+    /// levels are complete).
+    pub convergence: Option<super::convergence::LevelConvergence>,
 }
 
 impl CaseView {
@@ -106,6 +112,18 @@ impl CaseView {
             .iter()
             .position(|&n| finished < n)
             .map_or(self.level_runs.len(), |i| i + 1)
+    }
+
+    /// Whether the sample rate means something now: a study run here, or one followed since
+    /// its records on disk were read.
+    pub fn counting(&self) -> bool {
+        match self.state {
+            CaseState::Running => true,
+            CaseState::Watching => self.caught_up,
+            CaseState::Waiting | CaseState::Paused | CaseState::Finished | CaseState::Error(_) => {
+                false
+            }
+        }
     }
 
     /// Seconds left at the current rate.

@@ -90,6 +90,14 @@ pub enum StudyMsg {
     /// The polynomial-chaos surrogate of the last complete level (fitted once per level by
     /// the engine, right after its `LevelDone`).
     Surrogate(SurrogateFit),
+    /// Another process writes the study (its lock holder, as the store names it): the
+    /// workbench follows its directory instead of running it.
+    Following(String),
+    /// Every record already on disk has been sent; what follows arrives while watching (the
+    /// rate counts only that).
+    CaughtUp,
+    /// Whether the last level's indices are converged ([`super::convergence`]).
+    Convergence(super::convergence::LevelConvergence),
 }
 
 /// A shared, fitted surrogate ([`crate::study::surrogate::Surrogate`]). Two handles are equal

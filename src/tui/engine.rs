@@ -318,8 +318,14 @@ impl CaseJob<'_> {
         let study = Study::new(case, self.level)?;
         let opened = Store::open(self.dir, &study.case, study.level, study.grid.len(), None);
         let (mut store, stored, _) = match opened {
-            // Another process (a detached study, a `pulsescope study`) writes it: follow it.
-            Err(StoreError::Locked { .. }) => return watch_dir(self.dir, cancel, tx, id),
+            // Another process (a detached study, a `pulsescope study`) writes it: follow it,
+            // and say so (the App shows it watched, not running).
+            Err(StoreError::Locked { .. }) => {
+                let holder = store::writer_of(self.dir, None)
+                    .unwrap_or_else(|| "another process".to_string());
+                let _ = tx.send(Event::Study(id, StudyMsg::Following(holder)));
+                return watch_dir(self.dir, cancel, tx, id);
+            }
             r => r?,
         };
         store::check_start_mode(self.dir, &stored, study.warm_start)?;
@@ -352,6 +358,7 @@ impl CaseJob<'_> {
                         track_point(study, &keys, &ev, &mut known);
                         if matches!(ev, StudyEvent::LevelCompleted { .. }) {
                             msgs.extend(surrogate_msg(study, &known));
+                            msgs.extend(convergence_msg(study, &known));
                         }
                         for m in msgs {
                             if tx.send(Event::Study(id, m)).is_err() {
@@ -391,6 +398,12 @@ fn surrogate_msg(study: &Study, points: &[PointResult]) -> Option<StudyMsg> {
     crate::study::surrogate::Surrogate::from_points(study, points)
         .ok()
         .map(|s| StudyMsg::Surrogate(SurrogateFit(Arc::new(s))))
+}
+
+/// Whether the indices of the last complete level of `points` are converged, as a message
+/// (none before two levels are complete).
+fn convergence_msg(study: &Study, points: &[PointResult]) -> Option<StudyMsg> {
+    super::convergence::of_points(&study.ctx, points).map(StudyMsg::Convergence)
 }
 
 /// Hands the study of case `name` in `dir` to a detached process ([`spawn_detached`]) unless
@@ -520,6 +533,7 @@ fn watch_dir(
     let mut points = vec![PointResult::Missing; study.grid.len()];
     let mut follower = opened.follower();
     let mut stats_level = 0;
+    let mut told_caught_up = false;
     while !stop.load(Ordering::Relaxed) {
         let mut fresh = false;
         for rec in follower.poll()? {
@@ -542,6 +556,12 @@ fn watch_dir(
         }
         // A store larger than one poll's batch is read batch after batch without waiting.
         if follower.caught_up() {
+            if !told_caught_up {
+                told_caught_up = true;
+                if !send(StudyMsg::CaughtUp) {
+                    return Ok(());
+                }
+            }
             std::thread::sleep(Duration::from_millis(300));
         }
     }
@@ -572,6 +592,9 @@ fn send_complete_levels(
         if let Some(ls) = &st.statistics {
             send(StudyMsg::LevelDone(level_stats(ls)));
             if let Some(m) = surrogate_msg(study, points) {
+                send(m);
+            }
+            if let Some(m) = convergence_msg(study, points) {
                 send(m);
             }
         }

@@ -3,7 +3,7 @@
 use super::app::App;
 use super::data::RunId;
 use super::engine::{StudyConfig, Workers, CASES};
-use super::run_loop::{channel, run, Exit};
+use super::run_loop::{channel, run, Ended, Exit};
 use super::theme::{ColorChoice, Theme};
 use crate::study::scan::ScanParams;
 use crate::study::store;
@@ -61,6 +61,10 @@ pub enum LaunchError {
     },
     #[error("terminal: {0}")]
     Terminal(#[from] std::io::Error),
+    /// Studies stopped with an error (`case: message`, one a line); printed when the
+    /// workbench closes, which then exits with a failure.
+    #[error("{}", .0.join("\n"))]
+    Studies(Vec<String>),
     /// A signal ended the workbench (its number): the process exits with 128 + n.
     #[error("the workbench was stopped by {}", signal_hook::low_level::signal_name(*.0).unwrap_or("a signal"))]
     Signal(i32),
@@ -113,10 +117,12 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
     ended(run(app, tx, rx, &mut workers, options.mouse)?)
 }
 
-/// `Ok` when the user quit, [`LaunchError::Signal`] when a signal ended the workbench.
-fn ended(exit: Exit) -> Result<(), LaunchError> {
-    match exit {
-        Exit::Quit => Ok(()),
+/// `Ok` when the user quit, [`LaunchError::Signal`] when a signal ended the workbench,
+/// [`LaunchError::Studies`] when a study stopped with an error.
+fn ended(e: Ended) -> Result<(), LaunchError> {
+    match e.exit {
         Exit::Signal(n) => Err(LaunchError::Signal(n)),
+        Exit::Quit if !e.errors.is_empty() => Err(LaunchError::Studies(e.errors)),
+        Exit::Quit => Ok(()),
     }
 }

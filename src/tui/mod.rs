@@ -23,6 +23,7 @@
 pub mod adapter;
 pub mod app;
 pub mod case;
+pub mod convergence;
 pub mod data;
 pub mod engine;
 pub mod event;
@@ -46,5 +47,6 @@ pub use app::App;
 pub use event::{Effect, Event};
 pub use launch::{launch, LaunchError, Options};
 pub use run_loop::{
-    channel, restore_terminal, run, Engine, Exit, TerminalGuard, EVENTS_WITH_INPUT, FRAME, TICK,
+    channel, restore_terminal, run, Ended, Engine, Exit, TerminalGuard, EVENTS_WITH_INPUT, FRAME,
+    TICK,
 };

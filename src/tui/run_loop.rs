@@ -299,7 +299,7 @@ pub fn run(
     rx: Receiver<Event>,
     engine: &mut dyn Engine,
     mouse: bool,
-) -> io::Result<Exit> {
+) -> io::Result<Ended> {
     let signal = Arc::new(AtomicUsize::new(0));
     for sig in [
         signal_hook::consts::SIGTERM,
@@ -354,10 +354,20 @@ pub fn run(
     stop.store(true, Ordering::Relaxed);
     engine.shutdown();
     drop(guard);
-    result.map(|()| match signal.load(Ordering::Relaxed) {
-        0 => Exit::Quit,
-        n => Exit::Signal(n as i32),
+    result.map(|()| Ended {
+        exit: match signal.load(Ordering::Relaxed) {
+            0 => Exit::Quit,
+            n => Exit::Signal(n as i32),
+        },
+        errors: app.errors(),
     })
+}
+
+/// How the workbench ended, and the studies that stopped with an error ([`App::errors`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Ended {
+    pub exit: Exit,
+    pub errors: Vec<String>,
 }
 
 /// A channel for [`run`].

@@ -2,6 +2,7 @@
 //! ([`crate::tui::keys::help`]) and the case list, and the nominal run's physiology.
 
 use crate::tui::app::App;
+use crate::tui::convergence;
 use crate::tui::keys;
 use crate::tui::widgets::pane;
 use ratatui::buffer::Buffer;
@@ -9,12 +10,71 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Paragraph, Widget};
 
+/// Width of the key column.
+const KEY_W: usize = 11;
+
+/// `text` in lines of at most `width` characters, broken between words (a word longer than
+/// the width has a line of its own, cut by the box).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let n = line.chars().count();
+        if n > 0 && n + 1 + word.chars().count() > width {
+            out.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    out.push(line);
+    out
+}
+
+/// The help box: as wide as its longest line, at most the screen less two columns a side;
+/// a description that does not fit wraps under itself.
 pub(super) fn render_help(app: &App, area: Rect, buf: &mut Buffer) {
     let t = app.theme();
     let help = keys::help(&app.case_names());
+    let mut notes = vec![
+        "Hidden cases pause; their runs stay in studies/<case>.".to_string(),
+        convergence::help_line(),
+    ];
+    notes.extend(selected_convergence(app));
     let phys = physiology_lines(app);
-    let w = if phys.is_empty() { 66 } else { 72 }.min(area.width - 4);
-    let h = (help.len() as u16 + 4 + phys.len() as u16).min(area.height - 2);
+    let natural = help
+        .iter()
+        .map(|(_, d)| KEY_W + d.chars().count())
+        .chain(notes.iter().map(|n| n.chars().count()))
+        .chain(phys.iter().map(Line::width))
+        .max()
+        .unwrap_or(0) as u16
+        + 2;
+    let w = natural.min(area.width.saturating_sub(4));
+    let text_w = (w as usize).saturating_sub(2);
+    let mut lines: Vec<Line> = Vec::new();
+    for (k, d) in help {
+        for (i, part) in wrap(&d, text_w.saturating_sub(KEY_W))
+            .into_iter()
+            .enumerate()
+        {
+            let key = if i == 0 { k.as_str() } else { "" };
+            lines.push(Line::from(vec![
+                Span::styled(format!("{key:<KEY_W$}"), t.key()),
+                Span::raw(part),
+            ]));
+        }
+    }
+    for n in &notes {
+        lines.extend(
+            wrap(n, text_w)
+                .into_iter()
+                .map(|l| Line::styled(l, t.dim())),
+        );
+    }
+    lines.extend(phys);
+    let h = (lines.len() as u16 + 2).min(area.height.saturating_sub(2));
     let r = Rect::new(
         area.x + (area.width - w) / 2,
         area.y + (area.height - h) / 2,
@@ -25,25 +85,31 @@ pub(super) fn render_help(app: &App, area: Rect, buf: &mut Buffer) {
     let b = pane(t, Line::styled(" Keys ", t.title())).border_style(t.border_focus());
     let inner = b.inner(r);
     b.render(r, buf);
-    let mut lines: Vec<Line> = help
-        .into_iter()
-        .map(|(k, d)| {
-            Line::from(vec![
-                Span::styled(format!("{k:<11}"), t.key()),
-                Span::raw(d),
-            ])
-        })
-        .collect();
-    lines.push(Line::styled(
-        "Hidden cases pause; their runs stay in studies/<case>.",
-        t.dim(),
-    ));
-    lines.extend(phys);
     Paragraph::new(lines).render(inner, buf);
 }
 
 /// The nominal run's operating summary (`analysis::physiology`) beside the adult ranges:
 /// a title line and one line per row; nothing before the nominal run has finished.
+/// Why the selected artery's indices of the shown quantity are marked, or that they are not
+/// (nothing before two levels are complete).
+fn selected_convergence(app: &App) -> Option<String> {
+    let c = app.visible();
+    let conv = c.convergence.as_ref()?;
+    let v = app.selected_artery()?;
+    let q = app.quantity();
+    let m = conv.marks(v, q)?;
+    let name = app
+        .arteries()
+        .get(v)
+        .map_or_else(String::new, |a| format!("{} {}", a.id, a.name));
+    let step = format!("level {} -> {}", conv.from_level, conv.level);
+    Some(if m.why.is_empty() {
+        format!("{name}, {}: converged ({step})", q.label())
+    } else {
+        format!("{name}, {}: not converged ({step}): {}", q.label(), m.why)
+    })
+}
+
 fn physiology_lines(app: &App) -> Vec<Line<'static>> {
     let t = app.theme();
     let Some(ph) = app.nominal().as_ref().and_then(|n| n.physiology.as_ref()) else {

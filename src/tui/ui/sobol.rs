@@ -3,6 +3,7 @@
 //! interactions, and below them the correlations and E[q | input].
 
 use crate::tui::app::App;
+use crate::tui::case::CaseState;
 use crate::tui::data::{unit_suffix, Qoi};
 use crate::tui::widgets::sobol::SobolChart;
 use crate::tui::widgets::sobol_lower::{Conditional, SobolLower};
@@ -30,6 +31,17 @@ pub(super) fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
     let b = pane(t, Line::from(title));
     let inner = b.inner(area);
     b.render(area, buf);
+    // A study that stopped with an error: the whole message, wrapped (the status bar only
+    // says that there is one).
+    if let CaseState::Error(e) = &c.state {
+        Paragraph::new(vec![
+            Line::styled(format!("✗ {} stopped:", c.name), t.bad()),
+            Line::raw(e.clone()),
+        ])
+        .wrap(Wrap { trim: false })
+        .render(inner, buf);
+        return;
+    }
     let v = app.selected_artery();
     let stats = last.zip(v).and_then(|(l, v)| l.arteries.get(v));
     let Some(s) = stats else {
@@ -64,10 +76,18 @@ pub(super) fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
         inner.width as usize,
         t.dim(),
     );
+    // A previous level without a spread (level 1: one run) has no indices to compare with.
     let previous = prev
         .zip(v)
         .and_then(|(p, v)| p.arteries.get(v))
+        .filter(|a| a.std[q].is_finite() && a.std[q] > 0.0)
         .map(|a| &a.sobol[q]);
+    let marks = c
+        .convergence
+        .as_ref()
+        .filter(|m| last.is_some_and(|l| l.level == m.level))
+        .zip(v)
+        .and_then(|(m, v)| m.marks(v, q));
     // The bars take one row per input and one for the pairs; the rest (when there are at
     // least three rows left) shows the correlations and E[q | input].
     let rows = inner.height.saturating_sub(1);
@@ -79,6 +99,7 @@ pub(super) fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
         inputs: &c.inputs,
         sobol,
         previous,
+        converged: marks.map(|m| (m.first.as_slice(), m.total.as_slice())),
         theme: t,
     }
     .render(chart, buf);

@@ -13,9 +13,9 @@ use ratatui::widgets::Widget;
 pub fn summary(app: &App) -> Vec<Span<'static>> {
     let t = app.theme();
     let c = app.visible();
-    let mut out = vec![Span::styled(format!(" {} ", c.name), t.title())];
     let sep = || Span::styled(" · ", t.dim());
     if app.mode() == Mode::Scan {
+        let mut out = vec![Span::styled(format!(" {}", c.name), t.title())];
         out.push(sep());
         out.push(Span::styled("scan", t.key()));
         out.push(sep());
@@ -40,6 +40,7 @@ pub fn summary(app: &App) -> Vec<Span<'static>> {
         out.push(state);
         return out;
     }
+    let mut out = vec![Span::styled(format!(" {} ", c.name), t.title())];
     let levels = c.level_runs.len();
     if levels > 0 {
         out.push(Span::raw(format!("L{}/{}", c.current_level(), levels)));
@@ -53,11 +54,11 @@ pub fn summary(app: &App) -> Vec<Span<'static>> {
             t.bad(),
         ));
     }
-    if let Some(r) = c.rate.rate() {
+    if let Some(r) = c.rate.rate().filter(|_| c.counting()) {
         out.push(sep());
         out.push(Span::raw(format!("{r:.1}/s")));
     }
-    if matches!(c.state, CaseState::Running | CaseState::Watching) {
+    if c.counting() {
         if let Some(e) = c.eta() {
             out.push(sep());
             out.push(Span::raw(format!("ETA {}", format_duration(e))));
@@ -71,7 +72,9 @@ pub fn summary(app: &App) -> Vec<Span<'static>> {
         CaseState::Paused => Span::styled("❚❚ hidden", t.dim()),
         CaseState::Finished => Span::styled("✓ done", t.good()),
         CaseState::Watching => Span::styled("◉ watching", t.good()),
-        CaseState::Error(e) => Span::styled(format!("error: {e}"), t.bad()),
+        CaseState::Error(_) => {
+            Span::styled("✗ error (in the Sobol' pane; printed on quit)", t.bad())
+        }
     });
     if let Some(n) = &c.notice {
         out.push(sep());
@@ -82,6 +85,12 @@ pub fn summary(app: &App) -> Vec<Span<'static>> {
 
 /// The key hints, most useful first.
 pub fn keys(app: &App) -> Vec<(&'static str, &'static str)> {
+    let c = app.visible();
+    let pause = if c.state == CaseState::Paused && c.user_paused {
+        "resume"
+    } else {
+        "pause"
+    };
     let mut k = vec![("q", "quit"), ("?", "help")];
     if app.mode() == Mode::Scan {
         k.extend([
@@ -98,7 +107,7 @@ pub fn keys(app: &App) -> Vec<(&'static str, &'static str)> {
             ("Tab", "case"),
             ("p/a/r", "qty"),
             ("s", "scan"),
-            ("␣", "pause"),
+            ("␣", pause),
             ("v", "path"),
             ("n", "network"),
             ("⏎", "fold"),

@@ -2,7 +2,7 @@
 //! compact figure of the selected quantity (coloured by where it lies in the range over all
 //! arteries), the cursor's row highlighted and kept in view.
 
-use super::truncate;
+use super::{abbreviate, truncate};
 use crate::tui::layout::scroll_offset;
 use crate::tui::theme::Theme;
 use ratatui::buffer::Buffer;
@@ -35,6 +35,8 @@ pub struct ArteryTree<'a> {
 
 /// Width of the figure column: `mean±std` of the widest quantity.
 const FIGURE_W: usize = 13;
+/// Width of an artery row's prefix: two blanks, the id, a blank.
+const PREFIX_W: usize = 5;
 
 impl Widget for ArteryTree<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
@@ -63,13 +65,15 @@ impl Widget for ArteryTree<'_> {
                     buf.set_string(cx, y, &count, theme.dim());
                 }
                 TreeLine::Artery { id, name, figure } => {
-                    let name_w = w.saturating_sub(fig_w + 6);
-                    let text = format!("  {id:>2} {}", truncate(name, name_w));
+                    // The name takes what the row's own figure leaves (one blank between).
+                    let f = figure.as_ref().map(|(f, frac)| (truncate(f, fig_w), *frac));
+                    let f_w = f.as_ref().map_or(0, |(f, _)| f.chars().count() + 1);
+                    let name_w = w.saturating_sub(PREFIX_W + f_w);
+                    let text = format!("  {id:>2} {}", abbreviate(name, name_w));
                     buf.set_stringn(area.x, y, &text, w, theme.text());
-                    if let Some((f, frac)) = figure {
-                        let f = truncate(f, fig_w);
+                    if let Some((f, frac)) = f {
                         let fx = area.x + (w - f.chars().count()) as u16;
-                        buf.set_string(fx, y, &f, theme.value(*frac));
+                        buf.set_string(fx, y, &f, theme.value(frac));
                     }
                 }
             }

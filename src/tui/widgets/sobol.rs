@@ -19,8 +19,12 @@ use ratatui::widgets::Widget;
 pub struct SobolChart<'a> {
     pub inputs: &'a [String],
     pub sobol: &'a Sobol,
-    /// The previous level's indices, for the change column.
+    /// The previous level's indices, for the change column (`None`: no previous level, or
+    /// one without indices, e.g. level 1's single run: the column shows `–`).
     pub previous: Option<&'a Sobol>,
+    /// Per input, whether the first-order and the total index are converged (`None`: not
+    /// judged yet); an unconverged one is marked `~` before its value.
+    pub converged: Option<(&'a [bool], &'a [bool])>,
     pub theme: Theme,
 }
 
@@ -94,13 +98,21 @@ impl Widget for SobolChart<'_> {
             }
             let delta = self.previous.and_then(|p| p.first.get(i)).map(|p| s1 - p);
             let nx = area.x + (NAME_W + bar_w) as u16;
-            let nums = format!(" {s1:>4.2} {st:>4.2}");
+            let ok = |flags: &[bool]| flags.get(i).copied().unwrap_or(true);
+            let (ok1, okt) = self.converged.map_or((true, true), |(f, t)| (ok(f), ok(t)));
+            let mark = |ok: bool| if ok { " " } else { "~" };
+            let nums = format!("{}{s1:>4.2}{}{st:>4.2}", mark(ok1), mark(okt));
             buf.set_string(nx, y, &nums, theme.text());
+            for (k, ok) in [(0u16, ok1), (5, okt)] {
+                if !ok {
+                    buf.set_string(nx + k, y, "~", theme.warn());
+                }
+            }
             let (dtext, dstyle) = match delta {
                 Some(d) if d.abs() < 0.005 => (format!(" {:>+5.2}", 0.0), theme.good()),
                 Some(d) if d.abs() < 0.05 => (format!(" {d:>+5.2}"), theme.warn()),
                 Some(d) => (format!(" {d:>+5.2}"), theme.bad()),
-                None => ("      ".to_string(), theme.dim()),
+                None => (format!(" {:>5}", "–"), theme.dim()),
             };
             buf.set_string(nx + nums.chars().count() as u16, y, &dtext, dstyle);
             y += 1;

@@ -37,8 +37,8 @@ pub struct SobolLower<'a> {
 const NAME_W: usize = 7;
 /// Cells on each side of the centre line.
 const HALF: usize = 6;
-/// Width of the correlation column: name, two half-bars and the centre, the value.
-pub const CORR_W: u16 = (NAME_W + 2 * HALF + 1 + 6) as u16;
+/// Width of the correlation column: name, two half-bars and the centre, a space, the value.
+pub const CORR_W: u16 = (NAME_W + 2 * HALF + 1 + 1 + 6) as u16;
 
 /// The cells of a signed bar of `half` cells per side for `r` in [-1, 1]: the negative part
 /// (right-aligned whole cells, a half cell `▐` for the remainder) and the positive part
@@ -87,7 +87,8 @@ impl Widget for SobolLower<'_> {
             buf.set_string(area.x + NAME_W as u16, y, &neg, t.bar_negative());
             buf.set_string(centre, y, "│", t.border());
             buf.set_string(centre + 1, y, &pos, t.bar_first());
-            buf.set_string(centre + 1 + HALF as u16, y, format!("{r:>+5.2}"), t.text());
+            // One blank cell between a full bar and its value.
+            buf.set_string(centre + 2 + HALF as u16, y, format!("{r:>+5.2}"), t.text());
         }
         for y in area.y..area.y + area.height.min(rows as u16 + 1) {
             if buf[(centre, y)].symbol() == " " && y > area.y {

@@ -38,7 +38,8 @@ impl Widget for StatusBar<'_> {
         // Keys from the right, in priority order, while they fit.
         let mut spans: Vec<Span> = Vec::new();
         let mut used = 0u16;
-        let room = area.width.saturating_sub(lw + 1);
+        // At least two blank cells between the summary and the keys.
+        let room = area.width.saturating_sub(lw + 2);
         for &(key, what) in self.keys {
             let w = (key.chars().count() + what.chars().count() + 2) as u16;
             if used + w > room {
