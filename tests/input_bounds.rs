@@ -231,6 +231,51 @@ fn control_characters_in_preset_names_are_refused() {
     );
 }
 
+/// The preset's own name and a group name are refused as an artery name is (issue 24: every
+/// name that reaches the terminal), and so is a case input's name.
+#[test]
+fn control_characters_in_every_name_are_refused() {
+    for (tag, from, to, field) in [
+        (
+            "escape-preset",
+            "name = \"network55\"",
+            "name = \"network\\u000755\"",
+            "name",
+        ),
+        (
+            "escape-group",
+            "\"organs\", ",
+            "\"org\\u001bans\", ",
+            "groups",
+        ),
+    ] {
+        let p = preset(tag, |t| t.replacen(from, to, 1));
+        let o = run_in(None, &["run", "--preset", &p]);
+        let e = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{tag}: {e}");
+        assert!(
+            e.contains(field) && e.contains("U+00") && !e.contains('\u{1b}') && !e.contains('\u{7}'),
+            "{tag}: {e:?}"
+        );
+    }
+    let case = tmp("escape-input.toml");
+    let text_case = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/presets/cases/inflow.toml"
+    ))
+    .expect("inflow case")
+    .replacen("name = \"T\"", "name = \"T\\u001b[2J\"", 1);
+    assert!(text_case.contains("T\\u001b"), "the case names its input T");
+    std::fs::write(&case, text_case).expect("case");
+    let o = run_in(
+        None,
+        &["study", "--case", &case.display().to_string(), "--level", "1"],
+    );
+    let e = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("U+001B") && !e.contains('\u{1b}'), "{e:?}");
+}
+
 /// A newline in a Slurm option would start another line of the script: refused.
 #[test]
 fn a_newline_in_a_slurm_option_is_refused() {

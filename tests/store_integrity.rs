@@ -617,3 +617,93 @@ fn a_changed_network_preset_is_refused_on_resume_and_named_by_report() {
     std::fs::write(&path, serde_json::to_string_pretty(&m).expect("json")).expect("write");
     assert_eq!(report_json(&dir)["network"]["check"], "unchecked");
 }
+
+/// The side files are read as the records are (issue 24): a FIFO at `study.log`, at the lock
+/// file or at `runs.jsonl` blocks nothing (the workbench's detach thread reads the first two,
+/// the study table the third); an oversized run log is refused with its size and the bound.
+#[test]
+fn side_files_that_are_not_regular_are_not_read() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("store_integrity-side");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    for name in ["study.log", "samples.jsonl.lock", "runs.jsonl"] {
+        let st = std::process::Command::new("mkfifo")
+            .arg(dir.join(name))
+            .status()
+            .expect("mkfifo");
+        assert!(st.success());
+    }
+    let d = dir.clone();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send((
+            store::detached_log_tail(&d),
+            store::lock_text(&d, None),
+            store::run_log_wall_s(&d).map_err(|e| e.to_string()),
+        ));
+    });
+    let (tail, lock, wall) = rx
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("a FIFO among the side files blocks the reader");
+    assert_eq!((tail, lock), (None, None));
+    let e = wall.expect_err("a FIFO is not a run log");
+    assert!(e.contains("runs.jsonl") && e.contains("FIFO"), "{e}");
+    // A run log beyond its bound (16 MiB) is refused, not read into memory.
+    std::fs::remove_file(dir.join("runs.jsonl")).expect("rm");
+    let f = std::fs::File::create(dir.join("runs.jsonl")).expect("create");
+    f.set_len(17 << 20).expect("set_len");
+    let e = store::run_log_wall_s(&dir).expect_err("oversized");
+    assert!(e.to_string().contains("at most"), "{e}");
+}
+
+/// Every command that uses a store's records says when some are not used (issue 24: the
+/// exclusions were silent outside `report`, `study` and `predict`): `figures`, `export` and
+/// `report --compare` warn on standard error with the count and the command that names them,
+/// and the workbench following the store (`tui --watch`) says it in its status bar.
+#[test]
+fn every_reader_says_when_records_are_not_used() {
+    let dir = copy("unused");
+    let mut l = lines(&dir);
+    l[3] = edited(&l[3], |v| {
+        pp(v).pop();
+    });
+    write_lines(&records(&dir), &l);
+    let d = dir.display().to_string();
+    let warned = |args: &[&str]| {
+        let o = run(args);
+        assert!(o.status.success(), "{args:?}: {}", text(&o.stderr));
+        let e = text(&o.stderr);
+        assert!(
+            e.contains(&format!("1 records of {d} are not used (1 rejected"))
+                && e.contains(&format!("`pulsescope report {d}` names them")),
+            "{args:?}: {e}"
+        );
+    };
+    let figs = root().join("unused-figures");
+    warned(&["figures", &d, "--out", &figs.display().to_string()]);
+    warned(&["export", &d, "--what", "samples", "--out", "/dev/null"]);
+    warned(&["report", &d, "--compare", &reference().display().to_string()]);
+
+    #[path = "common/tmux.rs"]
+    mod tmux;
+    if !tmux::available() {
+        return;
+    }
+    let name = format!("pulsescope-unused-{}", std::process::id());
+    let _session = tmux::Session(name.clone());
+    let script = format!(
+        "'{}' tui --watch '{d}'; sleep 30",
+        env!("CARGO_BIN_EXE_pulsescope")
+    );
+    tmux::tmux(&[
+        "new-session", "-d", "-s", &name, "-x", "220", "-y", "30", "sh", "-c", &script,
+    ])
+    .expect("tmux starts a session");
+    tmux::wait_for(
+        &name,
+        &|s| s.contains("1 records not used (1 rejected, 0 differing): pulsescope report"),
+        30,
+    )
+    .expect("the workbench says that a record is not used");
+    let _ = tmux::tmux(&["send-keys", "-t", &name, "q"]);
+}

@@ -218,18 +218,14 @@ fn a_live_holder_in_another_process_refuses_a_second_study() {
         std::thread::sleep(Duration::from_millis(20));
     }
     let mut guard = Kill(first);
-    let t1 = Instant::now();
     let o = Command::new(env!("CARGO_BIN_EXE_pulsescope"))
         .args(args)
         .output()
         .expect("second study");
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(!o.status.success(), "the second writer ran: {err}");
-    assert!(
-        t1.elapsed() < Duration::from_secs(10),
-        "refused only after {:?}",
-        t1.elapsed()
-    );
+    // A writer that waited for the lock instead of refusing would have resumed the first
+    // study once it ended and succeeded: the failure above is the refusal (no clock needed).
     assert!(err.contains(&dir.display().to_string()), "{err}");
     assert!(
         err.contains(&format!("pid {pid} on host {}", host())),

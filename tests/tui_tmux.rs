@@ -96,6 +96,11 @@ fn sigterm_quits_cleanly() {
     a_signal_quits_cleanly("TERM", 143);
 }
 
+#[test]
+fn sigint_quits_cleanly() {
+    a_signal_quits_cleanly("INT", 130);
+}
+
 /// A signal: the workbench quits as on `q`, restores the terminal, and exits with 128 + the
 /// signal's number (SIGHUP: below, with the store).
 fn a_signal_quits_cleanly(signal: &str, code: i32) {

@@ -17,8 +17,9 @@
 #       --network network55 --network network55-paper-beta \
 #       --notes docs/paper_comparison_notes.md > docs/paper_comparison.md
 #
-# The six studies took 63 min of wall time on 2 cores shared with other work (the document's
-# study table has each store's wall time and size).
+# The six studies took 4 min of wall time on 2 cores (2026-12-24; network55: 9, 16 and 53 s,
+# network55-paper-beta: 9, 21 and 117 s while a build shared the cores; the document's study
+# table has each store's wall time and size).
 set -euo pipefail
 dir=${1:?usage: tools/variant_studies.sh DIR [PULSESCOPE]}
 ps=${2:-target/release/pulsescope}

@@ -87,6 +87,10 @@ const DEFINITIONS: &str = "per artery (or group) and quantity, each study's stat
 fn side(dir: &Path) -> Result<(Study, Side), CliError> {
     let opened = store::open(dir)?;
     let contents = opened.read()?;
+    let r = &contents.read;
+    if let Some(w) = super::status::unused_warning(dir, r.rejected.len(), r.conflicts.len()) {
+        eprintln!("{w}");
+    }
     let st = opened.study.statistics(&contents.points)?;
     let Some(stats) = st.statistics else {
         return Err(CliError::failed(format!(

@@ -67,9 +67,19 @@ pub fn input_column(name: &str, unit: &str) -> String {
     }
 }
 
+/// The store's records, with a warning on standard error when some are not used.
+fn read_warned(dir: &StudyDir) -> Result<store::Contents, CliError> {
+    let contents = dir.read()?;
+    let r = &contents.read;
+    if let Some(w) = super::status::unused_warning(&dir.dir, r.rejected.len(), r.conflicts.len()) {
+        eprintln!("{w}");
+    }
+    Ok(contents)
+}
+
 /// The level the report shows (the last complete one), if any.
 fn report_level(study: &Study, dir: &StudyDir) -> Result<Option<usize>, CliError> {
-    let contents = dir.read()?;
+    let contents = read_warned(dir)?;
     let st = study.statistics(&contents.points)?;
     Ok(st.statistics.map(|s| s.level))
 }
@@ -134,7 +144,7 @@ fn csv_err(e: csv::Error) -> CliError {
 /// artery), in the order of the study's grid.
 fn samples<W: Write>(dir: &StudyDir, w: &mut csv::Writer<W>) -> Result<(), CliError> {
     let study = &dir.study;
-    let contents = dir.read()?;
+    let contents = read_warned(dir)?;
     let level = study
         .statistics(&contents.points)?
         .statistics

@@ -114,6 +114,11 @@ pub fn figures(a: &FiguresArgs) -> Result<(), CliError> {
         }
         _ => CliError::failed(e.to_string()),
     })?;
+    for (dir, rejected, conflicts) in &w.unused_records {
+        if let Some(m) = super::status::unused_warning(dir, *rejected, *conflicts) {
+            eprintln!("{m}");
+        }
+    }
     eprintln!(
         "{} figures in {} ({:.2} s); index: {}",
         w.figures.len(),

@@ -97,16 +97,9 @@ pub fn predict(a: &PredictArgs) -> Result<(), CliError> {
         .collect::<Result<Vec<_>, _>>()?;
     let opened = crate::study::store::open(&a.dir)?;
     let contents = opened.read()?;
-    if !contents.read.rejected.is_empty() || !contents.read.conflicts.is_empty() {
-        eprintln!(
-            "warning: {} records of {} are not used ({} rejected, {} keys with differing \
-             records): `pulsescope report {}` names them",
-            contents.read.rejected.len() + contents.read.conflicts.len(),
-            a.dir.display(),
-            contents.read.rejected.len(),
-            contents.read.conflicts.len(),
-            a.dir.display()
-        );
+    let r = &contents.read;
+    if let Some(w) = super::status::unused_warning(&a.dir, r.rejected.len(), r.conflicts.len()) {
+        eprintln!("{w}");
     }
     let points = contents.points;
     let sur = Surrogate::from_points(&opened.study, &points)

@@ -7,6 +7,20 @@ use std::io::Write;
 /// What reading a store found besides its good records, one line each (none for a store
 /// without damage): rejected records (at most `limit` named, then a count), conflicting
 /// duplicates, records outside the grid, unchecked records, files not read.
+/// The one-line warning of a command that uses a store's records without listing them: how
+/// many were not used and where they are named (`None` when every record was used).
+pub fn unused_warning(dir: &std::path::Path, rejected: usize, conflicts: usize) -> Option<String> {
+    (rejected + conflicts > 0).then(|| {
+        format!(
+            "warning: {} records of {} are not used ({rejected} rejected, {conflicts} keys with \
+             differing records): `pulsescope report {}` names them",
+            rejected + conflicts,
+            dir.display(),
+            dir.display()
+        )
+    })
+}
+
 pub fn read_notes(rep: &ReadReport, limit: usize) -> Vec<String> {
     let mut out = Vec::new();
     if !rep.rejected.is_empty() {

@@ -46,6 +46,9 @@ pub struct StudyData {
     pub nominal: Option<Vec<f64>>,
     /// Every point of the target grid (for the index-against-level figure).
     pub points: Vec<PointResult>,
+    /// Records of the store not used (rejected, and keys with differing records), which
+    /// `pulsescope report` names.
+    pub unused_records: (usize, usize),
     pub inputs: Vec<InputAxis>,
 }
 
@@ -62,7 +65,9 @@ impl StudyData {
             return Err(bad("no such directory".into()));
         }
         let opened = store::open(dir).map_err(|e| bad(e.to_string()))?;
-        let points = opened.read().map_err(|e| bad(e.to_string()))?.points;
+        let contents = opened.read().map_err(|e| bad(e.to_string()))?;
+        let unused_records = (contents.read.rejected.len(), contents.read.conflicts.len());
+        let points = contents.points;
         let study = opened.study;
         let st = study.statistics(&points).map_err(|e| bad(e.to_string()))?;
         let Some(stats) = st.statistics else {
@@ -122,6 +127,7 @@ impl StudyData {
             inputs_at,
             nominal,
             points,
+            unused_records,
             inputs,
             study,
         })

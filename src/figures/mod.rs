@@ -94,6 +94,9 @@ pub struct FigureFile {
 #[derive(Clone, Debug)]
 pub struct Written {
     pub dir: PathBuf,
+    /// Per study read (this one, then the compared ones) with records not used: its
+    /// directory, the rejected records and the keys with differing records.
+    pub unused_records: Vec<(PathBuf, usize, usize)>,
     pub figures: Vec<FigureFile>,
     pub index: PathBuf,
 }
@@ -138,8 +141,14 @@ pub fn write_figures(dir: &Path, opts: &FigureOptions) -> Result<Written, Figure
         path: index.display().to_string(),
         message: e.to_string(),
     })?;
+    let unused_records = all
+        .iter()
+        .filter(|d| d.unused_records != (0, 0))
+        .map(|d| (d.dir.clone(), d.unused_records.0, d.unused_records.1))
+        .collect();
     Ok(Written {
         dir: out,
+        unused_records,
         figures,
         index,
     })

@@ -317,7 +317,7 @@ impl CaseJob<'_> {
         let case = crate::study::case::resolve_on(self.name, self.network)?;
         let study = Study::new(case, self.level)?;
         let opened = Store::open(self.dir, &study.case, study.level, study.grid.len(), None);
-        let (mut store, stored, _) = match opened {
+        let (mut store, stored, read) = match opened {
             // Another process (a detached study, a `pulsescope study`) writes it: follow it,
             // and say so (the App shows it watched, not running).
             Err(StoreError::Locked { .. }) => {
@@ -329,6 +329,9 @@ impl CaseJob<'_> {
             r => r?,
         };
         store::check_start_mode(self.dir, &stored, study.warm_start)?;
+        if let Some(n) = unused_notice(self.dir, read.rejected.len(), read.conflicts.len()) {
+            let _ = tx.send(Event::Study(id, StudyMsg::Notice(n)));
+        }
         if self.replay && !stored.is_empty() {
             let (records, _) = read_records(self.dir)?;
             let keys = key_index(&study);
@@ -398,6 +401,18 @@ fn surrogate_msg(study: &Study, points: &[PointResult]) -> Option<StudyMsg> {
     crate::study::surrogate::Surrogate::from_points(study, points)
         .ok()
         .map(|s| StudyMsg::Surrogate(SurrogateFit(Arc::new(s))))
+}
+
+/// The status bar's word on records of the store that are not used (rejected, or keys with
+/// differing records): how many, and the command that names them.
+fn unused_notice(dir: &Path, rejected: usize, conflicts: usize) -> Option<String> {
+    (rejected + conflicts > 0).then(|| {
+        format!(
+            "{} records not used ({rejected} rejected, {conflicts} differing): pulsescope report {}",
+            rejected + conflicts,
+            dir.display()
+        )
+    })
 }
 
 /// Whether the indices of the last complete level of `points` are converged, as a message
@@ -534,6 +549,7 @@ fn watch_dir(
     let mut follower = opened.follower();
     let mut stats_level = 0;
     let mut told_caught_up = false;
+    let mut told_rejected = 0;
     while !stop.load(Ordering::Relaxed) {
         let mut fresh = false;
         for rec in follower.poll()? {
@@ -553,6 +569,15 @@ fn watch_dir(
         }
         if fresh {
             stats_level = send_complete_levels(study, &points, &level_runs, stats_level, &send);
+        }
+        let rejected = follower.rejected();
+        if rejected != told_rejected {
+            told_rejected = rejected;
+            if let Some(n) = unused_notice(dir, rejected, 0) {
+                if !send(StudyMsg::Notice(n)) {
+                    return Ok(());
+                }
+            }
         }
         // A store larger than one poll's batch is read batch after batch without waiting.
         if follower.caught_up() {

@@ -37,13 +37,25 @@ pub fn append_run_log(dir: &Path, entry: &RunLogEntry) -> Result<(), StoreError>
         .map_err(|e| io_err(&path, e))
 }
 
+/// The largest `runs.jsonl` read (a line is ~200 bytes: over 80 000 invocations).
+const RUN_LOG_MAX: u64 = 16 << 20;
+
 /// The summed wall time [s] of every invocation in the directory's run log (0 without one).
+
 pub fn run_log_wall_s(dir: &Path) -> Result<f64, StoreError> {
     let path = dir.join(RUN_LOG);
     if !path.exists() {
         return Ok(0.0);
     }
     super::read::regular_file(&path).map_err(|e| io_err(&path, e))?;
+    // One short line per invocation: a log larger than this bound is not one.
+    let len = std::fs::metadata(&path).map_err(|e| io_err(&path, e))?.len();
+    if len > RUN_LOG_MAX {
+        return Err(io_err(
+            &path,
+            format!("{len} bytes, more than a run log can be ({RUN_LOG_MAX} bytes at most)"),
+        ));
+    }
     let text = std::fs::read_to_string(&path).map_err(|e| io_err(&path, e))?;
     let mut sum = 0.0;
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
@@ -80,11 +92,14 @@ pub fn detached_log(dir: &Path) -> Result<(PathBuf, File), StoreError> {
 /// stopped), read from at most its last 64 kB.
 pub fn detached_log_tail(dir: &Path) -> Option<String> {
     use std::io::{Read, Seek, SeekFrom};
-    let mut f = File::open(dir.join(DETACHED_LOG)).ok()?;
+    // A regular file only (a FIFO here would block the detach thread), its last 64 KiB.
+    let path = dir.join(DETACHED_LOG);
+    super::read::regular_file(&path).ok()?;
+    let mut f = File::open(&path).ok()?;
     let len = f.metadata().ok()?.len();
     f.seek(SeekFrom::Start(len.saturating_sub(64 << 10))).ok()?;
     let mut buf = Vec::new();
-    f.read_to_end(&mut buf).ok()?;
+    f.take(64 << 10).read_to_end(&mut buf).ok()?;
     String::from_utf8_lossy(&buf)
         .lines()
         .rev()

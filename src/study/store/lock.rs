@@ -271,7 +271,11 @@ fn lock_path(dir: &Path, tag: Option<&str>) -> PathBuf {
 /// it: `pid P on host H` of the writer that took it last and has not closed its store (or
 /// that was killed), if any.
 pub fn lock_text(dir: &Path, tag: Option<&str>) -> Option<String> {
-    let t = std::fs::read_to_string(lock_path(dir, tag)).ok()?;
+    // A regular file only, its first 4 KiB (a lock file holds one `pid P on host H` line).
+    let path = lock_path(dir, tag);
+    super::read::regular_file(&path).ok()?;
+    let mut t = String::new();
+    File::open(&path).ok()?.take(4096).read_to_string(&mut t).ok()?;
     Some(t.trim().to_string()).filter(|t| !t.is_empty())
 }
 
