@@ -254,7 +254,10 @@ fn control_characters_in_every_name_are_refused() {
         let e = text(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{tag}: {e}");
         assert!(
-            e.contains(field) && e.contains("U+00") && !e.contains('\u{1b}') && !e.contains('\u{7}'),
+            e.contains(field)
+                && e.contains("U+00")
+                && !e.contains('\u{1b}')
+                && !e.contains('\u{7}'),
             "{tag}: {e:?}"
         );
     }
@@ -269,7 +272,13 @@ fn control_characters_in_every_name_are_refused() {
     std::fs::write(&case, text_case).expect("case");
     let o = run_in(
         None,
-        &["study", "--case", &case.display().to_string(), "--level", "1"],
+        &[
+            "study",
+            "--case",
+            &case.display().to_string(),
+            "--level",
+            "1",
+        ],
     );
     let e = text(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{e}");

@@ -682,7 +682,12 @@ fn every_reader_says_when_records_are_not_used() {
     let figs = root().join("unused-figures");
     warned(&["figures", &d, "--out", &figs.display().to_string()]);
     warned(&["export", &d, "--what", "samples", "--out", "/dev/null"]);
-    warned(&["report", &d, "--compare", &reference().display().to_string()]);
+    warned(&[
+        "report",
+        &d,
+        "--compare",
+        &reference().display().to_string(),
+    ]);
 
     #[path = "common/tmux.rs"]
     mod tmux;
@@ -696,7 +701,17 @@ fn every_reader_says_when_records_are_not_used() {
         env!("CARGO_BIN_EXE_pulsescope")
     );
     tmux::tmux(&[
-        "new-session", "-d", "-s", &name, "-x", "220", "-y", "30", "sh", "-c", &script,
+        "new-session",
+        "-d",
+        "-s",
+        &name,
+        "-x",
+        "220",
+        "-y",
+        "30",
+        "sh",
+        "-c",
+        &script,
     ])
     .expect("tmux starts a session");
     tmux::wait_for(

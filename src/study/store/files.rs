@@ -49,7 +49,9 @@ pub fn run_log_wall_s(dir: &Path) -> Result<f64, StoreError> {
     }
     super::read::regular_file(&path).map_err(|e| io_err(&path, e))?;
     // One short line per invocation: a log larger than this bound is not one.
-    let len = std::fs::metadata(&path).map_err(|e| io_err(&path, e))?.len();
+    let len = std::fs::metadata(&path)
+        .map_err(|e| io_err(&path, e))?
+        .len();
     if len > RUN_LOG_MAX {
         return Err(io_err(
             &path,

@@ -275,7 +275,11 @@ pub fn lock_text(dir: &Path, tag: Option<&str>) -> Option<String> {
     let path = lock_path(dir, tag);
     super::read::regular_file(&path).ok()?;
     let mut t = String::new();
-    File::open(&path).ok()?.take(4096).read_to_string(&mut t).ok()?;
+    File::open(&path)
+        .ok()?
+        .take(4096)
+        .read_to_string(&mut t)
+        .ok()?;
     Some(t.trim().to_string()).filter(|t| !t.is_empty())
 }
 
