@@ -13,6 +13,7 @@ pub mod predict_cmd;
 mod progress;
 pub mod report_cmd;
 mod report_convergence;
+mod run_args;
 pub mod run_cmd;
 mod run_inputs;
 pub mod scan_cmd;
@@ -274,7 +275,10 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Validate(a)) => run_cmd::validate(&a),
         Some(Command::Study(a)) => study_cmd::study(&a),
         Some(Command::Slurm(a)) => slurm_cmd::slurm(&a),
-        Some(Command::Report(a)) => report_cmd::report(&a),
+        Some(Command::Report(a)) => match &a.compare {
+            Some(b) => compare_cmd::compare(&a, b),
+            None => report_cmd::report(&a),
+        },
         Some(Command::Predict(a)) => predict_cmd::predict(&a),
         Some(Command::Figures(a)) => figures_cmd::figures(&a),
         Some(Command::Export(a)) => export_cmd::export(&a),

@@ -207,10 +207,8 @@ fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> 
     out
 }
 
+/// `report DIR` (`report DIR --compare B` is `compare_cmd::compare`, dispatched by the caller).
 pub fn report(a: &ReportArgs) -> Result<(), CliError> {
-    if let Some(b) = &a.compare {
-        return super::compare_cmd::compare(a, b);
-    }
     let opened = store::open(&a.dir)?;
     let store::Contents {
         samples: stored,

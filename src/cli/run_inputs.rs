@@ -2,7 +2,7 @@
 //! `inputs:` line), so that a result file says which preset (by its text's hash), which heart
 //! beat and which mesh it is of.
 
-use super::run_cmd::{InitArg, RunArgs};
+use super::run_args::{InitArg, RunArgs};
 use super::CliError;
 use crate::inflow::Inflow;
 use crate::preset::{self, Scenario};

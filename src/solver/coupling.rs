@@ -20,7 +20,6 @@ use super::junction::{self, SlotLaws, SlotStates, LANE_ENDS, MAX_JUNCTION_VESSEL
 #[cfg(target_arch = "x86_64")]
 use super::lanes::F4;
 use super::lanes::{Lane, F2};
-use super::stepper::ab2_weights;
 use super::Side;
 
 /// One junction: its ends are `ends[e0..e1]`.
@@ -547,4 +546,19 @@ fn junction_plans(
         });
     }
     (plans, ends, coef)
+}
+
+/// AB2 weights (here, beside the junctions' AB2, which the stepper's vessels share)
+/// `(1 + w/2, -w/2)` with `w = dt / dt_prev`; forward Euler without history.
+#[inline]
+pub(super) fn ab2_weights(have_prev: bool, dt: f64, dt_prev: f64) -> (f64, f64) {
+    if have_prev && dt == dt_prev {
+        // w = 1 exactly (the common case within a macro step): no division.
+        (1.5, -0.5)
+    } else if have_prev {
+        let w = dt / dt_prev;
+        (1.0 + 0.5 * w, -0.5 * w)
+    } else {
+        (1.0, 0.0)
+    }
 }

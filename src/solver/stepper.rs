@@ -23,7 +23,7 @@
 //! Adams-Bashforth, Klöckner, Warburton & Hesthaven (2009).
 
 use super::block::Block;
-use super::coupling::{At, Coupling, Traces};
+use super::coupling::{ab2_weights, At, Coupling, Traces};
 use super::dg::{Discretization, Workspace};
 use super::error::SolverError;
 use crate::inflow::Inflow;
@@ -543,20 +543,6 @@ pub fn stability_limit(order: usize) -> f64 {
         .copied()
         .unwrap_or(2.1 / ((order + 1) as f64).powi(2));
     0.4 * rk3
-}
-
-/// AB2 weights `(1 + w/2, -w/2)` with `w = dt / dt_prev`; forward Euler without history.
-#[inline]
-pub(super) fn ab2_weights(have_prev: bool, dt: f64, dt_prev: f64) -> (f64, f64) {
-    if have_prev && dt == dt_prev {
-        // w = 1 exactly (the common case within a macro step): no division.
-        (1.5, -0.5)
-    } else if have_prev {
-        let w = dt / dt_prev;
-        (1.0 + 0.5 * w, -0.5 * w)
-    } else {
-        (1.0, 0.0)
-    }
 }
 
 /// The largest stable AB2 step of vessel `v` at Courant number 1:

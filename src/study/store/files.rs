@@ -41,7 +41,6 @@ pub fn append_run_log(dir: &Path, entry: &RunLogEntry) -> Result<(), StoreError>
 const RUN_LOG_MAX: u64 = 16 << 20;
 
 /// The summed wall time [s] of every invocation in the directory's run log (0 without one).
-
 pub fn run_log_wall_s(dir: &Path) -> Result<f64, StoreError> {
     let path = dir.join(RUN_LOG);
     if !path.exists() {
