@@ -9,8 +9,9 @@
 
 use divan::{black_box, Bencher};
 use pulsescope::preset;
-use pulsescope::solver::dg::{BlockedRhs, Discretization};
+use pulsescope::solver::dg::Discretization;
 use pulsescope::solver::simulate;
+use pulsescope::solver::BlockedRhs;
 use std::num::NonZeroUsize;
 
 fn main() {
@@ -71,7 +72,7 @@ fn network55_paper_beta_to_periodic_state() -> usize {
 }
 
 /// One right-hand side of every vessel of `name` at the state after its first cycle, with
-/// `per_block` vessels a block (`solver::dg::BlockedRhs`; 64, more than either network has:
+/// `per_block` vessels a block (`solver::BlockedRhs`; 64, more than either network has:
 /// the whole network in one block).
 fn operator(bencher: Bencher, name: &str, per_block: usize) {
     let mut sc = preset::load_builtin(name).expect("built-in preset");

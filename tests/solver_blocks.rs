@@ -7,8 +7,9 @@
 //! fails.
 
 use pulsescope::preset;
-use pulsescope::solver::dg::{BlockedRhs, Discretization};
+use pulsescope::solver::dg::Discretization;
 use pulsescope::solver::simulate;
+use pulsescope::solver::BlockedRhs;
 use std::num::NonZeroUsize;
 
 fn check(name: &str) {

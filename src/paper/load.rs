@@ -13,7 +13,7 @@ use super::data::{
 use crate::analysis::Qoi;
 use crate::preset::Scenario;
 use crate::solver::{simulate, InitialState};
-use crate::study::case::{self, Case, Parameter};
+use crate::study::case::{Case, Parameter};
 use crate::study::convergence::{last_step, Step};
 use crate::study::stats::{LevelStatistics, PointResult, StatsContext, StudyStatistics};
 use crate::study::store::{self, StoredSample};
@@ -245,15 +245,14 @@ fn inputs_of(c: &Case) -> Vec<Input> {
 
 /// Reads one store as study `tag`.
 pub fn study(dir: &Path, tag: Tag) -> Result<(Study, StoreInfo, Scenario), LoadError> {
-    let m = store::read_manifest(dir).map_err(|e| store_err(dir, e))?;
-    let c = case::parse(
-        &m.case_text,
-        &m.case_origin,
-        m.case_dir.as_deref().map(Path::new),
-    )
-    .map_err(|e| store_err(dir, e))?;
+    // The one way into a store (manifest and case hash checked, every record checked against
+    // the study; rejected records are left out as everywhere else).
+    let opened = store::open(dir).map_err(|e| store_err(dir, e))?;
+    let m = &opened.manifest;
+    let c = opened.study.case.clone();
     check_inputs(dir, tag, &c)?;
-    let (stored, rep) = store::read_samples(dir).map_err(|e| store_err(dir, e))?;
+    let contents = opened.read().map_err(|e| store_err(dir, e))?;
+    let (stored, rep) = (contents.samples, contents.read);
     let (_, _, top) = at_level(dir, &c, &stored, m.level)?;
     let highest =
         top.statistics
@@ -293,7 +292,7 @@ pub fn study(dir: &Path, tag: Tag) -> Result<(Study, StoreInfo, Scenario), LoadE
         .filter(|s| s.warm_from.is_none())
         .filter_map(|s| s.cycles)
         .collect();
-    let info = store_info(dir, tag, &c, &m, &stored, rep.bytes)?;
+    let info = store_info(dir, tag, &c, m, &stored, rep.bytes)?;
     let field_cv = c.field.as_ref().filter(|f| f.applied).map(|f| {
         (
             f.sigma_start_m_s / f.mu(0.0),

@@ -215,39 +215,53 @@ impl Validator<'_> {
                     p_venous: p_venous.unwrap_or(default_pv),
                 },
                 Some(OutletSpec::Derived { rt }) => {
-                    let rule = rule.ok_or_else(|| {
-                        self.missing(
-                            "outlets",
-                            format!(
-                                "an [outlets] table (resistance_scale, peripheral_compliance_ml_per_mmhg) to derive {p}'s windkessel from rt"
-                            ),
-                        )
-                    })?;
-                    let v = &vessels[i];
-                    let z0 = v.impedance_at(v.length_m, blood.rho);
-                    let r_t = z0 * (1.0 + rt) / (1.0 - rt);
-                    let s = rule.resistance_scale;
-                    let r2 = s * r_t - z0;
-                    if r2.is_nan() || r2 <= 0.0 {
-                        return Err(self.invalid(
-                            format!("{p}.rt"),
-                            rt,
-                            format!(
-                                "R2 = resistance_scale R_T - Z0 = {r2:.4e} Pa s/m^3 must be positive (Z0 = {z0:.4e}, R_T = {r_t:.4e}, resistance_scale = {s}): rt must exceed (1 - s)/(1 + s) = {:.4}",
-                                (1.0 - s) / (1.0 + s)
-                            ),
-                        ));
-                    }
-                    Outlet::Windkessel {
-                        r1: z0,
-                        c: rule.peripheral_compliance_m3_per_pa / r_t / inv_rt_sum,
-                        r2,
-                        p_venous: rule.p_venous_pa,
-                    }
+                    self.derived(&p, &vessels[i], rt, blood, rule, inv_rt_sum)?
                 }
             };
             out.push((i, outlet));
         }
         Ok(out)
+    }
+
+    /// The windkessel of terminal `p` derived from its reflection coefficient `rt` by the
+    /// `[outlets]` rule: R1 = Z0, R_T = Z0 (1 + rt) / (1 - rt), R2 = resistance_scale R_T - Z0,
+    /// C its share (by 1 / R_T) of the peripheral compliance.
+    fn derived(
+        &self,
+        p: &str,
+        v: &Vessel,
+        rt: f64,
+        blood: &Blood,
+        rule: Option<&OutletRule>,
+        inv_rt_sum: f64,
+    ) -> Res<Outlet> {
+        let rule = rule.ok_or_else(|| {
+            self.missing(
+                "outlets",
+                format!(
+                    "an [outlets] table (resistance_scale, peripheral_compliance_ml_per_mmhg) to derive {p}'s windkessel from rt"
+                ),
+            )
+        })?;
+        let z0 = v.impedance_at(v.length_m, blood.rho);
+        let r_t = z0 * (1.0 + rt) / (1.0 - rt);
+        let s = rule.resistance_scale;
+        let r2 = s * r_t - z0;
+        if r2.is_nan() || r2 <= 0.0 {
+            return Err(self.invalid(
+                format!("{p}.rt"),
+                rt,
+                format!(
+                    "R2 = resistance_scale R_T - Z0 = {r2:.4e} Pa s/m^3 must be positive (Z0 = {z0:.4e}, R_T = {r_t:.4e}, resistance_scale = {s}): rt must exceed (1 - s)/(1 + s) = {:.4}",
+                    (1.0 - s) / (1.0 + s)
+                ),
+            ));
+        }
+        Ok(Outlet::Windkessel {
+            r1: z0,
+            c: rule.peripheral_compliance_m3_per_pa / r_t / inv_rt_sum,
+            r2,
+            p_venous: rule.p_venous_pa,
+        })
     }
 }

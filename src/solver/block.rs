@@ -573,3 +573,71 @@ fn outlet(
     ws.fr[el] = flux(wall, disc.inv_rho, a, u);
     Ok(())
 }
+
+// The entries of the operator that evaluate it vessel by vessel or in fixed blocks (here, not
+// in `dg`, so that `dg` does not depend on the blocks built on it).
+impl Discretization {
+    /// Evaluates the vessel-local part of the right-hand side of vessel `v` at time `t`:
+    /// volume terms, interior interfaces, and the inlet and outlet conditions when `v` has
+    /// them. Junction ends get a zero flux here; their contribution is lifted on by the
+    /// stepper (`solver::stepper`), so that a junction can be integrated at its own rate.
+    /// Writes the vessel's coefficients of `dy` (and the rates of its outlet's 0D states).
+    /// (The stepper evaluates all the vessels that step together as one block,
+    /// `solver::block`; this is the same evaluation for a block of one vessel.)
+    pub fn vessel_rhs(
+        &self,
+        v: usize,
+        t: f64,
+        inflow: &Inflow,
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        let block = Block::new(self, &[v], &|el| self.offset(el), &|k| {
+            self.outlets[k].states.start
+        });
+        block.eval(self, t, inflow, y, dy, ws)
+    }
+}
+
+/// The vessel-local right-hand side of every vessel ([`Discretization::vessel_rhs`]) in the
+/// network's layout, evaluated in blocks of `per_block` consecutive vessels of network order
+/// (`solver::block`): 1 is one vessel at a time, the number of vessels one block for the
+/// whole network. Every grouping gives the same bits; this is the entry of the operator's
+/// benchmarks (`cargo bench --bench solver`) and of the test that checks that claim (the
+/// stepper builds its own blocks, one per group of vessels stepping together).
+pub struct BlockedRhs {
+    blocks: Vec<Block>,
+}
+
+impl BlockedRhs {
+    pub fn new(disc: &Discretization, per_block: std::num::NonZeroUsize) -> Self {
+        let vessels: Vec<usize> = (0..disc.n_vessels()).collect();
+        let blocks = vessels
+            .chunks(per_block.get())
+            .map(|vs| {
+                Block::new(disc, vs, &|el| disc.offset(el), &|k| {
+                    disc.outlets[k].states.start
+                })
+            })
+            .collect();
+        BlockedRhs { blocks }
+    }
+
+    /// Writes every vessel's coefficients of `dy` (and the outlets' 0D rates) at time `t` [s]
+    /// for the state `y`; an error is that of the first block whose checks fail.
+    pub fn eval(
+        &self,
+        disc: &Discretization,
+        t: f64,
+        inflow: &Inflow,
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        for b in &self.blocks {
+            b.eval(disc, t, inflow, y, dy, ws)?;
+        }
+        Ok(())
+    }
+}

@@ -383,6 +383,20 @@ fn slot_lanes<V: Lane, const N: usize>(t: V::Token, v: &[f64], p: usize) -> [V; 
     x
 }
 
+/// The damping factor of a Newton step of [`newton_lanes`]: the largest of 1 and, for every
+/// end whose `b + step` would not be positive, half the way to zero, that keeps every b (so
+/// every area) positive.
+#[inline(always)]
+fn damping<V: Lane, const N: usize>(one: V, zero: V, half: V, b: &[V; N], step: &[V; N]) -> V {
+    let mut lambda = one;
+    for i in 0..N {
+        let hit = (b[i] + lambda * step[i]).le_mask(zero);
+        let x = (half * b[i]).div(step[i].abs());
+        lambda = hit.and(x.lt_mask(lambda)).select(x, lambda);
+    }
+    lambda
+}
+
 /// [`newton`] in lanes (see [`fluxes_lanes`]): the solutions `b` and upwind velocities.
 #[inline(always)]
 fn newton_lanes<V: Lane, const N: usize>(
@@ -461,13 +475,7 @@ fn newton_lanes<V: Lane, const N: usize>(
         if check.abs().lt_mask(inf).andnot(active).bits() != 0 {
             return Err(Failure::Newton);
         }
-        // Damping: keep every b (so every area) positive.
-        let mut lambda = one;
-        for i in 0..N {
-            let hit = (b[i] + lambda * step[i]).le_mask(zero);
-            let x = (half * b[i]).div(step[i].abs());
-            lambda = hit.and(x.lt_mask(lambda)).select(x, lambda);
-        }
+        let lambda = damping(one, zero, half, &b, &step);
         let mut small = lambda.eq_mask(one);
         for i in 0..N {
             let s = lambda * step[i];

@@ -137,6 +137,7 @@ pub mod simulate;
 pub mod stepper;
 pub mod tube_law;
 
+pub use block::BlockedRhs;
 pub use error::SolverError;
 pub use init::PeriodicState;
 pub use simulate::{simulate, simulate_from, Simulation, Waveform};

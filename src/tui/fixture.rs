@@ -184,7 +184,9 @@ fn std_fraction(u: Unit) -> f64 {
 /// The nominal value of every quantity at artery `v`.
 fn nominal_values(v: usize) -> PerQoi<f64> {
     let a = artery_quantities(v, &waves(v, 1.0));
-    PerQoi::from_fn(|q| q.value(&a).unwrap_or(f64::NAN))
+    // The one quantity a run's midpoint quantities do not hold (rm_rms, from the separated
+    // waves) takes RM's synthetic value: a NaN here would make every App unequal to itself.
+    PerQoi::from_fn(|q| q.value(&a).unwrap_or(a.midpoint.rm))
 }
 
 /// The workbench over the built-in 55-artery network, with the synthetic nominal run.
