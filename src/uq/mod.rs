@@ -14,6 +14,9 @@
 //! - [`quadrature`]: Gauss-Legendre and nested Gauss-Patterson rules (Patterson 1968).
 //! - [`sparse_grid`]: Smolyak combination of nested rules (Smolyak 1963; Gerstner & Griebel
 //!   1998), stable integer keys, level-by-level ordering; Gauss-Legendre tensor grids.
+//! - [`adaptive`]: dimension-adaptive sparse grids on the same rules (Gerstner & Griebel
+//!   2003): index sets, combination weights, refinement generation by generation, the chaos of
+//!   an anisotropic index set.
 //! - [`distribution`]: input marginals (uniform, normal, truncated normal, lognormal, beta)
 //!   and their isoprobabilistic map to the one reference variable U(-1, 1);
 //!   [`special`]: the normal and incomplete-beta functions it needs.
@@ -25,6 +28,7 @@
 //!   the discrete Gram test of a range of orders on one grid.
 //! - [`kl`]: Karhunen-Loève expansion of a correlation kernel (Ghanem & Spanos 1991).
 
+pub mod adaptive;
 pub mod distribution;
 mod gauss_patterson_table;
 pub mod holdout;

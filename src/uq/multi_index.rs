@@ -54,6 +54,50 @@ impl Basis {
         })
     }
 
+    /// A basis of any set of multi-indices containing the constant term (e.g. the
+    /// anisotropic set of an adaptive grid, [`crate::uq::adaptive`]), put in the graded lex
+    /// order of [`Basis::total_degree`]; [`Basis::order`] is then the largest total degree.
+    /// Errors name a wrong length, a missing constant term or a repeated term.
+    pub fn from_terms(dim: usize, terms: &[Vec<u8>]) -> Result<Self, UqError> {
+        if dim == 0 || dim > super::sparse_grid::MAX_DIM {
+            return Err(UqError::Dimension {
+                dim,
+                max: super::sparse_grid::MAX_DIM,
+            });
+        }
+        if let Some(t) = terms.iter().find(|t| t.len() != dim) {
+            return Err(UqError::Shape {
+                what: "components of a basis multi-index",
+                expected: dim,
+                found: t.len(),
+            });
+        }
+        let degree = |t: &[u8]| t.iter().map(|&a| usize::from(a)).sum::<usize>();
+        let mut sorted: Vec<&Vec<u8>> = terms.iter().collect();
+        // graded lex: by total degree, then lexicographically decreasing
+        sorted.sort_by(|a, b| degree(a).cmp(&degree(b)).then_with(|| b.cmp(a)));
+        let invalid = |value: String, allowed| UqError::Invalid {
+            what: "basis multi-index set",
+            value,
+            allowed,
+        };
+        if sorted.first().is_none_or(|t| degree(t) != 0) {
+            return Err(invalid(
+                format!("{} terms", terms.len()),
+                "a set that contains the constant term 0",
+            ));
+        }
+        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+            return Err(invalid(format!("{:?} twice", w[0]), "each term once"));
+        }
+        let order = sorted.last().map_or(0, |t| degree(t));
+        Ok(Basis {
+            dim,
+            order,
+            indices: sorted.into_iter().flatten().copied().collect(),
+        })
+    }
+
     /// Number of variables.
     pub fn dim(&self) -> usize {
         self.dim

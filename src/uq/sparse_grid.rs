@@ -364,8 +364,9 @@ pub(crate) fn binomial(n: usize, k: usize) -> u64 {
     (0..k).fold(1u64, |acc, i| acc * (n - i) as u64 / (i + 1) as u64)
 }
 
-/// Keys new at 1D level `k`: the single midpoint for k = 1, else the even positions of rule k.
-fn new_keys_1d(k: usize) -> Vec<u8> {
+/// Keys new at 1D level `k`: the single midpoint for k = 1, else the even positions of rule k
+/// (also used by [`super::adaptive`]).
+pub(crate) fn new_keys_1d(k: usize) -> Vec<u8> {
     if k == 1 {
         vec![gp_key(1, 0)]
     } else {
@@ -466,14 +467,7 @@ fn smolyak_weights(dim: usize, level: usize, keys: &[PointKey]) -> Vec<f64> {
                 packed = (packed << 7) | u128::from(gp_key(is[j], idx[j]));
             }
             let k = index[&packed];
-            let (s, t) = (weights[k], w);
-            let sum = s + t;
-            compensation[k] += if s.abs() >= t.abs() {
-                (s - sum) + t
-            } else {
-                (t - sum) + s
-            };
-            weights[k] = sum;
+            neumaier_add(&mut weights[k], &mut compensation[k], w);
             if !next_index(&mut idx, |j| ws[j].len()) {
                 return;
             }
@@ -483,6 +477,19 @@ fn smolyak_weights(dim: usize, level: usize, keys: &[PointKey]) -> Vec<f64> {
         *w += c;
     }
     weights
+}
+
+/// One step of a Neumaier-compensated sum: adds `t` to `sum`, the lost low-order part to
+/// `compensation` (the result is `sum + compensation`); shared with [`super::adaptive`].
+pub(crate) fn neumaier_add(sum: &mut f64, compensation: &mut f64, t: f64) {
+    let s = *sum;
+    let next = s + t;
+    *compensation += if s.abs() >= t.abs() {
+        (s - next) + t
+    } else {
+        (t - next) + s
+    };
+    *sum = next;
 }
 
 fn tensor_gl(dim: usize, n: usize) -> SparseGrid {
