@@ -185,7 +185,7 @@ fn anisotropic_function_refines_the_important_direction() {
     );
     assert!(levels.windows(2).all(|w| w[0] >= w[1]), "levels {levels:?}");
     assert!(levels[0] > levels[5], "levels {levels:?}");
-    // every refinement of dimension 1's axis is taken before the last dimension's second
+    // more indices of the set refine dimension 1 than dimension 6
     let per_dim = |j: usize| grid.index_set().iter().filter(|k| k[j] > 1).count();
     assert!(
         per_dim(0) > per_dim(5),
@@ -292,6 +292,25 @@ fn budget_is_respected_and_generations_are_prefixes() {
         }
         assert_eq!(end, grid.len());
         assert_eq!(grid.weights().len(), grid.len());
+    }
+}
+
+/// Reference: the refinement is a deterministic sequence, so a stop for a smaller budget or a
+/// looser tolerance is a prefix of the longer refinement: the same generations and keys (what
+/// a study resumed with a larger budget or a tighter tolerance relies on).
+#[test]
+fn smaller_budget_or_looser_tolerance_is_a_prefix() {
+    let run = |tolerance: f64, budget: usize| {
+        let settings = AdaptiveSettings::new(tolerance, budget).expect("settings");
+        AdaptiveGrid::run(6, settings, exp_batch).expect("refinement")
+    };
+    let long = run(1e-4, 1000);
+    for short in [run(1e-4, 60), run(1e-2, 1000)] {
+        let n = short.generations().len();
+        assert!(n > 3 && n < long.generations().len(), "{n} generations");
+        // the short run's last generation is complete in both
+        assert_eq!(short.generations(), &long.generations()[..n]);
+        assert_eq!(short.keys(), &long.keys()[..short.len()]);
     }
 }
 
