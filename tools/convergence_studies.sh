@@ -18,7 +18,9 @@
 # The first prints, per case x quantity x level, the worst hold-out error, the largest index
 # change, the verdict, and the PCE orders 2..6 each level's grid integrates exactly; the
 # second the RM kink scans and the smooth reading's gain. Measured (2 threads, nice 10, a
-# machine shared with other builds): 7 492 s and 758 MB, 832 s and 182 MB, 565 s and 200 MB.
+# machine shared with other builds) on 2026-12-24, network55 at 0.5 ml/mmHg: proximal-distal
+# 1 905 s and 781 MB, proximal 451 s and 188 MB, inflow 520 s and 206 MB (before, 0.25 ml/mmHg
+# and the solver of issue 10: 7 492 s and 758 MB, 832 s and 182 MB, 565 s and 200 MB).
 set -euo pipefail
 dir=${1:?usage: tools/convergence_studies.sh DIR [PULSESCOPE] [THREADS]}
 ps=${2:-target/release/pulsescope}
