@@ -85,3 +85,65 @@ fn a_two_value_sweep_as_csv() {
     };
     assert!(pp(rows[3]) > pp(rows[1]), "{out}");
 }
+
+const LIMBS10: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/presets/cases/limbs10.toml");
+
+#[test]
+fn case_inputs_are_parameters_with_case() {
+    // Without --case a case input is unknown, and the message says how to get it.
+    let (code, _, err) = scan(&["--param", "R_lleg=1.1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("unknown parameter `R_lleg`") && err.contains("--case NAME|FILE adds"),
+        "{err}"
+    );
+    // With it, the case's inputs are listed (T, Qmean, Qmax are the scan's own parameters).
+    let (code, _, err) = scan(&["--case", LIMBS10, "--param", "nosuch=1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(
+            "an input of case `limbs10`: beta_aorta, R_rarm, R_larm, R_lleg, R_rleg, C_p, mu"
+        ),
+        "{err}"
+    );
+    // A value the parameter cannot take is refused before anything runs, naming it.
+    let (code, _, err) = scan(&["--case", LIMBS10, "--param", "mu=-1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("mu=-1"), "{err}");
+    let (code, _, err) = scan(&["--case", "nosuch-case", "--param", "T=1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--case nosuch-case: "), "{err}");
+}
+
+#[test]
+fn a_case_input_sweep_prints_its_values_as_written() {
+    let (code, out, err) = scan(&[
+        "--case",
+        LIMBS10,
+        "--param",
+        "R_lleg=0.9,1.2",
+        "--artery",
+        "1",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        rows[0],
+        "R_lleg,id,name,group,p_mean_mmhg,pp_mmhg,ad_percent,rm,af_pp"
+    );
+    assert_eq!(rows.len(), 3, "{out}");
+    assert!(rows[1].starts_with("0.9,1,"), "{out}");
+    assert!(rows[2].starts_with("1.2,1,"), "{out}");
+    // Physics check (steady flow: mean pressure = mean flow x total resistance + venous
+    // pressure): a larger resistance of the left leg's outlets, at the same cardiac output,
+    // raises the mean pressure at the aortic root.
+    let p = |r: &str| -> f64 {
+        r.split(',')
+            .nth(4)
+            .and_then(|v| v.parse().ok())
+            .expect("a p_mean value")
+    };
+    assert!(p(rows[2]) > p(rows[1]), "{out}");
+}

@@ -5,7 +5,7 @@ mod close;
 use close::assert_close;
 
 use crossterm::event::{Event as TermEvent, KeyCode, KeyEvent, KeyModifiers};
-use pulsescope::study::scan::{ScanParam, StiffnessTarget};
+use pulsescope::study::scan::{Knob, ScanParam, StiffnessTarget};
 use pulsescope::tui::app::{CaseState, Mode, Row};
 use pulsescope::tui::data::{Qoi, StudyMsg};
 use pulsescope::tui::fixture;
@@ -162,7 +162,12 @@ fn keys_move_fold_and_pick_the_quantity() {
     ch(&mut app, '?');
     assert!(app.help_open());
     ch(&mut app, 'j');
-    assert!(!app.help_open(), "any key closes the help");
+    assert!(app.help_open(), "j scrolls the help");
+    assert_eq!(app.help_scroll(), 1);
+    ch(&mut app, 'k');
+    assert_eq!(app.help_scroll(), 0);
+    ch(&mut app, 'x');
+    assert!(!app.help_open(), "any other key closes the help");
     ch(&mut app, 'q');
     assert!(app.quit());
 }
@@ -200,11 +205,13 @@ fn scan_supersedes_and_drops_stale_results() {
         fx,
         vec![Effect::StartScan {
             generation: 1,
-            params: p1
+            params: p1,
+            inputs: Vec::new(),
+            knobs: None,
         }]
     );
     ch(&mut app, 'l');
-    assert_eq!(app.scan().selected, ScanParam::QMean);
+    assert_eq!(app.scan().selected, Knob::Param(ScanParam::QMean));
     let fx = ch(&mut app, '-');
     assert!(matches!(fx[0], Effect::StartScan { generation: 2, .. }));
     // Generation 1 finishing late is stale: dropped.

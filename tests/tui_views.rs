@@ -13,7 +13,7 @@ use close::assert_close;
 use crossterm::event::{
     Event as TermEvent, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
-use pulsescope::study::scan::ScanParam;
+use pulsescope::study::scan::{Knob, ScanParam};
 use pulsescope::tui::data::{Qoi, StudyMsg};
 use pulsescope::tui::fixture;
 use pulsescope::tui::scan_mode::ScanSource;
@@ -162,7 +162,7 @@ fn outside_its_ranges_the_surrogate_is_not_shown_and_the_screen_says_why() {
     );
     key(&mut app, KeyCode::Char('0'));
     assert_eq!(app.scan_source(), ScanSource::Surrogate(3), "back inside");
-    while app.scan().selected != ScanParam::Stiffness {
+    while app.scan().selected != Knob::Param(ScanParam::Stiffness) {
         key(&mut app, KeyCode::Right);
     }
     key(&mut app, KeyCode::Char('+'));

@@ -5,22 +5,25 @@ use super::output::ellipsize;
 use super::{CliError, Format};
 use crate::preset::{self, Scenario};
 use crate::study::scan::{
-    linspace, run_sweep, sweep_grid, ScanError, ScanParam, ScanParams, ScanResult, StiffnessTarget,
-    Sweep, MAX_POINTS,
+    knob_name, linspace, run_sweep, sweep_grid, CaseKnobs, Knob, ScanError, ScanParam, ScanParams,
+    ScanPoint, ScanResult, StiffnessTarget, Sweep, MAX_POINTS,
 };
 use crate::units::pa_to_mmhg;
 use clap::Args;
 use serde::Serialize;
 use std::io::Write;
+use std::sync::Arc;
 
 /// Sweeps one parameter (or a grid of two) of the deterministic model on the thread pool and
 /// prints the quantities of every artery for each value.
 ///
 /// Parameters: period-s (T, s), q-mean-ml-s (Qmean, ml/s), q-max-ml-s (Qmax, ml/s) and
 /// stiffness (factor on beta of the aorta, or of the artery --stiffness-of names); the short
-/// names (T, Qmean, Qmax, as `predict` takes them) work too. Values: `LO:HI:N` (N >= 2 equally
-/// spaced, ends included), `A,B,C`, or one value. Values outside the physiological ranges are
-/// refused unless --force.
+/// names (T, Qmean, Qmax, as `predict` takes them) work too. With --case, every input of the
+/// case is a parameter too, by its name in the case file (`--case limbs10.toml --param
+/// R_lleg=0.8:1.2:5`), in the case's unit. Values: `LO:HI:N` (N >= 2 equally spaced, ends
+/// included), `A,B,C`, or one value; printed as written. Values of T, Qmean, Qmax and the
+/// stiffness outside the physiological ranges are refused unless --force.
 #[derive(Args, Debug)]
 pub struct ScanArgs {
     #[arg(long = "param", value_name = "NAME=VALUES", required = true, help = param_help())]
@@ -34,9 +37,14 @@ pub struct ScanArgs {
     /// Only these artery ids (comma-separated); all by default.
     #[arg(long, value_name = "IDS", value_delimiter = ',')]
     pub artery: Vec<u32>,
-    /// Preset: a built-in name or a TOML file (needs a Stevens inflow).
-    #[arg(long, visible_alias = "network", default_value = crate::preset::DEFAULT_NETWORK)]
-    pub preset: String,
+    /// Preset: a built-in name or a TOML file (needs a Stevens inflow); default: the case's own
+    /// network with --case, else network55.
+    #[arg(long, visible_alias = "network")]
+    pub preset: Option<String>,
+    /// A case (built-in name or case file) whose inputs --param may name; the scan runs on
+    /// its network (its scenario), the inputs not swept at the network's own values.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub case: Option<String>,
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
 }
@@ -56,7 +64,8 @@ fn param_help() -> String {
         })
         .collect();
     format!(
-        "NAME=LO:HI:N (N >= 2), NAME=A,B,C or NAME=V; once for a sweep, twice for a grid. NAME: {}",
+        "NAME=LO:HI:N (N >= 2), NAME=A,B,C or NAME=V; once for a sweep, twice for a grid. NAME: {}; \
+         with --case, any input of the case by its name (in the case's unit)",
         names.join(", ")
     )
 }
@@ -81,23 +90,73 @@ fn param_named(name: &str) -> Option<ScanParam> {
     })
 }
 
+/// The dimension a `--param` name means: a case input by its name first (T, Qmean, Qmax of
+/// the case are the parameters of that name), then a parameter's name.
+fn knob_named(knobs: Option<&CaseKnobs>, name: &str) -> Option<Knob> {
+    knobs
+        .and_then(|k| k.find(name))
+        .map(Knob::Input)
+        .or_else(|| param_named(name).map(Knob::Param))
+}
+
+/// Every allowed `--param` name, for messages.
+fn allowed_names(knobs: Option<&CaseKnobs>) -> String {
+    let short: Vec<&str> = ScanParam::ALL.iter().map(|p| p.label()).collect();
+    let mut s = format!("{} (or {})", ScanParam::names(), short.join(", "));
+    match knobs {
+        Some(k) if !k.knobs.is_empty() => {
+            let names: Vec<&str> = k.knobs.iter().map(|k| k.name.as_str()).collect();
+            s.push_str(&format!(
+                ", or an input of case `{}`: {}",
+                k.case.name,
+                names.join(", ")
+            ));
+        }
+        Some(_) => {}
+        None => s.push_str("; --case NAME|FILE adds the inputs of a case"),
+    }
+    s
+}
+
 /// Parses `NAME=LO:HI:N`, `NAME=A,B,C` or `NAME=V` into the parameter and its values.
 pub fn parse_sweep(s: &str) -> Result<Sweep, CliError> {
+    parse_sweep_of(None, s)
+}
+
+/// [`parse_sweep`] with the inputs of a case as parameters too.
+pub fn parse_sweep_of(knobs: Option<&CaseKnobs>, s: &str) -> Result<Sweep, CliError> {
     let bad = |m: String| CliError::input(format!("--param `{s}`: {m}"));
     let Some((name, spec)) = s.split_once('=') else {
         return Err(bad(format!(
             "expected NAME=LO:HI:N, NAME=A,B,C or NAME=V with NAME one of {}",
-            ScanParam::names()
+            allowed_names(knobs)
         )));
     };
-    let param = param_named(name.trim()).ok_or_else(|| {
-        let short: Vec<&str> = ScanParam::ALL.iter().map(|p| p.label()).collect();
+    let knob = knob_named(knobs, name.trim()).ok_or_else(|| {
         bad(format!(
-            "unknown parameter `{name}`; allowed: {} (or {})",
-            ScanParam::names(),
-            short.join(", ")
+            "unknown parameter `{name}`; allowed: {}",
+            allowed_names(knobs)
         ))
     })?;
+    let values = parse_values(spec, name.trim(), &bad)?;
+    if let Knob::Param(param) = knob {
+        let (min, max) = param.range();
+        if let Some(v) = values.iter().find(|v| !(**v > 0.0)) {
+            return Err(bad(format!(
+                "{} = {v} must be positive (a useful range is {min} to {max})",
+                param.cli_name()
+            )));
+        }
+    }
+    Ok(Sweep { knob, values })
+}
+
+/// The values of `LO:HI:N`, `A,B,C` or `V`.
+fn parse_values(
+    spec: &str,
+    name: &str,
+    bad: &dyn Fn(String) -> CliError,
+) -> Result<Vec<f64>, CliError> {
     let num = |t: &str| -> Result<f64, CliError> {
         t.trim()
             .parse::<f64>()
@@ -105,42 +164,32 @@ pub fn parse_sweep(s: &str) -> Result<Sweep, CliError> {
             .filter(|v| v.is_finite())
             .ok_or_else(|| bad(format!("`{t}` is not a number: expected a finite number")))
     };
-    let values = if spec.contains(':') {
-        let parts: Vec<&str> = spec.split(':').collect();
-        let [lo, hi, n] = parts[..] else {
-            return Err(bad(format!(
-                "expected a range LO:HI:N (three fields) or values V1,V2,..., got {} fields",
-                parts.len()
-            )));
-        };
-        let (lo, hi) = (num(lo)?, num(hi)?);
-        let n: usize = n.trim().parse().map_err(|_| {
-            bad(format!(
-                "the count `{n}` must be a whole number from 1 to {MAX_POINTS}"
-            ))
-        })?;
-        if n == 0 || n > MAX_POINTS {
-            return Err(bad(format!("the count {n} must be from 1 to {MAX_POINTS}")));
-        }
-        if n == 1 && lo != hi {
-            return Err(bad(format!(
-                "the count 1 would run {lo} alone: a range LO:HI:N must have N >= 2 (ends \
-                 included), or give the one value as {}={lo}",
-                name.trim()
-            )));
-        }
-        linspace(lo, hi, n)
-    } else {
-        spec.split(',').map(num).collect::<Result<Vec<_>, _>>()?
-    };
-    let (min, max) = param.range();
-    if let Some(v) = values.iter().find(|v| !(**v > 0.0)) {
+    if !spec.contains(':') {
+        return spec.split(',').map(num).collect();
+    }
+    let parts: Vec<&str> = spec.split(':').collect();
+    let [lo, hi, n] = parts[..] else {
         return Err(bad(format!(
-            "{} = {v} must be positive (a useful range is {min} to {max})",
-            param.cli_name()
+            "expected a range LO:HI:N (three fields) or values V1,V2,..., got {} fields",
+            parts.len()
+        )));
+    };
+    let (lo, hi) = (num(lo)?, num(hi)?);
+    let n: usize = n.trim().parse().map_err(|_| {
+        bad(format!(
+            "the count `{n}` must be a whole number from 1 to {MAX_POINTS}"
+        ))
+    })?;
+    if n == 0 || n > MAX_POINTS {
+        return Err(bad(format!("the count {n} must be from 1 to {MAX_POINTS}")));
+    }
+    if n == 1 && lo != hi {
+        return Err(bad(format!(
+            "the count 1 would run {lo} alone: a range LO:HI:N must have N >= 2 (ends \
+             included), or give the one value as {name}={lo}"
         )));
     }
-    Ok(Sweep { param, values })
+    Ok(linspace(lo, hi, n))
 }
 
 #[derive(Serialize)]
@@ -157,9 +206,10 @@ struct ScanRow {
     af_pp: Option<f64>,
 }
 
-/// The column name of a swept parameter.
-fn column(p: ScanParam) -> String {
-    p.cli_name().replace('-', "_")
+/// The column name of a swept dimension: the parameter's command-line name with `_`, or the
+/// case input's name.
+fn column(knobs: Option<&CaseKnobs>, k: Knob) -> String {
+    knob_name(knobs, k).replace('-', "_")
 }
 
 /// The stiffness target of `--stiffness-of`.
@@ -183,30 +233,56 @@ fn stiffness_target(sc: &Scenario, of: &str) -> Result<StiffnessTarget, CliError
     }
 }
 
-/// The scenario, the swept parameters and the checked grid of a command line.
-fn plan(a: &ScanArgs) -> Result<(Scenario, Vec<ScanParam>, Vec<ScanParams>), CliError> {
+/// What a command line runs: the scenario, the case's knobs, the swept dimensions and the
+/// checked grid.
+struct Plan {
+    sc: Scenario,
+    knobs: Option<CaseKnobs>,
+    swept: Vec<Knob>,
+    points: Vec<ScanPoint>,
+}
+
+/// The scenario (the case's, or the preset's) and the case's knobs of `--case`/`--preset`.
+fn base(a: &ScanArgs) -> Result<(Scenario, Option<CaseKnobs>), CliError> {
+    match &a.case {
+        Some(c) => {
+            let case = crate::study::case::resolve_on(c, a.preset.as_deref())
+                .map_err(|e| CliError::input(format!("--case {c}: {e}")))?;
+            let sc = case.scenario.clone();
+            Ok((sc, Some(CaseKnobs::of_case(Arc::new(case)))))
+        }
+        None => {
+            let name = a.preset.as_deref().unwrap_or(preset::DEFAULT_NETWORK);
+            let sc = preset::resolve(name).map_err(|e| CliError::input(e.to_string()))?;
+            Ok((sc, None))
+        }
+    }
+}
+
+/// The plan of a command line; every point is checked before any runs.
+fn plan(a: &ScanArgs) -> Result<Plan, CliError> {
     if a.params.len() > 2 {
         return Err(CliError::input(format!(
             "--param given {} times: a scan sweeps one parameter or a grid of two",
             a.params.len()
         )));
     }
+    let (sc, knobs) = base(a)?;
     let sweeps = a
         .params
         .iter()
-        .map(|s| parse_sweep(s))
+        .map(|s| parse_sweep_of(knobs.as_ref(), s))
         .collect::<Result<Vec<_>, _>>()?;
     if let [x, y] = &sweeps[..] {
-        if x.param == y.param {
+        if x.knob == y.knob {
             return Err(CliError::input(format!(
                 "--param {} given twice: a grid needs two different parameters",
-                x.param.cli_name()
+                knob_name(knobs.as_ref(), x.knob)
             )));
         }
     }
-    let sc = preset::resolve(&a.preset).map_err(|e| CliError::input(e.to_string()))?;
-    let mut base = ScanParams::nominal(&sc);
-    base.target = stiffness_target(&sc, &a.stiffness_of)?;
+    let mut params = ScanParams::nominal(&sc);
+    params.target = stiffness_target(&sc, &a.stiffness_of)?;
     for id in &a.artery {
         if sc.network.index_of(*id).is_none() {
             return Err(CliError::input(format!(
@@ -215,52 +291,66 @@ fn plan(a: &ScanArgs) -> Result<(Scenario, Vec<ScanParam>, Vec<ScanParams>), Cli
             )));
         }
     }
+    let centre = ScanPoint {
+        params,
+        inputs: knobs.as_ref().map_or_else(Vec::new, CaseKnobs::nominal),
+    };
     let points =
-        sweep_grid(base, &sweeps).map_err(|e: ScanError| CliError::input(e.to_string()))?;
-    let swept: Vec<ScanParam> = sweeps.iter().map(|s| s.param).collect();
-    // Check every point before running any.
+        sweep_grid(&centre, &sweeps).map_err(|e: ScanError| CliError::input(e.to_string()))?;
+    let swept: Vec<Knob> = sweeps.iter().map(|s| s.knob).collect();
+    let k = knobs.as_ref();
     for pt in &points {
-        pt.apply(&sc)
-            .map_err(|e| CliError::input(format!("{}: {e}", pt.describe(&swept))))?;
+        pt.apply(&sc, k)
+            .map_err(|e| CliError::input(format!("{}: {e}", pt.describe(k, &swept))))?;
     }
     // The solver's bounds first (they hold with --force too), then the physiological ranges.
     if !a.force {
         for (text, sw) in a.params.iter().zip(&sweeps) {
+            let Knob::Param(param) = sw.knob else {
+                continue;
+            };
             if let Some((v, m)) = sw
                 .values
                 .iter()
-                .find_map(|&v| super::plausible::problem(sw.param, v).map(|m| (v, m)))
+                .find_map(|&v| super::plausible::problem(param, v).map(|m| (v, m)))
             {
                 return Err(CliError::input(format!(
                     "--param `{text}`: {} = {v}: {m}",
-                    sw.param.cli_name()
+                    param.cli_name()
                 )));
             }
         }
     }
-    Ok((sc, swept, points))
+    Ok(Plan {
+        sc,
+        knobs,
+        swept,
+        points,
+    })
 }
 
 /// `pulsescope scan`.
 pub fn scan(a: &ScanArgs) -> Result<(), CliError> {
-    let (sc, swept, points) = plan(a)?;
+    let p = plan(a)?;
+    let k = p.knobs.as_ref();
     eprintln!(
         "scan: {} runs of `{}` on {} threads",
-        points.len(),
-        sc.name,
+        p.points.len(),
+        p.sc.name,
         rayon::current_num_threads()
     );
     let t0 = std::time::Instant::now();
-    let results = run_sweep(&sc, &points);
+    let results = run_sweep(&p.sc, k, &p.points);
     eprintln!("scan: done in {:.1} s", t0.elapsed().as_secs_f64());
+    let columns: Vec<String> = p.swept.iter().map(|s| column(k, *s)).collect();
     let mut rows = Vec::new();
     let mut failed = 0;
-    for (pt, r) in points.iter().zip(&results) {
+    for (pt, r) in p.points.iter().zip(&results) {
         match r {
-            Ok(r) => push_rows(&mut rows, pt, r, &swept, &a.artery),
+            Ok(r) => push_rows(&mut rows, pt, r, (k, &p.swept), &a.artery),
             Err(e) => {
                 failed += 1;
-                eprintln!("scan: {} failed: {e}", pt.describe(&swept));
+                eprintln!("scan: {} failed: {e}", pt.describe(k, &p.swept));
             }
         }
     }
@@ -270,14 +360,14 @@ pub fn scan(a: &ScanArgs) -> Result<(), CliError> {
         Format::Json => serde_json::to_writer_pretty(&mut w, &rows)
             .map_err(|e| e.to_string())
             .and_then(|_| writeln!(w).map_err(|e| e.to_string())),
-        Format::Csv => write_csv(&mut w, &swept, &rows).map_err(|e| e.to_string()),
-        Format::Table => write_table(&mut w, &swept, &rows).map_err(|e| e.to_string()),
+        Format::Csv => write_csv(&mut w, &columns, &rows).map_err(|e| e.to_string()),
+        Format::Table => write_table(&mut w, &columns, &rows).map_err(|e| e.to_string()),
     };
     res.map_err(|e| CliError::failed(format!("writing the output: {e}")))?;
     if failed > 0 {
         return Err(CliError::failed(format!(
             "{failed} of {} runs failed",
-            points.len()
+            p.points.len()
         )));
     }
     Ok(())
@@ -286,15 +376,15 @@ pub fn scan(a: &ScanArgs) -> Result<(), CliError> {
 /// The rows of one finished point (the selected arteries only, all when none is selected).
 fn push_rows(
     rows: &mut Vec<ScanRow>,
-    pt: &ScanParams,
+    pt: &ScanPoint,
     r: &ScanResult,
-    swept: &[ScanParam],
+    (knobs, swept): (Option<&CaseKnobs>, &[Knob]),
     arteries: &[u32],
 ) {
     if !r.converged {
         eprintln!(
             "warning: {}: not periodic after {} cycles",
-            pt.describe(swept),
+            pt.describe(knobs, swept),
             r.cycles
         );
     }
@@ -303,7 +393,10 @@ fn push_rows(
             continue;
         }
         rows.push(ScanRow {
-            params: swept.iter().map(|p| (column(*p), pt.get(*p))).collect(),
+            params: swept
+                .iter()
+                .map(|k| (column(knobs, *k), pt.get(*k)))
+                .collect(),
             id: q.id,
             name: q.name.clone(),
             group: q.group.clone(),
@@ -316,10 +409,10 @@ fn push_rows(
     }
 }
 
-fn write_csv(w: &mut impl Write, swept: &[ScanParam], rows: &[ScanRow]) -> Result<(), csv::Error> {
+fn write_csv(w: &mut impl Write, columns: &[String], rows: &[ScanRow]) -> Result<(), csv::Error> {
     // The flattened map does not serialize to CSV: write the records by hand.
     let mut c = csv::Writer::from_writer(w);
-    let mut head: Vec<String> = swept.iter().map(|p| column(*p)).collect();
+    let mut head: Vec<String> = columns.to_vec();
     head.extend(
         [
             "id",
@@ -335,14 +428,10 @@ fn write_csv(w: &mut impl Write, swept: &[ScanParam], rows: &[ScanRow]) -> Resul
     );
     c.write_record(&head)?;
     for r in rows {
-        // In the sweep order (the map's own order is alphabetical).
+        // In the sweep order (the map's own order is alphabetical); values as written.
         let mut rec = Vec::with_capacity(head.len());
-        for p in swept {
-            rec.push(
-                r.params
-                    .get(&column(*p))
-                    .map_or(String::new(), |v| v.to_string()),
-            );
+        for col in columns {
+            rec.push(r.params.get(col).map_or(String::new(), |v| v.to_string()));
         }
         rec.extend([
             r.id.to_string(),
@@ -360,9 +449,9 @@ fn write_csv(w: &mut impl Write, swept: &[ScanParam], rows: &[ScanRow]) -> Resul
     Ok(())
 }
 
-fn write_table(w: &mut impl Write, swept: &[ScanParam], rows: &[ScanRow]) -> std::io::Result<()> {
-    for p in swept {
-        write!(w, "{:>12} ", p.cli_name())?;
+fn write_table(w: &mut impl Write, columns: &[String], rows: &[ScanRow]) -> std::io::Result<()> {
+    for col in columns {
+        write!(w, "{col:>12} ")?;
     }
     writeln!(
         w,
@@ -370,9 +459,13 @@ fn write_table(w: &mut impl Write, swept: &[ScanParam], rows: &[ScanRow]) -> std
         "id", "artery", "p mmHg", "PP mmHg", "AD %", "RM", "AF"
     )?;
     for r in rows {
-        for p in swept {
-            let v = r.params.get(&column(*p)).copied().unwrap_or(f64::NAN);
-            write!(w, "{v:>12.4} ")?;
+        for col in columns {
+            // As written: the shortest text that reads back as the value.
+            let v = r
+                .params
+                .get(col)
+                .map_or_else(|| "-".to_string(), |v| v.to_string());
+            write!(w, "{v:>12} ")?;
         }
         let af = r
             .af_pp

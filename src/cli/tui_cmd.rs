@@ -31,6 +31,10 @@ pub struct TuiArgs {
     /// or a preset file; default: each case's own (studies then go to studies/<case>-<network>).
     #[arg(long)]
     pub network: Option<String>,
+    /// Open this case as a tab (a built-in case name or a case file; again for more, at most
+    /// 9, keys 1-9); default: the built-in cases. Its study is `<studies>/<case name>`.
+    #[arg(long = "case", value_name = "NAME|FILE", conflicts_with = "watch")]
+    pub cases: Vec<String>,
 }
 
 /// The values of `--color`.
@@ -86,6 +90,7 @@ impl Default for TuiArgs {
             color: o.color.into(),
             no_mouse: !o.mouse,
             network: o.network,
+            cases: o.cases,
         }
     }
 }
@@ -100,6 +105,7 @@ impl From<&TuiArgs> for crate::tui::Options {
             color: a.color.into(),
             mouse: !a.no_mouse,
             network: a.network.clone(),
+            cases: a.cases.clone(),
         }
     }
 }
@@ -111,6 +117,9 @@ pub fn tui(a: &TuiArgs) -> Result<(), CliError> {
             code: 128 + n,
             message: e.to_string(),
         },
+        e @ (crate::tui::LaunchError::Case(_) | crate::tui::LaunchError::CaseAndWatch) => {
+            CliError::input(e.to_string())
+        }
         e => CliError::failed(e.to_string()),
     })
 }

@@ -11,15 +11,29 @@
 //! Each parameter kind is applied to the scenario by one function ([`apply_inflow`],
 //! [`apply_stiffness`]), so that the scenario-editing methods of the model types can take their
 //! place one by one.
+//!
+//! A scan can also nudge the inputs of a case ([`CaseKnobs`]): every input that is not one of
+//! T, Qmean, Qmax (those are the parameters above), in the case's unit. An input's nominal
+//! value is the network's own (1 for a factor, 0 for a KL variable or a time shift, the
+//! network's c0, compliance, venous pressure, viscosity or density otherwise); an input at its
+//! nominal value changes nothing, one away from it is written into the scenario as a study's
+//! point would write it ([`crate::study::sample::scenario_at`], after T, Qmean, Qmax and the
+//! stiffness factor). A KL variable away from 0 applies the case's field (the others at 0).
+//!
+//! Values are kept as written: a nudge lands on a multiple of its step and is then rounded to
+//! 12 significant digits ([`tidy`]), so that 1 + 2 x 0.1 is 1.2 and prints as `1.2`, not
+//! `1.2000000000000002`.
 
 use crate::analysis::physiology::{physiology, Physiology};
 use crate::analysis::qoi::{network_quantities, ArteryQuantities};
 use crate::inflow::{Inflow, InflowError};
 use crate::preset::{EditError, Scenario, StevensEdit};
 use crate::solver::{simulate::simulate_from, PeriodicState, SolverError};
+use crate::study::case::{Case, Parameter, Setting};
 use crate::study::Qoi;
-use crate::units::{m3s_to_mls, mls_to_m3s};
+use crate::units::{m3s_to_mls, mls_to_m3s, pa_to_mmhg, PA_PER_MMHG};
 use rayon::prelude::*;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// Most points one sweep grid may have.
@@ -133,6 +147,14 @@ pub enum ScanError {
     TooManyPoints { points: usize },
     #[error(transparent)]
     Size(crate::preset::SettingError),
+    #[error("{name} = {value}: {message}")]
+    Input {
+        name: String,
+        value: f64,
+        message: String,
+    },
+    #[error("{0} is not an input of the case")]
+    NoInput(String),
 }
 
 /// The values of the scan parameters (display units: s, ml/s, ml/s, factor).
@@ -197,7 +219,7 @@ impl ScanParams {
         let (lo, hi) = p.range();
         let s = p.step();
         let v = self.get(p) + s * steps as f64;
-        let v = ((v / s).round() * s).clamp(lo, hi);
+        let v = tidy((v / s).round() * s).clamp(lo, hi);
         self.set(p, v);
     }
 
@@ -217,6 +239,264 @@ impl ScanParams {
             .map(|p| format!("{}={}", p.cli_name(), self.get(*p)))
             .collect::<Vec<_>>()
             .join(" ")
+    }
+}
+
+/// `x` rounded to 12 significant digits: the decimal a sum of decimal steps means (`1 + 2 x
+/// 0.1` is `1.2`), which then prints as written (Rust prints the shortest text that reads back
+/// as the same number).
+pub fn tidy(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.11e}").parse().unwrap_or(x)
+}
+
+/// A step for key presses: about a quarter of `spread`, rounded down to 1, 2 or 5 times a
+/// power of ten.
+fn nice_step(spread: f64) -> f64 {
+    if !(spread.is_finite() && spread > 0.0) {
+        return 0.1;
+    }
+    let raw = spread / 4.0;
+    let p = 10f64.powf(raw.log10().floor());
+    let m = tidy(raw / p);
+    let k = if m >= 5.0 {
+        5.0
+    } else if m >= 2.0 {
+        2.0
+    } else {
+        1.0
+    };
+    tidy(k * p)
+}
+
+/// One scannable input of a case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseKnob {
+    /// Its index among the case's inputs.
+    pub input: usize,
+    pub name: String,
+    pub unit: String,
+    /// The network's own value: at it, the input changes nothing.
+    pub nominal: f64,
+    /// One key press changes it by this much.
+    pub step: f64,
+    /// The values a key press may reach: the study's range, widened to hold the nominal value.
+    pub range: (f64, f64),
+}
+
+/// The inputs of a case a scan can nudge besides T, Qmean, Qmax and the stiffness factor
+/// (every other input, in the case's order), with the case that writes them.
+#[derive(Clone, Debug)]
+pub struct CaseKnobs {
+    pub case: Arc<Case>,
+    pub knobs: Vec<CaseKnob>,
+}
+
+impl PartialEq for CaseKnobs {
+    /// The same knobs of the same case (by name and text hash; the case has no equality).
+    fn eq(&self, other: &Self) -> bool {
+        self.case.name == other.case.name
+            && self.case.hash == other.case.hash
+            && self.knobs == other.knobs
+    }
+}
+
+/// The network's own value of what `p` sets (see the module docs); `None` for T, Qmean, Qmax.
+fn network_value(sc: &Scenario, p: &Parameter) -> Option<f64> {
+    let net = &sc.network;
+    Some(match p {
+        Parameter::Period | Parameter::QMean | Parameter::QMax => return None,
+        Parameter::C0 { vessel, .. } => {
+            let v = net.vessels.get(*vessel)?;
+            v.c0_at(0.5 * v.length_m, net.blood.rho)
+        }
+        Parameter::KlMode { .. } => 0.0,
+        Parameter::Setting(s) => match s {
+            Setting::Vessel { .. } | Setting::Outlet { .. } | Setting::InflowScale => 1.0,
+            Setting::InflowShift => 0.0,
+            Setting::PeripheralCompliance => net.peripheral_compliance() * PA_PER_MMHG * 1e6,
+            Setting::VenousPressure => net
+                .outlets
+                .iter()
+                .find_map(|(_, o)| o.venous_pressure())
+                .map_or(0.0, pa_to_mmhg),
+            Setting::BloodViscosity => 1e3 * net.blood.mu,
+            Setting::BloodDensity => net.blood.rho,
+        },
+    })
+}
+
+impl CaseKnobs {
+    /// The knobs of `case` on its own scenario.
+    pub fn of_case(case: Arc<Case>) -> CaseKnobs {
+        let knobs = case
+            .inputs
+            .iter()
+            .enumerate()
+            .filter_map(|(k, i)| {
+                let nominal = tidy(network_value(&case.scenario, &i.parameter)?);
+                let (lo, hi) = i.distribution.support();
+                Some(CaseKnob {
+                    input: k,
+                    name: i.name.clone(),
+                    unit: i.parameter.unit().to_string(),
+                    nominal,
+                    step: nice_step(i.distribution.std()),
+                    range: (lo.min(nominal), hi.max(nominal)),
+                })
+            })
+            .collect();
+        CaseKnobs { case, knobs }
+    }
+
+    /// The knob called `name` (the case's input name, case-insensitive).
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.knobs
+            .iter()
+            .position(|k| k.name.eq_ignore_ascii_case(name))
+    }
+
+    /// Every knob at its nominal value.
+    pub fn nominal(&self) -> Vec<f64> {
+        self.knobs.iter().map(|k| k.nominal).collect()
+    }
+
+    /// The scenario `sc` (T, Qmean, Qmax and the stiffness already in it) with the knobs'
+    /// `values` that differ from their nominal ones written in, as a study's point writes them.
+    pub fn apply(&self, sc: Scenario, values: &[f64]) -> Result<Scenario, ScanError> {
+        let moved: Vec<(&CaseKnob, f64)> = self
+            .knobs
+            .iter()
+            .zip(values)
+            .filter(|(k, v)| **v != k.nominal)
+            .map(|(k, v)| (k, *v))
+            .collect();
+        if moved.is_empty() {
+            return Ok(sc);
+        }
+        let mut case = (*self.case).clone();
+        case.scenario = sc;
+        case.inputs = moved
+            .iter()
+            .map(|(k, _)| self.case.inputs[k.input].clone())
+            .collect();
+        let kl = case
+            .inputs
+            .iter()
+            .any(|i| matches!(i.parameter, Parameter::KlMode { .. }));
+        if !kl {
+            case.field = None;
+        }
+        let x: Vec<f64> = moved.iter().map(|(_, v)| *v).collect();
+        crate::study::sample::scenario_at(&case, &x).map_err(|e| {
+            let names: Vec<String> = moved
+                .iter()
+                .map(|(k, v)| format!("{}={v}", k.name))
+                .collect();
+            ScanError::Input {
+                name: names.join(" "),
+                value: x[0],
+                message: e.to_string(),
+            }
+        })
+    }
+}
+
+/// What one scan dimension sets: one of the four parameters or a case's input (by knob).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Knob {
+    Param(ScanParam),
+    Input(usize),
+}
+
+/// One point of a scan: the four parameters and the values of the case's knobs (empty
+/// without a case).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScanPoint {
+    pub params: ScanParams,
+    pub inputs: Vec<f64>,
+}
+
+impl ScanPoint {
+    /// The point of `params` alone (no case inputs).
+    pub fn of(params: ScanParams) -> ScanPoint {
+        ScanPoint {
+            params,
+            inputs: Vec::new(),
+        }
+    }
+
+    pub fn get(&self, k: Knob) -> f64 {
+        match k {
+            Knob::Param(p) => self.params.get(p),
+            Knob::Input(i) => self.inputs.get(i).copied().unwrap_or(f64::NAN),
+        }
+    }
+
+    pub fn set(&mut self, k: Knob, v: f64) {
+        match k {
+            Knob::Param(p) => self.params.set(p, v),
+            Knob::Input(i) => {
+                if let Some(x) = self.inputs.get_mut(i) {
+                    *x = v;
+                }
+            }
+        }
+    }
+
+    /// Nudges `k` by `steps` key steps within its range, on multiples of its step ([`tidy`]).
+    pub fn nudge(&mut self, knobs: Option<&CaseKnobs>, k: Knob, steps: i32) {
+        match k {
+            Knob::Param(p) => self.params.nudge(p, steps),
+            Knob::Input(i) => {
+                let Some(kn) = knobs.and_then(|c| c.knobs.get(i)) else {
+                    return;
+                };
+                let s = kn.step;
+                let v = self.get(k) + s * steps as f64;
+                let v = tidy((v / s).round() * s).clamp(kn.range.0, kn.range.1);
+                self.set(k, v);
+            }
+        }
+    }
+
+    /// The scenario of this point: the parameters on `base`, then the case's knobs.
+    pub fn apply(&self, base: &Scenario, knobs: Option<&CaseKnobs>) -> Result<Scenario, ScanError> {
+        let mut sc = base.clone();
+        apply_inflow(
+            &mut sc,
+            self.params.period_s,
+            self.params.q_mean_ml_s,
+            self.params.q_max_ml_s,
+        )?;
+        apply_stiffness(&mut sc, self.params.target, self.params.stiffness)?;
+        let sc = match knobs {
+            Some(k) => k.apply(sc, &self.inputs)?,
+            None => sc,
+        };
+        sc.check_size().map_err(ScanError::Size)?;
+        Ok(sc)
+    }
+
+    /// `NAME=value` of the swept dimensions, space-separated (for messages).
+    pub fn describe(&self, knobs: Option<&CaseKnobs>, swept: &[Knob]) -> String {
+        swept
+            .iter()
+            .map(|k| format!("{}={}", knob_name(knobs, *k), self.get(*k)))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+}
+
+/// The name of a dimension: the parameter's command-line name or the case input's name.
+pub fn knob_name(knobs: Option<&CaseKnobs>, k: Knob) -> String {
+    match k {
+        Knob::Param(p) => p.cli_name().to_string(),
+        Knob::Input(i) => knobs
+            .and_then(|c| c.knobs.get(i))
+            .map_or_else(|| format!("input {i}"), |k| k.name.clone()),
     }
 }
 
@@ -295,6 +575,8 @@ impl MidpointWaveforms {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScanResult {
     pub params: ScanParams,
+    /// The values of the case's knobs of this run (empty without a case).
+    pub inputs: Vec<f64>,
     pub quantities: Vec<ArteryQuantities>,
     /// Every artery's last-cycle midpoint waveforms.
     pub waveforms: Vec<MidpointWaveforms>,
@@ -306,6 +588,11 @@ pub struct ScanResult {
 }
 
 impl ScanResult {
+    /// Whether this run is of `point`.
+    pub fn is_at(&self, point: &ScanPoint) -> bool {
+        self.params == point.params && self.inputs == point.inputs
+    }
+
     /// Quantity `q` of artery `v` (SI; `None` for an unknown artery, or AF without reference).
     pub fn value(&self, v: usize, q: Qoi) -> Option<f64> {
         q.value(self.quantities.get(v)?)
@@ -350,8 +637,19 @@ pub fn run_scan_point_from(
     start: Option<&PeriodicState>,
     cancelled: &dyn Fn() -> bool,
 ) -> Result<(ScanResult, PeriodicState), ScanFailure> {
+    run_point_from(base, None, &ScanPoint::of(*params), start, cancelled)
+}
+
+/// [`run_scan_point_from`] of a point with the knobs of a case.
+pub fn run_point_from(
+    base: &Scenario,
+    knobs: Option<&CaseKnobs>,
+    point: &ScanPoint,
+    start: Option<&PeriodicState>,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<(ScanResult, PeriodicState), ScanFailure> {
     let t0 = Instant::now();
-    let sc = params.apply(base)?;
+    let sc = point.apply(base, knobs)?;
     let failure = |e| match e {
         SolverError::Cancelled => ScanFailure::Cancelled,
         e => ScanFailure::Solver(e),
@@ -373,7 +671,8 @@ pub fn run_scan_point_from(
         })
         .collect();
     let result = ScanResult {
-        params: *params,
+        params: point.params,
+        inputs: point.inputs.clone(),
         quantities,
         waveforms,
         cycles: sim.cycles,
@@ -384,76 +683,111 @@ pub fn run_scan_point_from(
     Ok((result, sim.end_state))
 }
 
-/// The values one parameter of a sweep takes.
+/// The values one dimension of a sweep takes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sweep {
-    pub param: ScanParam,
+    pub knob: Knob,
     pub values: Vec<f64>,
 }
 
-/// `n` equally spaced values from `lo` to `hi`, ends included (`lo` alone for `n` = 1).
+/// `n` equally spaced values from `lo` to `hi`, ends included (`lo` alone for `n` = 1), each
+/// [`tidy`] (so `0.8:1.2:5` is 0.8, 0.9, 1, 1.1, 1.2 as written).
 pub fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     if n == 1 {
         vec![lo]
     } else {
         (0..n)
-            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .map(|i| tidy(lo + (hi - lo) * i as f64 / (n - 1) as f64))
             .collect()
     }
 }
 
-/// The grid of one sweep or two (the first parameter slowest) around `base`: at most two
-/// different parameters and [`MAX_POINTS`] points.
-pub fn sweep_grid(base: ScanParams, sweeps: &[Sweep]) -> Result<Vec<ScanParams>, ScanError> {
+/// The grid of one sweep or two (the first dimension slowest) around `base`: at most two
+/// different dimensions and [`MAX_POINTS`] points.
+pub fn sweep_grid(base: &ScanPoint, sweeps: &[Sweep]) -> Result<Vec<ScanPoint>, ScanError> {
     if sweeps.len() > 2 {
         return Err(ScanError::TooManySweeps {
             count: sweeps.len(),
         });
     }
     if let [a, b] = sweeps {
-        if a.param == b.param {
+        if a.knob == b.knob {
             return Err(ScanError::SameParameter {
-                param: a.param.cli_name(),
+                param: match a.knob {
+                    Knob::Param(p) => p.cli_name(),
+                    Knob::Input(_) => "an input",
+                },
             });
         }
     }
-    let mut points: Vec<ScanParams> = vec![base];
+    let points: usize = sweeps.iter().map(|s| s.values.len()).product();
+    if points > MAX_POINTS {
+        return Err(ScanError::TooManyPoints { points });
+    }
+    let mut grid: Vec<ScanPoint> = vec![base.clone()];
     for s in sweeps {
-        points = points
+        grid = grid
             .iter()
             .flat_map(|pt| {
                 s.values.iter().map(move |v| {
-                    let mut q = *pt;
-                    q.set(s.param, *v);
+                    let mut q = pt.clone();
+                    q.set(s.knob, *v);
                     q
                 })
             })
             .collect();
-        if points.len() > MAX_POINTS {
-            break;
-        }
     }
-    if points.len() > MAX_POINTS {
-        return Err(ScanError::TooManyPoints {
-            points: sweeps.iter().map(|s| s.values.len()).product(),
-        });
-    }
-    Ok(points)
+    Ok(grid)
 }
 
 /// Runs every point of a grid on the rayon pool, in the grid's order: the first point cold,
 /// then every other one from the first one's end-of-cycle state (warm starts from one fixed
 /// donor, so the results do not depend on the thread count or on which run finishes first;
 /// if the first point fails, the others start cold).
-pub fn run_sweep(base: &Scenario, points: &[ScanParams]) -> Vec<Result<ScanResult, ScanFailure>> {
+pub fn run_sweep(
+    base: &Scenario,
+    knobs: Option<&CaseKnobs>,
+    points: &[ScanPoint],
+) -> Vec<Result<ScanResult, ScanFailure>> {
     let Some((first, rest)) = points.split_first() else {
         return Vec::new();
     };
-    let head = run_scan_point_from(base, first, None, &|| false);
+    let head = run_point_from(base, knobs, first, None, &|| false);
     let donor = head.as_ref().ok().map(|(_, s)| s);
     let tail: Vec<_> = rest
         .par_iter()
-        .map(|pt| run_scan_point_from(base, pt, donor, &|| false).map(|(r, _)| r))
+        .map(|pt| run_point_from(base, knobs, pt, donor, &|| false).map(|(r, _)| r))
         .collect();
     std::iter::once(head.map(|(r, _)| r)).chain(tail).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nudges_and_ranges_keep_values_as_written() {
+        // Reference: the decimals themselves (1 + 2 x 0.1 = 1.2, 0.86 + 0.02 = 0.88).
+        let mut p = ScanParams::default_for_tests();
+        p.nudge(ScanParam::Stiffness, 1);
+        p.nudge(ScanParam::Stiffness, 1);
+        assert_eq!(p.stiffness.to_string(), "1.2");
+        p.nudge(ScanParam::Period, 1);
+        assert_eq!(p.period_s.to_string(), "0.88");
+        let v: Vec<String> = linspace(0.8, 1.2, 5).iter().map(f64::to_string).collect();
+        assert_eq!(v, ["0.8", "0.9", "1", "1.1", "1.2"]);
+        // Without the rounding, 12 x 0.1 is not 1.2: the test can fail.
+        assert_ne!((12.0 * 0.1f64).to_string(), "1.2");
+        assert_eq!(tidy(12.0 * 0.1), 1.2);
+    }
+
+    #[test]
+    fn steps_are_one_two_or_five_times_a_power_of_ten() {
+        // Reference: a quarter of the spread, rounded down by hand.
+        assert_eq!(nice_step(0.2), 0.05);
+        assert_eq!(nice_step(0.447), 0.1);
+        assert_eq!(nice_step(0.0993), 0.02);
+        assert_eq!(nice_step(1.0), 0.2);
+        assert_eq!(nice_step(40.0), 10.0);
+    }
 }

@@ -51,6 +51,8 @@ pub struct App {
     case: usize,
     mode: Mode,
     help: bool,
+    /// The first line of the help box shown (it scrolls when it is taller than the screen).
+    help_scroll: usize,
     quit: bool,
     theme: Theme,
     /// The nominal run (the preset's parameters), shown in every waveform pane.
@@ -101,6 +103,7 @@ impl App {
             case: 0,
             mode: Mode::Study,
             help: false,
+            help_scroll: 0,
             quit: false,
             theme,
             nominal: None,
@@ -134,6 +137,33 @@ impl App {
         app.network = net.name.clone();
         app.topology = Topology::of(net);
         app
+    }
+
+    /// A workbench for the cases of the tabs ([`super::open_cases::resolve`]), named by their
+    /// case names, each with its inputs.
+    pub fn for_cases(
+        net: &crate::network::Network,
+        cases: &[super::open_cases::OpenCase],
+        nominal_params: ScanParams,
+        theme: Theme,
+    ) -> App {
+        let names: Vec<&str> = cases.iter().map(|c| c.case.name.as_str()).collect();
+        let mut app = App::for_network(net, &names, nominal_params, theme);
+        for (view, c) in app.cases.iter_mut().zip(cases) {
+            view.input_info = super::inputs::InputInfo::of_case(&c.case);
+            let knobs = crate::study::scan::CaseKnobs::of_case(std::sync::Arc::clone(&c.case));
+            view.knobs = (!knobs.knobs.is_empty()).then(|| std::sync::Arc::new(knobs));
+        }
+        let first = app.cases.first().and_then(|c| c.knobs.clone());
+        app.scan.set_knobs(first);
+        app
+    }
+
+    /// Gives case `case` its inputs' descriptions (the help lists them).
+    pub fn set_case_inputs(&mut self, case: usize, inputs: Vec<super::inputs::InputInfo>) {
+        if let Some(c) = self.cases.get_mut(case) {
+            c.input_info = inputs;
+        }
     }
 
     /// Turns the workbench into a follower of one study directory that another process fills
@@ -331,7 +361,37 @@ impl App {
             return self.quit_now();
         }
         if self.help {
-            // Any key closes the help; q still quits.
+            // The arrows and page keys scroll the help; any other key closes it; q still
+            // quits.
+            let lines = |s: usize| s.min(self.help_lines());
+            match k.code {
+                KeyCode::Down | KeyCode::Char('j') => {
+                    self.help_scroll = lines(self.help_scroll + 1)
+                }
+                KeyCode::Up | KeyCode::Char('k') => {
+                    self.help_scroll = self.help_scroll.saturating_sub(1)
+                }
+                KeyCode::PageDown => {
+                    self.help_scroll = lines(self.help_scroll + PAGE_ROWS as usize)
+                }
+                KeyCode::PageUp => {
+                    self.help_scroll = self.help_scroll.saturating_sub(PAGE_ROWS as usize)
+                }
+                KeyCode::Home => self.help_scroll = 0,
+                _ => {}
+            }
+            if matches!(
+                k.code,
+                KeyCode::Down
+                    | KeyCode::Up
+                    | KeyCode::Char('j')
+                    | KeyCode::Char('k')
+                    | KeyCode::PageDown
+                    | KeyCode::PageUp
+                    | KeyCode::Home
+            ) {
+                return Vec::new();
+            }
             self.help = false;
             if k.code == KeyCode::Char('q') {
                 return self.quit_now();
@@ -348,7 +408,10 @@ impl App {
     fn act(&mut self, a: Action) -> Vec<Effect> {
         match a {
             Action::Quit => return self.quit_now(),
-            Action::Help => self.help = true,
+            Action::Help => {
+                self.help = true;
+                self.help_scroll = 0;
+            }
             Action::NextCase => return self.switch_case((self.case + 1) % self.cases.len()),
             Action::PrevCase => {
                 let n = self.cases.len();
@@ -518,9 +581,10 @@ impl App {
         if to == self.case || to >= self.cases.len() {
             return Vec::new();
         }
-        let mut fx = Vec::new();
         let from = self.case;
         self.case = to;
+        // The scan nudges the visible case's inputs.
+        let mut fx = self.scan.set_knobs(self.cases[to].knobs.clone());
         if !self.live {
             return fx;
         }

@@ -85,6 +85,11 @@ pub struct CaseView {
     /// Whether the last level's indices are converged (from the engine; `None` before two
     /// levels are complete).
     pub convergence: Option<super::convergence::LevelConvergence>,
+    /// The case's inputs with their distributions (from the case itself; empty when the
+    /// workbench was not given it, e.g. a fixture).
+    pub input_info: Vec<super::inputs::InputInfo>,
+    /// The case's inputs the scan can nudge besides T, Qmean, Qmax (`None` without the case).
+    pub knobs: Option<std::sync::Arc<crate::study::scan::CaseKnobs>>,
 }
 
 impl CaseView {

@@ -121,6 +121,26 @@ impl Workers {
         }
     }
 
+    /// The engine of the workbench's tabs ([`super::open_cases::resolve`]): each case's study
+    /// runs from its `spec` in its directory.
+    pub fn for_cases(
+        tx: Sender<Event>,
+        scenario: Arc<Scenario>,
+        config: StudyConfig,
+        cases: &[super::open_cases::OpenCase],
+    ) -> Workers {
+        Workers {
+            tx,
+            scenario,
+            scans: ScanJobs::default(),
+            config,
+            dirs: cases.iter().map(|c| c.dir.clone()).collect(),
+            cases: cases.iter().map(|c| c.spec.clone()).collect(),
+            runs: cases.iter().map(|_| CaseRun::default()).collect(),
+            watcher: None,
+        }
+    }
+
     fn start_case(&mut self, case: usize) {
         let Some(name) = self.cases.get(case).cloned() else {
             return;
@@ -231,12 +251,17 @@ impl Workers {
 impl Engine for Workers {
     fn apply(&mut self, fx: Effect) {
         match fx {
-            Effect::StartScan { generation, params } => {
+            Effect::StartScan {
+                generation,
+                params,
+                inputs,
+                knobs,
+            } => {
                 let tx = self.tx.clone();
                 self.scans.start(
                     generation,
                     Arc::clone(&self.scenario),
-                    params,
+                    (crate::study::scan::ScanPoint { params, inputs }, knobs),
                     move |g, r| {
                         let _ = tx.send(Event::Scan(g, r.map(Box::new).map_err(|e| e.to_string())));
                     },

@@ -42,10 +42,13 @@ pub enum Effect {
         case: usize,
         id: RunId,
     },
-    /// Run the model for `params`, superseding any scan job that runs.
+    /// Run the model for `params` and the case's `inputs` (values of `knobs`), superseding
+    /// any scan job that runs.
     StartScan {
         generation: u64,
         params: ScanParams,
+        inputs: Vec<f64>,
+        knobs: Option<std::sync::Arc<crate::study::scan::CaseKnobs>>,
     },
     /// Stop the scan job that runs, if any.
     CancelScan,

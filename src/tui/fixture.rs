@@ -65,6 +65,7 @@ pub fn scan_result(n: usize, params: ScanParams, amp: f64) -> ScanResult {
         .collect();
     ScanResult {
         params,
+        inputs: Vec::new(),
         quantities,
         waveforms,
         cycles: 7,

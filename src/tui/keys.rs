@@ -182,7 +182,7 @@ pub const BINDINGS: &[Binding] = &[
     ),
     b(
         "←→ h l",
-        "pick T, Qmean, Qmax or the stiffness factor",
+        "pick T, Qmean, Qmax, the stiffness or an input of the case",
         Scope::Scan,
         &[
             (KeyCode::Left, Action::Scan(ScanKey::PrevParam)),

@@ -2,7 +2,7 @@
 
 use super::app::App;
 use super::data::RunId;
-use super::engine::{StudyConfig, Workers, CASES};
+use super::engine::{StudyConfig, Workers};
 use super::run_loop::{channel, run, Ended, Exit};
 use super::theme::{ColorChoice, Theme};
 use crate::study::scan::ScanParams;
@@ -28,6 +28,8 @@ pub struct Options {
     /// The network the cases run on (`None`: each case's own, [`crate::preset::DEFAULT_NETWORK`]
     /// for the built-in cases); the scan mode uses it too.
     pub network: Option<String>,
+    /// The cases to open as tabs (`--case NAME|FILE`, in order; empty: the built-in cases).
+    pub cases: Vec<String>,
 }
 
 impl Default for Options {
@@ -41,6 +43,7 @@ impl Default for Options {
             color: ColorChoice::Auto,
             mouse: true,
             network: None,
+            cases: Vec::new(),
         }
     }
 }
@@ -59,6 +62,10 @@ pub enum LaunchError {
         dir: String,
         source: store::StoreError,
     },
+    #[error(transparent)]
+    Case(#[from] super::open_cases::CaseOptionError),
+    #[error("--case and --watch: --watch follows one study directory; give one or the other")]
+    CaseAndWatch,
     #[error("terminal: {0}")]
     Terminal(#[from] std::io::Error),
     /// Studies stopped with an error (`case: message`, one a line); printed when the
@@ -70,9 +77,13 @@ pub enum LaunchError {
     Signal(i32),
 }
 
-/// Opens the workbench: the built-in cases' studies under `options.studies`, or the study
-/// directory `options.watch` another process fills.
+/// Opens the workbench: the studies of the built-in cases (or of `options.cases`) under
+/// `options.studies`, or the study directory `options.watch` another process fills. Every
+/// case is resolved and checked before the terminal is taken.
 pub fn launch(options: Options) -> Result<(), LaunchError> {
+    if options.watch.is_some() && !options.cases.is_empty() {
+        return Err(LaunchError::CaseAndWatch);
+    }
     let sc = crate::preset::resolve(
         options
             .network
@@ -112,8 +123,10 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
         workers.watch(dir.clone(), id);
         return ended(run(app, tx, rx, &mut workers, options.mouse)?);
     }
-    let app = App::for_network(&scenario.network, CASES, params, theme);
-    let mut workers = Workers::new(tx.clone(), scenario, config, CASES);
+    let cases =
+        super::open_cases::resolve(&options.cases, options.network.as_deref(), &options.studies)?;
+    let app = App::for_cases(&scenario.network, &cases, params, theme);
+    let mut workers = Workers::for_cases(tx.clone(), scenario, config, &cases);
     ended(run(app, tx, rx, &mut workers, options.mouse)?)
 }
 

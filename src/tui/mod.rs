@@ -31,9 +31,11 @@ pub mod export;
 #[doc(hidden)]
 pub mod fixture;
 mod frame_log;
+pub mod inputs;
 pub mod keys;
 pub mod launch;
 pub mod layout;
+pub mod open_cases;
 mod run_loop;
 mod running;
 pub mod scan;

@@ -6,7 +6,7 @@
 
 use crate::preset::Scenario;
 use crate::solver::PeriodicState;
-use crate::study::scan::{run_scan_point_from, ScanFailure, ScanParams, ScanResult};
+use crate::study::scan::{run_point_from, CaseKnobs, ScanFailure, ScanPoint, ScanResult};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -39,8 +39,13 @@ impl ScanJobs {
     /// its own thread (not the study pool: a scan must not queue behind study runs), and calls
     /// `done` with the result unless it was superseded (a superseded job reports nothing, so
     /// `done` never sees [`ScanFailure::Cancelled`]).
-    pub fn start<F>(&self, gen: u64, base: Arc<Scenario>, params: ScanParams, done: F)
-    where
+    pub fn start<F>(
+        &self,
+        gen: u64,
+        base: Arc<Scenario>,
+        (point, knobs): (ScanPoint, Option<Arc<CaseKnobs>>),
+        done: F,
+    ) where
         F: FnOnce(u64, Result<ScanResult, ScanFailure>) + Send + 'static,
     {
         self.generation.store(gen, Ordering::SeqCst);
@@ -51,7 +56,13 @@ impl ScanJobs {
             .spawn(move || {
                 let cancelled = || current.load(Ordering::Relaxed) != gen;
                 let start = last.lock().ok().and_then(|g| g.clone());
-                let r = run_scan_point_from(&base, &params, start.as_deref(), &cancelled);
+                let r = run_point_from(
+                    &base,
+                    knobs.as_deref(),
+                    &point,
+                    start.as_deref(),
+                    &cancelled,
+                );
                 let r = r.map(|(res, state)| {
                     if let Ok(mut g) = last.lock() {
                         *g = Some(Arc::new(state));

@@ -1,17 +1,25 @@
-//! Scan mode's state and keys: the parameters, the job generation, the last two runs and the
+//! Scan mode's state and keys: the parameters (T, Qmean, Qmax, the stiffness factor and the
+//! visible case's other inputs, [`CaseKnobs`]), the job generation, the last two runs and the
 //! surrogate's answer at the current parameters ([`SurrogateAnswer`]).
 
 use super::data::{PerQoi, SurrogateFit};
 use super::event::Effect;
 use super::keys::ScanKey;
-use crate::study::scan::{ScanParam, ScanParams, ScanResult, StiffnessTarget};
+use crate::study::scan::{
+    CaseKnobs, Knob, ScanParam, ScanParams, ScanPoint, ScanResult, StiffnessTarget,
+};
+use std::sync::Arc;
 
 /// The interactive scan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScanState {
     pub params: ScanParams,
     pub nominal_params: ScanParams,
-    pub selected: ScanParam,
+    pub selected: Knob,
+    /// The visible case's inputs besides T, Qmean, Qmax (none without a case), and their
+    /// values (`inputs[k]` of knob k).
+    pub knobs: Option<Arc<CaseKnobs>>,
+    pub inputs: Vec<f64>,
     /// The generation of the newest request; results of other generations are stale.
     pub generation: u64,
     /// Whether the newest request is still running.
@@ -30,13 +38,60 @@ impl ScanState {
         ScanState {
             params: nominal_params,
             nominal_params,
-            selected: ScanParam::Period,
+            selected: Knob::Param(ScanParam::Period),
+            knobs: None,
+            inputs: Vec::new(),
             generation: 0,
             running: false,
             current: None,
             previous: None,
             error: None,
             surrogate: None,
+        }
+    }
+
+    /// The current point (parameters and the case's inputs).
+    pub fn point(&self) -> ScanPoint {
+        ScanPoint {
+            params: self.params,
+            inputs: self.inputs.clone(),
+        }
+    }
+
+    /// Whether `r` is the run of the current point.
+    pub fn is_current(&self, r: &ScanResult) -> bool {
+        r.params == self.params && r.inputs == self.inputs
+    }
+
+    /// Every dimension, in the order of ←→: T, Qmean, Qmax, the stiffness, the case's inputs.
+    pub fn all_knobs(&self) -> Vec<Knob> {
+        let n = self.knobs.as_ref().map_or(0, |k| k.knobs.len());
+        ScanParam::ALL
+            .into_iter()
+            .map(Knob::Param)
+            .chain((0..n).map(Knob::Input))
+            .collect()
+    }
+
+    /// The visible case's inputs become the scan's (at their nominal values); a scan with
+    /// inputs of the case before away from nominal runs again.
+    pub fn set_knobs(&mut self, knobs: Option<Arc<CaseKnobs>>) -> Vec<Effect> {
+        if self.knobs == knobs {
+            return Vec::new();
+        }
+        let moved = self
+            .knobs
+            .as_ref()
+            .is_some_and(|k| k.nominal() != self.inputs);
+        self.inputs = knobs.as_ref().map_or_else(Vec::new, |k| k.nominal());
+        self.knobs = knobs;
+        if matches!(self.selected, Knob::Input(_)) {
+            self.selected = Knob::Param(ScanParam::Period);
+        }
+        if moved {
+            self.rescan()
+        } else {
+            Vec::new()
         }
     }
 
@@ -70,7 +125,7 @@ impl ScanState {
 
     /// Applies a scan key; `selected` is the artery the panes show (the target of `g`).
     pub fn act(&mut self, k: ScanKey, selected: Option<usize>) -> Vec<Effect> {
-        let all = ScanParam::ALL;
+        let all = self.all_knobs();
         let pos = all.iter().position(|p| *p == self.selected).unwrap_or(0);
         match k {
             ScanKey::PrevParam => self.selected = all[(pos + all.len() - 1) % all.len()],
@@ -91,6 +146,7 @@ impl ScanState {
             }
             ScanKey::Reset => {
                 self.params = self.nominal_params;
+                self.inputs = self.knobs.as_ref().map_or_else(Vec::new, |k| k.nominal());
                 return self.rescan();
             }
         }
@@ -98,11 +154,14 @@ impl ScanState {
     }
 
     fn nudge(&mut self, steps: i32) -> Vec<Effect> {
-        let before = self.params;
-        self.params.nudge(self.selected, steps);
-        if self.params == before {
+        let before = self.point();
+        let mut p = before.clone();
+        p.nudge(self.knobs.as_deref(), self.selected, steps);
+        if p == before {
             return Vec::new();
         }
+        self.params = p.params;
+        self.inputs = p.inputs;
         self.rescan()
     }
 
@@ -117,6 +176,8 @@ impl ScanState {
         Effect::StartScan {
             generation: self.generation,
             params: self.params,
+            inputs: self.inputs.clone(),
+            knobs: self.knobs.clone(),
         }
     }
 }
@@ -126,6 +187,7 @@ impl ScanState {
 pub struct SurrogateAnswer {
     /// The scan's inputs it answers.
     pub params: ScanParams,
+    pub inputs: Vec<f64>,
     /// The case whose surrogate it is, and the fit.
     pub case: usize,
     pub fit: SurrogateFit,

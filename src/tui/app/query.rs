@@ -55,6 +55,19 @@ impl App {
     pub fn case(&self) -> usize {
         self.case
     }
+    /// The first line of the help box shown (the drawing keeps it within the box's lines).
+    pub fn help_scroll(&self) -> usize {
+        self.help_scroll
+    }
+
+    /// At least as many lines as the help box holds at its narrowest (each key or input row
+    /// wraps to at most three lines, with the notes and the physiology): how far it scrolls.
+    pub(super) fn help_lines(&self) -> usize {
+        let rows =
+            crate::tui::keys::help(&self.case_names()).len() + self.visible().input_info.len();
+        3 * rows + 30
+    }
+
     pub fn visible(&self) -> &CaseView {
         &self.cases[self.case]
     }
@@ -133,7 +146,11 @@ impl App {
             return;
         };
         if let Some(a) = &self.scan.surrogate {
-            if a.case == self.case && a.fit == fit && a.params == self.scan.params {
+            if a.case == self.case
+                && a.fit == fit
+                && a.params == self.scan.params
+                && a.inputs == self.scan.inputs
+            {
                 return;
             }
         }
@@ -146,6 +163,16 @@ impl App {
             ))
         } else {
             s.scan_inputs(&self.scan.params)
+                .map(|mut given| {
+                    // The case's other inputs at the scan's values (the network's own ones
+                    // until nudged).
+                    if let Some(k) = &self.scan.knobs {
+                        for (knob, v) in k.knobs.iter().zip(&self.scan.inputs) {
+                            given.push((knob.name.clone(), *v));
+                        }
+                    }
+                    given
+                })
                 .and_then(|given| s.predict(&given))
                 .map(|p| {
                     (0..n)
@@ -158,6 +185,7 @@ impl App {
         };
         self.scan.surrogate = Some(SurrogateAnswer {
             params: self.scan.params,
+            inputs: self.scan.inputs.clone(),
             case: self.case,
             fit,
             values,
@@ -167,7 +195,7 @@ impl App {
     /// The surrogate's answer for the current scan inputs, if it has one.
     pub fn surrogate_now(&self) -> Option<&[PerQoi<f64>]> {
         let a = self.scan.surrogate.as_ref()?;
-        if a.params != self.scan.params || a.case != self.case {
+        if a.params != self.scan.params || a.inputs != self.scan.inputs || a.case != self.case {
             return None;
         }
         a.values.as_deref().ok()
@@ -177,7 +205,7 @@ impl App {
     /// at them, else the last run, else the nominal run.
     pub fn scan_value(&self, v: usize, q: Qoi) -> Option<(f64, ScanSource)> {
         let s = &self.scan;
-        if let Some(r) = s.current.as_ref().filter(|r| r.params == s.params) {
+        if let Some(r) = s.current.as_ref().filter(|r| s.is_current(r)) {
             return r.value(v, q).map(|x| (x, ScanSource::Run));
         }
         if let Some(vals) = self.surrogate_now() {

@@ -42,9 +42,11 @@ pub(super) fn render_help(app: &App, area: Rect, buf: &mut Buffer) {
         convergence::help_line(),
     ];
     notes.extend(selected_convergence(app));
+    let inputs = input_rows(app);
     let phys = physiology_lines(app);
     let natural = help
         .iter()
+        .chain(&inputs)
         .map(|(_, d)| KEY_W + d.chars().count())
         .chain(notes.iter().map(|n| n.chars().count()))
         .chain(phys.iter().map(Line::width))
@@ -54,24 +56,21 @@ pub(super) fn render_help(app: &App, area: Rect, buf: &mut Buffer) {
     let w = natural.min(area.width.saturating_sub(4));
     let text_w = (w as usize).saturating_sub(2);
     let mut lines: Vec<Line> = Vec::new();
-    for (k, d) in help {
-        for (i, part) in wrap(&d, text_w.saturating_sub(KEY_W))
-            .into_iter()
-            .enumerate()
-        {
-            let key = if i == 0 { k.as_str() } else { "" };
-            lines.push(Line::from(vec![
-                Span::styled(format!("{key:<KEY_W$}"), t.key()),
-                Span::raw(part),
-            ]));
-        }
-    }
+    push_rows(&mut lines, &help, text_w, app);
     for n in &notes {
         lines.extend(
             wrap(n, text_w)
                 .into_iter()
                 .map(|l| Line::styled(l, t.dim())),
         );
+    }
+    if !inputs.is_empty() {
+        let c = app.visible();
+        lines.push(Line::styled(
+            format!("Inputs of {} ({}):", c.name, inputs.len()),
+            t.title(),
+        ));
+        push_rows(&mut lines, &inputs, text_w, app);
     }
     lines.extend(phys);
     let h = (lines.len() as u16 + 2).min(area.height.saturating_sub(2));
@@ -82,10 +81,57 @@ pub(super) fn render_help(app: &App, area: Rect, buf: &mut Buffer) {
         h,
     );
     Clear.render(r, buf);
-    let b = pane(t, Line::styled(" Keys ", t.title())).border_style(t.border_focus());
+    // A box too short for its lines scrolls (↑↓ while it is open).
+    let shown = h.saturating_sub(2) as usize;
+    let offset = app.help_scroll().min(lines.len().saturating_sub(shown));
+    let title = if lines.len() > shown {
+        format!(
+            " Keys · ↑↓ scroll, lines {}-{} of {} ",
+            offset + 1,
+            offset + shown,
+            lines.len()
+        )
+    } else {
+        " Keys ".to_string()
+    };
+    let b = pane(t, Line::styled(title, t.title())).border_style(t.border_focus());
     let inner = b.inner(r);
     b.render(r, buf);
-    Paragraph::new(lines).render(inner, buf);
+    Paragraph::new(lines)
+        .scroll((offset as u16, 0))
+        .render(inner, buf);
+}
+
+/// Rows of a key (or name) column and a description wrapped under itself.
+fn push_rows(lines: &mut Vec<Line<'static>>, rows: &[(String, String)], text_w: usize, app: &App) {
+    let t = app.theme();
+    for (k, d) in rows {
+        for (i, part) in wrap(d, text_w.saturating_sub(KEY_W))
+            .into_iter()
+            .enumerate()
+        {
+            let key = if i == 0 { k.as_str() } else { "" };
+            lines.push(Line::from(vec![
+                Span::styled(format!("{key:<KEY_W$}"), t.key()),
+                Span::raw(part),
+            ]));
+        }
+    }
+}
+
+/// The visible case's inputs: name, then the distribution with its parameters and range in
+/// the input's unit, and what it sets.
+fn input_rows(app: &App) -> Vec<(String, String)> {
+    app.visible()
+        .input_info
+        .iter()
+        .map(|i| {
+            (
+                crate::text::ellipsize(&i.name, KEY_W - 1),
+                format!("{} · {}", i.describe(), i.parameter),
+            )
+        })
+        .collect()
 }
 
 /// The nominal run's operating summary (`analysis::physiology`) beside the adult ranges:

@@ -1,7 +1,9 @@
-//! The scan pane (scan mode): the four parameters, then per quantity the run, the
-//! surrogate, their difference and the nominal value; then where the surrogate stands.
+//! The scan pane (scan mode): the parameters (T, Qmean, Qmax, the stiffness factor, then the
+//! visible case's other inputs; a window around the selected one when they do not all fit),
+//! then per quantity the run, the surrogate, their difference and the nominal value; then
+//! where the surrogate stands.
 
-use crate::study::scan::{ScanParam, StiffnessTarget};
+use crate::study::scan::{Knob, ScanParam, StiffnessTarget};
 use crate::tui::app::App;
 use crate::tui::data::{unit_suffix, Qoi};
 use crate::tui::keys;
@@ -21,7 +23,8 @@ pub(super) fn render_scan(app: &App, area: Rect, buf: &mut Buffer) {
     let b = pane(t, Line::styled(" Scan · deterministic model ", t.title()));
     let inner = b.inner(area);
     b.render(area, buf);
-    let mut lines = param_lines(app);
+    // The parameters leave room for two quantities and the surrogate's line.
+    let mut lines = param_lines(app, (inner.height as usize).saturating_sub(3).max(3));
     if let Some(e) = &s.error {
         lines.push(Line::styled(format!("✗ {e}"), t.bad()));
     }
@@ -57,7 +60,7 @@ pub(super) fn render_scan(app: &App, area: Rect, buf: &mut Buffer) {
 fn quantity_line(app: &App, v: usize, q: Qoi, width: u16) -> Line<'static> {
     let t = app.theme();
     let s = &app.scan();
-    let run = s.current.as_ref().filter(|r| r.params == s.params);
+    let run = s.current.as_ref().filter(|r| s.is_current(r));
     // Labels padded to the longest one, and a space.
     let label_width = 1 + keys::shown().map(|q| q.label().len()).max().unwrap_or(0);
     let f = |x: Option<f64>| x.map_or("–".to_string(), |x| q.format(x));
@@ -141,18 +144,16 @@ fn surrogate_line(app: &App, level: usize) -> Line<'static> {
     }
 }
 
-/// The four scan parameters, the selected one marked.
-fn param_lines(app: &App) -> Vec<Line<'static>> {
-    let t = app.theme();
-    let s = &app.scan();
-    ScanParam::ALL
-        .iter()
-        .map(|&p| {
-            let val = s.params.get(p);
+/// One parameter's label, value and nominal value as shown.
+fn knob_text(app: &App, k: Knob) -> (String, String, String) {
+    let s = app.scan();
+    let val = s.point().get(k);
+    match k {
+        Knob::Param(p) => {
             let nominal = s.nominal_params.get(p);
             let text = match p {
-                ScanParam::Period => format!("{val:.2} s"),
-                ScanParam::QMean | ScanParam::QMax => format!("{val:.0} ml/s"),
+                ScanParam::Period => format!("{val} s"),
+                ScanParam::QMean | ScanParam::QMax => format!("{val} ml/s"),
                 ScanParam::Stiffness => {
                     let target = match s.params.target {
                         StiffnessTarget::Aorta => "aorta".to_string(),
@@ -160,20 +161,71 @@ fn param_lines(app: &App) -> Vec<Line<'static>> {
                             app.arteries().get(v).map_or("?".into(), |a| a.name.clone())
                         }
                     };
-                    format!("×{val:.2} {target}")
+                    format!("×{val} {target}")
                 }
             };
-            let nom = match p {
-                ScanParam::Period | ScanParam::Stiffness => format!("{nominal:.2}"),
-                ScanParam::QMean | ScanParam::QMax => format!("{nominal:.0}"),
+            (p.label().to_string(), text, nominal.to_string())
+        }
+        Knob::Input(i) => {
+            let Some(kn) = s.knobs.as_ref().and_then(|c| c.knobs.get(i)) else {
+                return (String::new(), String::new(), String::new());
             };
-            let sel = p == s.selected;
-            let style = if sel { t.selected() } else { t.text() };
-            Line::from(vec![
-                Span::styled(if sel { "▸ " } else { "  " }, style),
-                Span::styled(format!("{:<6}{:<20}", p.label(), text), style),
-                Span::styled(format!(" nominal {nom}"), t.dim()),
-            ])
-        })
-        .collect()
+            let text = if kn.unit == "1" {
+                format!("×{val}")
+            } else {
+                format!("{val} {}", kn.unit)
+            };
+            (kn.name.clone(), text, kn.nominal.to_string())
+        }
+    }
+}
+
+/// The scan parameters, the selected one marked: all of them, or a window of `rows` around
+/// the selected one whose first and last rows say how many are above and below (←→ reach
+/// them).
+fn param_lines(app: &App, rows: usize) -> Vec<Line<'static>> {
+    let t = app.theme();
+    let s = &app.scan();
+    let all = s.all_knobs();
+    let texts: Vec<(String, String, String)> = all.iter().map(|&k| knob_text(app, k)).collect();
+    let label_w = 1 + texts
+        .iter()
+        .map(|(l, _, _)| l.chars().count())
+        .max()
+        .unwrap_or(0);
+    let label_w = label_w.clamp(6, 12);
+    let sel = all.iter().position(|k| *k == s.selected).unwrap_or(0);
+    let n = all.len();
+    let (start, end) = if n <= rows {
+        (0, n)
+    } else {
+        // The selected row, and one row of `more` on each side that has hidden rows.
+        let inner = rows.saturating_sub(2).max(1);
+        let start = sel.saturating_sub(inner / 2).min(n - inner);
+        (start, start + inner)
+    };
+    let mut out = Vec::new();
+    if start > 0 {
+        out.push(Line::styled(format!("  ↑ {start} more (←)"), t.dim()));
+    }
+    for (i, (label, text, nom)) in texts.iter().enumerate().take(end).skip(start) {
+        let sel = i == sel;
+        let style = if sel { t.selected() } else { t.text() };
+        out.push(Line::from(vec![
+            Span::styled(if sel { "▸ " } else { "  " }, style),
+            Span::styled(
+                format!(
+                    "{:<label_w$}{:<20}",
+                    crate::text::ellipsize(label, label_w - 1),
+                    text
+                ),
+                style,
+            ),
+            Span::styled(format!(" nominal {nom}"), t.dim()),
+        ]));
+    }
+    if end < n {
+        out.push(Line::styled(format!("  ↓ {} more (→)", n - end), t.dim()));
+    }
+    out
 }

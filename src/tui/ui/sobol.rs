@@ -60,14 +60,17 @@ pub(super) fn render_sobol(app: &App, area: Rect, buf: &mut Buffer) {
             .render(inner, buf);
         return;
     };
+    let name_w = crate::tui::widgets::sobol::name_width(&c.inputs, inner.width as usize);
+    let bar_w = (inner.width as usize).saturating_sub(name_w + 17);
+    // The legend of the bars, shorter where a long name column leaves them less room.
+    let legend = if bar_w >= 20 {
+        "first order █ total ░"
+    } else {
+        "S1 █ ST ░"
+    };
     let header = format!(
-        "{:<7}{:<w$}{:>5} {:>4} {:>5}",
-        "input",
-        "first order █ total ░",
-        "S1",
-        "ST",
-        "ΔS1",
-        w = (inner.width as usize).saturating_sub(7 + 17)
+        "{:<name_w$}{legend:<bar_w$}{:>5} {:>4} {:>5}",
+        "input", "S1", "ST", "ΔS1",
     );
     buf.set_stringn(
         inner.x,

@@ -71,6 +71,27 @@ pub fn signed_bar(r: f64, half: usize) -> (String, String) {
     (neg, pos)
 }
 
+/// The correlation rows in `rows` rows: every input in order when they fit, else the
+/// strongest by |r| (NaN last) and the number left out (one row says `+N more`).
+pub fn corr_rows(corr: &[f64], rows: usize) -> (Vec<usize>, usize) {
+    let n = corr.len();
+    if n <= rows {
+        return ((0..n).collect(), 0);
+    }
+    let key = |i: usize| {
+        if corr[i].is_finite() {
+            corr[i].abs()
+        } else {
+            -1.0
+        }
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| key(b).total_cmp(&key(a)).then(a.cmp(&b)));
+    let shown = rows.saturating_sub(1);
+    order.truncate(shown);
+    (order, n - shown)
+}
+
 impl Widget for SobolLower<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let t = self.theme;
@@ -80,7 +101,12 @@ impl Widget for SobolLower<'_> {
         buf.set_string(area.x, area.y, "corr", t.dim());
         let centre = area.x + (NAME_W + HALF) as u16;
         let rows = (area.height - 1) as usize;
-        for (i, (name, &r)) in self.inputs.iter().zip(self.corr).take(rows).enumerate() {
+        let (order, folded) = corr_rows(self.corr, rows);
+        for (i, (name, &r)) in order
+            .iter()
+            .filter_map(|&k| Some((self.inputs.get(k)?, self.corr.get(k)?)))
+            .enumerate()
+        {
             let y = area.y + 1 + i as u16;
             buf.set_string(area.x, y, truncate(name, NAME_W - 1), t.text());
             let (neg, pos) = signed_bar(r, HALF);
@@ -89,6 +115,10 @@ impl Widget for SobolLower<'_> {
             buf.set_string(centre + 1, y, &pos, t.bar_first());
             // One blank cell between a full bar and its value.
             buf.set_string(centre + 2 + HALF as u16, y, format!("{r:>+5.2}"), t.text());
+        }
+        if folded > 0 {
+            let y = area.y + 1 + order.len() as u16;
+            buf.set_string(area.x, y, format!("+{folded} more"), t.dim());
         }
         for y in area.y..area.y + area.height.min(rows as u16 + 1) {
             if buf[(centre, y)].symbol() == " " && y > area.y {
