@@ -168,6 +168,14 @@ fn outside_its_ranges_the_surrogate_is_not_shown_and_the_screen_says_why() {
     key(&mut app, KeyCode::Char('+'));
     let screen = text(&render(&app, 120, 40));
     assert!(screen.contains("the study has no input for it"), "{screen}");
+    // Issue 23: two steps of 0.1 from 1 are 1.2 as written, not 1.2000000000000002.
+    key(&mut app, KeyCode::Char('+'));
+    let why = app.scan().surrogate.as_ref().map(|a| a.values.clone());
+    let Some(Err(why)) = why else {
+        panic!("no surrogate at a stiffness of 1.2: {why:?}");
+    };
+    assert!(why.contains("stiff = 1.2 differs"), "{why}");
+    assert!(text(&render(&app, 120, 40)).contains("×1.2 aorta"));
 }
 
 #[test]

@@ -363,33 +363,18 @@ impl App {
         if self.help {
             // The arrows and page keys scroll the help; any other key closes it; q still
             // quits.
-            let lines = |s: usize| s.min(self.help_lines());
-            match k.code {
-                KeyCode::Down | KeyCode::Char('j') => {
-                    self.help_scroll = lines(self.help_scroll + 1)
-                }
-                KeyCode::Up | KeyCode::Char('k') => {
-                    self.help_scroll = self.help_scroll.saturating_sub(1)
-                }
-                KeyCode::PageDown => {
-                    self.help_scroll = lines(self.help_scroll + PAGE_ROWS as usize)
-                }
-                KeyCode::PageUp => {
-                    self.help_scroll = self.help_scroll.saturating_sub(PAGE_ROWS as usize)
-                }
-                KeyCode::Home => self.help_scroll = 0,
-                _ => {}
-            }
-            if matches!(
-                k.code,
-                KeyCode::Down
-                    | KeyCode::Up
-                    | KeyCode::Char('j')
-                    | KeyCode::Char('k')
-                    | KeyCode::PageDown
-                    | KeyCode::PageUp
-                    | KeyCode::Home
-            ) {
+            let (now, max) = (self.help_scroll, self.help_lines());
+            let page = PAGE_ROWS as usize;
+            let scroll = match k.code {
+                KeyCode::Down | KeyCode::Char('j') => Some((now + 1).min(max)),
+                KeyCode::Up | KeyCode::Char('k') => Some(now.saturating_sub(1)),
+                KeyCode::PageDown => Some((now + page).min(max)),
+                KeyCode::PageUp => Some(now.saturating_sub(page)),
+                KeyCode::Home => Some(0),
+                _ => None,
+            };
+            if let Some(s) = scroll {
+                self.help_scroll = s;
                 return Vec::new();
             }
             self.help = false;

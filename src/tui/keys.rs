@@ -218,7 +218,7 @@ pub const BINDINGS: &[Binding] = &[
     ),
     b(
         "?",
-        "this help (any key closes it)",
+        "this help (↑↓ scroll it, any other key closes it)",
         Scope::Any,
         &[(C('?'), Action::Help)],
     ),

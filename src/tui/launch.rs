@@ -118,6 +118,7 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
             .file_name()
             .map_or("study".to_string(), |n| n.to_string_lossy().into_owned());
         let mut app = App::for_network(&scenario.network, &[&name], params, theme);
+        app.set_case_inputs(0, super::inputs::InputInfo::of_case(&opened.study.case));
         let id: RunId = app.watch_first_case(&opened.study.case.scenario.network.name);
         let mut workers = Workers::new(tx.clone(), Arc::clone(&scenario), config, &[]);
         workers.watch(dir.clone(), id);
