@@ -87,6 +87,9 @@ fn help_lists_the_inputs_and_scrolls() {
     // T uniform 0.86 ± 20 % = [0.688, 1.032] s.
     assert!(all.contains("R_lleg"), "{all}");
     assert!(all.contains("lognormal mean 1, std 0.2"), "{all}");
+    // The grid's range of a lognormal: exp(mu ± sigma z) at the outermost Gauss-Patterson
+    // node (z = 4.2937; sigma^2 = ln 1.04, mu = -sigma^2 / 2), to 4 digits.
+    assert!(all.contains("grid [0.419, 2.295]"), "{all}");
     assert!(all.contains("beta(2, 2) on [3, 5] mPa s"), "{all}");
     assert!(all.contains("uniform [0.688, 1.032] s"), "{all}");
     assert!(
