@@ -183,9 +183,12 @@ fn std_fraction(u: Unit) -> f64 {
 }
 
 /// The nominal value of every quantity at artery `v`.
+///
+/// A quantity the synthetic run has no value for (RM by RMS) is 0, as in [`sample`]: a NaN
+/// would make an App unequal to its own copy (the tests compare Apps).
 fn nominal_values(v: usize) -> PerQoi<f64> {
     let a = artery_quantities(v, &waves(v, 1.0));
-    PerQoi::from_fn(|q| q.value(&a).unwrap_or(f64::NAN))
+    PerQoi::from_fn(|q| q.value(&a).unwrap_or(0.0))
 }
 
 /// The workbench over the built-in 55-artery network, with the synthetic nominal run.
