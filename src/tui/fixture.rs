@@ -65,6 +65,7 @@ pub fn scan_result(n: usize, params: ScanParams, amp: f64) -> ScanResult {
         .collect();
     ScanResult {
         params,
+        inputs: Vec::new(),
         quantities,
         waveforms,
         cycles: 7,
@@ -182,11 +183,14 @@ fn std_fraction(u: Unit) -> f64 {
 }
 
 /// The nominal value of every quantity at artery `v`.
+///
+/// A quantity the synthetic run has no value for (RM by RMS) is 0, as in [`sample`]: a NaN
+/// would make an App unequal to its own copy (the tests compare Apps).
 fn nominal_values(v: usize) -> PerQoi<f64> {
     let a = artery_quantities(v, &waves(v, 1.0));
     // The one quantity a run's midpoint quantities do not hold (rm_rms, from the separated
-    // waves) takes RM's synthetic value: a NaN here would make every App unequal to itself.
-    PerQoi::from_fn(|q| q.value(&a).unwrap_or(a.midpoint.rm))
+    // waves) is 0, as in the samples: a NaN here would make every App unequal to itself.
+    PerQoi::from_fn(|q| q.value(&a).unwrap_or(0.0))
 }
 
 /// The workbench over the built-in 55-artery network, with the synthetic nominal run.
