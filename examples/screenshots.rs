@@ -111,6 +111,10 @@ fn load_study(app: &mut App, slot: usize, case: &str, level: usize) -> Res<()> {
     msgs.push(StudyMsg::Surrogate(SurrogateFit(Arc::new(
         Surrogate::from_points(&study, &points)?,
     ))));
+    // The verdicts of the step into the last level (the engine's Convergence message).
+    if let Some(c) = pulsescope::tui::convergence::of_points(&study.ctx, &points) {
+        msgs.push(StudyMsg::Convergence(c));
+    }
     msgs.push(StudyMsg::Finished);
     for m in msgs {
         app.update(Event::Study(id, m));
