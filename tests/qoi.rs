@@ -284,7 +284,8 @@ fn json(args: &[&str]) -> serde_json::Value {
 }
 
 /// `report --qoi p_sys|p_dia` and `predict` give the stored values in mmHg (one run: the
-/// level-1 chaos is the run itself, so mean = value to round-off and std = 0), each row and
+/// level-1 chaos is the run itself, so mean = value to round-off and the std is undefined,
+/// null), each row and
 /// column naming its unit; `figures --qoi p_sys` draws them on a mmHg axis.
 #[test]
 fn report_predict_and_figures_show_the_new_quantities_in_mmhg() {
@@ -307,7 +308,7 @@ fn report_predict_and_figures_show_the_new_quantities_in_mmhg() {
                 (mean - want).abs() <= 1e-9 * want,
                 "{q} at {id}: {mean} vs {want}"
             );
-            assert!(row["std"].as_f64().expect("std").abs() <= 1e-9 * want);
+            assert!(row["std"].is_null(), "one run defines no std: {row}");
         }
         let t = run(&["report", &d, "--qoi", q.name()]);
         assert!(t.status.success());

@@ -5,8 +5,10 @@
 //!
 //! Arteries are matched by id and groups by name, inputs by name and quantities by name; one
 //! that only one study has is shown with the other side empty (`-` in the table, `null` in
-//! JSON, an empty CSV field), never dropped.
+//! JSON, an empty CSV field), never dropped; so is a statistic a side does not define (the
+//! std and indices of a one-run level, the indices of a constant: [`Defined`]).
 
+use super::output::Defined;
 use super::report_cmd::{By, ReportArgs};
 use super::{CliError, Format};
 use crate::study::stats::{LevelStatistics, QoiStatistics};
@@ -81,7 +83,7 @@ struct CompareJson<'a> {
     rows: &'a [Row],
 }
 
-const DEFINITIONS: &str = "per artery (or group) and quantity, each study's statistics of its last complete level (as `pulsescope report` shows them): mean and std in the row's unit, first = first-order Sobol' index S1 and total = total index ST of each input; difference = b - a; null where one study does not have the artery, group, quantity or input.";
+const DEFINITIONS: &str = "per artery (or group) and quantity, each study's statistics of its last complete level (as `pulsescope report` shows them): mean and std in the row's unit, first = first-order Sobol' index S1 and total = total index ST of each input; difference = b - a; null where one study does not have the artery, group, quantity or input, or does not define the statistic (a one-run level has no std and no index, a constant quantity no index).";
 
 /// Opens a study directory and its last complete level's statistics.
 fn side(dir: &Path) -> Result<(Study, Side), CliError> {
@@ -171,17 +173,21 @@ fn rows(a: &Side, b: &Side, by: By, qoi: Option<Qoi>, quantities: &[Qoi]) -> Vec
             let sa = qa.and_then(|v| v.iter().find(|x| x.qoi == q));
             let sb = qb.and_then(|v| v.iter().find(|x| x.qoi == q));
             let unit = q.unit();
-            let moment = |f: fn(&QoiStatistics) -> f64| {
-                Pair::new(
-                    sa.map(|s| unit.from_si(f(s))),
-                    sb.map(|s| unit.from_si(f(s))),
-                )
+            let mean = Pair::new(
+                sa.map(|s| unit.from_si(s.stats.mean)),
+                sb.map(|s| unit.from_si(s.stats.mean)),
+            );
+            // Undefined on a side (one run, or a constant output): null there.
+            let std = |side: &Side, s: Option<&QoiStatistics>| {
+                let s = s?;
+                Defined::of(side.order, &s.stats).std(unit.from_si(s.stats.std))
             };
+            let std = Pair::new(std(a, sa), std(b, sb));
             let index = |first: bool| -> Vec<InputPair> {
                 let pick = |side: &Side, s: Option<&QoiStatistics>, name: &String| {
                     let i = side.inputs.iter().position(|n| n == name)?;
                     let s = s?;
-                    Some(if first {
+                    Defined::of(side.order, &s.stats).index(if first {
                         s.stats.first[i]
                     } else {
                         s.stats.total[i]
@@ -205,8 +211,8 @@ fn rows(a: &Side, b: &Side, by: By, qoi: Option<Qoi>, quantities: &[Qoi]) -> Vec
                 group: key.2.to_string(),
                 qoi: q.name(),
                 unit: unit.symbol(),
-                mean: moment(|s| s.stats.mean),
-                std: moment(|s| s.stats.std),
+                mean,
+                std,
                 first: index(true),
                 total: index(false),
             });

@@ -1,7 +1,46 @@
 //! Output helpers shared by the commands: aligned tables, cutting names to a column,
 //! durations, number lists and the default thread count.
 
+use crate::uq::sobol::OutputStatistics;
 use std::fmt::Write;
+
+/// Which spread statistics of one output a level's chaos defines.
+///
+/// A chaos of order 0 (one run: level 1) estimates the mean only: its std, Sobol' indices and
+/// correlations are not estimates of 0 but undefined. An output whose variance is zero (to
+/// round-off: std <= 1e-10 |mean|, e.g. AF at its own reference artery, PP / PP = 1) has a
+/// std of 0 but indices and correlations of 0/0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Defined {
+    pub std: bool,
+    /// Sobol' indices (first, second, total) and correlations.
+    pub indices: bool,
+}
+
+impl Defined {
+    /// What the statistics `s` of a chaos of total order `order` define.
+    pub fn of(order: usize, s: &OutputStatistics) -> Defined {
+        let std = order > 0;
+        let varies = s.variance > 0.0 && s.std > 1e-10 * s.mean.abs();
+        Defined {
+            std,
+            indices: std && varies,
+        }
+    }
+
+    /// `value` where the std is defined.
+    pub fn std(self, value: f64) -> Option<f64> {
+        self.std.then_some(value)
+    }
+
+    /// `value` where the indices and correlations are defined.
+    pub fn index(self, value: f64) -> Option<f64> {
+        self.indices.then_some(value)
+    }
+}
+
+/// The mark of a value a table cannot show (undefined or not applicable).
+pub const MISSING: &str = "–";
 
 /// Appends a table with right-aligned columns as wide as their widest cell, two spaces
 /// apart, header first.

@@ -7,7 +7,7 @@
 //! `report` reads a directory (finished, running or stopped) and prints the statistics of its
 //! last complete level, then their convergence ([`super::report_convergence`]).
 
-use super::output::truncate;
+use super::output::{truncate, Defined, MISSING};
 use super::report_convergence::{self, ConvergenceJson};
 use super::status::{read_notes, status_note, write_status};
 use super::{CliError, Format};
@@ -69,11 +69,14 @@ struct Row<'a> {
     qoi: &'static str,
     unit: &'static str,
     mean: f64,
-    std: f64,
-    first: Vec<(String, f64)>,
-    second: Vec<(String, f64)>,
-    total: Vec<(String, f64)>,
-    correlation: Vec<(String, f64)>,
+    /// `None` (JSON `null`) at order 0: one run estimates no spread ([`Defined`]).
+    std: Option<f64>,
+    /// Sobol' indices and correlations per input (pair): `None` where undefined (order 0,
+    /// or an output of zero variance).
+    first: Vec<(String, Option<f64>)>,
+    second: Vec<(String, Option<f64>)>,
+    total: Vec<(String, Option<f64>)>,
+    correlation: Vec<(String, Option<f64>)>,
     change_mean: Option<f64>,
     change_std: Option<f64>,
     change_first: Option<f64>,
@@ -141,20 +144,43 @@ struct FieldInfo {
     applied: bool,
 }
 
-const DEFINITIONS: &str = "midpoint of each artery, last cycle: p_mean = cycle mean [mmHg]; p_sys, p_dia = largest and smallest pressure [mmHg]; PP = p_sys - p_dia [mmHg]; AD = (Asys - Adia)/Adia [%]; RM = Pb/Pf [1] with Pf, Pb the amplitudes of the Parker & Jones (1990) separated waves; AF = PP / PP(artery 5, right common carotid) [1]. mean, std, change_mean and change_std are in the row's unit. Group rows: statistics of the group-averaged quantity. Sobol' indices from the PCE coefficients (Sudret 2008): first = first-order S1, second = S2 of each pair, total = ST; change = |level - previous complete level|.";
+const DEFINITIONS: &str = "midpoint of each artery, last cycle: p_mean = cycle mean [mmHg]; p_sys, p_dia = largest and smallest pressure [mmHg]; PP = p_sys - p_dia [mmHg]; AD = (Asys - Adia)/Adia [%]; RM = Pb/Pf [1] with Pf, Pb the amplitudes of the Parker & Jones (1990) separated waves; AF = PP / PP(artery 5, right common carotid) [1]. mean, std, change_mean and change_std are in the row's unit. Group rows: statistics of the group-averaged quantity. Sobol' indices from the PCE coefficients (Sudret 2008): first = first-order S1, second = S2 of each pair, total = ST; change = |level - previous complete level|. Undefined values are null (an empty CSV field, – in the table): std, indices and correlations of an order-0 chaos (one run: level 1), indices and correlations of a quantity of zero variance.";
 
-fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> Vec<Row<'a>> {
+/// The order of the level the change is measured from (`None` at the first complete level).
+fn previous_order(st: &StudyStatistics) -> Option<usize> {
+    let from = st.statistics.as_ref()?.change_from_level?;
+    st.levels.iter().find(|l| l.level == from).map(|l| l.order)
+}
+
+/// The rows of level `st`; `previous` is the order of the level the change is from: a change
+/// from an order-0 level (one run) has no std or index change (level 1 defines neither).
+fn rows<'a>(
+    st: &'a crate::study::LevelStatistics,
+    previous: Option<usize>,
+    by: By,
+    qoi: Option<Qoi>,
+) -> Vec<Row<'a>> {
     let names = &st.inputs;
+    let spread_change = previous.is_some_and(|o| o > 0);
     let mk = |scope, id, name: &'a str, group: &'a str, dist, gen, q: &QoiStatistics| {
         let unit = q.qoi.unit();
         let f = |x: f64| unit.from_si(x);
-        let pairs = |v: &[f64]| -> Vec<(String, f64)> {
-            names.iter().cloned().zip(v.iter().copied()).collect()
+        let def = Defined::of(st.order, &q.stats);
+        let change = q.change.as_ref().filter(|_| spread_change && def.std);
+        let pairs = |v: &[f64]| -> Vec<(String, Option<f64>)> {
+            names
+                .iter()
+                .cloned()
+                .zip(v.iter().map(|&x| def.index(x)))
+                .collect()
         };
         let mut second = Vec::new();
         for i in 0..names.len() {
             for j in i + 1..names.len() {
-                second.push((format!("{}:{}", names[i], names[j]), q.stats.second[i][j]));
+                second.push((
+                    format!("{}:{}", names[i], names[j]),
+                    def.index(q.stats.second[i][j]),
+                ));
             }
         }
         Row {
@@ -167,15 +193,15 @@ fn rows<'a>(st: &'a crate::study::LevelStatistics, by: By, qoi: Option<Qoi>) -> 
             qoi: q.qoi.name(),
             unit: unit.symbol(),
             mean: f(q.stats.mean),
-            std: f(q.stats.std),
+            std: def.std(f(q.stats.std)),
             first: pairs(&q.stats.first),
             second,
             total: pairs(&q.stats.total),
             correlation: pairs(&q.stats.correlation),
             change_mean: q.change.as_ref().map(|c| f(c.mean)),
-            change_std: q.change.as_ref().map(|c| f(c.std)),
-            change_first: q.change.as_ref().map(|c| c.first),
-            change_total: q.change.as_ref().map(|c| c.total),
+            change_std: change.map(|c| f(c.std)),
+            change_first: change.filter(|_| def.indices).map(|c| c.first),
+            change_total: change.filter(|_| def.indices).map(|c| c.total),
         }
     };
     let keep = |q: &QoiStatistics| qoi.is_none_or(|x| x == q.qoi);
@@ -267,7 +293,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
                     points: s.points,
                     change_from_level: s.change_from_level,
                     inputs: &s.inputs,
-                    rows: rows(s, a.by, qoi),
+                    rows: rows(s, previous_order(&st), a.by, qoi),
                 }),
                 convergence: ConvergenceJson::new(&study.ctx, &conv),
             };
@@ -283,7 +309,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
             for n in &notes {
                 eprintln!("{n}");
             }
-            write_csv(&mut out, s, a.by, qoi).map_err(io)?;
+            write_csv(&mut out, s, previous_order(&st), a.by, qoi).map_err(io)?;
         }
         Format::Table => print_table(
             &mut out,
@@ -358,7 +384,7 @@ fn print_table(
         )?;
     }
     if let Some(s) = st.statistics.as_ref() {
-        write_table(out, s, a.by, qoi.unwrap_or(Qoi::Pp))?;
+        write_table(out, s, previous_order(st), a.by, qoi.unwrap_or(Qoi::Pp))?;
     }
     Ok(())
 }
@@ -366,6 +392,7 @@ fn print_table(
 fn write_csv(
     out: &mut impl Write,
     s: &crate::study::LevelStatistics,
+    previous: Option<usize>,
     by: By,
     qoi: Option<Qoi>,
 ) -> std::io::Result<()> {
@@ -403,7 +430,7 @@ fn write_csv(
     );
     w.write_record(&header)?;
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
-    for r in rows(s, by, qoi) {
+    for r in rows(s, previous, by, qoi) {
         let mut rec = vec![
             r.scope.to_string(),
             r.id.map_or(String::new(), |i| i.to_string()),
@@ -416,12 +443,11 @@ fn write_csv(
             s.level.to_string(),
             s.order.to_string(),
             r.mean.to_string(),
-            r.std.to_string(),
+            opt(r.std),
         ];
-        rec.extend(r.first.iter().map(|(_, v)| v.to_string()));
-        rec.extend(r.second.iter().map(|(_, v)| v.to_string()));
-        rec.extend(r.total.iter().map(|(_, v)| v.to_string()));
-        rec.extend(r.correlation.iter().map(|(_, v)| v.to_string()));
+        for list in [&r.first, &r.second, &r.total, &r.correlation] {
+            rec.extend(list.iter().map(|(_, v)| opt(*v)));
+        }
         rec.extend([
             opt(r.change_mean),
             opt(r.change_std),
@@ -436,6 +462,7 @@ fn write_csv(
 fn write_table(
     out: &mut impl Write,
     s: &crate::study::LevelStatistics,
+    previous: Option<usize>,
     by: By,
     qoi: Qoi,
 ) -> std::io::Result<()> {
@@ -466,19 +493,20 @@ fn write_table(
     }
     head.push_str(&format!(" {:>8} {:>8}", "d_mean", "d_std"));
     writeln!(out, "{head}")?;
-    for r in rows(s, by, Some(qoi)) {
+    for r in rows(s, previous, by, Some(qoi)) {
         let mut line = format!(
-            "{:>3} {:<24} {:>6} {:>3} {:>9.4} {:>8.4}",
+            "{:>3} {:<24} {:>6} {:>3} {:>9.4} {:>8}",
             r.id.map_or("-".into(), |i| i.to_string()),
             truncate(r.name, 24),
             r.path_distance_m.map_or("-".into(), |d| format!("{d:.3}")),
             r.generation.map_or("-".into(), |g| g.to_string()),
             r.mean,
-            r.std
+            r.std.map_or(MISSING.into(), |v| format!("{v:.4}"))
         );
         let values = r.first.iter().chain(&r.total).chain(&r.correlation);
         for ((_, v), w) in values.zip(&widths) {
-            line.push_str(&format!(" {v:>w$.3}"));
+            let v = v.map_or(MISSING.into(), |v| format!("{v:.3}"));
+            line.push_str(&format!(" {v:>w$}"));
         }
         line.push_str(&format!(
             " {:>8} {:>8}",
