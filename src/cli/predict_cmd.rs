@@ -107,6 +107,9 @@ pub fn predict(a: &PredictArgs) -> Result<(), CliError> {
     let pred = sur
         .predict(&given)
         .map_err(|e| CliError::input(format!("{}: {e}", a.dir.display())))?;
+    if let Some(w) = constant_warning(&a.dir, &sur) {
+        eprintln!("{w}");
+    }
     let mut out = std::io::stdout().lock();
     let io = |e: std::io::Error| CliError::failed(e.to_string());
     match a.format {
@@ -148,6 +151,22 @@ pub fn predict(a: &PredictArgs) -> Result<(), CliError> {
         Format::Csv => write_csv(&mut out, &sur, &pred).map_err(io),
         Format::Table => write_table(&mut out, a, &opened.study.case.name, &sur, &pred).map_err(io),
     }
+}
+
+/// The warning of an order-0 surrogate (only level 1, one run, complete): it is the run
+/// itself at every input, whatever `--param` says.
+fn constant_warning(dir: &std::path::Path, sur: &Surrogate) -> Option<String> {
+    (sur.order == 0).then(|| {
+        format!(
+            "warning: {}: the surrogate is constant (order 0: level {} complete, {} run{}): \
+             every input gives the values of that run; let the study complete level 2 for a \
+             surrogate that varies with the inputs",
+            dir.display(),
+            sur.level,
+            sur.points,
+            if sur.points == 1 { "" } else { "s" }
+        )
+    })
 }
 
 /// Per artery (network order): `(vessel index, [(column name, value in report units)])`.
