@@ -214,3 +214,102 @@ fn compare_leaves_what_one_run_does_not_define_empty() {
     let dm = r["mean"]["difference"].as_f64().expect("mean difference");
     assert!(dm.abs() <= 1e-9, "{dm}");
 }
+
+/// A six-input case (the inflow's three, viscosity, peripheral compliance, total
+/// resistance), level 2 (13 runs) at order 1, keeping p_mean and af.
+fn six_inputs(name: &str) -> PathBuf {
+    let mut case = synthetic::two_input_case(name, 2, 1, r#""p_mean", "af""#);
+    for (n, p, mean, target) in [
+        ("Qmax", "q_max_ml_s", "650.0", ""),
+        ("mu", "blood_viscosity_mpa_s", "4.0", ""),
+        ("C_p", "peripheral_compliance_ml_mmhg", "0.5", ""),
+        ("R_t", "r_total_factor", "1.0", "all = true\n"),
+    ] {
+        let input = format!(
+            "[[input]]\nname = \"{n}\"\nparameter = \"{p}\"\n{target}mean = {mean}\n\
+             half_width_percent = 10.0\n"
+        );
+        case = case.replace("[solver]", &format!("{input}[solver]"));
+    }
+    let dir = tmp(name);
+    let six = |q: Qoi, a: usize, xi: &[f64]| match q {
+        Qoi::PMean => {
+            13_000.0 + 10.0 * a as f64 + (1..=6).map(|k| k as f64 * 100.0 * xi[k - 1]).sum::<f64>()
+        }
+        _ => model(q, a, xi),
+    };
+    let study = synthetic::write_store(&dir, &case, 2, &six);
+    assert_eq!(study.case.dim(), 6);
+    dir
+}
+
+/// The table's lines: the header lines (first word `id`) and the rows (first word a number
+/// or `–`).
+fn table_lines(t: &str) -> Vec<&str> {
+    t.lines()
+        .filter(|l| {
+            let w = l.split_whitespace().next().unwrap_or("");
+            w == "id" || w == "–" || (!w.is_empty() && w.chars().all(|c| c.is_ascii_digit()))
+        })
+        .collect()
+}
+
+/// `--columns N` bounds every line of the table and repeats id and name in every block;
+/// `--columns 0` puts a row on one line (wider than 150 characters for six inputs: 18
+/// index and correlation columns); a width below 40 is refused naming the option, the value
+/// and what is allowed. One format per kind: mean and std in mmHg to 0.1 (Qoi::decimals),
+/// AF to 0.01, indices and correlations to 0.01.
+#[test]
+fn columns_bound_the_table_and_each_kind_has_one_format() {
+    let dir = six_inputs("six");
+    let d = dir.display().to_string();
+    let names = ["T", "Qmean", "Qmax", "mu", "C_p", "R_t"];
+    for width in ["60", "100", "0"] {
+        let t = out(&["report", &d, "--qoi", "p_mean", "--columns", width]);
+        let lines = table_lines(&t);
+        let headers = lines.iter().filter(|l| l.starts_with(" id ")).count();
+        let rows_of_1 = lines.iter().filter(|l| l.starts_with("  1 ")).count();
+        assert_eq!(
+            headers, rows_of_1,
+            "artery 1 in every block (--columns {width}):\n{t}"
+        );
+        let longest = lines.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+        match width {
+            "0" => {
+                assert_eq!(headers, 1, "{t}");
+                assert!(longest > 150, "{longest}");
+            }
+            w => {
+                let w: usize = w.parse().expect("width");
+                assert!(headers > 1 && longest <= w, "{longest} > {w}:\n{t}");
+            }
+        }
+        for n in names {
+            for label in [format!("S1_{n}"), format!("ST_{n}"), format!("r_{n}")] {
+                let c = cell(&t, &label, 1).unwrap_or_else(|| panic!("{label}:\n{t}"));
+                let ok = c.len() == 4 && c.as_bytes()[1] == b'.' || c.starts_with('-');
+                assert!(ok, "{label} = {c}: two decimals");
+                // S1 of input k: (100 k)^2 / sum_j (100 j)^2 = k^2 / 91 (exact, linear).
+                let k = names.iter().position(|x| *x == n).expect("input") as f64 + 1.0;
+                if !label.starts_with('r') {
+                    let v: f64 = c.parse().expect("number");
+                    assert!((v - k * k / 91.0).abs() <= 0.005, "{label} = {v}");
+                }
+            }
+        }
+        for label in ["mean", "std"] {
+            let c = cell(&t, label, 1).expect(label);
+            assert_eq!(c.split('.').nth(1).map(str::len), Some(1), "{label} = {c}");
+        }
+    }
+    let t = out(&["report", &d, "--qoi", "af"]);
+    assert_eq!(cell(&t, "mean", 1).as_deref(), Some("1.00"), "{t}");
+
+    let o = run(&["report", &d, "--columns", "10"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("--columns 10") && e.contains("at least 40") && e.contains("0 ("),
+        "{e}"
+    );
+}

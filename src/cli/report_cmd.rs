@@ -2,12 +2,13 @@
 //!
 //! ```text
 //! pulsescope report studies/inflow [--format table|json|csv] [--by artery|group] [--qoi pp]
+//!                   [--columns N]
 //! ```
 //!
 //! `report` reads a directory (finished, running or stopped) and prints the statistics of its
 //! last complete level, then their convergence ([`super::report_convergence`]).
 
-use super::output::{truncate, Defined, MISSING};
+use super::output::{self, fixed, truncate, Column, Defined, MISSING};
 use super::report_convergence::{self, ConvergenceJson};
 use super::status::{read_notes, status_note, write_status};
 use super::{CliError, Format};
@@ -52,6 +53,11 @@ pub struct ReportArgs {
     /// Quantity (default: pp for a table, every kept quantity for json/csv).
     #[arg(long, value_parser = super::qoi_parser())]
     pub qoi: Option<Qoi>,
+    /// Width of the statistics table in characters: the columns beyond it continue in
+    /// further blocks, each repeating id and name [default: the terminal's width, 100 when
+    /// the output is not a terminal; 0: each row on one line].
+    #[arg(long, value_name = "N")]
+    pub columns: Option<usize>,
     /// Another study directory B: per artery (or group) and quantity, the mean, std, S1 and
     /// ST of DIR (A) and B side by side with the differences B - A.
     #[arg(long, value_name = "B")]
@@ -235,6 +241,9 @@ fn rows<'a>(
 
 /// `report DIR` (`report DIR --compare B` is `compare_cmd::compare`, dispatched by the caller).
 pub fn report(a: &ReportArgs) -> Result<(), CliError> {
+    if let Some(n) = a.columns {
+        output::check_columns(n).map_err(CliError::input)?;
+    }
     let opened = store::open(&a.dir)?;
     let store::Contents {
         samples: stored,
@@ -384,7 +393,15 @@ fn print_table(
         )?;
     }
     if let Some(s) = st.statistics.as_ref() {
-        write_table(out, s, previous_order(st), a.by, qoi.unwrap_or(Qoi::Pp))?;
+        let width = a.columns.unwrap_or_else(output::default_columns);
+        write_table(
+            out,
+            s,
+            previous_order(st),
+            a.by,
+            qoi.unwrap_or(Qoi::Pp),
+            width,
+        )?;
     }
     Ok(())
 }
@@ -459,61 +476,92 @@ fn write_csv(
     w.flush()
 }
 
+/// The statistics of one quantity as a table at most `width` characters wide (0: no limit):
+/// id and name, then the distance, generation, mean, std and their changes, then the S1, ST
+/// and correlation columns, in blocks of [`output::write_wide`] that repeat id and name. One
+/// format per kind of column: quantities in their unit with [`Qoi::decimals`], indices and
+/// correlations with two decimals, distances in m to the cm; `–` where undefined.
 fn write_table(
     out: &mut impl Write,
     s: &crate::study::LevelStatistics,
     previous: Option<usize>,
     by: By,
     qoi: Qoi,
+    width: usize,
 ) -> std::io::Result<()> {
     let unit = qoi.unit().symbol();
-    writeln!(
-        out,
-        "\n{} [{unit}] at level {} ({} points, order {}){}; mean, std, d_mean, d_std in {unit}",
+    let rows = rows(s, previous, by, Some(qoi));
+    let keys: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            let id = r.id.map_or(MISSING.into(), |i| i.to_string());
+            format!("{id:>3} {:<24}", truncate(r.name, 24))
+        })
+        .collect();
+    let key_header = format!("{:>3} {:<24}", "id", "name");
+    let groups = table_columns(s, &rows, qoi);
+    let blocks = output::blocks(key_header.chars().count(), &groups, width).len();
+    let mut parts = vec![format!(
+        "{} [{unit}] at level {} ({} points, order {})",
         qoi.name(),
         s.level,
         s.points,
-        s.order,
+        s.order
+    )];
+    parts.extend(
         s.change_from_level
-            .map_or(String::new(), |l| format!("; change from level {l}"))
-    )?;
-    let names = &s.inputs;
-    let mut head = format!(
-        "{:>3} {:<24} {:>6} {:>3} {:>9} {:>8}",
-        "id", "name", "dist_m", "gen", "mean", "std"
+            .map(|l| format!("change from level {l}")),
     );
-    // Index and correlation columns as wide as their labels (at least 6).
-    let labels: Vec<String> = (names.iter().map(|n| first_label(n)))
-        .chain(names.iter().map(|n| total_label(n)))
-        .chain(names.iter().map(|n| format!("r_{n}")))
-        .collect();
-    let widths: Vec<usize> = labels.iter().map(|l| l.chars().count().max(6)).collect();
-    for (l, w) in labels.iter().zip(&widths) {
-        head.push_str(&format!(" {l:>w$}"));
-    }
-    head.push_str(&format!(" {:>8} {:>8}", "d_mean", "d_std"));
-    writeln!(out, "{head}")?;
-    for r in rows(s, previous, by, Some(qoi)) {
-        let mut line = format!(
-            "{:>3} {:<24} {:>6} {:>3} {:>9.4} {:>8}",
-            r.id.map_or("-".into(), |i| i.to_string()),
-            truncate(r.name, 24),
-            r.path_distance_m.map_or("-".into(), |d| format!("{d:.3}")),
-            r.generation.map_or("-".into(), |g| g.to_string()),
-            r.mean,
-            r.std.map_or(MISSING.into(), |v| format!("{v:.4}"))
-        );
-        let values = r.first.iter().chain(&r.total).chain(&r.correlation);
-        for ((_, v), w) in values.zip(&widths) {
-            let v = v.map_or(MISSING.into(), |v| format!("{v:.3}"));
-            line.push_str(&format!(" {v:>w$}"));
-        }
-        line.push_str(&format!(
-            " {:>8} {:>8}",
-            r.change_mean.map_or("-".into(), |v| format!("{v:.2e}")),
-            r.change_std.map_or("-".into(), |v| format!("{v:.2e}"))
+    parts.push(format!("mean, std, d_mean, d_std in {unit}"));
+    parts.push("indices and correlations to 0.01".into());
+    if blocks > 1 {
+        parts.push(format!(
+            "{blocks} blocks of at most {width} columns (--columns)"
         ));
+    }
+    writeln!(out)?;
+    for line in output::wrap_parts(&parts, "; ", width) {
         writeln!(out, "{line}")?;
     }
-    Ok(())
+    output::write_wide(out, &key_header, &keys, &groups, width)
+}
+
+/// The value columns of the table, by kind (see [`write_table`]).
+fn table_columns(s: &crate::study::LevelStatistics, rows: &[Row], qoi: Qoi) -> Vec<Vec<Column>> {
+    let d = qoi.decimals();
+    let col = |label: String, f: &dyn Fn(&Row) -> String| Column {
+        label,
+        cells: rows.iter().map(f).collect(),
+    };
+    let base = vec![
+        col("dist_m".into(), &|r| fixed(r.path_distance_m, 2)),
+        col("gen".into(), &|r| {
+            r.generation.map_or(MISSING.into(), |g| g.to_string())
+        }),
+        col("mean".into(), &|r| fixed(Some(r.mean), d)),
+        col("std".into(), &|r| fixed(r.std, d)),
+        col("d_mean".into(), &|r| fixed(r.change_mean, d)),
+        col("d_std".into(), &|r| fixed(r.change_std, d)),
+    ];
+    let names = &s.inputs;
+    // Per input: S1 (k = 0), ST (1), the correlation (2).
+    let pick = |r: &Row, k: usize, i: usize| match k {
+        0 => r.first[i].1,
+        1 => r.total[i].1,
+        _ => r.correlation[i].1,
+    };
+    let label = |k: usize, n: &str| match k {
+        0 => first_label(n),
+        1 => total_label(n),
+        _ => format!("r_{n}"),
+    };
+    let mut groups = vec![base];
+    for k in 0..3 {
+        groups.push(
+            (0..names.len())
+                .map(|i| col(label(k, &names[i]), &|r| fixed(pick(r, k, i), 2)))
+                .collect(),
+        );
+    }
+    groups
 }
