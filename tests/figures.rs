@@ -464,3 +464,197 @@ fn bad_arguments_are_refused_clearly() {
     let e = text(&o.stderr);
     assert!(e.contains("--qoi = rm") && e.contains("pp, af"), "{e}");
 }
+
+/// The attribute `name` of `n` as a number.
+fn num(n: roxmltree::Node, name: &str) -> f64 {
+    n.attribute(name)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::NAN)
+}
+
+/// Distance from `p` to the polyline `pts` (pixels).
+fn distance_to(p: (f64, f64), pts: &[(f64, f64)]) -> f64 {
+    pts.windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let l2 = dx * dx + dy * dy;
+            let t = if l2 > 0.0 {
+                (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn points(n: roxmltree::Node) -> Vec<(f64, f64)> {
+    n.attribute("points")
+        .unwrap_or("")
+        .split_whitespace()
+        .filter_map(|p| {
+            let (x, y) = p.split_once(',')?;
+            Some((x.parse().ok()?, y.parse().ok()?))
+        })
+        .collect()
+}
+
+/// Issue 23's figure items, read from the SVG text: every title sits below the 16-px margin
+/// (not on the top edge); `--size` sets every SVG's width and height; each artery id of the
+/// network map is off its vessel (its centre farther from the polyline than half the stroke
+/// plus 4 px); the path figure's legend names the nominal inputs plainly; the correlation
+/// figure's inputs have markers of distinct shapes.
+#[test]
+fn titles_margins_sizes_labels_and_markers() {
+    let out = tmp("fig-issue23");
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = FigureOptions {
+        out: Some(out.clone()),
+        ..FigureOptions::default()
+    };
+    let w = figures::write_figures(level2(), &opts).expect("figures");
+    for f in &w.figures {
+        let body = std::fs::read_to_string(out.join(&f.file)).expect("figure");
+        let doc = roxmltree::Document::parse(&body).expect("svg");
+        let title = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .find(|n| n.text().map(str::trim) == Some(f.title.as_str()))
+            .unwrap_or_else(|| panic!("{}: no title", f.file));
+        assert!(
+            num(title, "y") >= 16.0,
+            "{}: title at y = {}",
+            f.file,
+            num(title, "y")
+        );
+    }
+    let body = std::fs::read_to_string(out.join("path_pp.svg")).expect("path figure");
+    assert!(body.contains("nominal inputs") && !body.contains("xi = 0"));
+
+    // Artery ids beside their vessels: each id text follows its polyline.
+    let map = std::fs::read_to_string(out.join("network_pp_mean.svg")).expect("map");
+    let doc = roxmltree::Document::parse(&map).expect("svg");
+    let mut last: Option<(Vec<(f64, f64)>, f64)> = None;
+    let mut checked = 0;
+    for n in doc.descendants() {
+        if n.has_tag_name("polyline") && num(n, "stroke-width") > 1.0 {
+            last = Some((points(n), num(n, "stroke-width")));
+        } else if n.has_tag_name("text") {
+            if let Some((pts, width)) = last.take() {
+                let d = distance_to((num(n, "x"), num(n, "y")), &pts);
+                assert!(
+                    d >= 0.5 * width + 4.0,
+                    "id {:?} {d} px from its vessel",
+                    n.text()
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 55, "one id per artery");
+
+    // Markers: per input colour, the shapes (outline relative to its first point) differ.
+    let corr = std::fs::read_to_string(out.join("correlation_pp.svg")).expect("correlation");
+    let doc = roxmltree::Document::parse(&corr).expect("svg");
+    let shapes: Vec<std::collections::BTreeSet<String>> = (0..3)
+        .map(|k| {
+            let c = hex(figures::OKABE_ITO[k]);
+            doc.descendants()
+                .filter(|n| n.has_tag_name("polyline") || n.has_tag_name("polygon"))
+                .filter(|n| {
+                    [n.attribute("stroke"), n.attribute("fill")]
+                        .iter()
+                        .any(|a| a.is_some_and(|a| a.eq_ignore_ascii_case(&c)))
+                })
+                .map(|n| {
+                    let p = points(n);
+                    let (x0, y0) = p.first().copied().unwrap_or((0.0, 0.0));
+                    let rel: Vec<String> = p
+                        .iter()
+                        .map(|(x, y)| format!("{},{}", x - x0, y - y0))
+                        .collect();
+                    format!("{}:{}", n.tag_name().name(), rel.join(" "))
+                })
+                .filter(|s| s.len() < 200)
+                .collect()
+        })
+        .collect();
+    for a in 0..3 {
+        assert!(!shapes[a].is_empty(), "input {a} has markers");
+        for b in a + 1..3 {
+            assert!(
+                shapes[a].is_disjoint(&shapes[b]),
+                "inputs {a} and {b} share a marker"
+            );
+        }
+    }
+
+    // --size: every figure that size.
+    let sized = tmp("fig-size");
+    let _ = std::fs::remove_dir_all(&sized);
+    let opts = FigureOptions {
+        out: Some(sized.clone()),
+        size: Some((800, 600)),
+        ..FigureOptions::default()
+    };
+    let w = figures::write_figures(level2(), &opts).expect("figures");
+    for f in &w.figures {
+        let body = std::fs::read_to_string(sized.join(&f.file)).expect("figure");
+        let doc = roxmltree::Document::parse(&body).expect("svg");
+        let svg = doc.root_element();
+        assert_eq!(
+            (svg.attribute("width"), svg.attribute("height")),
+            (Some("800"), Some("600")),
+            "{}",
+            f.file
+        );
+    }
+}
+
+/// `--size` and `--dpi` through the binary: a PNG of the size asked with its density in the
+/// pHYs chunk (300 dpi = 11 811 px/m, rounded); bad values refused (exit 2) naming the option,
+/// the value and what is allowed.
+#[test]
+fn size_and_dpi_options() {
+    let dir = level2().display().to_string();
+    let out = tmp("fig-dpi");
+    let _ = std::fs::remove_dir_all(&out);
+    let o = &out.display().to_string();
+    let args = [
+        "figures", &dir, "--out", o, "--format", "png", "--size", "640x480", "--dpi", "300",
+    ];
+    let r = run(&args);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let png = out.join("path_pp.png");
+    assert_eq!(png_size(&png), (640, 480));
+    let b = std::fs::read(&png).expect("png");
+    let at = b
+        .windows(4)
+        .position(|w| w == b"pHYs")
+        .expect("a pHYs chunk");
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    assert_eq!((be(at + 4), be(at + 8), b[at + 12]), (11_811, 11_811, 1));
+
+    for (bad, needles) in [
+        (
+            vec!["--size", "0x10"],
+            vec!["--size", "0x10", "100 to 10000"],
+        ),
+        (vec!["--size", "wide"], vec!["--size", "WIDTHxHEIGHT"]),
+        (vec!["--dpi", "300"], vec!["--dpi", "300", "--format png"]),
+        (
+            vec!["--format", "png", "--dpi", "5"],
+            vec!["--dpi", "5", "30 to 2400"],
+        ),
+    ] {
+        let mut args = vec!["figures", dir.as_str(), "--out", o];
+        args.extend(bad.iter().copied());
+        let r = run(&args);
+        assert_eq!(r.status.code(), Some(2), "{bad:?}");
+        let e = text(&r.stderr);
+        for n in needles {
+            assert!(e.contains(n), "{bad:?}: `{n}` not in {e}");
+        }
+    }
+}

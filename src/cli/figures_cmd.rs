@@ -4,6 +4,7 @@
 //! ```text
 //! pulsescope figures studies/inflow [--out FIGDIR] [--format svg|png] [--qoi pp|ad|rm|...]
 //!                    [--arteries 1,18,37,41] [--compare studies/proximal,studies/proximal-distal]
+//!                    [--size 1200x800] [--dpi 300]
 //! ```
 
 use super::CliError;
@@ -51,6 +52,22 @@ pub struct FiguresArgs {
     /// Other study directories for the side-by-side group figure (comma-separated).
     #[arg(long, value_delimiter = ',')]
     pub compare: Vec<PathBuf>,
+    /// Every figure WIDTHxHEIGHT pixels, each from 100 to 10000 (text and marks scale with
+    /// it) [default: each figure's own size, e.g. 1100x750 for the path figures].
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// The pixel density the PNG files record, 30 to 2400 dots per inch (a figure W pixels
+    /// wide prints W/DPI inches wide; PNG only).
+    #[arg(long, value_name = "DPI")]
+    pub dpi: Option<u32>,
+}
+
+/// `WxH` as two whole numbers (the range is checked with the figures' other options).
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("expected WIDTHxHEIGHT in pixels, e.g. 1200x800 (got {s:?})");
+    let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
+    let n = |v: &str| v.trim().parse::<u32>().map_err(|_| bad());
+    Ok((n(w)?, n(h)?))
 }
 
 /// An unknown `--arteries` id, named with the network's ids as ranges (`1..55`), checked
@@ -106,6 +123,8 @@ pub fn figures(a: &FiguresArgs) -> Result<(), CliError> {
         qoi: a.qoi,
         arteries: a.arteries.clone(),
         compare: a.compare.clone(),
+        size: a.size,
+        dpi: a.dpi,
     };
     let t0 = Instant::now();
     let w = figures::write_figures(&a.dir, &opts).map_err(|e| match e {

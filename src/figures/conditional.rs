@@ -4,7 +4,7 @@
 //!
 //! The curve is [`crate::uq::Pce::conditional_mean`] of the level's chaos at 101 points of the
 //! input's range (the other inputs marginalised); the dots are the level's grid points (the
-//! runs; one dot per 2-px cell), the grey cross the nominal run.
+//! runs; one dot per 2-px cell), the grey cross the run at the nominal inputs.
 
 use super::data::StudyData;
 use super::paths::axis_label;
@@ -34,7 +34,7 @@ impl Figure for Conditional {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
-        let root = root.titled(&self.title, font(style::TITLE)).de()?;
+        let root = style::titled(root, &self.title, style::TITLE)?;
         let rows = self.panels.len().div_ceil(2).max(1);
         let cells = root.split_evenly((rows, 2));
         for (k, (p, cell)) in self.panels.iter().zip(cells.iter()).enumerate() {
@@ -71,15 +71,19 @@ impl Conditional {
         let (y0, y1) = range(pts().map(|q| q.1));
         let mut chart = ChartBuilder::on(cell)
             .caption(&p.title, font(style::LABEL))
-            .margin(12)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
+            .margin(style::px(12))
+            .x_label_area_size(style::px(50))
+            .y_label_area_size(style::px(80))
             .build_cartesian_2d(x0..x1, y0..y1)
             .de()?;
+        let x_tick = |v: &f64| style::tick(*v, x1 - x0);
+        let y_tick = |v: &f64| style::tick(*v, y1 - y0);
         chart
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
+            .x_label_formatter(&x_tick)
+            .y_label_formatter(&y_tick)
             .axis_desc_style(font(style::TICK))
             .label_style(font(16))
             .light_line_style(WHITE.mix(0.0))
@@ -119,7 +123,7 @@ impl Conditional {
             chart
                 .draw_series([Cross::new(n, 8, NOMINAL_GREY.stroke_width(3))])
                 .de()?
-                .label("nominal run")
+                .label("nominal inputs")
                 .legend(|(x, y)| Cross::new((x + 8, y), 6, NOMINAL_GREY.stroke_width(3)));
         }
         if legend {
@@ -188,7 +192,7 @@ pub fn write(
         let caption = format!(
             "{name} against {} at arteries {}: the runs of the level projected onto the plane \
              (dots), the conditional mean E[{name} | {}] of the chaos with the other inputs \
-             marginalised (line), the nominal run (grey cross).",
+             marginalised (line), the run at the nominal inputs (grey cross).",
             input.name,
             ids.join(", "),
             input.name

@@ -45,7 +45,7 @@ impl Figure for IndexLevels {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
-        let root = root.titled(&self.title, font(style::TITLE)).de()?;
+        let root = style::titled(root, &self.title, style::TITLE)?;
         let rows = self.panels.len().div_ceil(2).max(1);
         let cells = root.split_evenly((rows, 2));
         for (k, (p, cell)) in self.panels.iter().zip(cells.iter()).enumerate() {
@@ -66,9 +66,9 @@ impl IndexLevels {
         let x = (l0 as f64 - 0.3)..(l1 as f64 + 0.3);
         let mut chart = ChartBuilder::on(cell)
             .caption(&p.title, font(16))
-            .margin(12)
-            .x_label_area_size(50)
-            .y_label_area_size(70)
+            .margin(style::px(12))
+            .x_label_area_size(style::px(50))
+            .y_label_area_size(style::px(70))
             .build_cartesian_2d(x, -0.02f64..1.02)
             .de()?;
         chart
@@ -77,6 +77,7 @@ impl IndexLevels {
             .y_desc("Sobol' index [1]")
             .x_labels(l1 - l0 + 1)
             .x_label_formatter(&|v| format!("{}", v.round() as i64))
+            .y_label_formatter(&|v: &f64| style::tick(*v, 1.0))
             .axis_desc_style(font(style::TICK))
             .label_style(font(16))
             .light_line_style(WHITE.mix(0.0))

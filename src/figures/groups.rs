@@ -36,7 +36,7 @@ impl Figure for Groups<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
-        let root = root.titled(&self.title, font(style::TITLE)).de()?;
+        let root = style::titled(root, &self.title, style::TITLE)?;
         let cells = root.split_evenly((self.quantities.len().max(1), 1));
         for (k, (q, cell)) in self.quantities.iter().zip(cells.iter()).enumerate() {
             self.panel(cell, *q, k == 0)?;
@@ -84,15 +84,16 @@ impl Groups<'_> {
             }
         };
         let mut chart = ChartBuilder::on(cell)
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(90)
+            .margin(style::px(12))
+            .x_label_area_size(style::px(40))
+            .y_label_area_size(style::px(90))
             .build_cartesian_2d(-0.5..ng - 0.5, 0.0..hi)
             .de()?;
         chart
             .configure_mesh()
             .x_labels(self.groups.len() + 2)
             .x_label_formatter(&label)
+            .y_label_formatter(&|v: &f64| style::tick(*v, hi))
             .disable_x_mesh()
             .light_line_style(WHITE.mix(0.0))
             .y_desc(axis_label(q))

@@ -62,6 +62,10 @@ pub struct FigureOptions {
     pub arteries: Vec<u32>,
     /// Other studies for the side-by-side group figure.
     pub compare: Vec<PathBuf>,
+    /// Width and height of every figure [px] (default: each figure's own size).
+    pub size: Option<(u32, u32)>,
+    /// The pixel density a PNG records [dpi] (PNG only).
+    pub dpi: Option<u32>,
 }
 
 impl Default for FigureOptions {
@@ -72,6 +76,8 @@ impl Default for FigureOptions {
             qoi: Qoi::Pp,
             arteries: DEFAULT_ARTERIES.to_vec(),
             compare: Vec::new(),
+            size: None,
+            dpi: None,
         }
     }
 }
@@ -103,6 +109,7 @@ pub struct Written {
 
 /// Writes the figure set of the study in `dir` (and the index `README.md`).
 pub fn write_figures(dir: &Path, opts: &FigureOptions) -> Result<Written, FiguresError> {
+    let output = check_output(opts)?;
     let data = StudyData::load(dir)?;
     let q = data
         .qoi_index(opts.qoi)
@@ -125,6 +132,7 @@ pub fn write_figures(dir: &Path, opts: &FigureOptions) -> Result<Written, Figure
     let sink = Sink {
         dir: &out,
         format: opts.format,
+        output,
     };
     let mut figures = Vec::new();
     figures.extend(paths::write(&sink, &data, q)?);
@@ -154,10 +162,11 @@ pub fn write_figures(dir: &Path, opts: &FigureOptions) -> Result<Written, Figure
     })
 }
 
-/// Where figures go and in which format.
+/// Where figures go, in which format and size.
 pub(crate) struct Sink<'a> {
     pub dir: &'a Path,
     pub format: ImageFormat,
+    pub output: style::Output,
 }
 
 impl Sink<'_> {
@@ -170,13 +179,55 @@ impl Sink<'_> {
         caption: String,
     ) -> Result<FigureFile, FiguresError> {
         let file = format!("{stem}.{}", self.format.extension());
-        style::render(fig, &self.dir.join(&file), self.format)?;
+        style::render(fig, &self.dir.join(&file), self.format, self.output)?;
         Ok(FigureFile {
             file,
             title,
             caption,
         })
     }
+}
+
+/// `size` and `dpi` checked against [`style::SIZE_RANGE`] and [`style::DPI_RANGE`]; a dpi
+/// only for PNG.
+fn check_output(opts: &FigureOptions) -> Result<style::Output, FiguresError> {
+    if let Some((w, h)) = opts.size {
+        if !style::SIZE_RANGE.contains(&w) || !style::SIZE_RANGE.contains(&h) {
+            return Err(FiguresError::Argument {
+                field: "--size".into(),
+                value: format!("{w}x{h}"),
+                allowed: format!(
+                    "WIDTHxHEIGHT in pixels, each from {} to {} (e.g. 1200x800)",
+                    style::SIZE_RANGE.start(),
+                    style::SIZE_RANGE.end()
+                ),
+            });
+        }
+    }
+    if let Some(d) = opts.dpi {
+        if opts.format != ImageFormat::Png {
+            return Err(FiguresError::Argument {
+                field: "--dpi".into(),
+                value: d.to_string(),
+                allowed: "with --format png only (an SVG's size is --size)".into(),
+            });
+        }
+        if !style::DPI_RANGE.contains(&d) {
+            return Err(FiguresError::Argument {
+                field: "--dpi".into(),
+                value: d.to_string(),
+                allowed: format!(
+                    "dots per inch from {} to {}",
+                    style::DPI_RANGE.start(),
+                    style::DPI_RANGE.end()
+                ),
+            });
+        }
+    }
+    Ok(style::Output {
+        size: opts.size,
+        dpi: opts.dpi,
+    })
 }
 
 /// Vessel indices of artery ids; an unknown id is an error naming the valid ones.

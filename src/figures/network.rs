@@ -42,8 +42,8 @@ impl Figure for NetworkMap<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
-        let root = root.titled(&self.title, font(20)).de()?;
-        let (map, side) = root.split_horizontally(760);
+        let root = style::titled(root, &self.title, 20)?;
+        let (map, side) = root.split_horizontally(style::sx(760));
         self.map(&map)?;
         match &self.paint {
             Paint::Scale { lo, hi, label, .. } => colour_bar(&side, *lo, *hi, label),
@@ -94,25 +94,47 @@ impl NetworkMap<'_> {
                 continue;
             };
             let px: Vec<(i32, i32)> = pts.iter().map(|&p| to_px(p)).collect();
-            let width = 2 + (7.0 * vessel.a0_in_m2.sqrt() / r_max).round() as u32;
+            let width = style::px(2 + (7.0 * vessel.a0_in_m2.sqrt() / r_max).round() as u32);
             area.draw(&PathElement::new(
                 px.clone(),
                 self.colour_of(v).stroke_width(width),
             ))
             .de()?;
-            // The id beside the segment's middle point.
-            let (mx, my) = px[px.len() / 2 - usize::from(px.len().is_multiple_of(2))];
-            let (ex, ey) = px[px.len() / 2];
-            let m = ((mx + ex) / 2 + 6, (my + ey) / 2 - 6);
+            let centre = Pos::new(HPos::Center, VPos::Center);
             area.draw_text(
                 &vessel.id.to_string(),
-                &font(11).color(&RGBColor(60, 60, 60)),
-                m,
+                &font(11).color(&RGBColor(60, 60, 60)).pos(centre),
+                label_point(&px, width),
             )
             .de()?;
         }
         Ok(())
     }
+}
+
+/// Where an artery's id goes: beside the middle of its polyline `px`, off the line by half
+/// its `width` and a text height, on the side of the normal (-dy, dx) to the middle segment.
+pub fn label_point(px: &[(i32, i32)], width: u32) -> (i32, i32) {
+    let k = px.len() / 2;
+    let (a, b) = (px[k.saturating_sub(1)], px[k.min(px.len() - 1)]);
+    let (a, b) = if a == b && px.len() >= 2 {
+        (px[0], px[px.len() - 1])
+    } else {
+        (a, b)
+    };
+    let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
+    let len = dx.hypot(dy);
+    let (nx, ny) = if len > 0.0 {
+        (-dy / len, dx / len)
+    } else {
+        (0.0, -1.0)
+    };
+    let off = 0.5 * f64::from(width) + f64::from(style::px(9));
+    let (mx, my) = (0.5 * f64::from(a.0 + b.0), 0.5 * f64::from(a.1 + b.1));
+    (
+        (mx + off * nx).round() as i32,
+        (my + off * ny).round() as i32,
+    )
 }
 
 fn colour_bar<DB: DrawingBackend>(
@@ -121,7 +143,10 @@ fn colour_bar<DB: DrawingBackend>(
     hi: f64,
     label: &str,
 ) -> Result<(), FiguresError> {
-    let (x0, x1, top, bottom) = (30, 70, 120, 900);
+    // At the figure's own size: x 30..70, y 120..900 of the side area's 1068 px.
+    let (_, h) = area.dim_in_pixel();
+    let (x0, x1) = (style::px(30) as i32, style::px(70) as i32);
+    let (top, bottom) = ((h as i32) * 120 / 1068, (h as i32) * 900 / 1068);
     let n = 100;
     for k in 0..n {
         let ya = bottom - (bottom - top) * k / n;
@@ -141,45 +166,44 @@ fn colour_bar<DB: DrawingBackend>(
         let y = bottom - ((bottom - top) as f64 * t) as i32;
         let v = lo + t * (hi - lo);
         area.draw(&PathElement::new(
-            vec![(x1, y), (x1 + 8, y)],
+            vec![(x1, y), (x1 + style::px(8) as i32, y)],
             BLACK.stroke_width(1),
         ))
         .de()?;
         area.draw_text(
-            &format_tick(v, hi - lo),
+            &style::tick(v, hi - lo),
             &font(style::TICK).pos(left),
-            (x1 + 12, y),
+            (x1 + style::px(12) as i32, y),
         )
         .de()?;
     }
     let rot = font(style::LABEL)
         .transform(FontTransform::Rotate270)
         .pos(Pos::new(HPos::Center, VPos::Center));
-    area.draw_text(label, &rot, (x1 + 110, (top + bottom) / 2))
-        .de()
-}
-
-fn format_tick(v: f64, span: f64) -> String {
-    if span.abs() >= 10.0 {
-        format!("{v:.1}")
-    } else if span.abs() >= 0.1 {
-        format!("{v:.2}")
-    } else {
-        format!("{v:.3e}")
-    }
+    area.draw_text(
+        label,
+        &rot,
+        (x1 + style::px(110) as i32, (top + bottom) / 2),
+    )
+    .de()
 }
 
 fn categories<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     names: &[String],
 ) -> Result<(), FiguresError> {
-    area.draw_text("largest S1", &font(style::LABEL), (10, 120))
+    let p = |v: u32| style::px(v) as i32;
+    area.draw_text("largest S1", &font(style::LABEL), (p(10), p(120)))
         .de()?;
     for (k, n) in names.iter().enumerate() {
-        let y = 170 + 40 * k as i32;
-        area.draw(&Rectangle::new([(10, y), (40, y + 22)], colour(k).filled()))
+        let y = p(170) + p(40) * k as i32;
+        area.draw(&Rectangle::new(
+            [(p(10), y), (p(40), y + p(22))],
+            colour(k).filled(),
+        ))
+        .de()?;
+        area.draw_text(n, &font(style::LEGEND), (p(50), y + p(2)))
             .de()?;
-        area.draw_text(n, &font(style::LEGEND), (50, y + 2)).de()?;
     }
     Ok(())
 }

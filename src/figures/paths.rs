@@ -27,7 +27,7 @@ pub enum Kind {
     Line(u32),
     /// Dashed thin line.
     Dashed,
-    /// Line with markers (marker shape k: circle, cross, triangle, square).
+    /// Line with markers of shape k ([`marker_shape`]).
     LineMarkers(usize),
 }
 
@@ -78,23 +78,21 @@ impl Figure for LineChart {
         let (y0, y1) = self
             .y_range
             .unwrap_or_else(|| padded_range(all().map(|p| p.1)));
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, font(style::TITLE))
-            .margin(20)
-            .x_label_area_size(60)
-            .y_label_area_size(90)
+        let root = style::titled(root, &self.title, style::TITLE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(style::px(12))
+            .x_label_area_size(style::px(60))
+            .y_label_area_size(style::px(90))
             .build_cartesian_2d(x0.min(0.0)..x1, y0..y1)
             .de()?;
-        // Ticks with two decimals at most, and never "-0.0".
-        let y_tick = |v: &f64| {
-            let s = format!("{:.2}", v);
-            let s = if s == "-0.00" { "0.00".to_string() } else { s };
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        };
+        // Ticks without needless decimals, never "-0".
+        let x_tick = |v: &f64| style::tick(*v, x1 - x0.min(0.0));
+        let y_tick = |v: &f64| style::tick(*v, y1 - y0);
         chart
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
+            .x_label_formatter(&x_tick)
             .y_label_formatter(&y_tick)
             .axis_desc_style(font(style::LABEL))
             .label_style(font(style::TICK))
@@ -155,8 +153,38 @@ impl Figure for LineChart {
 /// The chart type of the line and bar figures.
 pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Markers of shape `m` (circle, cross, triangle, square, cycling) at `pts`, with a legend
-/// entry of the same shape when `label` is not empty.
+/// How many series [`draw_markers`] tells apart by shape alone (greyscale print): five
+/// outlines (circle, square, triangle, diamond, inverted triangle), then the same filled.
+pub const MARKER_SHAPES: usize = 10;
+
+/// The outline of marker shape `m` (cycling after [`MARKER_SHAPES`]) of radius `r` [px]
+/// about its centre, and whether it is filled.
+pub fn marker_shape(m: usize, r: i32) -> (Vec<(i32, i32)>, bool) {
+    let k = m % MARKER_SHAPES;
+    let f = f64::from(r);
+    let at = |x: f64, y: f64| ((x * f).round() as i32, (y * f).round() as i32);
+    let pts = match k % 5 {
+        0 => (0..16)
+            .map(|i| {
+                let a = f64::from(i) * std::f64::consts::TAU / 16.0;
+                at(a.cos(), a.sin())
+            })
+            .collect(),
+        1 => vec![
+            at(-0.85, -0.85),
+            at(0.85, -0.85),
+            at(0.85, 0.85),
+            at(-0.85, 0.85),
+        ],
+        2 => vec![at(0.0, -1.1), at(1.0, 0.75), at(-1.0, 0.75)],
+        3 => vec![at(0.0, -1.15), at(1.0, 0.0), at(0.0, 1.15), at(-1.0, 0.0)],
+        _ => vec![at(0.0, 1.1), at(1.0, -0.75), at(-1.0, -0.75)],
+    };
+    (pts, k >= 5)
+}
+
+/// Markers of shape `m` ([`marker_shape`]) at `pts`, with a legend entry of the same shape
+/// when `label` is not empty.
 pub fn draw_markers<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     pts: &[(f64, f64)],
@@ -164,45 +192,39 @@ pub fn draw_markers<'a, DB: DrawingBackend + 'a>(
     c: RGBColor,
     label: &str,
 ) -> Result<(), FiguresError> {
-    let st = c.stroke_width(2);
+    let (shape, filled) = marker_shape(m, style::px(6) as i32);
     let label = label.to_string();
     let named = !label.is_empty();
-    match m % 4 {
-        0 => {
-            let a = chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 5, st)))
-                .de()?;
-            if named {
-                a.label(label)
-                    .legend(move |(x, y)| Circle::new((x + 11, y), 5, st));
-            }
+    if filled {
+        let st = c.filled();
+        let el = move |p: (i32, i32), shape: &[(i32, i32)]| {
+            EmptyElement::at(p) + Polygon::new(shape.to_vec(), st)
+        };
+        let a = chart
+            .draw_series(
+                pts.iter()
+                    .map(|&p| EmptyElement::at(p) + Polygon::new(shape.clone(), st)),
+            )
+            .de()?;
+        if named {
+            a.label(label).legend(move |(x, y)| el((x + 11, y), &shape));
         }
-        1 => {
-            let a = chart
-                .draw_series(pts.iter().map(|&p| Cross::new(p, 6, st)))
-                .de()?;
-            if named {
-                a.label(label)
-                    .legend(move |(x, y)| Cross::new((x + 11, y), 6, st));
-            }
-        }
-        2 => {
-            let a = chart
-                .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 7, st)))
-                .de()?;
-            if named {
-                a.label(label)
-                    .legend(move |(x, y)| TriangleMarker::new((x + 11, y), 7, st));
-            }
-        }
-        _ => {
-            let sq = |p| EmptyElement::at(p) + Rectangle::new([(-5, -5), (5, 5)], st);
-            let a = chart.draw_series(pts.iter().map(|&p| sq(p))).de()?;
-            if named {
-                a.label(label).legend(move |(x, y)| {
-                    EmptyElement::at((x + 11, y)) + Rectangle::new([(-5, -5), (5, 5)], st)
-                });
-            }
+    } else {
+        let st = c.stroke_width(2);
+        let mut closed = shape.clone();
+        closed.push(shape[0]);
+        let el = move |p: (i32, i32), closed: &[(i32, i32)]| {
+            EmptyElement::at(p) + PathElement::new(closed.to_vec(), st)
+        };
+        let a = chart
+            .draw_series(
+                pts.iter()
+                    .map(|&p| EmptyElement::at(p) + PathElement::new(closed.clone(), st)),
+            )
+            .de()?;
+        if named {
+            a.label(label)
+                .legend(move |(x, y)| el((x + 11, y), &closed));
         }
     }
     Ok(())
@@ -301,7 +323,7 @@ fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
         if data.nominal.is_some() {
             series.push(Series {
                 label: if k == 0 {
-                    "nominal run (xi = 0)".into()
+                    "nominal inputs".into()
                 } else {
                     String::new()
                 },
@@ -350,8 +372,8 @@ pub fn write(sink: &Sink, data: &StudyData, q: usize) -> Result<Vec<FigureFile>,
         );
         let caption = format!(
             "Mean (solid) ± 1 std (dashed) of {} at each artery's midpoint along the main paths \
-             from the aortic root, against generation × distance; grey: the nominal run (every \
-             input at its mean){}.",
+             from the aortic root, against generation × distance; grey: the run at the nominal \
+             inputs (every input at its mean){}.",
             qoi.axis_name(),
             if qoi == Qoi::Af {
                 "; AF is relative to the right common carotid (A5), as in the paper"
@@ -422,4 +444,22 @@ pub fn write_correlation(
         title,
         caption,
     )?])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ten marker shapes differ pairwise (outline or fill), so ten inputs read apart in
+    /// greyscale; the eleventh repeats the first.
+    #[test]
+    fn ten_distinct_marker_shapes() {
+        let shapes: Vec<_> = (0..MARKER_SHAPES).map(|m| marker_shape(m, 6)).collect();
+        for a in 0..shapes.len() {
+            for b in a + 1..shapes.len() {
+                assert_ne!(shapes[a], shapes[b], "shapes {a} and {b}");
+            }
+        }
+        assert_eq!(marker_shape(MARKER_SHAPES, 6), shapes[0]);
+    }
 }

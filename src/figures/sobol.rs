@@ -68,8 +68,8 @@ impl Figure for Bars<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
-        let root = root.titled(&self.title, font(style::TITLE)).de()?;
-        let (top, bottom) = root.split_vertically(440);
+        let root = style::titled(root, &self.title, style::TITLE)?;
+        let (top, bottom) = root.split_vertically(style::sy(440));
         self.panel(&top, true)?;
         self.panel(&bottom, false)?;
         Ok(())
@@ -83,7 +83,7 @@ impl Bars<'_> {
         first: bool,
     ) -> Result<(), FiguresError> {
         let data = self.data;
-        let (strip, area) = area.split_vertically(34);
+        let (strip, area) = area.split_vertically(style::sy(34));
         self.legend_strip(&strip, first)?;
         let GroupOrder { order, groups } = group_order(data);
         let n = order.len() as f64;
@@ -97,9 +97,9 @@ impl Bars<'_> {
             }
         };
         let mut chart = ChartBuilder::on(&area)
-            .margin(15)
-            .x_label_area_size(55)
-            .y_label_area_size(80)
+            .margin(style::px(15))
+            .x_label_area_size(style::px(55))
+            .y_label_area_size(style::px(80))
             .build_cartesian_2d(-0.5..n - 0.5, 0.0..1.12)
             .de()?;
         chart
@@ -117,6 +117,7 @@ impl Bars<'_> {
             .axis_desc_style(font(style::LABEL))
             .label_style(font(13))
             .y_label_style(font(style::TICK))
+            .y_label_formatter(&|v: &f64| style::tick(*v, 1.0))
             .draw()
             .de()?;
         group_bands(&mut chart, &groups)?;
@@ -280,8 +281,8 @@ impl Figure for Pies<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
-        let root = root.titled(&self.title, font(style::TITLE)).de()?;
-        let (body, legend) = root.split_vertically(700);
+        let root = style::titled(root, &self.title, style::TITLE)?;
+        let (body, legend) = root.split_vertically(style::sy(700));
         let groups = &self.data.stats.groups;
         let cols = 4usize;
         let rows = groups.len().div_ceil(cols).max(1);
