@@ -341,8 +341,9 @@ fn png_size(path: &Path) -> (u32, u32) {
     (be(16), be(20))
 }
 
-/// PNG: the signature and the figure's pixel size (path chart 1100 × 750, network map
-/// 1000 × 1100, as the figures declare them).
+/// PNG: the signature and the figure's pixel size (path chart 1600 × 750: two panels, the
+/// arm and head paths on their own x range beside the leg's; network map 1000 × 1100, as the
+/// figures declare them).
 #[test]
 fn png_figures_have_signature_and_size() {
     let out = tmp("fig-level2-png");
@@ -355,7 +356,7 @@ fn png_figures_have_signature_and_size() {
     };
     let w = figures::write_figures(level2(), &opts).expect("figures");
     assert!(w.figures.iter().all(|f| f.file.ends_with(".png")));
-    assert_eq!(png_size(&out.join("path_rm.png")), (1100, 750));
+    assert_eq!(png_size(&out.join("path_rm.png")), (1600, 750));
     assert_eq!(png_size(&out.join("network_rm_mean.png")), (1000, 1100));
     for f in &w.figures {
         png_size(&out.join(&f.file));
@@ -501,12 +502,11 @@ fn points(n: roxmltree::Node) -> Vec<(f64, f64)> {
 }
 
 /// Issue 23's figure items, read from the SVG text: every title sits below the 16-px margin
-/// (not on the top edge); `--size` sets every SVG's width and height; each artery id of the
-/// network map is off its vessel (its centre farther from the polyline than half the stroke
-/// plus 4 px); the path figure's legend names the nominal inputs plainly; the correlation
-/// figure's inputs have markers of distinct shapes.
+/// (not on the top edge); each artery id of the network map is off its vessel (its centre
+/// farther from the polyline than half the stroke plus 4 px); the path figure's legend names
+/// the nominal inputs plainly and the short paths have their own panel.
 #[test]
-fn titles_margins_sizes_labels_and_markers() {
+fn titles_margins_labels_and_path_panels() {
     let out = tmp("fig-issue23");
     let _ = std::fs::remove_dir_all(&out);
     let opts = FigureOptions {
@@ -531,6 +531,15 @@ fn titles_margins_sizes_labels_and_markers() {
     }
     let body = std::fs::read_to_string(out.join("path_pp.svg")).expect("path figure");
     assert!(body.contains("nominal inputs") && !body.contains("xi = 0"));
+    // The arm and head paths (x up to ~3.5 m: generation <= 7) in their own panel beside the
+    // leg's (x up to ~16), not squeezed into its first fifth.
+    let doc = roxmltree::Document::parse(&body).expect("svg");
+    assert!(
+        svg_texts(&doc)
+            .iter()
+            .any(|t| t == "→ left arm (A22), → right arm (A8), → head (A12)"),
+        "no panel of the short paths"
+    );
 
     // Artery ids beside their vessels: each id text follows its polyline.
     let map = std::fs::read_to_string(out.join("network_pp_mean.svg")).expect("map");
@@ -553,8 +562,19 @@ fn titles_margins_sizes_labels_and_markers() {
         }
     }
     assert_eq!(checked, 55, "one id per artery");
+}
 
-    // Markers: per input colour, the shapes (outline relative to its first point) differ.
+/// The correlation figure's inputs have markers of distinct shapes (per input colour, the
+/// outlines relative to their first point differ); `--size` sets every SVG's width and height.
+#[test]
+fn markers_differ_and_size_sets_every_svg() {
+    let out = tmp("fig-markers");
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = FigureOptions {
+        out: Some(out.clone()),
+        ..FigureOptions::default()
+    };
+    figures::write_figures(level2(), &opts).expect("figures");
     let corr = std::fs::read_to_string(out.join("correlation_pp.svg")).expect("correlation");
     let doc = roxmltree::Document::parse(&corr).expect("svg");
     let shapes: Vec<std::collections::BTreeSet<String>> = (0..3)

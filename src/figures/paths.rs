@@ -73,13 +73,51 @@ impl Figure for LineChart {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
+        let root = style::titled(root, &self.title, style::TITLE)?;
+        self.plot(&root, None)
+    }
+}
+
+/// Line charts side by side under one title, each with its caption (the main paths when
+/// some are much shorter than the longest: their own x range each).
+pub struct SplitChart {
+    pub title: String,
+    pub panels: Vec<(String, LineChart)>,
+}
+
+impl Figure for SplitChart {
+    fn size(&self) -> (u32, u32) {
+        (1600, 750)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
+        let root = style::titled(root, &self.title, style::TITLE)?;
+        let n = self.panels.len().max(1) as u32;
+        let cells = root.split_evenly((1, n as usize));
+        for ((caption, chart), cell) in self.panels.iter().zip(&cells) {
+            chart.plot(cell, Some(caption))?;
+        }
+        Ok(())
+    }
+}
+
+impl LineChart {
+    /// The chart in `area`, under `caption` if given (the figure's title is the caller's).
+    pub fn plot<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        caption: Option<&str>,
+    ) -> Result<(), FiguresError> {
         let all = || self.series.iter().flat_map(|s| s.points.iter());
         let (x0, x1) = padded_range(all().map(|p| p.0));
         let (y0, y1) = self
             .y_range
             .unwrap_or_else(|| padded_range(all().map(|p| p.1)));
-        let root = style::titled(root, &self.title, style::TITLE)?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut builder = ChartBuilder::on(area);
+        if let Some(c) = caption {
+            builder.caption(c, font(style::LABEL));
+        }
+        let mut chart = builder
             .margin(style::px(12))
             .x_label_area_size(style::px(60))
             .y_label_area_size(style::px(90))
@@ -289,17 +327,22 @@ pub fn x_of(data: &StudyData, v: usize) -> f64 {
 
 pub const X_LABEL: &str = "bifurcation generation × distance from the aortic root [m]";
 
-fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
+/// The series of `paths` (colour k each, as in [`main_paths`]' order): mean, mean ± std and
+/// the run at the nominal inputs (named once).
+fn path_series(data: &StudyData, q: usize, paths: &[(usize, &MainPath)]) -> Vec<Series> {
     let qoi = data.study.case.quantities[q];
     let f = |x: f64| qoi.to_display(x);
     let mut series = Vec::new();
     for (
-        k,
-        MainPath {
-            label,
-            vessels: path,
-        },
-    ) in main_paths(data).into_iter().enumerate()
+        n,
+        &(
+            k,
+            MainPath {
+                label,
+                vessels: path,
+            },
+        ),
+    ) in paths.iter().enumerate()
     {
         let c = colour(k);
         let st = |v: usize| &data.stats.arteries[v].quantities[q].stats;
@@ -307,7 +350,7 @@ fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
             path.iter().map(|&v| (x_of(data, v), f(g(v)))).collect()
         };
         series.push(Series {
-            label,
+            label: label.clone(),
             colour: c,
             kind: Kind::Line(3),
             points: pts(&|v| st(v).mean),
@@ -322,7 +365,7 @@ fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
         }
         if data.nominal.is_some() {
             series.push(Series {
-                label: if k == 0 {
+                label: if n == 0 {
                     "nominal inputs".into()
                 } else {
                     String::new()
@@ -339,14 +382,62 @@ fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
         kind: Kind::Dashed,
         points: Vec::new(),
     });
-    LineChart {
-        title,
+    series
+}
+
+/// The path figure: one chart, or two side by side when some paths end before half the
+/// longest's x (network55: the arm and head paths end near x = 3, the leg's at 16): the long
+/// paths left, the short ones right on their own x range, so that none is squeezed.
+enum PathFigure {
+    One(LineChart),
+    Split(SplitChart),
+}
+
+/// A main path with its index in [`main_paths`] (its colour).
+type Numbered<'a> = (usize, &'a MainPath);
+
+fn path_chart(data: &StudyData, q: usize, title: String) -> PathFigure {
+    let qoi = data.study.case.quantities[q];
+    let paths = main_paths(data);
+    let end = |p: &MainPath| p.vessels.iter().map(|&v| x_of(data, v)).fold(0.0, f64::max);
+    let longest = paths.iter().map(end).fold(0.0, f64::max);
+    let (long, short): (Vec<Numbered>, Vec<Numbered>) = paths
+        .iter()
+        .enumerate()
+        .partition(|(_, p)| end(p) >= 0.5 * longest);
+    let chart = |series| LineChart {
+        title: title.clone(),
         x_label: X_LABEL.into(),
         y_label: axis_label(qoi),
         series,
         y_range: None,
         legend: SeriesLabelPosition::LowerRight,
+    };
+    if short.is_empty() || long.is_empty() {
+        let all: Vec<(usize, &MainPath)> = paths.iter().enumerate().collect();
+        return PathFigure::One(chart(path_series(data, q, &all)));
     }
+    let names = |ps: &[(usize, &MainPath)]| {
+        ps.iter()
+            .map(|(_, p)| p.label.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    // One y range for both panels, so that their values compare.
+    let (a, b) = (path_series(data, q, &long), path_series(data, q, &short));
+    let y = padded_range(
+        a.iter()
+            .chain(&b)
+            .flat_map(|s| s.points.iter().map(|p| p.1)),
+    );
+    let panel = |series| LineChart {
+        y_range: Some(y),
+        ..chart(series)
+    };
+    PathFigure::Split(SplitChart {
+        title: title.clone(),
+        panels: vec![(names(&long), panel(a)), (names(&short), panel(b))],
+    })
 }
 
 /// A quantity's axis label with its unit: `PP [mmHg]`, `AD [%]`, `RM = Pb/Pf [1]`.
@@ -381,8 +472,11 @@ pub fn write(sink: &Sink, data: &StudyData, q: usize) -> Result<Vec<FigureFile>,
                 ""
             }
         );
-        let chart = path_chart(data, q, title.clone());
-        out.push(sink.put(&format!("path_{}", qoi.name()), &chart, title, caption)?);
+        let stem = format!("path_{}", qoi.name());
+        out.push(match path_chart(data, q, title.clone()) {
+            PathFigure::One(c) => sink.put(&stem, &c, title, caption)?,
+            PathFigure::Split(c) => sink.put(&stem, &c, title, caption)?,
+        });
     }
     Ok(out)
 }
