@@ -27,7 +27,7 @@ pub enum Kind {
     Line(u32),
     /// Dashed thin line.
     Dashed,
-    /// Line with markers (marker shape k: circle, cross, triangle, square).
+    /// Line with markers of shape k ([`marker_shape`]).
     LineMarkers(usize),
 }
 
@@ -73,28 +73,64 @@ impl Figure for LineChart {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
+        let root = style::titled(root, &self.title, style::TITLE)?;
+        self.plot(&root, None)
+    }
+}
+
+/// Line charts side by side under one title, each with its caption (the main paths when
+/// some are much shorter than the longest: their own x range each).
+pub struct SplitChart {
+    pub title: String,
+    pub panels: Vec<(String, LineChart)>,
+}
+
+impl Figure for SplitChart {
+    fn size(&self) -> (u32, u32) {
+        (1600, 750)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FiguresError> {
+        let root = style::titled(root, &self.title, style::TITLE)?;
+        let n = self.panels.len().max(1) as u32;
+        let cells = root.split_evenly((1, n as usize));
+        for ((caption, chart), cell) in self.panels.iter().zip(&cells) {
+            chart.plot(cell, Some(caption))?;
+        }
+        Ok(())
+    }
+}
+
+impl LineChart {
+    /// The chart in `area`, under `caption` if given (the figure's title is the caller's).
+    pub fn plot<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        caption: Option<&str>,
+    ) -> Result<(), FiguresError> {
         let all = || self.series.iter().flat_map(|s| s.points.iter());
         let (x0, x1) = padded_range(all().map(|p| p.0));
         let (y0, y1) = self
             .y_range
             .unwrap_or_else(|| padded_range(all().map(|p| p.1)));
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, font(style::TITLE))
-            .margin(20)
-            .x_label_area_size(60)
-            .y_label_area_size(90)
+        let mut builder = ChartBuilder::on(area);
+        if let Some(c) = caption {
+            builder.caption(c, font(style::LABEL));
+        }
+        let mut chart = builder
+            .margin(style::px(12))
+            .x_label_area_size(style::px(60))
+            .y_label_area_size(style::px(90))
             .build_cartesian_2d(x0.min(0.0)..x1, y0..y1)
             .de()?;
-        // Ticks with two decimals at most, and never "-0.0".
-        let y_tick = |v: &f64| {
-            let s = format!("{:.2}", v);
-            let s = if s == "-0.00" { "0.00".to_string() } else { s };
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        };
+        // Ticks without needless decimals, never "-0".
+        let x_tick = |v: &f64| style::tick(*v, x1 - x0.min(0.0));
+        let y_tick = |v: &f64| style::tick(*v, y1 - y0);
         chart
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
+            .x_label_formatter(&x_tick)
             .y_label_formatter(&y_tick)
             .axis_desc_style(font(style::LABEL))
             .label_style(font(style::TICK))
@@ -155,8 +191,38 @@ impl Figure for LineChart {
 /// The chart type of the line and bar figures.
 pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Markers of shape `m` (circle, cross, triangle, square, cycling) at `pts`, with a legend
-/// entry of the same shape when `label` is not empty.
+/// How many series [`draw_markers`] tells apart by shape alone (greyscale print): five
+/// outlines (circle, square, triangle, diamond, inverted triangle), then the same filled.
+pub const MARKER_SHAPES: usize = 10;
+
+/// The outline of marker shape `m` (cycling after [`MARKER_SHAPES`]) of radius `r` [px]
+/// about its centre, and whether it is filled.
+pub fn marker_shape(m: usize, r: i32) -> (Vec<(i32, i32)>, bool) {
+    let k = m % MARKER_SHAPES;
+    let f = f64::from(r);
+    let at = |x: f64, y: f64| ((x * f).round() as i32, (y * f).round() as i32);
+    let pts = match k % 5 {
+        0 => (0..16)
+            .map(|i| {
+                let a = f64::from(i) * std::f64::consts::TAU / 16.0;
+                at(a.cos(), a.sin())
+            })
+            .collect(),
+        1 => vec![
+            at(-0.85, -0.85),
+            at(0.85, -0.85),
+            at(0.85, 0.85),
+            at(-0.85, 0.85),
+        ],
+        2 => vec![at(0.0, -1.1), at(1.0, 0.75), at(-1.0, 0.75)],
+        3 => vec![at(0.0, -1.15), at(1.0, 0.0), at(0.0, 1.15), at(-1.0, 0.0)],
+        _ => vec![at(0.0, 1.1), at(1.0, -0.75), at(-1.0, -0.75)],
+    };
+    (pts, k >= 5)
+}
+
+/// Markers of shape `m` ([`marker_shape`]) at `pts`, with a legend entry of the same shape
+/// when `label` is not empty.
 pub fn draw_markers<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     pts: &[(f64, f64)],
@@ -164,45 +230,39 @@ pub fn draw_markers<'a, DB: DrawingBackend + 'a>(
     c: RGBColor,
     label: &str,
 ) -> Result<(), FiguresError> {
-    let st = c.stroke_width(2);
+    let (shape, filled) = marker_shape(m, style::px(6) as i32);
     let label = label.to_string();
     let named = !label.is_empty();
-    match m % 4 {
-        0 => {
-            let a = chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 5, st)))
-                .de()?;
-            if named {
-                a.label(label)
-                    .legend(move |(x, y)| Circle::new((x + 11, y), 5, st));
-            }
+    if filled {
+        let st = c.filled();
+        let el = move |p: (i32, i32), shape: &[(i32, i32)]| {
+            EmptyElement::at(p) + Polygon::new(shape.to_vec(), st)
+        };
+        let a = chart
+            .draw_series(
+                pts.iter()
+                    .map(|&p| EmptyElement::at(p) + Polygon::new(shape.clone(), st)),
+            )
+            .de()?;
+        if named {
+            a.label(label).legend(move |(x, y)| el((x + 11, y), &shape));
         }
-        1 => {
-            let a = chart
-                .draw_series(pts.iter().map(|&p| Cross::new(p, 6, st)))
-                .de()?;
-            if named {
-                a.label(label)
-                    .legend(move |(x, y)| Cross::new((x + 11, y), 6, st));
-            }
-        }
-        2 => {
-            let a = chart
-                .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 7, st)))
-                .de()?;
-            if named {
-                a.label(label)
-                    .legend(move |(x, y)| TriangleMarker::new((x + 11, y), 7, st));
-            }
-        }
-        _ => {
-            let sq = |p| EmptyElement::at(p) + Rectangle::new([(-5, -5), (5, 5)], st);
-            let a = chart.draw_series(pts.iter().map(|&p| sq(p))).de()?;
-            if named {
-                a.label(label).legend(move |(x, y)| {
-                    EmptyElement::at((x + 11, y)) + Rectangle::new([(-5, -5), (5, 5)], st)
-                });
-            }
+    } else {
+        let st = c.stroke_width(2);
+        let mut closed = shape.clone();
+        closed.push(shape[0]);
+        let el = move |p: (i32, i32), closed: &[(i32, i32)]| {
+            EmptyElement::at(p) + PathElement::new(closed.to_vec(), st)
+        };
+        let a = chart
+            .draw_series(
+                pts.iter()
+                    .map(|&p| EmptyElement::at(p) + PathElement::new(closed.clone(), st)),
+            )
+            .de()?;
+        if named {
+            a.label(label)
+                .legend(move |(x, y)| el((x + 11, y), &closed));
         }
     }
     Ok(())
@@ -267,17 +327,22 @@ pub fn x_of(data: &StudyData, v: usize) -> f64 {
 
 pub const X_LABEL: &str = "bifurcation generation × distance from the aortic root [m]";
 
-fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
+/// The series of `paths` (colour k each, as in [`main_paths`]' order): mean, mean ± std and
+/// the run at the nominal inputs (named once).
+fn path_series(data: &StudyData, q: usize, paths: &[(usize, &MainPath)]) -> Vec<Series> {
     let qoi = data.study.case.quantities[q];
     let f = |x: f64| qoi.to_display(x);
     let mut series = Vec::new();
     for (
-        k,
-        MainPath {
-            label,
-            vessels: path,
-        },
-    ) in main_paths(data).into_iter().enumerate()
+        n,
+        &(
+            k,
+            MainPath {
+                label,
+                vessels: path,
+            },
+        ),
+    ) in paths.iter().enumerate()
     {
         let c = colour(k);
         let st = |v: usize| &data.stats.arteries[v].quantities[q].stats;
@@ -285,7 +350,7 @@ fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
             path.iter().map(|&v| (x_of(data, v), f(g(v)))).collect()
         };
         series.push(Series {
-            label,
+            label: label.clone(),
             colour: c,
             kind: Kind::Line(3),
             points: pts(&|v| st(v).mean),
@@ -300,8 +365,8 @@ fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
         }
         if data.nominal.is_some() {
             series.push(Series {
-                label: if k == 0 {
-                    "nominal run (xi = 0)".into()
+                label: if n == 0 {
+                    "nominal inputs".into()
                 } else {
                     String::new()
                 },
@@ -317,14 +382,62 @@ fn path_chart(data: &StudyData, q: usize, title: String) -> LineChart {
         kind: Kind::Dashed,
         points: Vec::new(),
     });
-    LineChart {
-        title,
+    series
+}
+
+/// The path figure: one chart, or two side by side when some paths end before half the
+/// longest's x (network55: the arm and head paths end near x = 3, the leg's at 16): the long
+/// paths left, the short ones right on their own x range, so that none is squeezed.
+enum PathFigure {
+    One(LineChart),
+    Split(SplitChart),
+}
+
+/// A main path with its index in [`main_paths`] (its colour).
+type Numbered<'a> = (usize, &'a MainPath);
+
+fn path_chart(data: &StudyData, q: usize, title: String) -> PathFigure {
+    let qoi = data.study.case.quantities[q];
+    let paths = main_paths(data);
+    let end = |p: &MainPath| p.vessels.iter().map(|&v| x_of(data, v)).fold(0.0, f64::max);
+    let longest = paths.iter().map(end).fold(0.0, f64::max);
+    let (long, short): (Vec<Numbered>, Vec<Numbered>) = paths
+        .iter()
+        .enumerate()
+        .partition(|(_, p)| end(p) >= 0.5 * longest);
+    let chart = |series| LineChart {
+        title: title.clone(),
         x_label: X_LABEL.into(),
         y_label: axis_label(qoi),
         series,
         y_range: None,
         legend: SeriesLabelPosition::LowerRight,
+    };
+    if short.is_empty() || long.is_empty() {
+        let all: Vec<(usize, &MainPath)> = paths.iter().enumerate().collect();
+        return PathFigure::One(chart(path_series(data, q, &all)));
     }
+    let names = |ps: &[(usize, &MainPath)]| {
+        ps.iter()
+            .map(|(_, p)| p.label.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    // One y range for both panels, so that their values compare.
+    let (a, b) = (path_series(data, q, &long), path_series(data, q, &short));
+    let y = padded_range(
+        a.iter()
+            .chain(&b)
+            .flat_map(|s| s.points.iter().map(|p| p.1)),
+    );
+    let panel = |series| LineChart {
+        y_range: Some(y),
+        ..chart(series)
+    };
+    PathFigure::Split(SplitChart {
+        title: title.clone(),
+        panels: vec![(names(&long), panel(a)), (names(&short), panel(b))],
+    })
 }
 
 /// A quantity's axis label with its unit: `PP [mmHg]`, `AD [%]`, `RM = Pb/Pf [1]`.
@@ -350,8 +463,8 @@ pub fn write(sink: &Sink, data: &StudyData, q: usize) -> Result<Vec<FigureFile>,
         );
         let caption = format!(
             "Mean (solid) ± 1 std (dashed) of {} at each artery's midpoint along the main paths \
-             from the aortic root, against generation × distance; grey: the nominal run (every \
-             input at its mean){}.",
+             from the aortic root, against generation × distance; grey: the run at the nominal \
+             inputs (every input at its mean){}.",
             qoi.axis_name(),
             if qoi == Qoi::Af {
                 "; AF is relative to the right common carotid (A5), as in the paper"
@@ -359,8 +472,11 @@ pub fn write(sink: &Sink, data: &StudyData, q: usize) -> Result<Vec<FigureFile>,
                 ""
             }
         );
-        let chart = path_chart(data, q, title.clone());
-        out.push(sink.put(&format!("path_{}", qoi.name()), &chart, title, caption)?);
+        let stem = format!("path_{}", qoi.name());
+        out.push(match path_chart(data, q, title.clone()) {
+            PathFigure::One(c) => sink.put(&stem, &c, title, caption)?,
+            PathFigure::Split(c) => sink.put(&stem, &c, title, caption)?,
+        });
     }
     Ok(out)
 }
@@ -422,4 +538,22 @@ pub fn write_correlation(
         title,
         caption,
     )?])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ten marker shapes differ pairwise (outline or fill), so ten inputs read apart in
+    /// greyscale; the eleventh repeats the first.
+    #[test]
+    fn ten_distinct_marker_shapes() {
+        let shapes: Vec<_> = (0..MARKER_SHAPES).map(|m| marker_shape(m, 6)).collect();
+        for a in 0..shapes.len() {
+            for b in a + 1..shapes.len() {
+                assert_ne!(shapes[a], shapes[b], "shapes {a} and {b}");
+            }
+        }
+        assert_eq!(marker_shape(MARKER_SHAPES, 6), shapes[0]);
+    }
 }
