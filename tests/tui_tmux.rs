@@ -276,8 +276,15 @@ fn bytes_per_second_streaming_and_idle() {
     let stream_120 = rate(&out, 6.0);
     resize("80", "24");
     let stream_80 = rate(&out, 6.0);
+    // Idle: paused, or already done (the inflow study takes ~7 s on 2 idle cores, so it may
+    // finish within the two streaming windows; a finished study's screen is as idle).
     tmux(&["send-keys", "-t", &name, "Space"]).expect("pause");
-    wait_for(&name, &|s| s.contains("paused"), 10).expect("paused");
+    wait_for(
+        &name,
+        &|s| s.contains("paused") || status_line(s).contains("✓ done"),
+        10,
+    )
+    .expect("paused or done");
     std::thread::sleep(Duration::from_secs(2));
     let idle_80 = rate(&out, 6.0);
     resize("120", "40");
