@@ -173,24 +173,7 @@ pub fn write_wide(
     Ok(())
 }
 
-/// `parts` joined by `sep` into lines of at most `width` characters where they fit (0: one
-/// line); a part is never cut.
-pub fn wrap_parts(parts: &[String], sep: &str, width: usize) -> Vec<String> {
-    let mut lines: Vec<String> = Vec::new();
-    for p in parts {
-        match lines.last_mut() {
-            Some(l)
-                if width == 0
-                    || l.chars().count() + sep.chars().count() + p.chars().count() <= width =>
-            {
-                l.push_str(sep);
-                l.push_str(p);
-            }
-            _ => lines.push(p.clone()),
-        }
-    }
-    lines
-}
+pub use crate::text::wrap_parts;
 
 /// A number with `digits` decimals, never `-0.00`; [`MISSING`] for `None` or a non-finite
 /// value.

@@ -306,6 +306,15 @@ fn hr_grid_conditional_means_decide_f28_f29() {
     );
 }
 
+/// The convergence assessment of finding `n` at the scoring levels.
+fn scoring(card: &Scorecard, n: u8) -> &super::convergence::Assessment {
+    finding(card, n)
+        .convergence
+        .scoring
+        .as_ref()
+        .expect("assessed")
+}
+
 /// The level-change criterion (F4): a change_first of 0.08 at RM of artery 14 fails by 0.03;
 /// the convergence column of a finding reading RM at 14 then says "no".
 #[test]
@@ -321,18 +330,10 @@ fn level_change_decides_convergence() {
     assert_eq!(f4.verdict, Verdict::NotReproduced);
     close(margin(&card, 4, ""), 0.05 - 0.08, 1e-12);
     // F33 (d) reads RM at UA, which holds 14.
-    let conv = finding(&card, 33)
-        .convergence
-        .scoring
-        .as_ref()
-        .expect("assessed");
+    let conv = scoring(&card, 33);
     assert_eq!(conv.converged, Some(false));
     // F20 reads only PP: converged.
-    let conv = finding(&card, 20)
-        .convergence
-        .scoring
-        .as_ref()
-        .expect("assessed");
+    let conv = scoring(&card, 20);
     assert_eq!(conv.converged, Some(true));
 }
 
@@ -350,11 +351,7 @@ fn holdout_decides_convergence() {
         }
         s
     }));
-    let conv = finding(&card, 33)
-        .convergence
-        .scoring
-        .as_ref()
-        .expect("assessed");
+    let conv = scoring(&card, 33);
     assert_eq!(conv.converged, Some(false));
     let h = conv
         .criteria
@@ -370,21 +367,13 @@ fn holdout_decides_convergence() {
         .find(|c| c.criterion == Criterion::LevelChange)
         .expect("level-change criterion");
     assert_eq!(lc.pass, Some(true));
-    let pp_only = finding(&card, 20)
-        .convergence
-        .scoring
-        .as_ref()
-        .expect("assessed");
+    let pp_only = scoring(&card, 20);
     assert_eq!(pp_only.converged, Some(true));
     let card = score(&studies(|id, q| Stat {
         holdout: None,
         ..base(id, q)
     }));
-    let conv = finding(&card, 20)
-        .convergence
-        .scoring
-        .as_ref()
-        .expect("assessed");
+    let conv = scoring(&card, 20);
     assert_eq!(conv.converged, None);
 }
 

@@ -593,10 +593,7 @@ impl Discretization {
         dy: &mut [f64],
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        let block = Block::new(self, &[v], &|el| self.offset(el), &|k| {
-            self.outlets[k].states.start
-        });
-        block.eval(self, t, inflow, y, dy, ws)
+        Block::in_network_layout(self, &[v]).eval(self, t, inflow, y, dy, ws)
     }
 }
 
@@ -610,16 +607,22 @@ pub struct BlockedRhs {
     blocks: Vec<Block>,
 }
 
+impl Block {
+    /// A block of `vessels` on the state in the network's own layout (element offsets and
+    /// outlet states as `Discretization` numbers them), not the stepper's.
+    fn in_network_layout(disc: &Discretization, vessels: &[usize]) -> Block {
+        Block::new(disc, vessels, &|el| disc.offset(el), &|k| {
+            disc.outlets[k].states.start
+        })
+    }
+}
+
 impl BlockedRhs {
     pub fn new(disc: &Discretization, per_block: std::num::NonZeroUsize) -> Self {
         let vessels: Vec<usize> = (0..disc.n_vessels()).collect();
         let blocks = vessels
             .chunks(per_block.get())
-            .map(|vs| {
-                Block::new(disc, vs, &|el| disc.offset(el), &|k| {
-                    disc.outlets[k].states.start
-                })
-            })
+            .map(|vs| Block::in_network_layout(disc, vs))
             .collect();
         BlockedRhs { blocks }
     }

@@ -14,22 +14,11 @@ use ratatui::widgets::{Clear, Paragraph, Widget};
 const KEY_W: usize = 11;
 
 /// `text` in lines of at most `width` characters, broken between words (a word longer than
-/// the width has a line of its own, cut by the box).
+/// the width has a line of its own, cut by the box); leading blanks are dropped (the key
+/// column does the indenting).
 fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    let mut line = String::new();
-    for word in text.split(' ') {
-        let n = line.chars().count();
-        if n > 0 && n + 1 + word.chars().count() > width {
-            out.push(std::mem::take(&mut line));
-        }
-        if !line.is_empty() {
-            line.push(' ');
-        }
-        line.push_str(word);
-    }
-    out.push(line);
-    out
+    let words: Vec<&str> = text.trim_start_matches(' ').split(' ').collect();
+    crate::text::wrap_parts(&words, " ", width.max(1))
 }
 
 /// The help box: as wide as its longest line, at most the screen less two columns a side;
