@@ -69,8 +69,9 @@ pub(crate) struct BlockOf<V: Lane> {
     /// at one (their flux there is lifted by the stepper, not by the operator).
     zero_l: Vec<usize>,
     zero_r: Vec<usize>,
-    /// The root vessel, if it is in the block.
-    inlet: Option<usize>,
+    /// The root vessels in the block and the copy (the inflow) of each: the network's root
+    /// if it is in the block (a batch of copies, `solver::batch`, has one root per copy).
+    inlets: Vec<(usize, usize)>,
     /// The outlets of the block's vessels and the offsets of their 0D states in the state.
     outlets: Vec<(usize, usize)>,
 }
@@ -94,7 +95,7 @@ impl<V: Lane> BlockOf<V> {
             interfaces: Vec::new(),
             zero_l: Vec::new(),
             zero_r: Vec::new(),
-            inlet: None,
+            inlets: Vec::new(),
             outlets: Vec::new(),
         };
         let mut ops: Vec<usize> = vessels.iter().map(|&v| disc.op_v[v]).collect();
@@ -111,8 +112,8 @@ impl<V: Lane> BlockOf<V> {
         for &v in vessels {
             let (e0, n) = (disc.first_el[v], disc.n_el_v[v]);
             b.interfaces.extend(e0..e0 + n - 1);
-            if v == disc.root {
-                b.inlet = Some(v);
+            if let Some(c) = disc.roots.iter().position(|&r| r == v) {
+                b.inlets.push((v, c));
             } else {
                 b.zero_l.push(e0);
             }
@@ -175,13 +176,14 @@ impl<V: Lane> BlockOf<V> {
     /// The vessel-local right-hand side of every vessel of the block at time `t` (what
     /// [`Discretization::vessel_rhs`] computes for one vessel): traces and their checks,
     /// interior interfaces, inlet and outlets, volume terms. The first error found is
-    /// returned; for a block of one vessel it is the error `vessel_rhs` documents.
+    /// returned; for a block of one vessel it is the error `vessel_rhs` documents. The inflow
+    /// of copy `c` is `inflows[c]` (one for a network).
     #[inline(always)]
     fn eval(
         &self,
         disc: &Discretization,
         t: f64,
-        inflow: &Inflow,
+        inflows: &[Inflow],
         y: &[f64],
         dy: &mut [f64],
         ws: &mut Workspace,
@@ -208,8 +210,8 @@ impl<V: Lane> BlockOf<V> {
             ws.fr[el] = f;
             ws.fl[el + 1] = f;
         }
-        if let Some(v) = self.inlet {
-            inlet(disc, v, t, inflow, ws)?;
+        for &(v, c) in &self.inlets {
+            inlet(disc, (v, c), t, &inflows[c], ws)?;
         }
         for &el in &self.zero_l {
             ws.fl[el] = (0.0, 0.0);
@@ -423,19 +425,19 @@ impl Block {
         &self,
         disc: &Discretization,
         t: f64,
-        inflow: &Inflow,
+        inflows: &[Inflow],
         y: &[f64],
         dy: &mut [f64],
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
         match self {
-            Block::Base(b) => eval_base(b, disc, t, inflow, y, dy, ws),
+            Block::Base(b) => eval_base(b, disc, t, inflows, y, dy, ws),
             #[cfg(target_arch = "x86_64")]
             Block::Avx(b) => b.token.vectorize(Eval {
                 b,
                 disc,
                 t,
-                inflow,
+                inflows,
                 y,
                 dy,
                 ws,
@@ -450,12 +452,12 @@ fn eval_base(
     b: &BlockOf<F2>,
     disc: &Discretization,
     t: f64,
-    inflow: &Inflow,
+    inflows: &[Inflow],
     y: &[f64],
     dy: &mut [f64],
     ws: &mut Workspace,
 ) -> Result<(), SolverError> {
-    b.eval(disc, t, inflow, y, dy, ws)
+    b.eval(disc, t, inflows, y, dy, ws)
 }
 
 /// [`BlockOf::eval`] of an AVX2 block, for `V3::vectorize` (which compiles it for AVX2).
@@ -464,7 +466,7 @@ struct Eval<'a> {
     b: &'a BlockOf<F4>,
     disc: &'a Discretization,
     t: f64,
-    inflow: &'a Inflow,
+    inflows: &'a [Inflow],
     y: &'a [f64],
     dy: &'a mut [f64],
     ws: &'a mut Workspace,
@@ -477,7 +479,7 @@ impl pulp::NullaryFnOnce for Eval<'_> {
     #[inline(always)]
     fn call(self) -> Self::Output {
         self.b
-            .eval(self.disc, self.t, self.inflow, self.y, self.dy, self.ws)
+            .eval(self.disc, self.t, self.inflows, self.y, self.dy, self.ws)
     }
 }
 
@@ -510,11 +512,11 @@ fn unsupported(nm: usize, nq: usize) -> SolverError {
     ))
 }
 
-/// The inlet of the root vessel `v`: the upwind state from the trace at x = 0 and the inflow
-/// at `t`, its flux and flow.
+/// The inlet of the root vessel `v` of copy `c`: the upwind state from the trace at x = 0 and
+/// the inflow at `t`, its flux and flow.
 fn inlet(
     disc: &Discretization,
-    v: usize,
+    (v, c): (usize, usize),
     t: f64,
     inflow: &Inflow,
     ws: &mut Workspace,
@@ -532,7 +534,7 @@ fn inlet(
             r,
         )
     })?;
-    ws.inlet_q = a * u;
+    ws.inlet_q[c] = a * u;
     ws.fl[e0] = flux(wall, disc.inv_rho, a, u);
     Ok(())
 }
@@ -593,7 +595,21 @@ impl Discretization {
         dy: &mut [f64],
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
-        Block::in_network_layout(self, &[v]).eval(self, t, inflow, y, dy, ws)
+        self.vessel_rhs_of(v, t, std::slice::from_ref(inflow), y, dy, ws)
+    }
+
+    /// [`Discretization::vessel_rhs`] with the inflow of copy `c` at `inflows[c]` (a batch of
+    /// copies, `solver::batch`).
+    pub(crate) fn vessel_rhs_of(
+        &self,
+        v: usize,
+        t: f64,
+        inflows: &[Inflow],
+        y: &[f64],
+        dy: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<(), SolverError> {
+        Block::in_network_layout(self, &[v]).eval(self, t, inflows, y, dy, ws)
     }
 }
 
@@ -639,7 +655,7 @@ impl BlockedRhs {
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
         for b in &self.blocks {
-            b.eval(disc, t, inflow, y, dy, ws)?;
+            b.eval(disc, t, std::slice::from_ref(inflow), y, dy, ws)?;
         }
         Ok(())
     }

@@ -77,14 +77,19 @@ pub struct Discretization {
     pub(crate) vessel_ids: Vec<u32>,
     pub(crate) vessel_names: Vec<String>,
     pub(crate) root: usize,
+    /// The root vessel of every network in the discretisation (one, but a batch of K
+    /// copies, `solver::batch`, has K): the inflow of copy `c` enters at `roots[c]`.
+    pub(crate) roots: Vec<usize>,
     pub(crate) junctions: Vec<JunctionSpec>,
     /// The tube law of every junction end, junction by junction (those of junction `j` at
     /// `junction_off[j]..junction_off[j + 1]`), in the order of [`JunctionSpec::ends`].
-    junction_laws: Vec<EndLaw>,
-    junction_off: Vec<usize>,
+    pub(super) junction_laws: Vec<EndLaw>,
+    pub(super) junction_off: Vec<usize>,
     pub(crate) outlets: Vec<OutletSpec>,
     /// Outlet index of each vessel that ends at one.
     pub(crate) outlet_of: Vec<Option<usize>>,
+    /// The copy (index into `roots`) each outlet belongs to.
+    pub(crate) outlet_copy: Vec<usize>,
 }
 
 /// The traces of one element: (A, u, c) at xi = -1 (`l`) and xi = +1 (`r`).
@@ -110,8 +115,8 @@ pub struct Workspace {
     pub(crate) lambda: Vec<f64>,
     /// Upwind boundary flows at the outlets, Q* [m^3/s].
     pub(crate) outlet_q: Vec<f64>,
-    /// Upwind inlet state.
-    pub(crate) inlet_q: f64,
+    /// Upwind inlet flow of each root ([`Discretization::roots`]) [m^3/s].
+    pub(crate) inlet_q: Vec<f64>,
 }
 
 impl Workspace {
@@ -169,12 +174,14 @@ impl Discretization {
             vessel_ids: net.vessels.iter().map(|v| v.id).collect(),
             vessel_names: net.vessels.iter().map(|v| v.name.clone()).collect(),
             root: net.root,
+            roots: vec![net.root],
             junctions,
             junction_laws,
             junction_off,
             outlet_of: (0..net.vessels.len())
                 .map(|v| outlets.iter().position(|o| o.vessel == v))
                 .collect(),
+            outlet_copy: vec![0; outlets.len()],
             outlets,
         })
     }
@@ -188,7 +195,7 @@ impl Discretization {
             fr: vec![(0.0, 0.0); n],
             lambda: vec![0.0; n],
             outlet_q: vec![0.0; self.outlets.len()],
-            inlet_q: 0.0,
+            inlet_q: vec![0.0; self.roots.len()],
         }
     }
 

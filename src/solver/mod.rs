@@ -121,6 +121,7 @@ impl Default for SolverConfig {
     }
 }
 
+pub mod batch;
 mod block;
 pub mod boundary;
 mod coupling;
@@ -136,7 +137,9 @@ pub mod riemann;
 pub mod simulate;
 pub mod stepper;
 pub mod tube_law;
+mod union;
 
+pub use batch::{simulate_batch, BatchRun};
 pub use block::BlockedRhs;
 pub use error::SolverError;
 pub use init::PeriodicState;

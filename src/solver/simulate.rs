@@ -188,19 +188,23 @@ impl PointSampler {
 /// The record of the cycle being computed: sample times from the cycle start, the inlet flow,
 /// the series at every vessel's midpoint (first `n_mid`) and at the extra probes, and the
 /// network volume at the cycle start.
-struct CycleRecord {
+pub(super) struct CycleRecord {
     samplers: Vec<PointSampler>,
-    series: Vec<PointSeries>,
-    n_mid: usize,
-    times: Vec<f64>,
-    inlet_q: Vec<f64>,
-    volume_start: f64,
+    pub(super) series: Vec<PointSeries>,
+    pub(super) n_mid: usize,
+    pub(super) times: Vec<f64>,
+    pub(super) inlet_q: Vec<f64>,
+    pub(super) volume_start: f64,
 }
 
 impl CycleRecord {
     /// Samplers at every midpoint, then at the configured probes (an error names a probe
     /// vessel that does not exist). Nothing is recorded yet.
-    fn new(disc: &Discretization, net: &Network, cfg: &SolverConfig) -> Result<Self, SolverError> {
+    pub(super) fn new(
+        disc: &Discretization,
+        net: &Network,
+        cfg: &SolverConfig,
+    ) -> Result<Self, SolverError> {
         let mut samplers = Vec::new();
         let mut series = Vec::new();
         for v in 0..net.vessels.len() {
@@ -231,7 +235,7 @@ impl CycleRecord {
 
     /// Reads the states the record is given with element `el`'s coefficients at `off(el)`
     /// (by default where the discretisation keeps them).
-    fn relocate(&mut self, off: impl Fn(usize) -> usize) {
+    pub(super) fn relocate(&mut self, off: impl Fn(usize) -> usize) {
         for p in &mut self.samplers {
             p.off = off(p.el);
         }
@@ -242,7 +246,7 @@ impl CycleRecord {
     /// the pressure and the wave speed, both functions of A, are filled in by
     /// [`Self::derive`] (off the step loop, and the wave speed only for the cycle that is
     /// returned).
-    fn push(&mut self, y: &[f64], t_rel: f64, q_in: f64) {
+    pub(super) fn push(&mut self, y: &[f64], t_rel: f64, q_in: f64) {
         self.times.push(t_rel);
         self.inlet_q.push(q_in);
         for (p, s) in self.samplers.iter().zip(self.series.iter_mut()) {
@@ -260,7 +264,7 @@ impl CycleRecord {
 
     /// Fills the pressure (and, if `wave_speed`, the wave speed) of every sample recorded
     /// since the last call from its area.
-    fn derive(&mut self, wave_speed: bool) {
+    pub(super) fn derive(&mut self, wave_speed: bool) {
         for s in self.series.iter_mut() {
             let wall = s.wall;
             let from = s.p.len();
@@ -275,7 +279,7 @@ impl CycleRecord {
     /// Starts a new cycle's record from the state `y` (in the order of [`Self::relocate`];
     /// its first sample at time 0, inlet flow `q_in`) and notes the network volume at the
     /// start, `volume_start` [m^3].
-    fn restart(&mut self, y: &[f64], q_in: f64, volume_start: f64) {
+    pub(super) fn restart(&mut self, y: &[f64], q_in: f64, volume_start: f64) {
         self.times.clear();
         self.inlet_q.clear();
         for s in self.series.iter_mut() {
@@ -286,7 +290,7 @@ impl CycleRecord {
     }
 
     /// The midpoint pressures of the cycle resampled on `n` uniform phases of `period` [s].
-    fn midpoint_pressures(&mut self, period: f64, n: usize) -> Vec<Waveform> {
+    pub(super) fn midpoint_pressures(&mut self, period: f64, n: usize) -> Vec<Waveform> {
         self.derive(false);
         self.series[..self.n_mid]
             .iter()
@@ -296,14 +300,14 @@ impl CycleRecord {
 }
 
 /// Total volume in the network [m^3]: sum over elements of h * (mean area) = h a_0.
-fn volume(disc: &Discretization, y: &[f64]) -> f64 {
+pub(super) fn volume(disc: &Discretization, y: &[f64]) -> f64 {
     (0..disc.n_el)
         .map(|el| disc.element_length(el) * y[disc.offset(el)])
         .sum()
 }
 
 /// Stored volume `V_1D + sum C_k p_C,k` [m^3] (capacitor charge relative to 0 Pa).
-fn stored_volume(disc: &Discretization, y: &[f64]) -> f64 {
+pub(super) fn stored_volume(disc: &Discretization, y: &[f64]) -> f64 {
     let mut s = volume(disc, y);
     for o in &disc.outlets {
         s += o.kind.stored_volume(&y[o.states.clone()]);
@@ -312,7 +316,7 @@ fn stored_volume(disc: &Discretization, y: &[f64]) -> f64 {
 }
 
 /// Compliance of the current state, `sum int 2 sqrt(A) / beta dx + sum C_k` [m^3/Pa].
-fn state_compliance(disc: &Discretization, net: &Network, y: &[f64]) -> f64 {
+pub(super) fn state_compliance(disc: &Discretization, net: &Network, y: &[f64]) -> f64 {
     let mut c = 0.0;
     for el in 0..disc.n_el {
         let v = disc.vessel_of[el];
@@ -335,7 +339,7 @@ fn state_compliance(disc: &Discretization, net: &Network, y: &[f64]) -> f64 {
 }
 
 /// Moves the whole state by a uniform pressure offset `delta` [Pa].
-fn shift_pressure(disc: &Discretization, net: &Network, y: &mut [f64], delta: f64) {
+pub(super) fn shift_pressure(disc: &Discretization, net: &Network, y: &mut [f64], delta: f64) {
     let old = y.to_vec();
     for (v, ves) in net.vessels.iter().enumerate() {
         let rho = net.blood.rho;
@@ -356,7 +360,7 @@ fn shift_pressure(disc: &Discretization, net: &Network, y: &mut [f64], delta: f6
 }
 
 /// The run-level settings `simulate_with` checks itself (the mesh checks its own).
-fn check_config(cfg: &SolverConfig) -> Result<(), SolverError> {
+pub(super) fn check_config(cfg: &SolverConfig) -> Result<(), SolverError> {
     if !(cfg.cfl > 0.0 && cfg.cfl <= 1.0) {
         return Err(SolverError::Setup(format!(
             "cfl = {} is out of range: allowed (0, 1]",
@@ -377,7 +381,7 @@ fn check_config(cfg: &SolverConfig) -> Result<(), SolverError> {
 /// `s Q_k` (capacitors at `p_v + s Q_k R2`, inductors carrying `s Q_k`) with
 /// `s = (p_start - p_v) / (p_w - p_v)` scaling the mean-flow pressure drop to the start
 /// pressure. `Plain`: `A = A0`, outlet states at rest (capacitors at `p_v`).
-fn initial_state(
+pub(super) fn initial_state(
     disc: &Discretization,
     net: &Network,
     cfg: &SolverConfig,
@@ -420,7 +424,7 @@ fn initial_state(
 /// The venous pressure of the mean-flow problem, `p_v = p_w - R_T mean(Q)`, and the whole
 /// network's two-element windkessel pressure at the cycle start (end-diastole) [Pa]: the
 /// `Diastolic` start, and the scale of a warm start's pressure offset.
-fn start_pressures(net: &Network, inflow: &Inflow, mf: &MeanFlow) -> (f64, f64) {
+pub(super) fn start_pressures(net: &Network, inflow: &Inflow, mf: &MeanFlow) -> (f64, f64) {
     let pv = mf.inlet_pressure - mf.total_resistance * inflow.mean();
     let p0 = windkessel_cycle_start(
         inflow.period(),
@@ -442,7 +446,7 @@ fn start_pressures(net: &Network, inflow: &Inflow, mf: &MeanFlow) -> (f64, f64) 
 /// diastolic pressure. Stretching the state's time would mean nothing (a state has no time
 /// axis); what the period changes first is the diastolic pressure level (a longer diastole
 /// drains more), and that is what the offset corrects.
-fn warm_state(
+pub(super) fn warm_state(
     disc: &Discretization,
     net: &Network,
     s: &PeriodicState,
@@ -459,7 +463,7 @@ fn warm_state(
 
 /// Phase 3, the periodicity check: the smallest pulse pressure `max - min` over the midpoint
 /// waveforms of a cycle [Pa] (the scale of the acceleration's threshold).
-fn smallest_pulse_pressure(cur: &[Waveform]) -> f64 {
+pub(super) fn smallest_pulse_pressure(cur: &[Waveform]) -> f64 {
     cur.iter()
         .map(|c| {
             let (mx, mn) = c
@@ -473,7 +477,7 @@ fn smallest_pulse_pressure(cur: &[Waveform]) -> f64 {
 /// Phase 3, the periodicity check: the largest change between two cycles' midpoint pressures
 /// on the phase grid, relative to each vessel's pulse pressure
 /// `max_v max_k |p_v,k - p'_v,k| / max(PP_v, 1e-9 |max p_v|, 1e-12 Pa)` (dimensionless).
-fn periodic_change(cur: &[Waveform], prev: &[Waveform]) -> f64 {
+pub(super) fn periodic_change(cur: &[Waveform], prev: &[Waveform]) -> f64 {
     let mut err: f64 = 0.0;
     for (c, p) in cur.iter().zip(prev) {
         let (mx, mn) = c
@@ -584,8 +588,13 @@ impl<'a> Run<'a> {
             let n_rem = (remaining / dt_cfl).ceil().max(1.0);
             let big = remaining / n_rem;
             let delta = big / macro_len as f64;
-            self.stepper
-                .macro_step(&self.disc, self.inflow, self.t, delta, &mut self.ws)?;
+            self.stepper.macro_step(
+                &self.disc,
+                std::slice::from_ref(self.inflow),
+                self.t,
+                delta,
+                &mut self.ws,
+            )?;
             self.t += big;
             let q_in = self.inflow.flow(self.t);
             self.record
@@ -606,26 +615,46 @@ impl<'a> Run<'a> {
     /// this cycle's and is updated after a shift); the shift is skipped when it is below a
     /// tenth of the tolerance times the smallest pulse pressure `pulse_scale` [Pa].
     fn remove_slow_mode(&mut self, stored: &mut [f64], pulse_scale: f64) {
-        let k = stored.len() - 1;
-        // Slow-mode estimate from this cycle's change of stored volume.
-        let c_total = state_compliance(&self.disc, self.net, &self.y);
-        let a = (-self.period / (self.mf.total_resistance * c_total)).exp();
-        let ds = stored[k] - stored[k - 1];
-        let delta = a * ds / ((1.0 - a) * c_total);
-        if delta.abs() > 0.1 * self.cfg.periodic_tolerance * pulse_scale {
-            shift_pressure(&self.disc, self.net, &mut self.y, delta);
-            stored[k] = stored_volume(&self.disc, &self.y);
-        }
+        let run = (&self.disc, self.net, self.cfg);
+        remove_slow_mode(
+            run,
+            (self.period, &self.mf),
+            &mut self.y,
+            stored,
+            pulse_scale,
+        );
+    }
+}
+
+/// [`Run::remove_slow_mode`] of the state `y` of a run of `net` on `disc` with `cfg`, period
+/// `period` [s] and mean-flow solution `mf` (also for a run of a batch, `solver::batch`).
+pub(super) fn remove_slow_mode(
+    (disc, net, cfg): (&Discretization, &Network, &SolverConfig),
+    (period, mf): (f64, &MeanFlow),
+    y: &mut [f64],
+    stored: &mut [f64],
+    pulse_scale: f64,
+) {
+    let k = stored.len() - 1;
+    // Slow-mode estimate from this cycle's change of stored volume.
+    let c_total = state_compliance(disc, net, y);
+    let a = (-period / (mf.total_resistance * c_total)).exp();
+    let ds = stored[k] - stored[k - 1];
+    let delta = a * ds / ((1.0 - a) * c_total);
+    if delta.abs() > 0.1 * cfg.periodic_tolerance * pulse_scale {
+        shift_pressure(disc, net, y, delta);
+        stored[k] = stored_volume(disc, y);
     }
 }
 
 /// What the cycle loop of [`simulate_with`] found.
-struct Outcome {
-    cycles: usize,
-    converged: bool,
-    periodic_error: f64,
-    history: Vec<f64>,
-    steps_last_cycle: usize,
+#[derive(Clone, Debug)]
+pub(super) struct Outcome {
+    pub(super) cycles: usize,
+    pub(super) converged: bool,
+    pub(super) periodic_error: f64,
+    pub(super) history: Vec<f64>,
+    pub(super) steps_last_cycle: usize,
 }
 
 impl Run<'_> {
@@ -660,8 +689,8 @@ impl Run<'_> {
             inlet_q: rec.inlet_q,
             volume_start: rec.volume_start,
             volume_end,
-            volume_in: self.stepper.vol_in,
-            volume_out: self.stepper.vol_out,
+            volume_in: self.stepper.vol_in[0],
+            volume_out: self.stepper.vol_out[0],
             end_state,
             warm_start: self.warm,
         }
@@ -748,8 +777,8 @@ pub fn simulate_from(
         let volume_start = volume(&run.disc, &run.y);
         run.record
             .restart(run.stepper.state(), inflow.flow(run.t), volume_start);
-        run.stepper.vol_in = 0.0;
-        run.stepper.vol_out = 0.0;
+        run.stepper.vol_in[0] = 0.0;
+        run.stepper.vol_out[0] = 0.0;
     }
     Ok(run.finish(out))
 }

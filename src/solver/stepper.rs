@@ -74,11 +74,11 @@ struct Group {
     n_vessels: usize,
 }
 
-/// A boundary flow of the volume balance: the inlet, or outlet `k`, and the group of its
-/// vessel.
+/// A boundary flow of the volume balance: the inlet of copy `copy` (`Discretization::roots`),
+/// or outlet `k`, and the group of its vessel.
 #[derive(Clone, Copy)]
 enum Boundary {
-    Inlet { group: usize },
+    Inlet { group: usize, copy: usize },
     Outlet { k: usize, group: usize },
 }
 
@@ -206,8 +206,8 @@ fn boundaries(disc: &Discretization, vs: &[usize], group_of: &[usize]) -> Vec<Bo
     let mut b = Vec::new();
     for &v in vs {
         let group = group_of[v];
-        if v == disc.root {
-            b.push(Boundary::Inlet { group });
+        if let Some(copy) = disc.roots.iter().position(|&r| r == v) {
+            b.push(Boundary::Inlet { group, copy });
         }
         if let Some(k) = disc.outlet_of[v] {
             b.push(Boundary::Outlet { k, group });
@@ -224,8 +224,8 @@ struct History {
     f_prev: Vec<f64>,
     have_prev: Vec<bool>,
     dt_prev: Vec<f64>,
-    /// Inlet and outlet flows at the previous steps of their vessels [m^3/s].
-    qin_prev: f64,
+    /// Inlet (of each copy) and outlet flows at the previous steps of their vessels [m^3/s].
+    qin_prev: Vec<f64>,
     qout_prev: Vec<f64>,
 }
 
@@ -236,7 +236,7 @@ impl History {
             f_prev: vec![0.0; disc.n_state],
             have_prev: vec![false; n_groups],
             dt_prev: vec![0.0; n_groups],
-            qin_prev: 0.0,
+            qin_prev: vec![0.0; disc.roots.len()],
             qout_prev: vec![0.0; disc.outlets.len()],
         }
     }
@@ -275,9 +275,10 @@ pub(crate) struct Stepper {
     coupling: Coupling,
     history: History,
     scratch: Scratch,
-    /// Volume through the inlet and the outlets since the last reset [m^3].
-    pub vol_in: f64,
-    pub vol_out: f64,
+    /// Volume through the inlet and the outlets since the last reset [m^3], of each copy
+    /// (`Discretization::roots`; one for a network).
+    pub vol_in: Vec<f64>,
+    pub vol_out: Vec<f64>,
     pub rhs_evaluations: usize,
 }
 
@@ -292,8 +293,8 @@ impl Stepper {
             coupling,
             history: History::new(disc, n_groups),
             scratch: Scratch::new(disc, n_groups),
-            vol_in: 0.0,
-            vol_out: 0.0,
+            vol_in: vec![0.0; disc.roots.len()],
+            vol_out: vec![0.0; disc.roots.len()],
             rhs_evaluations: 0,
         }
     }
@@ -372,7 +373,7 @@ impl Stepper {
     pub fn macro_step(
         &mut self,
         disc: &Discretization,
-        inflow: &Inflow,
+        inflow: &[Inflow],
         t0: f64,
         delta: f64,
         ws: &mut Workspace,
@@ -396,7 +397,7 @@ impl Stepper {
     fn start_steps(
         &mut self,
         disc: &Discretization,
-        inflow: &Inflow,
+        inflow: &[Inflow],
         at: At,
         ws: &mut Workspace,
     ) -> Result<(), SolverError> {
@@ -427,19 +428,19 @@ impl Stepper {
         }
         for &b in &sched.balance[at.m] {
             let g = match b {
-                Boundary::Inlet { group } | Boundary::Outlet { group, .. } => group,
+                Boundary::Inlet { group, .. } | Boundary::Outlet { group, .. } => group,
             };
             let dtv = sched.groups[g].stride as f64 * at.delta;
             let (c1, c0) = ab2_weights(hist.have_prev[g], dtv, hist.dt_prev[g]);
             match b {
-                Boundary::Inlet { .. } => {
-                    let q = ws.inlet_q;
-                    self.vol_in += dtv * (c1 * q + c0 * hist.qin_prev);
-                    hist.qin_prev = q;
+                Boundary::Inlet { copy, .. } => {
+                    let q = ws.inlet_q[copy];
+                    self.vol_in[copy] += dtv * (c1 * q + c0 * hist.qin_prev[copy]);
+                    hist.qin_prev[copy] = q;
                 }
                 Boundary::Outlet { k, .. } => {
                     let q = ws.outlet_q[k];
-                    self.vol_out += dtv * (c1 * q + c0 * hist.qout_prev[k]);
+                    self.vol_out[disc.outlet_copy[k]] += dtv * (c1 * q + c0 * hist.qout_prev[k]);
                     hist.qout_prev[k] = q;
                 }
             }
@@ -510,7 +511,7 @@ impl Stepper {
 fn first_error(
     disc: &Discretization,
     sched: &Schedule,
-    inflow: &Inflow,
+    inflow: &[Inflow],
     y: &[f64],
     at: At,
     ws: &mut Workspace,
@@ -522,7 +523,7 @@ fn first_error(
     }
     let mut dy = vec![0.0; y.len()];
     for &v in &sched.start_v[at.m] {
-        if let Err(e) = disc.vessel_rhs(v, at.t, inflow, &canonical, &mut dy, ws) {
+        if let Err(e) = disc.vessel_rhs_of(v, at.t, inflow, &canonical, &mut dy, ws) {
             return e;
         }
     }
