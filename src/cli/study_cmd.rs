@@ -52,6 +52,22 @@ pub struct StudyArgs {
     /// cycles and reaches the same periodic tolerance).
     #[arg(long)]
     pub cold: bool,
+    /// Run up to K points of equal period in lockstep on one mesh (1..=64; default 1, one
+    /// by one): the samples then differ from a point-by-point study's within the periodic
+    /// tolerance, not bit for bit (README, Performance).
+    #[arg(long, value_name = "K", value_parser = batch_arg)]
+    pub batch: Option<usize>,
+}
+
+/// `--batch K`: a whole number in 1..=[`crate::study::batch::MAX_BATCH`].
+fn batch_arg(s: &str) -> Result<usize, String> {
+    let max = crate::study::batch::MAX_BATCH;
+    match super::count_arg(s)? {
+        k if k > max => Err(format!(
+            "`{s}` is not allowed: at most {max} runs in a batch"
+        )),
+        k => Ok(k),
+    }
 }
 
 /// Which study: its case, target level and directory (shared by `study` and `slurm`).
@@ -101,6 +117,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .transpose()?;
     let (mut study, dir) = a.target.resolve()?;
     study.warm_start = !a.cold;
+    study.batch = a.batch.unwrap_or(1);
     let threads = a.threads.unwrap_or_else(default_threads);
     let (mut store, stored, rep) = Store::open(
         &dir,

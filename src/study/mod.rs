@@ -25,6 +25,7 @@
 //!
 //! Nothing here draws: the CLI and the workbench are two consumers of the events.
 
+pub mod batch;
 pub mod case;
 pub mod convergence;
 pub mod event;

@@ -57,11 +57,10 @@ use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::{FailedPoint, StudyId};
 use super::interpolant::smolyak_weights;
 use super::record::{SampleOutcome, SampleRecord, StoredState, COLD_BY_REQUEST};
-use super::sample::{prediction_weights, run_point, Donor, WarmStart};
+use super::sample::{prediction_weights, Donor, WarmStart};
 use super::stats::{study_statistics, PointResult, StatsContext, StudyStatistics};
 use super::store::{SampleSink, StoredSample};
 use crate::uq::{PointKey, Rule, SparseGrid, UqError};
-use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Sender};
@@ -99,6 +98,9 @@ pub struct Study {
     /// Whether points of levels above 1 start from a donor's state (see the module docs;
     /// on by default, off for `study --cold`).
     pub warm_start: bool,
+    /// Points run in lockstep, up to this many at a time (`study --batch`,
+    /// [`super::batch`]); 1 (the default) runs them one by one.
+    pub batch: usize,
 }
 
 impl Study {
@@ -125,6 +127,7 @@ impl Study {
             grid,
             ctx,
             warm_start: true,
+            batch: 1,
         })
     }
 
@@ -599,11 +602,9 @@ impl<'a> ShardRun<'a> {
         cancel: &AtomicBool,
     ) -> Result<(), StudyError> {
         let study = self.study;
-        let todo: Vec<usize> = study
-            .grid
-            .new_at_level(level)
-            .filter(|&k| self.mine(k) && matches!(self.points[k], PointResult::Missing))
-            .collect();
+        let missing = |k: usize| matches!(self.points[k], PointResult::Missing);
+        let batches = super::batch::plan_level(study, level, &|k| self.mine(k), &missing);
+        let todo: Vec<usize> = batches.iter().flatten().map(|&(k, _)| k).collect();
         let abort = AtomicBool::new(false);
         let stop = || cancel.load(Ordering::Relaxed) || abort.load(Ordering::Relaxed);
         if todo.is_empty() || stop() {
@@ -613,15 +614,12 @@ impl<'a> ShardRun<'a> {
         let donors: Vec<_> = todo.iter().map(|&k| self.donors(k, level)).collect();
         let (tx, rx) = mpsc::channel::<SampleRecord>();
         std::thread::scope(|s| {
-            let (todo, stop, donors) = (&todo, &stop, &donors);
+            let (batches, stop, donors) = (&batches, &stop, &donors);
             s.spawn(move || {
                 pool.install(|| {
-                    let jobs = todo.par_iter().zip(donors.par_iter());
-                    jobs.with_max_len(1).for_each_with(tx, |tx, (&k, d)| {
-                        if stop() {
-                            return;
-                        }
-                        let warm = d.as_ref().map(|d| WarmStart {
+                    // The warm start and the record's note of the point at position i of todo.
+                    let warm = |i: usize| {
+                        donors[i].as_ref().map(|d| WarmStart {
                             donors: d
                                 .states
                                 .iter()
@@ -632,21 +630,10 @@ impl<'a> ShardRun<'a> {
                                 })
                                 .collect(),
                             weights: d.weights.clone(),
-                        });
-                        let rec = run_point(
-                            &study.case,
-                            k,
-                            study.key_text(k),
-                            study.first_level(k),
-                            study.grid.point(k),
-                            warm.as_ref(),
-                            stop,
-                        );
-                        if let Some(mut r) = rec {
-                            note_linear(&mut r, d.as_ref());
-                            let _ = tx.send(r);
-                        }
-                    });
+                        })
+                    };
+                    let note = |i: usize, r: &mut SampleRecord| note_linear(r, donors[i].as_ref());
+                    super::batch::run_batches(study, &batches, (&warm, &note), tx, stop);
                 });
             });
             for mut rec in rx {
