@@ -11,7 +11,7 @@ use divan::{black_box, Bencher};
 use pulsescope::preset;
 use pulsescope::solver::dg::Discretization;
 use pulsescope::solver::simulate;
-use pulsescope::solver::BlockedRhs;
+use pulsescope::solver::{simulate_batch, BatchRun, BlockedRhs};
 use std::num::NonZeroUsize;
 
 fn main() {
@@ -101,4 +101,65 @@ fn network55_operator_vessels_per_block(bencher: Bencher, per_block: usize) {
 #[divan::bench(args = [1, 64], sample_count = 50)]
 fn adan56_operator_vessels_per_block(bencher: Bencher, per_block: usize) {
     operator(bencher, "adan56", per_block);
+}
+
+/// `k` samples of the 55-artery network at one period (a study's points of equal T): mean
+/// inflow 90..110 ml/s and every beta scaled by 0.9..1.1, evenly over the samples.
+fn samples(k: usize) -> Vec<preset::Scenario> {
+    (0..k)
+        .map(|i| {
+            let s = if k > 1 {
+                i as f64 / (k - 1) as f64
+            } else {
+                0.5
+            };
+            let mut sc = preset::load_builtin("network55").expect("built-in preset");
+            let edit = preset::StevensEdit {
+                q_mean_m3_s: Some((90.0 + 20.0 * s) * 1e-6),
+                ..preset::StevensEdit::default()
+            };
+            sc.set_stevens(edit).expect("Stevens inflow");
+            let all: Vec<usize> = (0..sc.network.vessels.len()).collect();
+            sc.network
+                .scale_beta(&all, 0.9 + 0.2 * s)
+                .expect("beta factor");
+            sc
+        })
+        .collect()
+}
+
+/// Samples per second of `k` samples of network55 (`samples`) run to their periodic states
+/// in lockstep (`solver::simulate_batch`, `study --batch k`): compare with
+/// `network55_samples_one_at_a_time` (batch = samples run together).
+#[divan::bench(args = [2, 4, 8], sample_count = 3)]
+fn network55_samples_batched(bencher: Bencher, batch: usize) {
+    let scs = samples(batch);
+    let runs: Vec<BatchRun> = scs
+        .iter()
+        .map(|sc| BatchRun {
+            net: &sc.network,
+            inflow: &sc.inflow,
+            start: None,
+        })
+        .collect();
+    bencher
+        .counter(divan::counter::ItemsCount::new(batch))
+        .bench_local(|| {
+            let sims = simulate_batch(&runs, &scs[0].solver, &|| false).expect("batch");
+            black_box(sims.len())
+        });
+}
+
+/// The same samples run one after the other (`simulate`).
+#[divan::bench(args = [2, 4, 8], sample_count = 3)]
+fn network55_samples_one_at_a_time(bencher: Bencher, batch: usize) {
+    let scs = samples(batch);
+    bencher
+        .counter(divan::counter::ItemsCount::new(batch))
+        .bench_local(|| {
+            for sc in &scs {
+                let sim = simulate(&sc.network, &sc.inflow, &sc.solver).expect("run");
+                black_box(sim.cycles);
+            }
+        });
 }
