@@ -14,9 +14,10 @@ use pulsescope::solver::simulate::resample;
 use pulsescope::solver::{simulate, simulate_batch, BatchRun, Simulation, SolverError};
 use pulsescope::study::case;
 use pulsescope::study::stats::PointResult;
-use pulsescope::study::store::NullSink;
+use pulsescope::study::store::{NullSink, Store};
 use pulsescope::study::{run, Study, StudyStatistics};
 use pulsescope::units::mls_to_m3s;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::mpsc;
 
@@ -207,4 +208,55 @@ fn a_batched_study_does_not_depend_on_the_thread_count() {
         format!("{:?}", one.statistics),
         format!("{:?}", two.statistics)
     );
+}
+
+/// The batched small study (4 a batch, 2 threads) run into the store at `dir` (resuming what
+/// it holds) to the end.
+fn batched_into(dir: &Path) -> StudyStatistics {
+    let text = common::small_inflow_case("small", 3, 3, 2, r#""pp""#, 8);
+    let mut s =
+        Study::new(case::parse(&text, "small.toml", None).expect("case"), None).expect("study");
+    s.batch = 4;
+    let (mut st, stored, _) = Store::open(dir, &s.case, s.level, s.grid.len(), None).expect("open");
+    let prior = s.points_from_store(&stored).expect("prior");
+    let (tx, _rx) = mpsc::channel();
+    let (_, points) = run(&s, prior, &mut st, 2, &tx, &AtomicBool::new(false)).expect("run");
+    s.statistics(&points).expect("statistics")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("solver_batch")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&p);
+    std::fs::create_dir_all(p.parent().expect("parent")).expect("temp dir");
+    p
+}
+
+/// A batched study resumed after its first 12 records (levels 1 and 2, and 5 of level 3's
+/// 24 points: a batch of level 3 part-way) ends with the statistics of the study run through
+/// at once, to the bit (a batch with a missing point runs whole, with the same members).
+#[test]
+fn a_resumed_batched_study_equals_one_run_through() {
+    let reference_dir = tmp("reference");
+    let reference = batched_into(&reference_dir);
+    assert!(reference.finished);
+    let dir = tmp("resumed");
+    std::fs::create_dir_all(&dir).expect("dir");
+    for entry in std::fs::read_dir(&reference_dir).expect("reference dir") {
+        let path = entry.expect("entry").path();
+        if !path.is_file() {
+            continue;
+        }
+        let name = path.file_name().expect("name").to_owned();
+        let mut bytes = std::fs::read(&path).expect("file");
+        if name == "samples.jsonl" {
+            let text = String::from_utf8(bytes).expect("utf-8");
+            let kept: Vec<&str> = text.lines().take(12).collect();
+            bytes = (kept.join("\n") + "\n").into_bytes();
+        }
+        std::fs::write(dir.join(name), bytes).expect("copy");
+    }
+    let resumed = batched_into(&dir);
+    assert_eq!(resumed, reference);
 }
