@@ -7,7 +7,8 @@
 //! cargo run --release --example study_bench -- --full        # inflow level 5 (351 runs),
 //!                                                            #   proximal-distal level 4 (545)
 //! cargo run --release --example study_bench -- --case proximal-distal --level 5
-//! options: --threads N (default 2), --cold (no warm starts), --keep (keep the directories)
+//! options: --threads N (default 2), --cold (no warm starts), --keep (keep the directories),
+//!          --batch K (points of equal period K at a time in lockstep, `study --batch`)
 //! ```
 //!
 //! Below each line: the histogram of cycles per run, by level (`L4:3c x110`: 110 runs of
@@ -28,6 +29,7 @@ struct Options {
     threads: usize,
     cold: bool,
     keep: bool,
+    batch: usize,
 }
 
 fn options() -> Result<Options, Box<dyn Error>> {
@@ -39,6 +41,7 @@ fn options() -> Result<Options, Box<dyn Error>> {
         threads: 2,
         cold: false,
         keep: false,
+        batch: 1,
     };
     let (mut case, mut level) = (None, None);
     let mut args = std::env::args().skip(1);
@@ -51,6 +54,7 @@ fn options() -> Result<Options, Box<dyn Error>> {
             "--threads" => o.threads = value("--threads")?.parse()?,
             "--cold" => o.cold = true,
             "--keep" => o.keep = true,
+            "--batch" => o.batch = value("--batch")?.parse()?,
             other => return Err(format!("unknown argument `{other}` (see the file's docs)").into()),
         }
     }
@@ -69,6 +73,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     for (name, level) in &o.studies {
         let mut study = Study::new(case::resolve(name)?, *level)?;
         study.warm_start = !o.cold;
+        study.batch = o.batch.max(1);
         let dir = std::env::temp_dir().join(format!(
             "pulsescope-bench-{}-{}-{}",
             name,

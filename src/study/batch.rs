@@ -144,11 +144,11 @@ struct Provenance {
 /// What a job needs before the batch runs.
 enum Prepared {
     /// Its record is known without a run (its scenario failed).
-    Done(SampleRecord),
+    Done(Box<SampleRecord>),
     /// It runs alone ([`run_point`]).
     Alone,
     /// It joins the batch with this scenario and start.
-    Batch(Scenario, Option<PeriodicState>, Provenance),
+    Batch(Box<(Scenario, Option<PeriodicState>, Provenance)>),
 }
 
 /// Runs the jobs of one batch (see the module docs); the records of the jobs that finished
@@ -169,9 +169,12 @@ pub fn run_points(
     let mut batch = Vec::new();
     for (i, p) in prepared.into_iter().enumerate() {
         match p {
-            Prepared::Done(r) => out.push((i, r)),
+            Prepared::Done(r) => out.push((i, *r)),
             Prepared::Alone => alone.push(i),
-            Prepared::Batch(sc, start, prov) => batch.push((i, sc, start, prov)),
+            Prepared::Batch(b) => {
+                let (sc, start, prov) = *b;
+                batch.push((i, sc, start, prov));
+            }
         }
     }
     let same_solver = batch.iter().all(|b| b.1.solver == batch[0].1.solver);
@@ -235,27 +238,29 @@ fn prepare(case: &Case, j: &Job<'_>) -> Prepared {
         .and_then(|sc| sc.check_size().map(|_| sc).map_err(|e| e.to_string()));
     let sc = match sized {
         Ok(sc) => sc,
-        Err(reason) => return Prepared::Done(record(j, case, SampleOutcome::Failed { reason })),
+        Err(reason) => {
+            let failed = record(j, case, SampleOutcome::Failed { reason });
+            return Prepared::Done(Box::new(failed));
+        }
     };
     let Some((warm, d0)) = j.warm.and_then(|w| w.donors.first().map(|d0| (w, d0))) else {
-        return Prepared::Batch(sc, None, Provenance::default());
+        return Prepared::Batch(Box::new((sc, None, Provenance::default())));
     };
     let Ok(nearest) = d0.state.decode() else {
         return Prepared::Alone;
     };
     let from = Some(d0.key.to_string());
     if warm.donors.len() < 2 {
-        return Prepared::Batch(
-            sc,
-            Some(nearest),
-            Provenance {
-                from,
-                weights: vec![],
-            },
-        );
+        let prov = Provenance {
+            from,
+            weights: vec![],
+        };
+        return Prepared::Batch(Box::new((sc, Some(nearest), prov)));
     }
     match predicted(case, &sc, warm, nearest) {
-        Some((state, weights)) => Prepared::Batch(sc, Some(state), Provenance { from, weights }),
+        Some((state, weights)) => {
+            Prepared::Batch(Box::new((sc, Some(state), Provenance { from, weights })))
+        }
         None => Prepared::Alone,
     }
 }

@@ -633,7 +633,7 @@ impl<'a> ShardRun<'a> {
                         })
                     };
                     let note = |i: usize, r: &mut SampleRecord| note_linear(r, donors[i].as_ref());
-                    super::batch::run_batches(study, &batches, (&warm, &note), tx, stop);
+                    super::batch::run_batches(study, batches, (&warm, &note), tx, stop);
                 });
             });
             for mut rec in rx {
