@@ -12,11 +12,13 @@
 //! periodicity check on its midpoint pressures against its own previous cycle with the same
 //! tolerance, and the slow-mode acceleration.
 //!
-//! A run that has reached its periodic state (or the cycle cap) is finished there, exactly
-//! when it would finish on its own, and leaves the batch: the batch is rebuilt from the runs
+//! A run is finished at the cycle at which its own periodicity test passes (or at the cycle
+//! cap), and leaves the batch: the batch is rebuilt from the runs
 //! left (their states at the cycle end; the multirate history restarts with a forward-Euler
 //! step, as at a run's start, and the strides follow the stiffest run left). So a converged
-//! run costs nothing more, and the ones left may take larger steps.
+//! run costs nothing more, and the ones left may take larger steps (measured: keeping the
+//! converged runs in the batch until every run is periodic cost 13-14 % more CPU time in a
+//! level-3 study, README, Performance).
 //!
 //! Results: each run's periodic state is the one it reaches alone; its waveforms differ from
 //! those of the run alone by the time-discretisation error of the different step (and by
