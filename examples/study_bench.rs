@@ -8,7 +8,8 @@
 //!                                                            #   proximal-distal level 4 (545)
 //! cargo run --release --example study_bench -- --case proximal-distal --level 5
 //! options: --threads N (default 2), --cold (no warm starts), --keep (keep the directories),
-//!          --batch K (points of equal period K at a time in lockstep, `study --batch`)
+//!          --batch K (points of equal period K at a time in lockstep, `study --batch`),
+//!          --first-cycle (a warm run may stop after its first cycle, `solver::periodic`)
 //! ```
 //!
 //! Below each line: the histogram of cycles per run, by level (`L4:3c x110`: 110 runs of
@@ -30,6 +31,7 @@ struct Options {
     cold: bool,
     keep: bool,
     batch: usize,
+    first_cycle: bool,
 }
 
 fn options() -> Result<Options, Box<dyn Error>> {
@@ -42,6 +44,7 @@ fn options() -> Result<Options, Box<dyn Error>> {
         cold: false,
         keep: false,
         batch: 1,
+        first_cycle: false,
     };
     let (mut case, mut level) = (None, None);
     let mut args = std::env::args().skip(1);
@@ -55,6 +58,7 @@ fn options() -> Result<Options, Box<dyn Error>> {
             "--cold" => o.cold = true,
             "--keep" => o.keep = true,
             "--batch" => o.batch = value("--batch")?.parse()?,
+            "--first-cycle" => o.first_cycle = true,
             other => return Err(format!("unknown argument `{other}` (see the file's docs)").into()),
         }
     }
@@ -74,6 +78,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         let mut study = Study::new(case::resolve(name)?, *level)?;
         study.warm_start = !o.cold;
         study.batch = o.batch.max(1);
+        study.case.scenario.solver.first_cycle_test = o.first_cycle;
         let dir = std::env::temp_dir().join(format!(
             "pulsescope-bench-{}-{}-{}",
             name,

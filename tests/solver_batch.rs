@@ -260,3 +260,39 @@ fn a_resumed_batched_study_equals_one_run_through() {
     let resumed = batched_into(&dir);
     assert_eq!(resumed, reference);
 }
+
+/// The small inflow study (level 3, tolerance 1e-2) with the first-cycle test
+/// (`solver::periodic`, `SolverConfig::first_cycle_test`): fewer cycles (some warm runs stop
+/// after their first), and the statistics of the cycle-to-cycle test alone within the
+/// tolerance (means within tol of the mean, stds within tol times the mean, first-order
+/// Sobol' indices within 0.01), the bounds of the batched study above.
+#[test]
+fn the_first_cycle_test_keeps_the_statistics() {
+    let text = common::small_inflow_case("small", 3, 3, 2, r#""pp""#, 8);
+    let statistics = |first_cycle: bool| {
+        let mut s =
+            Study::new(case::parse(&text, "small.toml", None).expect("case"), None).expect("study");
+        s.case.scenario.solver.first_cycle_test = first_cycle;
+        let (tx, _rx) = mpsc::channel();
+        let cancel = AtomicBool::new(false);
+        let (summary, points) = run(&s, Vec::new(), &mut NullSink, 2, &tx, &cancel).expect("run");
+        let st = s.statistics(&points).expect("statistics");
+        (summary.cycles, st.statistics.expect("statistics"), s)
+    };
+    let (cycles_two, two, study) = statistics(false);
+    let (cycles_one, one, _) = statistics(true);
+    eprintln!("cycles: cycle-to-cycle test {cycles_two}, with the first-cycle test {cycles_one}");
+    assert!(cycles_one < cycles_two, "{cycles_one} vs {cycles_two}");
+    let tol = study.case.scenario.solver.periodic_tolerance;
+    let mut worst_sobol: f64 = 0.0;
+    for (a, b) in two.arteries.iter().zip(&one.arteries) {
+        let (sa, sb) = (&a.quantities[0].stats, &b.quantities[0].stats);
+        common::assert_close(sb.mean, sa.mean, tol, 0.0);
+        common::assert_close(sb.std, sa.std, 0.0, tol * sa.mean);
+        for (x, y) in sa.first.iter().zip(&sb.first) {
+            worst_sobol = worst_sobol.max((x - y).abs());
+        }
+    }
+    eprintln!("largest first-order Sobol' difference {worst_sobol:.2e}");
+    assert!(worst_sobol < 0.01, "{worst_sobol}");
+}

@@ -28,6 +28,7 @@
 use super::dg::{Discretization, Workspace};
 use super::error::SolverError;
 use super::init::{layout_fingerprint, mean_flow, MeanFlow, PeriodicState};
+use super::periodic::first_cycle;
 use super::simulate::{
     check_config, initial_state, periodic_change, remove_slow_mode, smallest_pulse_pressure,
     start_pressures, stored_volume, volume, warm_state, CycleRecord, Outcome, Simulation, Waveform,
@@ -117,6 +118,8 @@ struct Member<'a> {
     p_estimate: f64,
     warm: bool,
     y: Vec<f64>,
+    /// The start state (the first-cycle test, `solver::periodic`).
+    y_start: Vec<f64>,
     record: CycleRecord,
     out: Outcome,
     prev: Option<Vec<Waveform>>,
@@ -151,6 +154,7 @@ impl<'a> Member<'a> {
             mf,
             p_estimate,
             warm: r.start.is_some(),
+            y_start: y.clone(),
             y,
             record,
             out: Outcome {
@@ -192,6 +196,9 @@ impl<'a> Member<'a> {
             if err < cfg.periodic_tolerance {
                 self.out.converged = true;
             }
+        } else {
+            let (run, ys) = ((&self.disc, self.net), (&self.y_start[..], &self.y[..]));
+            first_cycle((cfg, self.warm), run, ys, &cur, &mut self.out);
         }
         if self.out.converged || cycle == cfg.max_cycles {
             self.finish(period);

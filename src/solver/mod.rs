@@ -86,6 +86,11 @@ pub struct SolverConfig {
     /// Periodic-state tolerance: the largest cycle-to-cycle change of pressure at any monitored
     /// point, relative to that point's pulse pressure.
     pub periodic_tolerance: f64,
+    /// Lets a warm-started run stop after its first cycle when its end state repeats its start
+    /// state within the tolerance ([`periodic`]); off by default (the cycle-to-cycle test
+    /// alone). Set in code only (not a preset key, not serialised).
+    #[serde(skip)]
+    pub first_cycle_test: bool,
     /// Cycle cap.
     pub max_cycles: usize,
     /// Samples per cycle of the recorded last-cycle waveforms.
@@ -114,6 +119,7 @@ impl Default for SolverConfig {
             lts_levels: 3,
             accelerate: true,
             periodic_tolerance: 1e-3,
+            first_cycle_test: false,
             max_cycles: 30,
             samples_per_cycle: 100,
             probes: Vec::new(),
@@ -133,6 +139,7 @@ mod lanes;
 mod mesh;
 mod operators;
 mod outlet;
+pub mod periodic;
 pub mod riemann;
 pub mod simulate;
 pub mod stepper;

@@ -33,6 +33,7 @@ use super::init::{
     check_start_state, layout_fingerprint, mean_flow, total_compliance, windkessel_cycle_start,
     MeanFlow, PeriodicState,
 };
+use super::periodic::first_cycle;
 use super::stepper::Stepper;
 use super::tube_law::Wall;
 use super::{InitialState, SolverConfig};
@@ -746,6 +747,7 @@ pub fn simulate_from(
     };
     let mut prev_cycle: Option<Vec<Waveform>> = None;
     let mut stored: Vec<f64> = vec![stored_volume(&run.disc, &run.y)];
+    let y_start = run.y.clone();
     for cycle in 1..=cfg.max_cycles {
         out.steps_last_cycle = run.integrate_cycle(cycle, cancelled)?;
         out.cycles = cycle;
@@ -760,6 +762,9 @@ pub fn simulate_from(
             if err < cfg.periodic_tolerance {
                 out.converged = true;
             }
+        } else {
+            let run_of = (&run.disc, net);
+            first_cycle((cfg, run.warm), run_of, (&y_start, &run.y), &cur, &mut out);
         }
         if out.converged || cycle == cfg.max_cycles {
             break;
