@@ -18,16 +18,11 @@
 //! for any thread count and after a resume.
 
 use super::case::{Case, Parameter};
-use super::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, StoredState, Waveforms};
+use super::record::{SampleOutcome, SampleRecord};
 use super::runner::Study;
-use super::sample::{run_point, scenario_at, WarmStart};
-use crate::analysis::network_quantities;
-use crate::analysis::qoi::run_values;
+use super::sample::{output_of, predicted, run_point, scenario_at, WarmStart};
 use crate::preset::Scenario;
-use crate::solver::dg::Discretization;
-use crate::solver::init::{predict_state, WeightedState};
-use crate::solver::simulate::resample;
-use crate::solver::{simulate_batch, BatchRun, PeriodicState, Simulation, SolverError};
+use crate::solver::{simulate_batch, BatchRun, PeriodicState, SolverError};
 use rayon::prelude::*;
 use std::sync::mpsc::Sender;
 use std::time::Instant;
@@ -257,81 +252,10 @@ fn prepare(case: &Case, j: &Job<'_>) -> Prepared {
         };
         return Prepared::Batch(Box::new((sc, Some(nearest), prov)));
     }
-    match predicted(case, &sc, warm, nearest) {
+    match predicted(case, &sc, warm, &nearest).ok() {
         Some((state, weights)) => {
             Prepared::Batch(Box::new((sc, Some(state), Provenance { from, weights })))
         }
         None => Prepared::Alone,
-    }
-}
-
-/// The prediction of `warm` from its donors' states through this scenario's walls (as
-/// [`run_point`] makes it, [`predict_state`]) with the donors' keys and weights; `None` when
-/// it is refused.
-fn predicted(
-    case: &Case,
-    sc: &Scenario,
-    warm: &WarmStart<'_>,
-    nearest: PeriodicState,
-) -> Option<(PeriodicState, Vec<(String, f64)>)> {
-    let w = warm.weights.as_ref().ok()?;
-    let mut states = vec![nearest];
-    for d in &warm.donors[1..] {
-        states.push(d.state.decode().ok()?);
-    }
-    let mut networks = Vec::with_capacity(warm.donors.len());
-    for d in &warm.donors {
-        networks.push(scenario_at(case, &case.physical(d.xi)).ok()?.network);
-    }
-    let disc = Discretization::new(&sc.network, &sc.solver).ok()?;
-    let weighted: Vec<WeightedState> = (states.iter().zip(&networks).zip(w))
-        .map(|((state, network), &weight)| WeightedState {
-            state,
-            network,
-            weight,
-        })
-        .collect();
-    let state = predict_state(&disc, &sc.network, &weighted).ok()?;
-    let keys = warm.donors.iter().map(|d| d.key.to_string());
-    Some((state, keys.zip(w.iter().copied()).collect()))
-}
-
-/// The record's output of a finished run (what `study::sample` records for a run alone): the
-/// case's quantities, the resampled midpoint waveforms and the end-of-cycle state.
-fn output_of(case: &Case, sc: &Scenario, sim: &Simulation, elapsed_s: f64) -> SampleOutput {
-    let aq = network_quantities(sim, &sc.network);
-    let quantities = (case.quantities.iter())
-        .map(|&q| QoiValues {
-            qoi: q,
-            values: run_values(q, sim, &sc.network, &aq),
-        })
-        .collect();
-    let n = case.waveform_samples;
-    let mut w = Waveforms {
-        samples_per_cycle: n,
-        period_s: sim.period_s,
-        p: Vec::new(),
-        q: Vec::new(),
-        a: Vec::new(),
-    };
-    if n > 0 && !sim.t.is_empty() {
-        for s in &sim.midpoints {
-            let f = |v: &[f64]| resample(&sim.t, v, sim.t[0], sim.period_s, n);
-            w.p.extend(f(&s.p).into_iter().map(|v| v as f32));
-            w.q.extend(f(&s.q()).into_iter().map(|v| v as f32));
-            w.a.extend(f(&s.a).into_iter().map(|v| v as f32));
-        }
-    }
-    SampleOutput {
-        cycles: sim.cycles,
-        converged: sim.converged,
-        periodic_error: sim.periodic_error,
-        elapsed_s,
-        quantities,
-        waveforms: w,
-        state: Some(Box::new(StoredState::encode(&sim.end_state))),
-        warm_from: None,
-        warm_refused: None,
-        warm_weights: Vec::new(),
     }
 }

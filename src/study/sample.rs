@@ -461,7 +461,7 @@ fn fallback(why: &str) -> String {
 /// The prediction of `warm` ([`predict_state`]: the donors' pressures blended with its weights,
 /// read back through this scenario's walls) and its donors' weights; `Err(None)` when there is
 /// only the nearest donor (nothing to predict from), `Err(Some(why))` when it is refused.
-fn predicted(
+pub(super) fn predicted(
     case: &Case,
     sc: &Scenario,
     warm: &WarmStart<'_>,
@@ -503,7 +503,12 @@ fn predicted(
 
 /// The record's output of a finished run: the case's quantities, the resampled midpoint
 /// waveforms and the end-of-cycle state (no warm-start provenance yet).
-fn output_of(case: &Case, sc: &Scenario, sim: &Simulation, elapsed_s: f64) -> SampleOutput {
+pub(super) fn output_of(
+    case: &Case,
+    sc: &Scenario,
+    sim: &Simulation,
+    elapsed_s: f64,
+) -> SampleOutput {
     let aq = network_quantities(sim, &sc.network);
     let quantities = case
         .quantities
