@@ -29,9 +29,15 @@ fn start_runs_the_visible_case_and_the_nominal_scan() {
     let mut app = fixture::app(Theme::plain());
     let fx = app.start();
     let id = app.cases()[0].id.expect("the first case has a study id");
-    assert_eq!(fx.len(), 2);
+    assert_eq!(fx.len(), 4);
     assert_eq!(fx[0], Effect::RunStudy { case: 0, id });
     assert!(matches!(fx[1], Effect::StartScan { generation: 0, .. }));
+    // The hidden cases' stores are looked at (a complete one shows done in its tab).
+    for (k, case) in [(2, 1), (3, 2)] {
+        let peek = app.cases()[case].peek.expect("a hidden case is looked at");
+        assert_eq!(fx[k], Effect::PeekStudy { case, id: peek });
+        assert_ne!(peek, id);
+    }
 }
 
 #[test]

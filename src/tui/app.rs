@@ -197,6 +197,16 @@ impl App {
         }
         self.scan.running = true;
         fx.push(self.scan.start());
+        if self.live {
+            // The hidden cases: a look at their stores, so that a complete one says so in its
+            // tab before it is visited.
+            let visible = self.case;
+            for case in (0..self.cases.len()).filter(|&c| c != visible) {
+                let id = self.new_id();
+                self.cases[case].peek = Some(id);
+                fx.push(Effect::PeekStudy { case, id });
+            }
+        }
         fx
     }
 
@@ -289,7 +299,16 @@ impl App {
 
     fn study(&mut self, id: RunId, msg: StudyMsg) {
         let Some(slot) = self.cases.iter().position(|c| c.id == Some(id)) else {
-            return; // a run that is no longer followed
+            // A look at a hidden case's store that found it complete (before its study starts).
+            if let (Some(c), StudyMsg::Finished) = (
+                self.cases
+                    .iter_mut()
+                    .find(|c| c.id.is_none() && c.peek == Some(id)),
+                &msg,
+            ) {
+                c.state = CaseState::Finished;
+            }
+            return; // otherwise a run that is no longer followed
         };
         let visible = slot == self.case;
         let c = &mut self.cases[slot];
@@ -298,12 +317,16 @@ impl App {
                 case: _,
                 inputs,
                 level_runs,
-                resumed: _,
+                resumed,
             } => {
+                // Every point of the target level already on disk: nothing will run.
+                let complete = level_runs.last().is_some_and(|&n| resumed >= n);
                 c.inputs = inputs;
                 c.level_runs = level_runs;
                 if c.state != CaseState::Watching {
-                    c.state = if c.user_paused || !visible {
+                    c.state = if complete {
+                        CaseState::Finished
+                    } else if c.user_paused || !visible {
                         CaseState::Paused
                     } else {
                         CaseState::Running

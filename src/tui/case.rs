@@ -57,6 +57,9 @@ pub struct CaseView {
     pub name: String,
     /// The study run whose events are accepted; anything else is dropped.
     pub id: Option<RunId>,
+    /// The id of the look at a hidden case's store ([`super::Effect::PeekStudy`]): its
+    /// `Finished` marks the case complete before its study is started.
+    pub peek: Option<RunId>,
     pub state: CaseState,
     /// Whether the user paused it (a hidden case is paused too, but resumes when shown).
     pub user_paused: bool,

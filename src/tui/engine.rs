@@ -230,6 +230,24 @@ impl Workers {
         }
     }
 
+    /// Looks, in a thread of its own, whether the study of hidden case `case` is complete on
+    /// disk ([`super::on_disk::complete`]); if it is, sends `Finished` tagged `id`.
+    fn peek_case(&self, case: usize, id: RunId) {
+        let (Some(spec), Some(dir)) = (self.cases.get(case), self.dirs.get(case)) else {
+            return;
+        };
+        let (spec, dir, tx) = (spec.clone(), dir.clone(), self.tx.clone());
+        let (network, level) = (self.config.network.clone(), self.config.level);
+        // Read only: a look still going on at quit holds nothing and is simply dropped.
+        let _ = std::thread::Builder::new()
+            .name(format!("peek-{spec}"))
+            .spawn(move || {
+                if super::on_disk::complete(&spec, network.as_deref(), &dir, level) {
+                    let _ = tx.send(Event::Study(id, StudyMsg::Finished));
+                }
+            });
+    }
+
     /// Follows `dir` (another process fills it) as study `id`.
     pub fn watch(&mut self, dir: PathBuf, id: RunId) {
         let stop = Arc::new(AtomicBool::new(false));
@@ -284,6 +302,7 @@ impl Engine for Workers {
                     self.start_case(case);
                 }
             }
+            Effect::PeekStudy { case, id } => self.peek_case(case, id),
             Effect::DetachStudy { case, id } => {
                 if let Some(r) = self.runs.get_mut(case) {
                     r.id = id;
@@ -384,7 +403,8 @@ impl CaseJob<'_> {
                     for ev in erx {
                         let mut msgs = adapter.convert(&ev);
                         track_point(study, &keys, &ev, &mut known);
-                        if matches!(ev, StudyEvent::LevelCompleted { .. }) {
+                        if let &StudyEvent::LevelCompleted { level, .. } = &ev {
+                            own_level(study, &known, level, &mut msgs);
                             msgs.extend(surrogate_msg(study, &known));
                             msgs.extend(convergence_msg(study, &known));
                         }
@@ -401,6 +421,20 @@ impl CaseJob<'_> {
             let _ = forward.join();
             result.map(|_| ()).map_err(EngineError::from)
         })
+    }
+}
+
+/// A level completed over points read from the store (a reopened study) carries the
+/// statistics of the highest complete level, not its own: replaces them with level `level`'s
+/// own ([`super::on_disk::level_done`]), so that the change between the last two levels is
+/// the real one.
+fn own_level(study: &Study, points: &[PointResult], level: usize, msgs: &mut [StudyMsg]) {
+    for m in msgs.iter_mut() {
+        if matches!(m, StudyMsg::LevelDone(ls) if ls.level > level) {
+            if let Some(own) = super::on_disk::level_done(study, points, level) {
+                *m = own;
+            }
+        }
     }
 }
 
@@ -640,6 +674,13 @@ fn send_complete_levels(
     }
     if let Ok(st) = study.statistics(points) {
         if let Some(ls) = &st.statistics {
+            // Levels that completed in the same batch (a finished store read at once) each
+            // get their own statistics, so that the change since the previous level is real.
+            for l in stats_level + 1..ls.level {
+                if let Some(m) = super::on_disk::level_done(study, points, l) {
+                    send(m);
+                }
+            }
             send(StudyMsg::LevelDone(level_stats(ls)));
             if let Some(m) = surrogate_msg(study, points) {
                 send(m);

@@ -42,6 +42,13 @@ pub enum Effect {
         case: usize,
         id: RunId,
     },
+    /// Look (read only, no lock, nothing run) whether the study of hidden case `case` is
+    /// complete on disk at the level the workbench runs it to; if it is, the engine sends
+    /// `StudyMsg::Finished` tagged `id`, so that its tab says so before it is visited.
+    PeekStudy {
+        case: usize,
+        id: RunId,
+    },
     /// Run the model for `params` and the case's `inputs` (values of `knobs`), superseding
     /// any scan job that runs.
     StartScan {

@@ -35,6 +35,7 @@ pub mod inputs;
 pub mod keys;
 pub mod launch;
 pub mod layout;
+mod on_disk;
 pub mod open_cases;
 mod run_loop;
 mod running;
