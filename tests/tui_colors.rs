@@ -184,3 +184,53 @@ fn sixteen_colours_keep_every_distinction() {
     let fills = buf.content().iter().filter(|c| c.symbol() == "░").count();
     assert!(fills > 0);
 }
+
+/// The bytes a frame of the 16-colour theme puts on the terminal: crossterm's backend writes
+/// through the workbench's writer ([`pulsescope::tui::sgr16::TermOut`]), as in the run loop.
+fn frame_bytes(depth: Depth, sixteen: bool) -> String {
+    use ratatui::backend::{Backend, CrosstermBackend};
+    let app = study(Theme::at(depth));
+    let buf = render(&app, 100, 30);
+    let bytes = Shared::default();
+    let out = pulsescope::tui::sgr16::TermOut::new(bytes.clone(), sixteen);
+    let mut backend = CrosstermBackend::new(out);
+    let cells = buf.content().iter().enumerate().map(|(i, c)| {
+        let (x, y) = buf.pos_of(i);
+        (x, y, c)
+    });
+    backend.draw(cells).expect("draw into memory");
+    Backend::flush(&mut backend).expect("flush");
+    let text = String::from_utf8_lossy(&bytes.0.borrow()).into_owned();
+    text
+}
+
+/// A writer whose bytes the test reads after the backend wrote them.
+#[derive(Clone, Default)]
+struct Shared(std::rc::Rc<std::cell::RefCell<Vec<u8>>>);
+
+impl std::io::Write for Shared {
+    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        self.0.borrow_mut().extend_from_slice(b);
+        Ok(b.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+#[test]
+fn sixteen_colours_are_written_as_the_16_colour_sgr_codes() {
+    // Without the rewrite, crossterm writes the named colours as palette indices (issue 23:
+    // `--color 16` wrote `38;5;n`), which a 16-colour terminal cannot read.
+    let raw = frame_bytes(Depth::Ansi16, false);
+    assert!(raw.contains("38;5;14"), "crossterm's own form (LightCyan)");
+    let out = frame_bytes(Depth::Ansi16, true);
+    assert!(!out.contains("38;5;") && !out.contains("48;5;"), "{out:?}");
+    // ECMA-48 / aixterm codes: LightCyan (the mean) 96, DarkGray (borders) 90, the selected
+    // row's white on blue 97;44.
+    for code in ["\x1b[96;49m", "\x1b[90;49m", "\x1b[97;44m"] {
+        assert!(out.contains(code), "{code:?} missing");
+    }
+    let sgr_count = |s: &str| s.matches("\x1b[").count();
+    assert_eq!(sgr_count(&raw), sgr_count(&out), "one sequence for one");
+}

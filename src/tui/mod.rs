@@ -41,6 +41,7 @@ mod run_loop;
 mod running;
 pub mod scan;
 pub mod scan_mode;
+pub mod sgr16;
 pub mod theme;
 pub mod ui;
 pub mod views;

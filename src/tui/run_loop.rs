@@ -4,6 +4,7 @@
 use super::app::App;
 use super::event::{Effect, Event};
 use super::frame_log;
+use super::sgr16::TermOut;
 use super::ui;
 use crossterm::event as ct;
 use crossterm::terminal::{self, EnterAlternateScreen, LeaveAlternateScreen};
@@ -37,7 +38,7 @@ pub trait Engine {
 
 /// Leaves the alternate screen and raw mode when dropped.
 pub struct TerminalGuard {
-    pub terminal: Terminal<CrosstermBackend<Stdout>>,
+    pub terminal: Terminal<CrosstermBackend<TermOut<Stdout>>>,
 }
 
 /// Puts the terminal back: raw mode off, main screen, cursor shown. Safe to call twice.
@@ -61,6 +62,12 @@ impl TerminalGuard {
     /// the wheel in SGR encoding (modes 1000 and 1006; no motion tracking, which would send
     /// a report for every cell the pointer crosses over the link).
     pub fn enter_with(mouse: bool) -> io::Result<TerminalGuard> {
+        TerminalGuard::enter_at(mouse, false)
+    }
+
+    /// [`TerminalGuard::enter_with`]; with `sixteen` (the 16-colour theme) the colours are
+    /// written as the 16-colour SGR codes ([`TermOut`]).
+    pub fn enter_at(mouse: bool, sixteen: bool) -> io::Result<TerminalGuard> {
         static HOOK: Once = Once::new();
         HOOK.call_once(|| {
             let previous = std::panic::take_hook();
@@ -85,7 +92,7 @@ impl TerminalGuard {
                 return Err(e);
             }
         }
-        match Terminal::new(CrosstermBackend::new(out)) {
+        match Terminal::new(CrosstermBackend::new(TermOut::new(out, sixteen))) {
             Ok(terminal) => Ok(TerminalGuard { terminal }),
             Err(e) => {
                 restore_terminal();
@@ -174,7 +181,7 @@ impl Frames {
     /// Returns whether it rendered (`None`: too early) and then whether the frame was sent.
     fn draw(
         &mut self,
-        terminal: &mut Terminal<CrosstermBackend<Stdout>>,
+        terminal: &mut Terminal<CrosstermBackend<TermOut<Stdout>>>,
         app: &App,
         now: bool,
     ) -> io::Result<Option<bool>> {
@@ -309,7 +316,8 @@ pub fn run(
         signal_hook::flag::register_usize(sig, Arc::clone(&signal), sig as usize)?;
     }
     let stop = Arc::new(AtomicBool::new(false));
-    let mut guard = TerminalGuard::enter_with(mouse)?;
+    let sixteen = app.theme().depth == super::theme::Depth::Ansi16;
+    let mut guard = TerminalGuard::enter_at(mouse, sixteen)?;
     let result = (|| -> io::Result<()> {
         let mut log = frame_log::FrameLog::from_env();
         spawn_input(
