@@ -269,3 +269,38 @@ fn scan_mode_surrogate_then_run() {
     ));
     insta::assert_snapshot!("scan_surrogate_then_run", screen(&app, 120, 40).0);
 }
+
+/// The left pane's row that holds `what` at 80×24, up to the pane's right border.
+fn left_row(s: &str, what: &str) -> String {
+    let line = s
+        .lines()
+        .find(|l| l.contains(what))
+        .unwrap_or_else(|| panic!("no row with {what:?}:\n{s}"));
+    line.split("││").next().unwrap_or("").to_string()
+}
+
+/// 80×24 (issue 23): the network map's legend whole (it was cut: `PP mean mmHg 31.2 ▇▇▇▇▇▇▇▇`),
+/// and without colour its value classes as glyphs with their legend (was `(no colours)`).
+#[test]
+fn network_view_at_80x24() {
+    for (theme, name) in [(Theme::plain(), "plain"), (Theme::default(), "colour")] {
+        let mut app = with_surrogate(theme);
+        key(&mut app, KeyCode::Char('n'));
+        let (s, _) = screen(&app, 80, 24);
+        let legend = left_row(&s, "PP mean mmHg");
+        let end = legend.trim_end_matches('│').trim_end();
+        assert!(
+            end.ends_with(|c: char| c.is_ascii_digit()),
+            "{name}: the legend's upper end is cut: {legend:?}"
+        );
+        assert!(!s.contains("no colours"), "{name}");
+        if name == "plain" {
+            assert!(legend.contains("⠒ • ▄ █"), "{legend:?}");
+            // Each class is on the map: a `•`, `▄` and `█` artery besides the legend.
+            for g in ["•", "▄", "█"] {
+                assert!(s.matches(g).count() > 1, "no {g} artery on the map:\n{s}");
+            }
+            insta::assert_snapshot!("network_view_80x24", s);
+        }
+    }
+}

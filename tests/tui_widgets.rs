@@ -4,11 +4,11 @@ use pulsescope::tui::data::Sobol;
 use pulsescope::tui::export::to_svg;
 use pulsescope::tui::fixture;
 use pulsescope::tui::layout::scroll_offset;
-use pulsescope::tui::theme::Theme;
+use pulsescope::tui::theme::{Pen, Theme};
 use pulsescope::tui::widgets::artery_tree::{ArteryTree, TreeLine};
 use pulsescope::tui::widgets::sobol::{bar_cells, SobolChart};
 use pulsescope::tui::widgets::status::format_duration;
-use pulsescope::tui::widgets::waveform::{Curve, Waveform};
+use pulsescope::tui::widgets::waveform::{ends, Curve, Waveform};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
@@ -99,17 +99,20 @@ fn waveform_draws_label_range_and_band() {
         curves: vec![Curve {
             data,
             color: Color::White,
+            pen: Pen::Line,
         }],
         band: Some((lo, hi)),
+        label_w: 0,
         theme: Theme::default(),
     }
     .render(buf.area, &mut buf);
     let l = lines(&buf);
-    // Range: 78..101 padded by 5 % of 23 = 1.15: 76.85 (printed 76.8) to 102.15.
+    // Range: 78..101 padded by 5 % of 23 = 1.15: 76.85 to 102.15, a range of 25: whole
+    // numbers tell the ends apart (printed 77 and 102).
     let head = |s: &str| s.chars().take(6).collect::<String>();
     assert_eq!(head(&l[0]), "  102┊");
     assert_eq!(head(&l[1]), "p    ┊");
-    assert_eq!(head(&l[2]), " 76.8┊");
+    assert_eq!(head(&l[2]), "   77┊");
     // A rising line: braille in the bottom-left and top-right corners of the plot.
     let plot = |x: u16, y: u16| buf[(6 + x, y)].symbol().to_string();
     assert_ne!(plot(0, 2), " ");
@@ -123,12 +126,70 @@ fn waveform_draws_label_range_and_band() {
 }
 
 #[test]
+fn axis_ends_have_the_decimals_their_range_needs() {
+    // Issue 23: an area axis 0.0596..0.0704 cm² read `0.06 / 0.07`; the range (0.011) needs
+    // the third decimal.
+    assert_eq!(ends(0.0596, 0.0704), ("0.060".into(), "0.070".into()));
+    // Wide ranges keep the compact forms: pressure 41..120 mmHg, flow -8.69..41.1 ml/s.
+    assert_eq!(ends(41.1, 120.4), ("41".into(), "120".into()));
+    assert_eq!(ends(-8.69, 41.1), ("-8.7".into(), "41.1".into()));
+    assert_eq!(ends(1.24, 1.42), ("1.24".into(), "1.42".into()));
+    // A narrow range of a small artery: 0.01234..0.01266 (range 0.0003: five decimals).
+    assert_eq!(ends(0.01234, 0.01266), ("0.01234".into(), "0.01266".into()));
+}
+
+#[test]
+fn without_colour_each_curve_has_its_own_glyph_or_attribute() {
+    let t = Theme::plain();
+    let rising: Vec<f64> = (0..40).map(|i| i as f64).collect();
+    let falling: Vec<f64> = (0..40).map(|i| 39.0 - i as f64).collect();
+    let mut buf = Buffer::empty(Rect::new(0, 0, 46, 8));
+    let curve = |data: Vec<f64>, tone| Curve {
+        data,
+        color: t.curve(tone),
+        pen: t.pen(tone),
+    };
+    Waveform {
+        label: "p",
+        curves: vec![curve(rising, Theme::NOMINAL), curve(falling, Theme::MEAN)],
+        band: None,
+        label_w: 0,
+        theme: t,
+    }
+    .render(buf.area, &mut buf);
+    let cells: Vec<&ratatui::buffer::Cell> = buf.content().iter().collect();
+    let dots = cells.iter().filter(|c| c.symbol() == "•").count();
+    let bold_braille = cells
+        .iter()
+        .filter(|c| {
+            c.symbol()
+                .chars()
+                .all(|ch| ('\u{2801}'..='\u{28ff}').contains(&ch))
+                && c.modifier.contains(ratatui::style::Modifier::BOLD)
+        })
+        .count();
+    // The nominal run one `•` a column (40 columns, less the few the mean crosses), the mean
+    // a bold braille line.
+    assert!((30..=40).contains(&dots), "{dots} dots");
+    assert!(bold_braille >= 40, "{bold_braille} bold braille cells");
+    // The four pens differ, and with colour every curve is a line.
+    let pens: std::collections::HashSet<Pen> =
+        [Theme::NOMINAL, Theme::MEAN, Theme::SCAN, Theme::PREVIOUS]
+            .into_iter()
+            .map(|c| t.pen(c))
+            .collect();
+    assert_eq!(pens.len(), 4);
+    assert_eq!(Theme::default().pen(Theme::NOMINAL), Pen::Line);
+}
+
+#[test]
 fn waveform_without_data_says_so() {
     let mut buf = Buffer::empty(Rect::new(0, 0, 24, 2));
     Waveform {
         label: "Q",
         curves: vec![],
         band: None,
+        label_w: 0,
         theme: Theme::plain(),
     }
     .render(buf.area, &mut buf);
@@ -238,4 +299,39 @@ fn svg_export_draws_blocks_as_rects_and_escapes_text() {
     assert_eq!(svg.matches("<circle").count(), 8);
     assert!(svg.contains(r##"fill="#0000ff"/>"##));
     assert!(!svg.contains("█"));
+}
+
+#[test]
+fn a_dimensionless_input_axis_has_no_unit() {
+    use pulsescope::tui::widgets::sobol_lower::{Conditional, SobolLower};
+    // Issue 23: a KL mode's axis read `-1.73 1 … 1.73 1` (its unit is `1`).
+    let inputs = vec!["xi1".to_string()];
+    let lower = |unit: &str| {
+        let mut buf = Buffer::empty(Rect::new(0, 0, 70, 6));
+        SobolLower {
+            inputs: &inputs,
+            corr: &[0.5],
+            conditional: Some(Conditional {
+                title: "E[PP | xi1] mmHg".into(),
+                x: vec![-1.73, 0.0, 1.73],
+                y: vec![30.0, 31.0, 33.0],
+                x_unit: unit.into(),
+            }),
+            theme: Theme::plain(),
+        }
+        .render(buf.area, &mut buf);
+        lines(&buf).last().cloned().unwrap_or_default()
+    };
+    let axis = lower("1");
+    assert!(axis.contains("-1.73") && axis.contains("1.73"), "{axis:?}");
+    assert!(
+        !axis.contains("-1.73 1") && !axis.trim_end().ends_with(" 1"),
+        "{axis:?}"
+    );
+    // An input with a unit keeps it.
+    assert!(
+        lower("s").trim_end().ends_with("1.73 s"),
+        "{:?}",
+        lower("s")
+    );
 }

@@ -17,6 +17,32 @@
 
 use ratatui::style::{Color, Modifier, Style};
 
+/// How a curve is drawn. With colour every curve is a braille line of its own colour
+/// ([`Pen::Line`]); without, each curve has its own glyph or attribute ([`Theme::pen`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Pen {
+    /// A braille line.
+    #[default]
+    Line,
+    /// A braille line in bold.
+    Bold,
+    /// One `•` a column.
+    Dots,
+    /// One dim `·` a column.
+    Faint,
+}
+
+impl Pen {
+    /// The glyph of a dotted pen (`None` for the braille lines).
+    pub fn dot(self) -> Option<&'static str> {
+        match self {
+            Pen::Dots => Some("•"),
+            Pen::Faint => Some("·"),
+            Pen::Line | Pen::Bold => None,
+        }
+    }
+}
+
 /// How many colours the terminal shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Depth {
@@ -278,6 +304,45 @@ impl Theme {
     pub const MEAN: Tone = tone((78, 201, 176), 79, Color::LightCyan); // #5fd7af
     pub const SCAN: Tone = tone((229, 192, 82), 179, Color::LightYellow); // #d7af5f
     pub const PREVIOUS: Tone = tone((100, 100, 100), 241, Color::DarkGray); // #626262
+
+    /// How the curve of tone `t` is drawn: a braille line with colour; without colour nominal
+    /// `•`, mean bold braille, scan plain braille, previous dim `·` (the ±std band is `░`).
+    pub fn pen(&self, t: Tone) -> Pen {
+        if self.has_color() {
+            Pen::Line
+        } else if t == Theme::NOMINAL {
+            Pen::Dots
+        } else if t == Theme::MEAN {
+            Pen::Bold
+        } else if t == Theme::PREVIOUS {
+            Pen::Faint
+        } else {
+            Pen::Line
+        }
+    }
+
+    /// The style of a pen's cells: its colour `c` and attribute.
+    pub fn pen_style(&self, pen: Pen, c: Color) -> Style {
+        let st = Style::default().fg(self.line(c));
+        match pen {
+            Pen::Bold => st.add_modifier(Modifier::BOLD),
+            Pen::Faint => st.add_modifier(Modifier::DIM),
+            Pen::Line | Pen::Dots => st,
+        }
+    }
+
+    /// A legend's sample of the curve of tone `t` (`━` in its colour; without colour its glyph
+    /// and attribute) and its style.
+    pub fn pen_sample(&self, t: Tone) -> (&'static str, Style) {
+        let pen = self.pen(t);
+        let text = match pen {
+            _ if self.has_color() => "━",
+            Pen::Line | Pen::Bold => "⠤⠤",
+            Pen::Dots => "••",
+            Pen::Faint => "··",
+        };
+        (text, self.pen_style(pen, self.curve(t)))
+    }
 
     /// The background of the ± std band; `None` where the band is drawn as a `░` fill
     /// instead (16 colours and no colours).

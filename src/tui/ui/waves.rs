@@ -80,7 +80,21 @@ pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
     }
     let plots = Rect::new(inner.x, inner.y + 1, inner.width, inner.height - 1);
     let each = plots.height / 3;
-    for k in 0..3 {
+    let panes: Vec<Waveform> = (0..3)
+        .map(|k| {
+            let (curves, band) = waves_curves(app, v, waves, k);
+            Waveform {
+                label: SERIES[k].0,
+                curves,
+                band,
+                label_w: 0,
+                theme: t,
+            }
+        })
+        .collect();
+    // One label width for the three, so that they share the time axis.
+    let lw = panes.iter().map(Waveform::label_width).max().unwrap_or(0);
+    for (k, mut w) in panes.into_iter().enumerate() {
         let extra = if k == 2 { plots.height - 3 * each } else { 0 };
         let r = Rect::new(
             plots.x,
@@ -88,31 +102,65 @@ pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
             plots.width,
             each + extra,
         );
-        let (curves, band) = waves_curves(app, v, waves, k);
-        Waveform {
-            label: SERIES[k].0,
-            curves,
-            band,
-            theme: t,
-        }
-        .render(r, buf);
+        w.label_w = lw;
+        w.render(r, buf);
+    }
+    time_axis(
+        app,
+        Rect::new(
+            inner.x + lw,
+            area.y + area.height - 1,
+            inner.width.saturating_sub(lw),
+            1,
+        ),
+        buf,
+    );
+}
+
+/// The time axis of the waveforms, on the pane's bottom border under the plots: `0 s` and the
+/// cycle's period (every run is drawn over its own cycle, shown at the nominal period or, in
+/// scan mode, the scan's).
+fn time_axis(app: &App, row: Rect, buf: &mut Buffer) {
+    let t = app.theme();
+    let period = match app.mode() {
+        Mode::Scan => app
+            .scan()
+            .current
+            .as_ref()
+            .map_or(app.scan().params.period_s, |r| r.params.period_s),
+        Mode::Study => app.scan().nominal_params.period_s,
+    };
+    let (left, right) = ("0 s".to_string(), format!("{period:.2} s"));
+    let w = row.width as usize;
+    if w < left.len() + right.chars().count() + 2 {
+        return;
+    }
+    buf.set_string(row.x, row.y, &left, t.dim());
+    let rx = row.x + (w - right.chars().count()) as u16;
+    buf.set_string(rx, row.y, &right, t.dim());
+    let name = match app.mode() {
+        Mode::Study => " t over one cycle (nominal T) ",
+        Mode::Scan => " t over one cycle ",
+    };
+    let n = name.chars().count();
+    if w >= left.len() + right.chars().count() + n + 4 {
+        buf.set_string(row.x + ((w - n) / 2) as u16, row.y, name, t.dim());
     }
 }
 
-/// The legend of the waveform pane: which curves and band are drawn.
+/// The legend of the waveform pane: which curves and band are drawn (each with its colour, or
+/// without colour its glyph and attribute).
 fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec<Span<'static>> {
     let t = app.theme();
-    let mut legend = vec![Span::styled(
-        "━ nominal ",
-        Style::default().fg(t.curve(Theme::NOMINAL)),
-    )];
+    let item = |tone, name: &str| {
+        let (glyph, st) = t.pen_sample(tone);
+        [Span::styled(glyph, st), Span::raw(format!(" {name} "))]
+    };
+    let mut legend: Vec<Span<'static>> = item(Theme::NOMINAL, "nominal").into();
     match app.mode() {
         Mode::Study => {
             if let Some(w) = waves {
-                legend.push(Span::styled(
-                    "━ mean ",
-                    Style::default().fg(t.curve(Theme::MEAN)),
-                ));
+                legend.extend(item(Theme::MEAN, "mean"));
                 let band = match t.band() {
                     Some(bg) => Span::styled("  ", Style::default().bg(bg)),
                     None => Span::styled("░░", t.band_fill()),
@@ -124,19 +172,23 @@ fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec
             }
         }
         Mode::Scan => {
-            legend.push(Span::styled(
-                "━ scan ",
-                Style::default().fg(t.curve(Theme::SCAN)),
-            ));
+            legend.extend(item(Theme::SCAN, "scan"));
             if app.scan().previous.is_some() {
-                legend.push(Span::styled(
-                    "━ previous ",
-                    Style::default().fg(t.curve(Theme::PREVIOUS)),
-                ));
+                legend.extend(item(Theme::PREVIOUS, "previous"));
             }
         }
     }
     legend
+}
+
+/// A curve of tone `tone` with its pen ([`Theme::pen`]).
+fn curve(app: &App, data: Vec<f64>, tone: crate::tui::theme::Tone) -> Curve {
+    let t = app.theme();
+    Curve {
+        data,
+        color: t.curve(tone),
+        pen: t.pen(tone),
+    }
 }
 
 /// Lower and upper edges of a ±std band.
@@ -155,10 +207,7 @@ fn waves_curves(
     match app.mode() {
         Mode::Study => {
             if let Some(n) = app.nominal_waves(v) {
-                curves.push(Curve {
-                    data: series(n),
-                    color: app.theme().curve(Theme::NOMINAL),
-                });
+                curves.push(curve(app, series(n), Theme::NOMINAL));
             }
             if let Some(w) = waves {
                 let m = w[k].mean();
@@ -166,10 +215,7 @@ fn waves_curves(
                 let lo: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m - s).collect();
                 let hi: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m + s).collect();
                 band = Some((conv(k, &lo), conv(k, &hi)));
-                curves.push(Curve {
-                    data: conv(k, &m),
-                    color: app.theme().curve(Theme::MEAN),
-                });
+                curves.push(curve(app, conv(k, &m), Theme::MEAN));
             }
         }
         Mode::Scan => {
@@ -179,22 +225,13 @@ fn waves_curves(
                 .as_ref()
                 .and_then(|r| r.waveforms.get(v))
             {
-                curves.push(Curve {
-                    data: series(w),
-                    color: app.theme().curve(Theme::PREVIOUS),
-                });
+                curves.push(curve(app, series(w), Theme::PREVIOUS));
             }
             if let Some(n) = app.nominal_waves(v) {
-                curves.push(Curve {
-                    data: series(n),
-                    color: app.theme().curve(Theme::NOMINAL),
-                });
+                curves.push(curve(app, series(n), Theme::NOMINAL));
             }
             if let Some(w) = app.scan().current.as_ref().and_then(|r| r.waveforms.get(v)) {
-                curves.push(Curve {
-                    data: series(w),
-                    color: app.theme().curve(Theme::SCAN),
-                });
+                curves.push(curve(app, series(w), Theme::SCAN));
             }
         }
     }

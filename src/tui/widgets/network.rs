@@ -1,13 +1,14 @@
 //! The network schematic (`preset::layout`) drawn with braille lines: every artery coloured by
 //! a per-artery value on the theme's value ramp, the selected artery drawn thick in the
-//! highlight colour (so it stands out without colour too), and a colour legend on the last
-//! row.
+//! highlight colour (so it stands out without colour too), and a legend on the last row (the
+//! ramp shortened to fit a narrow pane). Without colour the arteries are drawn in four value
+//! classes (quarters of the range), each with its own glyph: `⠒` braille, `•`, `▄`, `█`.
 //!
 //! ```text
 //!        ⢸            head up, legs down, the patient's right on the viewer's left
 //!    ⠤⠤⠤⠤⣿⠤⠤⠤⠤
 //!        ⡇
-//!  PP mean mmHg  31.2 ▇▇▇▇▇▇▇▇▇ 58.0
+//!  PP mean mmHg  31.2 ▇▇▇▇▇▇▇▇▇ 58.0       (no colour: PP mean mmHg 31.2 ⠒ • ▄ █ 58.0)
 //! ```
 
 use crate::preset::Layout;
@@ -15,6 +16,7 @@ use crate::tui::layout::{map_bounds, map_plot_area};
 use crate::tui::theme::Theme;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
 use ratatui::symbols::Marker;
 use ratatui::widgets::canvas::{Canvas, Line};
 use ratatui::widgets::Widget;
@@ -34,6 +36,20 @@ pub struct NetworkMap<'a> {
     pub theme: Theme,
 }
 
+/// Without colour, the value classes (quarters of the range, low to high): each drawn with its
+/// own marker, and the glyph the legend shows for it.
+const CLASSES: [(Marker, &str); 4] = [
+    (Marker::Braille, "⠒"),
+    (Marker::Dot, "•"),
+    (Marker::Bar, "▄"),
+    (Marker::Block, "█"),
+];
+
+/// The class of a value at `frac` of the range ([`CLASSES`]).
+fn class_of(frac: f64) -> usize {
+    ((frac * CLASSES.len() as f64).floor().max(0.0) as usize).min(CLASSES.len() - 1)
+}
+
 impl Widget for NetworkMap<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         if area.width < 8 || area.height < 4 {
@@ -42,46 +58,65 @@ impl Widget for NetworkMap<'_> {
         let t = self.theme;
         let plot = map_plot_area(area);
         let (bx, by) = map_bounds(self.layout);
-        let frac = |x: f64| match self.range {
-            Some((lo, hi)) if hi > lo => (x - lo) / (hi - lo),
-            Some(_) => 0.5,
-            None => f64::NAN,
-        };
-        // A braille dot is half a cell wide: the selected artery is drawn three dots wide.
-        let dot = (bx[1] - bx[0]) / (2.0 * plot.width.max(1) as f64);
-        let layout = self.layout;
-        Canvas::default()
-            .marker(Marker::Braille)
-            .x_bounds(bx)
-            .y_bounds(by)
-            .paint(|ctx| {
-                for (v, id) in self.ids.iter().enumerate() {
-                    let Some(seg) = layout.segment(*id) else {
-                        continue;
-                    };
-                    let col = match self.values.get(v).copied().flatten() {
-                        Some(x) => t.line(t.value(frac(x)).fg.unwrap_or_default()),
-                        None => t.line(t.dim().fg.unwrap_or_default()),
-                    };
-                    for w in seg.windows(2) {
-                        ctx.draw(&Line::new(w[0].0, w[0].1, w[1].0, w[1].1, col));
-                    }
-                }
-                ctx.layer();
-                let Some(seg) = self.selected.and_then(|v| self.ids.get(v)) else {
-                    return;
-                };
-                let Some(seg) = layout.segment(*seg) else {
-                    return;
-                };
-                let col = t.line(t.highlight());
-                for off in [-dot, 0.0, dot] {
-                    for w in seg.windows(2) {
-                        ctx.draw(&Line::new(w[0].0 + off, w[0].1, w[1].0 + off, w[1].1, col));
-                    }
-                }
+        // Per artery: its fraction of the range (NaN without a value).
+        let fracs: Vec<f64> = (0..self.ids.len())
+            .map(
+                |v| match (self.values.get(v).copied().flatten(), self.range) {
+                    (Some(x), Some((lo, hi))) if hi > lo => (x - lo) / (hi - lo),
+                    (Some(_), Some(_)) => 0.5,
+                    _ => f64::NAN,
+                },
+            )
+            .collect();
+        let all: Vec<usize> = (0..self.ids.len()).collect();
+        if t.has_color() {
+            self.lines(&all, Marker::Braille, &|v| match fracs[v] {
+                f if f.is_finite() => t.line(t.value(f).fg.unwrap_or_default()),
+                _ => t.line(t.dim().fg.unwrap_or_default()),
             })
             .render(plot, buf);
+        } else {
+            // Without colour each value class has its own glyph, arteries without a value
+            // are plain braille.
+            let none: Vec<usize> = all
+                .iter()
+                .copied()
+                .filter(|&v| !fracs[v].is_finite())
+                .collect();
+            self.lines(&none, Marker::Braille, &|_| Color::Reset)
+                .render(plot, buf);
+            for (k, (marker, _)) in CLASSES.iter().enumerate() {
+                let members: Vec<usize> = all
+                    .iter()
+                    .copied()
+                    .filter(|&v| fracs[v].is_finite() && class_of(fracs[v]) == k)
+                    .collect();
+                self.lines(&members, *marker, &|_| Color::Reset)
+                    .render(plot, buf);
+            }
+        }
+        // The selected artery, three braille dots wide (a dot is half a cell wide).
+        if let Some(v) = self.selected.filter(|&v| v < self.ids.len()) {
+            let dot = (bx[1] - bx[0]) / (2.0 * plot.width.max(1) as f64);
+            let col = t.line(t.highlight());
+            let layout = self.layout;
+            let id = self.ids[v];
+            Canvas::default()
+                .marker(Marker::Braille)
+                .x_bounds(bx)
+                .y_bounds(by)
+                .paint(|ctx| {
+                    let Some(seg) = layout.segment(id) else {
+                        return;
+                    };
+                    for off in [-dot, 0.0, dot] {
+                        for w in seg.windows(2) {
+                            ctx.draw(&Line::new(w[0].0 + off, w[0].1, w[1].0 + off, w[1].1, col));
+                        }
+                    }
+                })
+                .render(plot, buf);
+        }
         self.render_legend(
             Rect::new(area.x, area.y + area.height - 1, area.width, 1),
             buf,
@@ -90,36 +125,79 @@ impl Widget for NetworkMap<'_> {
 }
 
 impl NetworkMap<'_> {
-    fn render_legend(&self, row: Rect, buf: &mut Buffer) {
+    /// A canvas drawing arteries `which` (network order) with `marker`, each in `color(v)`.
+    fn lines<'b>(
+        &'b self,
+        which: &'b [usize],
+        marker: Marker,
+        color: &'b dyn Fn(usize) -> Color,
+    ) -> Canvas<'b, impl Fn(&mut ratatui::widgets::canvas::Context) + 'b> {
+        let (bx, by) = map_bounds(self.layout);
+        Canvas::default()
+            .marker(marker)
+            .x_bounds(bx)
+            .y_bounds(by)
+            .paint(move |ctx| {
+                for &v in which {
+                    let Some(seg) = self.ids.get(v).and_then(|id| self.layout.segment(*id)) else {
+                        continue;
+                    };
+                    let col = color(v);
+                    for w in seg.windows(2) {
+                        ctx.draw(&Line::new(w[0].0, w[0].1, w[1].0, w[1].1, col));
+                    }
+                }
+            })
+    }
+
+    /// The legend row: the statistic's name, then the range: with colour a ramp of
+    /// `steps` cells between its ends, without colour the classes' glyphs.
+    fn legend_text(&self, steps: usize) -> Vec<(String, Style)> {
         let t = self.theme;
+        let mut parts = vec![(format!("{} ", self.legend), t.dim())];
+        let Some((lo, hi)) = self.range else {
+            parts.push(("no values yet".into(), t.dim()));
+            return parts;
+        };
+        parts.push((format!("{} ", (self.format)(lo)), t.text()));
+        if t.has_color() {
+            for k in 0..steps {
+                parts.push(("▇".into(), t.value(k as f64 / (steps - 1).max(1) as f64)));
+            }
+            parts.push((" ".into(), t.text()));
+        } else {
+            for (_, glyph) in CLASSES {
+                parts.push((format!("{glyph} "), t.text()));
+            }
+        }
+        parts.push(((self.format)(hi), t.text()));
+        parts
+    }
+
+    /// The legend on `row`: the ramp shortened (10, 6, then 4 cells) until it fits, then the
+    /// statistic's name cut from the right.
+    fn render_legend(&self, row: Rect, buf: &mut Buffer) {
+        let width = |p: &[(String, Style)]| p.iter().map(|(s, _)| s.chars().count()).sum::<usize>();
+        let mut parts = self.legend_text(10);
+        for steps in [6, 4] {
+            if width(&parts) <= row.width as usize {
+                break;
+            }
+            parts = self.legend_text(steps);
+        }
+        let over = width(&parts).saturating_sub(row.width as usize);
+        if over > 0 {
+            let name = &mut parts[0].0;
+            let keep = name.chars().count().saturating_sub(over + 2);
+            *name = format!("{}… ", name.chars().take(keep).collect::<String>());
+        }
         let mut x = row.x;
         let end = row.x + row.width;
-        let put = |buf: &mut Buffer, x: &mut u16, s: &str, st| {
-            if *x < end {
-                let n = buf.set_stringn(*x, row.y, s, (end - *x) as usize, st).0;
-                *x = n;
+        for (s, st) in &parts {
+            if x >= end {
+                break;
             }
-        };
-        put(buf, &mut x, &format!("{} ", self.legend), t.dim());
-        let Some((lo, hi)) = self.range else {
-            put(buf, &mut x, "no values yet", t.dim());
-            return;
-        };
-        put(buf, &mut x, &format!("{} ", (self.format)(lo)), t.text());
-        if !t.has_color() {
-            // Without colour the map cannot show values: say so rather than draw a ramp.
-            put(
-                buf,
-                &mut x,
-                &format!("… {} (no colours)", (self.format)(hi)),
-                t.text(),
-            );
-            return;
+            x = buf.set_stringn(x, row.y, s, (end - x) as usize, *st).0;
         }
-        const STEPS: usize = 10;
-        for k in 0..STEPS {
-            put(buf, &mut x, "▇", t.value(k as f64 / (STEPS - 1) as f64));
-        }
-        put(buf, &mut x, &format!(" {}", (self.format)(hi)), t.text());
     }
 }

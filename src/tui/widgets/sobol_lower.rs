@@ -179,8 +179,12 @@ fn render_conditional(c: &Conditional, area: Rect, buf: &mut Buffer, t: Theme) {
         })
         .render(plot, buf);
     let axis = area.y + area.height - 1;
-    let left = format!("{} {}", short(x0), c.x_unit);
-    let right = format!("{} {}", short(x1), c.x_unit);
+    // A dimensionless input (a KL mode's ξ, a factor) has the unit `1`: no unit is printed.
+    let with_unit = |x: f64| match c.x_unit.trim() {
+        "" | "1" => short(x),
+        u => format!("{} {u}", short(x)),
+    };
+    let (left, right) = (with_unit(x0), with_unit(x1));
     buf.set_string(plot.x, axis, &left, t.dim());
     let rw = right.chars().count() as u16;
     if plot.width > rw + left.chars().count() as u16 + 1 {
