@@ -235,6 +235,60 @@ fn the_path_view_runs_from_the_root_along_the_parents() {
     assert!(text(&render(&app, 120, 40)).contains("p mmHg · Q ml/s · A cm²"));
 }
 
+/// The path view of the ascending aorta (a path of one artery) and of the radial artery at
+/// 80×24 (issue 23: single dots on an invented 2-3 cm axis, a cut title): the axis runs from
+/// the root (0) to the end of the artery, the lone artery over its own length (network55's
+/// ascending aorta, `Topology::length_m`, from the preset), and the titles are whole.
+#[test]
+fn the_path_view_has_real_positions_and_a_whole_title() {
+    let mut app = fixture::app(Theme::plain());
+    app.start();
+    fixture::load_study(&mut app, 0, &INFLOW, &INFLOW_LEVELS, 31, &[]);
+    assert_eq!(app.selected_artery(), Some(0));
+    key(&mut app, KeyCode::Char('v'));
+    let net = pulsescope::preset::resolve("network55").expect("network55");
+    let len_cm = 100.0 * net.network.vessels[0].length_m;
+    assert_close(100.0 * app.topology().length_m[0], len_cm, 1e-12, 0.0);
+    let screen = text(&render(&app, 80, 24));
+    assert!(
+        screen.contains(&format!("PP along Ascending Aorta · {len_cm:.1} cm ─")),
+        "{screen}"
+    );
+    let axis = screen
+        .lines()
+        .find(|l| l.contains("path distance cm") || l.contains(" 0.00 "))
+        .expect("the x axis labels");
+    let end = pulsescope::tui::widgets::waveform::short(len_cm);
+    assert!(
+        screen
+            .lines()
+            .any(|l| l.contains(" 0.00 ") && l.contains(&end)),
+        "the axis runs 0 … {end} cm: {axis}\n{screen}"
+    );
+    // The value is drawn across the artery (a line, not a dot): a row of the plot holds
+    // many marks.
+    let marks = |l: &str| {
+        l.chars()
+            .filter(|c| ('\u{2801}'..='\u{28ff}').contains(c))
+            .count()
+    };
+    assert!(screen.lines().any(|l| marks(l) >= 20), "{screen}");
+    // The radial artery at 80×24: the title is shortened, not cut.
+    let v = radial(&app);
+    while app.selected_artery() != Some(v) {
+        key(&mut app, KeyCode::Down);
+    }
+    let screen = text(&render(&app, 80, 24));
+    let title = screen.lines().nth(1).unwrap_or_default();
+    assert!(
+        title.contains("PP along the path · to R. Radial · 5 arteries ─")
+            || title.contains("PP · root → R. Radial · 5 arteries ─"),
+        "{title}"
+    );
+    // Its axis starts at the root.
+    assert!(screen.contains(" 0.00 "), "{screen}");
+}
+
 /// The lower half of the Sobol' pane: the signed correlations (the fixture's +0.80, -0.25,
 /// +0.47 at the radial artery) and E[PP | T] (T has the largest first-order index there).
 #[test]
@@ -383,7 +437,7 @@ fn every_view_draws_with_a_large_study() {
     ));
     for (keys, shows) in [
         ("", "Sobol' PP · level 5"),
-        ("v", "PP along the path"),
+        ("v", "PP along Ascending Aorta"),
         ("vn", "Network · PP mean"),
         ("ccc", "Network · PP S1 Qmean"),
         ("nvs+", "surrogate L3 of proximal-distal"),

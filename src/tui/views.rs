@@ -44,6 +44,8 @@ pub struct Topology {
     pub paths: Vec<Vec<usize>>,
     /// Per artery, the distance from the aortic root to its midpoint [m].
     pub distance_m: Vec<f64>,
+    /// Per artery, its length [m].
+    pub length_m: Vec<f64>,
     /// The schematic, when the network has one (`preset::layout_of`).
     pub layout: Option<Layout>,
 }
@@ -60,8 +62,17 @@ impl Topology {
             parent,
             paths,
             distance_m,
+            length_m: net.vessels.iter().map(|v| v.length_m).collect(),
             layout: crate::preset::layout_of(net).ok(),
         }
+    }
+
+    /// Where artery `v` starts and ends along the path from the root [m] (`None` for an
+    /// artery of unknown length).
+    pub fn extent_m(&self, v: usize) -> Option<(f64, f64)> {
+        let (mid, len) = (*self.distance_m.get(v)?, *self.length_m.get(v)?);
+        (mid.is_finite() && len.is_finite() && len > 0.0)
+            .then(|| (mid - 0.5 * len, mid + 0.5 * len))
     }
 
     /// The arteries from the root to `v`, root first (just `v` for an unknown artery).

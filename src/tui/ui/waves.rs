@@ -50,7 +50,7 @@ pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
         None => Line::styled(" Waveforms ", t.title()),
     };
     let title = match v {
-        Some(v) if app.views().path => path_title(app, v),
+        Some(v) if app.views().path => path_title(app, v, area.width),
         _ => title,
     };
     let b = pane(t, title);
@@ -238,37 +238,42 @@ fn waves_curves(
     (curves, band)
 }
 
-/// The waveform pane as the path view of artery `v`.
+/// The waveform pane as the path view of artery `v`: the x axis runs from the aortic root to
+/// the end of `v`; one point per artery at its midpoint, and a path of one artery is drawn
+/// as its value over the artery's own length.
 fn render_path(app: &App, v: usize, inner: Rect, buf: &mut Buffer) {
     let t = app.theme();
     let q = app.quantity();
     let pts = app.path_points(v);
-    let x = |p: &PathPoint| 100.0 * p.distance_m;
+    let topo = app.topology();
+    let cm = |m: f64| 100.0 * m;
+    // Where each point is drawn [cm]: its midpoint, or both ends of a lone artery.
+    let xs = |p: &PathPoint| -> Vec<f64> {
+        match topo.extent_m(p.artery) {
+            Some((a, b)) if pts.len() == 1 => vec![cm(a), cm(b)],
+            _ => vec![cm(p.distance_m)],
+        }
+    };
     let d = |y: f64| q.to_display(y);
+    let line = |f: &dyn Fn(&PathPoint) -> Option<f64>| -> Vec<(f64, f64)> {
+        pts.iter()
+            .filter_map(|p| f(p).map(|y| (p, d(y))))
+            .flat_map(|(p, y)| xs(p).into_iter().map(move |x| (x, y)))
+            .collect()
+    };
     let mut series = Vec::new();
-    let nominal: Vec<(f64, f64)> = pts
-        .iter()
-        .filter_map(|p| p.nominal.map(|y| (x(p), d(y))))
-        .collect();
-    let with_std: Vec<_> = pts
-        .iter()
-        .filter_map(|p| Some((x(p), p.mean?, p.std?)))
-        .collect();
-    if !with_std.is_empty() {
+    if pts.iter().any(|p| p.mean.is_some() && p.std.is_some()) {
         for (name, sign) in [("mean-std", -1.0), ("mean+std", 1.0)] {
             series.push(Series {
                 name,
-                points: with_std
-                    .iter()
-                    .map(|&(x, m, s)| (x, d(m + sign * s)))
-                    .collect(),
+                points: line(&|p| Some(p.mean? + sign * p.std?)),
                 color: t.band_edge(),
             });
         }
     }
     series.push(Series {
         name: "nominal",
-        points: nominal,
+        points: line(&|p| p.nominal),
         color: t.curve(Theme::NOMINAL),
     });
     let (name, tone) = match app.mode() {
@@ -277,35 +282,61 @@ fn render_path(app: &App, v: usize, inner: Rect, buf: &mut Buffer) {
     };
     series.push(Series {
         name,
-        points: pts
-            .iter()
-            .filter_map(|p| p.mean.map(|y| (x(p), d(y))))
-            .collect(),
+        points: line(&|p| p.mean),
         color: t.curve(tone),
     });
     let unit = unit_suffix(q);
     PathChart {
         series,
+        x_bounds: topo.extent_m(v).map(|(_, end)| [0.0, cm(end)]),
         y_title: format!("{}{unit}", q.label()),
         theme: t,
     }
     .render(inner, buf);
 }
 
-/// The path view's title: the path's ends and its length in arteries.
-fn path_title(app: &App, v: usize) -> Line<'static> {
+/// The path view's title: the path's ends and its length in arteries, shortened until it fits
+/// `width` cells (a lone artery: its name and length).
+fn path_title(app: &App, v: usize, width: u16) -> Line<'static> {
     let t = app.theme();
     let path = app.topology().path_to(v);
     let name = |i: usize| app.arteries().get(i).map_or("?".into(), |a| a.name.clone());
-    let first = path.first().map_or_else(String::new, |&i| name(i));
-    Line::from(vec![
-        Span::styled(
-            format!(" {} along the path ", app.quantity().label()),
-            t.title(),
-        ),
-        Span::styled(
-            format!("· {first} → {} · {} arteries ", name(v), path.len()),
-            t.dim(),
-        ),
-    ])
+    let q = app.quantity().label();
+    let n = path.len();
+    let candidates: Vec<(String, String)> = if n <= 1 {
+        let len = app.topology().extent_m(v).map_or(String::new(), |(a, b)| {
+            format!("· {:.1} cm ", 100.0 * (b - a))
+        });
+        vec![
+            (format!(" {q} along {} ", name(v)), len),
+            (format!(" {q} along {} ", name(v)), String::new()),
+            (format!(" {q} "), format!("· {} ", name(v))),
+        ]
+    } else {
+        let first = path.first().map_or_else(String::new, |&i| name(i));
+        vec![
+            (
+                format!(" {q} along the path "),
+                format!("· {first} → {} · {n} arteries ", name(v)),
+            ),
+            (
+                format!(" {q} along the path "),
+                format!("· to {} · {n} arteries ", name(v)),
+            ),
+            (
+                format!(" {q} "),
+                format!("· root → {} · {n} arteries ", name(v)),
+            ),
+            (format!(" {q} "), format!("· → {} ", name(v))),
+        ]
+    };
+    let room = width.saturating_sub(2) as usize;
+    let fits = |(a, b): &(String, String)| a.chars().count() + b.chars().count() <= room;
+    let (a, b) = candidates
+        .iter()
+        .find(|c| fits(c))
+        .or(candidates.last())
+        .cloned()
+        .unwrap_or_default();
+    Line::from(vec![Span::styled(a, t.title()), Span::styled(b, t.dim())])
 }

@@ -28,6 +28,9 @@ pub struct Series {
 pub struct PathChart {
     /// Drawn in order: later series over earlier ones.
     pub series: Vec<Series>,
+    /// The x axis [cm]: from the root to the end of the selected artery (`None`: the points'
+    /// own range).
+    pub x_bounds: Option<[f64; 2]>,
     /// The y axis' title (quantity and unit).
     pub y_title: String,
     pub theme: Theme,
@@ -56,6 +59,9 @@ impl PathChart {
         if x0 > x1 {
             return None;
         }
+        if let Some([a, b]) = self.x_bounds.filter(|[a, b]| b > a) {
+            (x0, x1) = (a.min(x0), b.max(x1));
+        }
         if x1 - x0 < 1e-9 {
             x1 = x0 + 1.0;
         }
@@ -65,6 +71,18 @@ impl PathChart {
             0.05 * y1.abs().max(1e-9)
         };
         Some(([x0, x1], [y0 - pad, y1 + pad]))
+    }
+}
+
+/// The marker of series `name` and its legend glyph: braille lines of their colours, or
+/// without colour the nominal run `•` and the ±std edges quadrant blocks `▀▄` (the mean stays
+/// braille).
+fn marker(t: Theme, name: &str) -> (Marker, &'static str) {
+    match name {
+        _ if t.has_color() => (Marker::Braille, "━"),
+        "nominal" => (Marker::Dot, "•"),
+        "mean-std" | "mean+std" => (Marker::Quadrant, "▀▄"),
+        _ => (Marker::Braille, "⠤"),
     }
 }
 
@@ -94,7 +112,7 @@ impl Widget for PathChart {
                 continue;
             }
             seen.push(name);
-            let item = format!("━ {name} ");
+            let item = format!("{} {name} ", marker(t, s.name).1);
             let st = Style::default().fg(t.line(s.color));
             x = buf
                 .set_stringn(x, area.y, &item, (area.x + area.width - x) as usize, st)
@@ -113,7 +131,7 @@ impl Widget for PathChart {
             .map(|s| {
                 Dataset::default()
                     .name(s.name)
-                    .marker(Marker::Braille)
+                    .marker(marker(t, s.name).0)
                     .graph_type(GraphType::Line)
                     .style(Style::default().fg(t.line(s.color)))
                     .data(&s.points)
