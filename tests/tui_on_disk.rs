@@ -36,7 +36,8 @@ fn case_with_store(root: &Path, name: &str, levels: usize) -> String {
     let file = root.join(format!("{name}.toml"));
     std::fs::write(&file, &text).expect("write the case file");
     let spec = file.display().to_string();
-    let dirs = open_cases::resolve(&[spec.clone()], None, &root.join("studies")).expect("case");
+    let dirs = open_cases::resolve(std::slice::from_ref(&spec), None, &root.join("studies"))
+        .expect("case");
     synthetic::write_store(&dirs[0].dir, &text, levels, &model);
     spec
 }

@@ -72,7 +72,7 @@ impl Topology {
     pub fn extent_m(&self, v: usize) -> Option<(f64, f64)> {
         let (mid, len) = (*self.distance_m.get(v)?, *self.length_m.get(v)?);
         (mid.is_finite() && len.is_finite() && len > 0.0)
-            .then(|| (mid - 0.5 * len, mid + 0.5 * len))
+            .then_some((mid - 0.5 * len, mid + 0.5 * len))
     }
 
     /// The arteries from the root to `v`, root first (just `v` for an unknown artery).
