@@ -493,7 +493,8 @@ fn path_and_network_views_click_and_the_surrogate_in_scan_mode() {
     )
     .expect("the workbench starts");
     tmux(&["send-keys", "-t", &name, "v"]).expect("send v");
-    wait_for(&name, &|s| s.contains("along the path"), 10).expect("the path view");
+    // The ascending aorta (a path of one artery) over its own length.
+    wait_for(&name, &|s| s.contains("PP along Ascending Aorta"), 10).expect("the path view");
     tmux(&["send-keys", "-t", &name, "n"]).expect("send n");
     // A braille cell in the lower third of the map (the legs) belongs to an artery; the pane
     // is read once the map is drawn there (a capture may catch a frame being written).
