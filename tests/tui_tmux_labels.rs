@@ -111,10 +111,24 @@ fn without_colour_the_curves_have_distinct_glyphs() {
     // up) stands apart from the nominal run and the scan.
     send(&session, "Right");
     send(&session, "Right");
+    // The scan pane's `PP run` figure, which changes when a run is in.
+    let pp_run = |s: &str| {
+        s.lines()
+            .find(|l| l.contains("  PP ") && l.contains(" run "))
+            .and_then(|l| l.split(" run ").nth(1))
+            .and_then(|r| r.split_whitespace().next())
+            .map(str::to_string)
+    };
+    let before = pp_run(&screen);
     for _ in 0..5 {
         send(&session, "+");
     }
-    std::thread::sleep(Duration::from_secs(6));
+    wait_for(
+        &session.0,
+        &|s| pp_run(s).is_some() && pp_run(s) != before,
+        60,
+    )
+    .expect("the run of Qmax up");
     for _ in 0..5 {
         send(&session, "-");
     }

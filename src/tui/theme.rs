@@ -13,7 +13,9 @@
 //! background (a black bar hides default-coloured text on light terminals), and the four
 //! curves (nominal, mean, scan, previous) take four different ANSI colours (gray, light cyan,
 //! light yellow, dark gray). Without colour, selection and emphasis fall back to reverse video
-//! and bold, faint curves to the dim attribute.
+//! and bold, and each curve has its own pen ([`Theme::pen`]: nominal `•`, mean bold braille,
+//! scan plain braille, previous a dim `·`). At 16 colours the run loop writes the named
+//! colours as the 16-colour SGR codes ([`super::sgr16`]).
 
 use ratatui::style::{Color, Modifier, Style};
 
