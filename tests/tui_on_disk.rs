@@ -218,5 +218,28 @@ fn a_reopened_finished_study_sends_each_levels_own_statistics() {
             s1_t(ls[1])
         );
     }
+    // On screen: the Sobol' pane's ΔS1 of T is that change (it was empty after a reopen).
+    let sc = pulsescope::preset::resolve("network55").expect("preset");
+    let mut app = App::for_cases(
+        &sc.network,
+        &cases,
+        pulsescope::study::scan::ScanParams::nominal(&sc),
+        Theme::plain(),
+    );
+    app.set_study_id(0, 3);
+    for m in reopened.clone() {
+        app.update(Event::Study(3, m));
+    }
+    let ls = levels(&reopened);
+    let delta = format!("{:+.2}", s1_t(ls[2]) - s1_t(ls[1]));
+    let area = ratatui::layout::Rect::new(0, 0, 120, 40);
+    let mut buf = ratatui::buffer::Buffer::empty(area);
+    pulsescope::tui::ui::render(&app, area, &mut buf);
+    let row = (0..40)
+        .map(|y| (0..120).map(|x| buf[(x, y)].symbol()).collect::<String>())
+        .find(|l| l.contains("││T "))
+        .expect("the Sobol' row of T");
+    assert!(row.contains(&delta), "ΔS1 {delta} missing: {row}");
+    assert!(!row.contains("–"), "{row}");
     let _ = std::fs::remove_dir_all(&root);
 }
