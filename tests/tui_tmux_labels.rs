@@ -256,3 +256,31 @@ fn sixteen_colours_write_the_16_colour_codes() {
     drop(session);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `pulsescope tui --studies DIR` with the proximal study complete on disk (level 1, a
+/// synthetic store of the built-in case) and the proximal-distal one empty: the proximal tab
+/// shows `✓` before it is visited, the other `·` (issue 23); visited, it says `✓ done`.
+#[test]
+fn a_case_complete_on_disk_is_done_in_its_tab_before_it_is_visited() {
+    if !tmux_util::available() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("pulsescope-labels-done-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let text = pulsescope::study::case::builtin("proximal").expect("the built-in case");
+    synthetic::write_store(&dir.join("studies/proximal"), text, 1, &model);
+    let session = launch("done", &dir, "tui --studies studies --level 1", 100, 30);
+    let tabs = wait_for(
+        &session.0,
+        &|s| s.lines().next().is_some_and(|l| l.contains("2 proximal ✓")),
+        30,
+    )
+    .expect("the proximal tab marked done");
+    assert!(tabs.contains("3 proximal-distal ·"), "{tabs}");
+    send(&session, "2");
+    wait_for(&session.0, &|s| s.contains("✓ done"), 30).expect("done when visited");
+    assert_eq!(quit(&session), 0);
+    drop(session);
+    let _ = std::fs::remove_dir_all(&dir);
+}
