@@ -50,7 +50,7 @@ pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
         None => Line::styled(" Waveforms ", t.title()),
     };
     let title = match v {
-        Some(v) if app.views().path => path_title(app, v),
+        Some(v) if app.views().path => path_title(app, v, area.width),
         _ => title,
     };
     let b = pane(t, title);
@@ -80,7 +80,21 @@ pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
     }
     let plots = Rect::new(inner.x, inner.y + 1, inner.width, inner.height - 1);
     let each = plots.height / 3;
-    for k in 0..3 {
+    let panes: Vec<Waveform> = (0..3)
+        .map(|k| {
+            let (curves, band) = waves_curves(app, v, waves, k);
+            Waveform {
+                label: SERIES[k].0,
+                curves,
+                band,
+                label_w: 0,
+                theme: t,
+            }
+        })
+        .collect();
+    // One label width for the three, so that they share the time axis.
+    let lw = panes.iter().map(Waveform::label_width).max().unwrap_or(0);
+    for (k, mut w) in panes.into_iter().enumerate() {
         let extra = if k == 2 { plots.height - 3 * each } else { 0 };
         let r = Rect::new(
             plots.x,
@@ -88,31 +102,65 @@ pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
             plots.width,
             each + extra,
         );
-        let (curves, band) = waves_curves(app, v, waves, k);
-        Waveform {
-            label: SERIES[k].0,
-            curves,
-            band,
-            theme: t,
-        }
-        .render(r, buf);
+        w.label_w = lw;
+        w.render(r, buf);
+    }
+    time_axis(
+        app,
+        Rect::new(
+            inner.x + lw,
+            area.y + area.height - 1,
+            inner.width.saturating_sub(lw),
+            1,
+        ),
+        buf,
+    );
+}
+
+/// The time axis of the waveforms, on the pane's bottom border under the plots: `0 s` and the
+/// cycle's period (every run is drawn over its own cycle, shown at the nominal period or, in
+/// scan mode, the scan's).
+fn time_axis(app: &App, row: Rect, buf: &mut Buffer) {
+    let t = app.theme();
+    let period = match app.mode() {
+        Mode::Scan => app
+            .scan()
+            .current
+            .as_ref()
+            .map_or(app.scan().params.period_s, |r| r.params.period_s),
+        Mode::Study => app.scan().nominal_params.period_s,
+    };
+    let (left, right) = ("0 s".to_string(), format!("{period:.2} s"));
+    let w = row.width as usize;
+    if w < left.len() + right.chars().count() + 2 {
+        return;
+    }
+    buf.set_string(row.x, row.y, &left, t.dim());
+    let rx = row.x + (w - right.chars().count()) as u16;
+    buf.set_string(rx, row.y, &right, t.dim());
+    let name = match app.mode() {
+        Mode::Study => " t over one cycle (nominal T) ",
+        Mode::Scan => " t over one cycle ",
+    };
+    let n = name.chars().count();
+    if w >= left.len() + right.chars().count() + n + 4 {
+        buf.set_string(row.x + ((w - n) / 2) as u16, row.y, name, t.dim());
     }
 }
 
-/// The legend of the waveform pane: which curves and band are drawn.
+/// The legend of the waveform pane: which curves and band are drawn (each with its colour, or
+/// without colour its glyph and attribute).
 fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec<Span<'static>> {
     let t = app.theme();
-    let mut legend = vec![Span::styled(
-        "━ nominal ",
-        Style::default().fg(t.curve(Theme::NOMINAL)),
-    )];
+    let item = |tone, name: &str| {
+        let (glyph, st) = t.pen_sample(tone);
+        [Span::styled(glyph, st), Span::raw(format!(" {name} "))]
+    };
+    let mut legend: Vec<Span<'static>> = item(Theme::NOMINAL, "nominal").into();
     match app.mode() {
         Mode::Study => {
             if let Some(w) = waves {
-                legend.push(Span::styled(
-                    "━ mean ",
-                    Style::default().fg(t.curve(Theme::MEAN)),
-                ));
+                legend.extend(item(Theme::MEAN, "mean"));
                 let band = match t.band() {
                     Some(bg) => Span::styled("  ", Style::default().bg(bg)),
                     None => Span::styled("░░", t.band_fill()),
@@ -124,19 +172,23 @@ fn waves_legend(app: &App, waves: Option<&[RunningWave; 3]>, done: usize) -> Vec
             }
         }
         Mode::Scan => {
-            legend.push(Span::styled(
-                "━ scan ",
-                Style::default().fg(t.curve(Theme::SCAN)),
-            ));
+            legend.extend(item(Theme::SCAN, "scan"));
             if app.scan().previous.is_some() {
-                legend.push(Span::styled(
-                    "━ previous ",
-                    Style::default().fg(t.curve(Theme::PREVIOUS)),
-                ));
+                legend.extend(item(Theme::PREVIOUS, "previous"));
             }
         }
     }
     legend
+}
+
+/// A curve of tone `tone` with its pen ([`Theme::pen`]).
+fn curve(app: &App, data: Vec<f64>, tone: crate::tui::theme::Tone) -> Curve {
+    let t = app.theme();
+    Curve {
+        data,
+        color: t.curve(tone),
+        pen: t.pen(tone),
+    }
 }
 
 /// Lower and upper edges of a ±std band.
@@ -155,10 +207,7 @@ fn waves_curves(
     match app.mode() {
         Mode::Study => {
             if let Some(n) = app.nominal_waves(v) {
-                curves.push(Curve {
-                    data: series(n),
-                    color: app.theme().curve(Theme::NOMINAL),
-                });
+                curves.push(curve(app, series(n), Theme::NOMINAL));
             }
             if let Some(w) = waves {
                 let m = w[k].mean();
@@ -166,10 +215,7 @@ fn waves_curves(
                 let lo: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m - s).collect();
                 let hi: Vec<f64> = m.iter().zip(&s).map(|(m, s)| m + s).collect();
                 band = Some((conv(k, &lo), conv(k, &hi)));
-                curves.push(Curve {
-                    data: conv(k, &m),
-                    color: app.theme().curve(Theme::MEAN),
-                });
+                curves.push(curve(app, conv(k, &m), Theme::MEAN));
             }
         }
         Mode::Scan => {
@@ -179,59 +225,55 @@ fn waves_curves(
                 .as_ref()
                 .and_then(|r| r.waveforms.get(v))
             {
-                curves.push(Curve {
-                    data: series(w),
-                    color: app.theme().curve(Theme::PREVIOUS),
-                });
+                curves.push(curve(app, series(w), Theme::PREVIOUS));
             }
             if let Some(n) = app.nominal_waves(v) {
-                curves.push(Curve {
-                    data: series(n),
-                    color: app.theme().curve(Theme::NOMINAL),
-                });
+                curves.push(curve(app, series(n), Theme::NOMINAL));
             }
             if let Some(w) = app.scan().current.as_ref().and_then(|r| r.waveforms.get(v)) {
-                curves.push(Curve {
-                    data: series(w),
-                    color: app.theme().curve(Theme::SCAN),
-                });
+                curves.push(curve(app, series(w), Theme::SCAN));
             }
         }
     }
     (curves, band)
 }
 
-/// The waveform pane as the path view of artery `v`.
+/// The waveform pane as the path view of artery `v`: the x axis runs from the aortic root to
+/// the end of `v`; one point per artery at its midpoint, and a path of one artery is drawn
+/// as its value over the artery's own length.
 fn render_path(app: &App, v: usize, inner: Rect, buf: &mut Buffer) {
     let t = app.theme();
     let q = app.quantity();
     let pts = app.path_points(v);
-    let x = |p: &PathPoint| 100.0 * p.distance_m;
+    let topo = app.topology();
+    let cm = |m: f64| 100.0 * m;
+    // Where each point is drawn [cm]: its midpoint, or both ends of a lone artery.
+    let xs = |p: &PathPoint| -> Vec<f64> {
+        match topo.extent_m(p.artery) {
+            Some((a, b)) if pts.len() == 1 => vec![cm(a), cm(b)],
+            _ => vec![cm(p.distance_m)],
+        }
+    };
     let d = |y: f64| q.to_display(y);
+    let line = |f: &dyn Fn(&PathPoint) -> Option<f64>| -> Vec<(f64, f64)> {
+        pts.iter()
+            .filter_map(|p| f(p).map(|y| (p, d(y))))
+            .flat_map(|(p, y)| xs(p).into_iter().map(move |x| (x, y)))
+            .collect()
+    };
     let mut series = Vec::new();
-    let nominal: Vec<(f64, f64)> = pts
-        .iter()
-        .filter_map(|p| p.nominal.map(|y| (x(p), d(y))))
-        .collect();
-    let with_std: Vec<_> = pts
-        .iter()
-        .filter_map(|p| Some((x(p), p.mean?, p.std?)))
-        .collect();
-    if !with_std.is_empty() {
+    if pts.iter().any(|p| p.mean.is_some() && p.std.is_some()) {
         for (name, sign) in [("mean-std", -1.0), ("mean+std", 1.0)] {
             series.push(Series {
                 name,
-                points: with_std
-                    .iter()
-                    .map(|&(x, m, s)| (x, d(m + sign * s)))
-                    .collect(),
+                points: line(&|p| Some(p.mean? + sign * p.std?)),
                 color: t.band_edge(),
             });
         }
     }
     series.push(Series {
         name: "nominal",
-        points: nominal,
+        points: line(&|p| p.nominal),
         color: t.curve(Theme::NOMINAL),
     });
     let (name, tone) = match app.mode() {
@@ -240,35 +282,61 @@ fn render_path(app: &App, v: usize, inner: Rect, buf: &mut Buffer) {
     };
     series.push(Series {
         name,
-        points: pts
-            .iter()
-            .filter_map(|p| p.mean.map(|y| (x(p), d(y))))
-            .collect(),
+        points: line(&|p| p.mean),
         color: t.curve(tone),
     });
     let unit = unit_suffix(q);
     PathChart {
         series,
+        x_bounds: topo.extent_m(v).map(|(_, end)| [0.0, cm(end)]),
         y_title: format!("{}{unit}", q.label()),
         theme: t,
     }
     .render(inner, buf);
 }
 
-/// The path view's title: the path's ends and its length in arteries.
-fn path_title(app: &App, v: usize) -> Line<'static> {
+/// The path view's title: the path's ends and its length in arteries, shortened until it fits
+/// `width` cells (a lone artery: its name and length).
+fn path_title(app: &App, v: usize, width: u16) -> Line<'static> {
     let t = app.theme();
     let path = app.topology().path_to(v);
     let name = |i: usize| app.arteries().get(i).map_or("?".into(), |a| a.name.clone());
-    let first = path.first().map_or_else(String::new, |&i| name(i));
-    Line::from(vec![
-        Span::styled(
-            format!(" {} along the path ", app.quantity().label()),
-            t.title(),
-        ),
-        Span::styled(
-            format!("· {first} → {} · {} arteries ", name(v), path.len()),
-            t.dim(),
-        ),
-    ])
+    let q = app.quantity().label();
+    let n = path.len();
+    let candidates: Vec<(String, String)> = if n <= 1 {
+        let len = app.topology().extent_m(v).map_or(String::new(), |(a, b)| {
+            format!("· {:.1} cm ", 100.0 * (b - a))
+        });
+        vec![
+            (format!(" {q} along {} ", name(v)), len),
+            (format!(" {q} along {} ", name(v)), String::new()),
+            (format!(" {q} "), format!("· {} ", name(v))),
+        ]
+    } else {
+        let first = path.first().map_or_else(String::new, |&i| name(i));
+        vec![
+            (
+                format!(" {q} along the path "),
+                format!("· {first} → {} · {n} arteries ", name(v)),
+            ),
+            (
+                format!(" {q} along the path "),
+                format!("· to {} · {n} arteries ", name(v)),
+            ),
+            (
+                format!(" {q} "),
+                format!("· root → {} · {n} arteries ", name(v)),
+            ),
+            (format!(" {q} "), format!("· → {} ", name(v))),
+        ]
+    };
+    let room = width.saturating_sub(2) as usize;
+    let fits = |(a, b): &(String, String)| a.chars().count() + b.chars().count() <= room;
+    let (a, b) = candidates
+        .iter()
+        .find(|c| fits(c))
+        .or(candidates.last())
+        .cloned()
+        .unwrap_or_default();
+    Line::from(vec![Span::styled(a, t.title()), Span::styled(b, t.dim())])
 }
