@@ -144,6 +144,7 @@ fn summary_names_the_kinked_artery() {
         groups: Vec::new(),
         order: 3,
         grid: grid.clone(),
+        adaptive: None,
     };
     let points: Vec<PointResult> = (0..grid.len())
         .map(|k| {
@@ -208,6 +209,7 @@ fn index_verdicts_mark_each_bar() {
         groups: Vec::new(),
         order: 3,
         grid: SparseGrid::new(2, 3, Rule::GaussPatterson).expect("grid"),
+        adaptive: None,
     };
     let step = Step {
         from_level: 2,

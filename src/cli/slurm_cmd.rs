@@ -57,6 +57,15 @@ pub fn slurm(a: &SlurmArgs) -> Result<(), CliError> {
         ));
     }
     let (study, dir) = a.target.resolve()?;
+    if study.case.adaptive.is_some() {
+        return Err(CliError::input(format!(
+            "case `{}` has grid.rule = \"adaptive\": an adaptive study cannot be sharded into \
+             an array (each generation's points depend on every value before it, so the tasks \
+             would wait for each other at every generation); run it with `pulsescope study \
+             --case {}` (its runs spread over --threads)",
+            study.case.name, a.target.case
+        )));
+    }
     let dir = absolute(&dir)?;
     // The tasks get an absolute case path (a file) or the built-in name.
     let case = &a.target.case;

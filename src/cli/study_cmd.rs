@@ -150,6 +150,14 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
             wall_s: summary.wall_s,
         },
     );
+    // An adaptive study's grid grew while it ran: its statistics are those of the store.
+    let (study, points) = if study.case.adaptive.is_some() {
+        let d = store::open(&dir)?;
+        let points = d.read()?.points;
+        (d.study, points)
+    } else {
+        (study, points)
+    };
     let st = study.statistics(&points)?;
     print_summary(&study, &dir, shard, &summary, &st);
     let resume = invocation(a, shard, &dir).to_shell();

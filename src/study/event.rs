@@ -57,6 +57,11 @@ pub struct Plan {
     pub resumed_failed: usize,
     /// Worker threads.
     pub threads: usize,
+    /// An adaptive study's index sets being added (the pending generation's, 1-based levels
+    /// per input); empty for a level-by-level study. An adaptive study sends a new plan at
+    /// every generation (its grid grows: `target_level` is the generations so far).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub adding: Vec<Vec<u8>>,
 }
 
 /// Counters after an event.

@@ -14,6 +14,8 @@
 //! - [`sample`]: a grid point -> a scenario; a run -> a [`record::SampleRecord`].
 //! - [`interpolant`]: the sparse-grid interpolant of a completed level (warm starts).
 //! - [`runner`]: the pool, the cancel flag, events; results identical for any thread count.
+//! - [`adaptive_run`]: a `grid.rule = "adaptive"` study, generation by generation.
+//! - [`shard`]: `--shard K/N`, the points a runner owns.
 //! - [`event`]: [`event::StudyEvent`] and what it carries.
 //! - [`id`]: [`id::StudyId`] and [`id::FailedPoint`], shared by events, statistics and runner.
 //! - [`store`]: the study directory.
@@ -25,6 +27,7 @@
 //!
 //! Nothing here draws: the CLI and the workbench are two consumers of the events.
 
+pub mod adaptive_run;
 pub mod case;
 pub mod convergence;
 pub mod event;
@@ -35,6 +38,7 @@ pub mod record;
 pub mod runner;
 pub mod sample;
 pub mod scan;
+pub mod shard;
 pub mod slurm;
 pub mod stats;
 pub mod store;

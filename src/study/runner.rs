@@ -53,6 +53,7 @@
 //! not recorded), no new one starts, and `Finished` reports `Cancelled`.
 
 use super::case::Case;
+pub use super::shard::{Shard, ShardError};
 use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::{FailedPoint, StudyId};
 use super::interpolant::smolyak_weights;
@@ -86,6 +87,8 @@ pub enum StudyError {
          quantities"
     )]
     StoredQuantities { key: String, qoi: String },
+    #[error("{0}")]
+    Adaptive(String),
 }
 
 /// A case bound to a target level: its grid, id and statistics layout.
@@ -104,6 +107,9 @@ pub struct Study {
 impl Study {
     /// Binds a case to a level (`None`: the case's default). Errors name the allowed levels.
     pub fn new(case: Case, level: Option<usize>) -> Result<Study, StudyError> {
+        if case.adaptive.is_some() {
+            return Study::adaptive_start(case, level);
+        }
         let level = case.check_level(level.unwrap_or(case.level))?;
         super::sample::check_size(&case)?;
         let grid = SparseGrid::new(case.dim(), level, Rule::GaussPatterson)?;
@@ -166,31 +172,42 @@ impl Study {
             index.iter().map(|(k, &i)| (k.to_string(), i)).collect();
         let mut points = vec![PointResult::Missing; self.grid.len()];
         for s in stored {
-            let Some(&k) = keys.get(&s.key) else { continue };
-            points[k] = if s.is_ok() {
-                let q = s.quantities.as_deref().unwrap_or(&[]);
-                let mut values = Vec::with_capacity(self.case.quantities.len());
-                for qoi in &self.case.quantities {
-                    let v = q.iter().find(|v| v.qoi == *qoi).ok_or_else(|| {
-                        StudyError::StoredQuantities {
-                            key: s.key.clone(),
-                            qoi: qoi.name().into(),
-                        }
-                    })?;
-                    values.push(v.values.clone());
-                }
-                PointResult::Ok(self.ctx.output_vector(&values))
-            } else {
-                PointResult::Failed(FailedPoint {
-                    index: k,
-                    key: s.key.clone(),
-                    level: self.first_level(k),
-                    inputs: s.inputs.clone(),
-                    reason: s.reason.clone().unwrap_or_default(),
-                })
-            };
+            if let Some(&k) = keys.get(&s.key) {
+                points[k] = self.stored_point(s, k, self.first_level(k))?;
+            }
         }
         Ok(points)
+    }
+
+    /// The point result of a stored sample at point `k` (first level `level`).
+    pub(super) fn stored_point(
+        &self,
+        s: &StoredSample,
+        k: usize,
+        level: usize,
+    ) -> Result<PointResult, StudyError> {
+        if !s.is_ok() {
+            return Ok(PointResult::Failed(FailedPoint {
+                index: k,
+                key: s.key.clone(),
+                level,
+                inputs: s.inputs.clone(),
+                reason: s.reason.clone().unwrap_or_default(),
+            }));
+        }
+        let q = s.quantities.as_deref().unwrap_or(&[]);
+        let mut values = Vec::with_capacity(self.case.quantities.len());
+        for qoi in &self.case.quantities {
+            let v = q
+                .iter()
+                .find(|v| v.qoi == *qoi)
+                .ok_or_else(|| StudyError::StoredQuantities {
+                    key: s.key.clone(),
+                    qoi: qoi.name().into(),
+                })?;
+            values.push(v.values.clone());
+        }
+        Ok(PointResult::Ok(self.ctx.output_vector(&values)))
     }
 
     /// The point result of a fresh record.
@@ -225,68 +242,6 @@ impl Study {
     }
 }
 
-/// Why a shard specification is not one.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum ShardError {
-    #[error("shard {index}/{count}: the shard count N must be at least 1")]
-    NoShards { index: usize, count: usize },
-    #[error(
-        "shard {index}/{count}: the shard index K must be in 0..={last} (K < N)",
-        last = .count.saturating_sub(1)
-    )]
-    IndexOutOfRange { index: usize, count: usize },
-    #[error("shard `{text}`: expected K/N with whole numbers 0 <= K < N (e.g. 0/4 .. 3/4)")]
-    Syntax { text: String },
-}
-
-/// Shard `index` of `count` of a study: the points whose grid index k has
-/// `k % count == index`, so every shard has work at every level.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shard {
-    pub index: usize,
-    pub count: usize,
-}
-
-impl Shard {
-    /// Shard `index` of `count`; errors name the value and what is allowed.
-    pub fn new(index: usize, count: usize) -> Result<Shard, ShardError> {
-        if count == 0 {
-            return Err(ShardError::NoShards { index, count });
-        }
-        if index >= count {
-            return Err(ShardError::IndexOutOfRange { index, count });
-        }
-        Ok(Shard { index, count })
-    }
-
-    /// Parses `K/N` (e.g. `3/4`).
-    pub fn parse(s: &str) -> Result<Shard, ShardError> {
-        let bad = || ShardError::Syntax {
-            text: s.to_string(),
-        };
-        let (k, n) = s.split_once('/').ok_or_else(bad)?;
-        let k: usize = k.trim().parse().map_err(|_| bad())?;
-        let n: usize = n.trim().parse().map_err(|_| bad())?;
-        Shard::new(k, n)
-    }
-
-    /// Whether grid point `k` belongs to this shard.
-    pub fn owns(&self, k: usize) -> bool {
-        k % self.count == self.index
-    }
-
-    /// The shard's tag, `K-of-N`, from which `study::store` names its record file.
-    pub fn file_tag(&self) -> String {
-        format!("{}-of-{}", self.index, self.count)
-    }
-}
-
-impl std::fmt::Display for Shard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
-
 /// Runs `study` from the point results already known (`prior`, e.g. from the store), sending
 /// each new record to `sink` and events to `events`, on a pool of `threads` threads.
 /// Returns the summary and the point results at the end.
@@ -318,12 +273,12 @@ pub fn run_shard(
     cancel: &AtomicBool,
     shard: Option<Shard>,
 ) -> Result<(Summary, Vec<PointResult>), StudyError> {
-    let threads = threads.max(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .thread_name(|i| format!("study-{i}"))
-        .build()
-        .map_err(|e| StudyError::Pool(e.to_string()))?;
+    if study.case.adaptive.is_some() {
+        let (summary, _, points) =
+            super::adaptive_run::run(study, sink, threads, events, cancel, shard)?;
+        return Ok((summary, points));
+    }
+    let pool = pool(threads)?;
     let mut run = ShardRun::new(study, prior, shard, events);
     run.states = sink
         .stored_states()?
@@ -344,6 +299,15 @@ pub fn run_shard(
         summary: summary.clone(),
     });
     Ok((summary, run.points))
+}
+
+/// The study's pool of `threads` (at least 1) threads.
+pub(super) fn pool(threads: usize) -> Result<rayon::ThreadPool, StudyError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .thread_name(|i| format!("study-{i}"))
+        .build()
+        .map_err(|e| StudyError::Pool(e.to_string()))
 }
 
 /// What became of a level once its run is over.
@@ -584,7 +548,8 @@ impl<'a> ShardRun<'a> {
             total: self.total,
             resumed: self.resumed,
             resumed_failed: self.resumed_failed,
-            threads,
+            threads: threads.max(1),
+            adding: Vec::new(),
         }
     }
 
@@ -763,30 +728,5 @@ impl<'a> ShardRun<'a> {
             cycles: self.cycles,
             warm_started: self.warm_started,
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Shard errors name the value given and what is allowed.
-    #[test]
-    fn shard_specifications() {
-        assert_eq!(Shard::parse(" 3 / 4"), Ok(Shard { index: 3, count: 4 }));
-        let msg = |s: &str| Shard::parse(s).err().map(|e| e.to_string());
-        assert_eq!(
-            msg("4/4").as_deref(),
-            Some("shard 4/4: the shard index K must be in 0..=3 (K < N)")
-        );
-        assert_eq!(
-            msg("0/0").as_deref(),
-            Some("shard 0/0: the shard count N must be at least 1")
-        );
-        assert_eq!(
-            msg("x/4").as_deref(),
-            Some("shard `x/4`: expected K/N with whole numbers 0 <= K < N (e.g. 0/4 .. 3/4)")
-        );
-        assert!(matches!(Shard::parse("3"), Err(ShardError::Syntax { .. })));
     }
 }

@@ -24,6 +24,7 @@
 use super::id::{FailedPoint, StudyId};
 use crate::analysis::Qoi;
 use crate::network::Network;
+use crate::uq::adaptive::IndexSet;
 use crate::uq::pce::{Projector, GRAM_TOLERANCE};
 use crate::uq::{Basis, OutputStatistics, Pce, Rule, SparseGrid, StatisticsDiff, UqError};
 use serde::{Deserialize, Serialize};
@@ -162,8 +163,13 @@ pub struct StatsContext {
     pub groups: Vec<(String, Vec<usize>)>,
     /// Case PCE order.
     pub order: usize,
-    /// The target grid.
+    /// The target grid (of an adaptive study: its points so far, generation `g` as level
+    /// `g + 1`, [`crate::uq::adaptive::AdaptiveGrid::as_grid`]).
     pub grid: SparseGrid,
+    /// An adaptive study's index sets: those each generation added (`None`: the isotropic
+    /// grid). Its level `l` is then the set of generations `0..l`, projected by the sparse
+    /// pseudo-spectral map of [`crate::uq::adaptive`], of the order of its terms.
+    pub adaptive: Option<Vec<Vec<Vec<u8>>>>,
 }
 
 /// A level's projection.
@@ -209,6 +215,7 @@ impl StatsContext {
             groups,
             order,
             grid,
+            adaptive: None,
         }
     }
 
@@ -256,6 +263,14 @@ impl StatsContext {
     /// The largest total order `<= self.order` that the level-l grid resolves, and its
     /// projector.
     pub fn projector(&self, level: usize) -> Result<(usize, Projector), UqError> {
+        if let Some(set) = self.adaptive_set(level)? {
+            let n = self.points_at(level);
+            let (basis, map) = set.projection_matrix(&self.grid.keys()[..n])?;
+            let order = basis.order();
+            let d = self.grid.dim();
+            let pr = Projector::from_map(basis, map, &self.grid.points()[..n * d])?;
+            return Ok((order, pr));
+        }
         let g = SparseGrid::new(self.grid.dim(), level, Rule::GaussPatterson)?;
         let mut last_err = None;
         for p in (0..=self.order).rev() {
@@ -272,6 +287,25 @@ impl StatsContext {
                 value: format!("level {level}"),
                 allowed: "a grid that resolves at least order 0",
             }),
+        }
+    }
+
+    /// The index set of an adaptive study's level (generations `0..level`), `None` for an
+    /// isotropic study.
+    fn adaptive_set(&self, level: usize) -> Result<Option<IndexSet>, UqError> {
+        let Some(gens) = &self.adaptive else {
+            return Ok(None);
+        };
+        let added: Vec<Vec<u8>> = gens[..level.min(gens.len())].concat();
+        IndexSet::from_indices(self.grid.dim(), &added).map(Some)
+    }
+
+    /// The order of the chaos at a level: [`StatsContext::projector`]'s, without projecting
+    /// for an adaptive study (the largest total degree of its index set's terms).
+    pub fn order_at(&self, level: usize) -> Result<usize, UqError> {
+        match self.adaptive_set(level)? {
+            Some(set) => Ok(set.basis()?.order()),
+            None => Ok(self.projector(level)?.0),
         }
     }
 
@@ -375,8 +409,6 @@ pub fn study_statistics(
 ) -> Result<StudyStatistics, UqError> {
     let target = ctx.grid.level();
     let mut levels = Vec::new();
-    let mut prev: Option<(usize, Vec<OutputStatistics>)> = None;
-    let mut best = None;
     for l in 1..=target {
         let n = ctx.points_at(l);
         let slice = &points[..n.min(points.len())];
@@ -388,29 +420,32 @@ pub fn study_statistics(
             .iter()
             .filter(|p| matches!(p, PointResult::Failed(_)))
             .count();
-        let complete = ok == n;
-        let (order, _) = ctx.projector(l)?;
         levels.push(LevelStatus {
             level: l,
             points: n,
             ok,
             failed,
-            complete,
-            order,
+            complete: ok == n,
+            order: ctx.order_at(l)?,
         });
-        if complete {
-            let rows: Vec<&[f64]> = slice
-                .iter()
-                .filter_map(|p| match p {
-                    PointResult::Ok(v) => Some(v.as_slice()),
-                    _ => None,
-                })
-                .collect();
-            let fit = ctx.fit(l, &rows)?;
-            let (st, all) = ctx.level_statistics(&fit, prev.as_ref().map(|(l, v)| (*l, &v[..])));
-            prev = Some((l, all));
-            best = Some(st);
-        }
+    }
+    // The statistics of the last complete level, with the change from the one before it
+    // (only these two are fitted: an adaptive study has many levels).
+    let complete: Vec<usize> = levels.iter().filter(|s| s.complete).map(|s| s.level).collect();
+    let mut prev: Option<(usize, Vec<OutputStatistics>)> = None;
+    let mut best = None;
+    for &l in &complete[complete.len().saturating_sub(2)..] {
+        let rows: Vec<&[f64]> = points[..ctx.points_at(l)]
+            .iter()
+            .filter_map(|p| match p {
+                PointResult::Ok(v) => Some(v.as_slice()),
+                _ => None,
+            })
+            .collect();
+        let fit = ctx.fit(l, &rows)?;
+        let (st, all) = ctx.level_statistics(&fit, prev.as_ref().map(|(l, v)| (*l, &v[..])));
+        prev = Some((l, all));
+        best = Some(st);
     }
     let failures = points
         .iter()

@@ -84,7 +84,7 @@ pub use index_set::IndexSet;
 
 use super::pce::Pce;
 use super::quadrature::{gp_node, GP_MAX_LEVEL};
-use super::sparse_grid::{PointKey, MAX_POINTS};
+use super::sparse_grid::{PointKey, SparseGrid, MAX_POINTS};
 use super::UqError;
 use index_set::{backward, for_each_tensor_point, new_keys, new_point_count};
 use std::collections::{BTreeMap, HashMap};
@@ -503,6 +503,25 @@ impl AdaptiveGrid {
     /// the first generation is evaluated, and without a pending generation's points.
     pub fn weights(&self) -> &[f64] {
         &self.weights
+    }
+
+    /// The points so far (a pending generation's included) as a grid whose levels are the
+    /// generations (generation `g` is level `g + 1`), with the combination weights of the
+    /// whole set: what a study matches its records against.
+    pub fn as_grid(&self) -> SparseGrid {
+        let mut starts = vec![0];
+        starts.extend(self.generations.iter().map(|g| g.points.end));
+        let weights = self
+            .set
+            .weights_of(&self.keys)
+            .expect("every point of the set is in the grid");
+        SparseGrid::from_parts(
+            self.dim(),
+            self.keys.clone(),
+            self.points.clone(),
+            weights,
+            starts,
+        )
     }
 
     /// The chaos of the evaluated set (see the module docs), for every output.

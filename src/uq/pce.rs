@@ -105,6 +105,43 @@ impl Projector {
         })
     }
 
+    /// A projector from a given linear map `weighted_phi` (`n x terms`, `c = weighted_phi^T u`)
+    /// on the design `points` (row-major, `n x dim`), e.g. the sparse pseudo-spectral map of
+    /// an adaptive index set ([`crate::uq::adaptive::IndexSet::projection_matrix`]). Its Gram deviation
+    /// is `max |weighted_phi^T Phi - I|`: 0 (to round-off) when the map reproduces the basis.
+    pub fn from_map(basis: Basis, weighted_phi: Mat<f64>, points: &[f64]) -> Result<Self, UqError> {
+        let n = weighted_phi.nrows();
+        if points.len() != n * basis.dim() || weighted_phi.ncols() != basis.len() {
+            return Err(UqError::Shape {
+                what: "projection map (points x terms)",
+                expected: n * basis.len(),
+                found: weighted_phi.nrows() * weighted_phi.ncols(),
+            });
+        }
+        let phi = basis.design_matrix(points);
+        let mut gram = Mat::<f64>::zeros(basis.len(), basis.len());
+        matmul(
+            gram.as_mut(),
+            Accum::Replace,
+            weighted_phi.transpose(),
+            phi.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        let mut dev: f64 = 0.0;
+        for a in 0..basis.len() {
+            for b in 0..basis.len() {
+                let target = if a == b { 1.0 } else { 0.0 };
+                dev = dev.max((gram[(a, b)] - target).abs());
+            }
+        }
+        Ok(Projector {
+            basis,
+            weighted_phi,
+            gram_deviation: dev,
+        })
+    }
+
     /// Binds `basis` to a grid.
     pub fn for_grid(basis: Basis, grid: &SparseGrid) -> Result<Self, UqError> {
         if basis.dim() != grid.dim() {

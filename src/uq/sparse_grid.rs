@@ -177,6 +177,35 @@ impl SparseGrid {
         })
     }
 
+    /// A Gauss-Patterson grid from its parts: keys (with their points, row-major, and
+    /// weights) in level order and `level_starts` (`level_starts[l - 1]..level_starts[l]` new
+    /// at level `l`, from 0 to `keys.len()`). For the points of an adaptive refinement, its
+    /// generations as levels ([`crate::uq::adaptive::AdaptiveGrid::as_grid`]).
+    pub(crate) fn from_parts(
+        dim: usize,
+        keys: Vec<PointKey>,
+        points: Vec<f64>,
+        weights: Vec<f64>,
+        level_starts: Vec<usize>,
+    ) -> Self {
+        debug_assert_eq!(points.len(), keys.len() * dim);
+        debug_assert_eq!(level_starts.last().copied(), Some(keys.len()));
+        let mut first_levels = vec![0; keys.len()];
+        for l in 1..level_starts.len() {
+            first_levels[level_starts[l - 1]..level_starts[l]].fill(l);
+        }
+        SparseGrid {
+            dim,
+            level: level_starts.len() - 1,
+            rule: Rule::GaussPatterson,
+            points,
+            weights,
+            keys,
+            first_levels,
+            level_starts,
+        }
+    }
+
     /// Number of points of a grid, without building it (saturates at `u128::MAX`).
     ///
     /// ```text

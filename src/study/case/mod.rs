@@ -81,7 +81,8 @@ use crate::inflow::{Inflow, Stevens};
 use crate::network::VesselIdx;
 use crate::preset::{self, PresetError, Scenario};
 use crate::uq::{Distribution, SparseGrid};
-use raw::{Closed, GridRule, ParameterName, RawCase, RawGrid, RawOutput};
+use crate::uq::adaptive::AdaptiveSettings;
+use raw::{Closed, GridRule, ParameterName, RawCase, RawGrid, RawOutput, RawPce};
 use std::path::Path;
 
 /// Errors of case presets have the shape of preset errors: file, field, value, allowed.
@@ -170,8 +171,12 @@ pub struct Case {
     /// Default target level and the largest allowed.
     pub level: usize,
     pub max_level: usize,
-    /// PCE total order.
+    /// PCE total order (an adaptive grid's chaos is its index set's, [`Case::adaptive`]:
+    /// this is then the largest order any of its terms can have, 0 before a run).
     pub order: usize,
+    /// `[grid] rule = "adaptive"`: the tolerance and run budget of a dimension-adaptive grid
+    /// ([`crate::uq::adaptive`]); `None` for the isotropic grid of a level.
+    pub adaptive: Option<AdaptiveSettings>,
     pub quantities: Vec<Qoi>,
     pub waveform_samples: usize,
     pub field: Option<C0Field>,
@@ -391,14 +396,8 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<&Path>) -> Result<Case, 
     }
     let network = raw.network.unwrap_or_else(|| DEFAULT_NETWORK.to_string());
     let mut scenario = network_scenario(&v, &network, base_dir)?;
-    let (level, max_level) = grid(&v, raw.grid)?;
-    let order = raw
-        .pce
-        .and_then(|p| p.order)
-        .ok_or_else(|| v.missing("pce.order", "the total order of the polynomial chaos"))?;
-    if order > 10 {
-        return Err(v.invalid("pce.order", order.to_string(), "0..=10"));
-    }
+    let (level, max_level, adaptive) = grid(&v, raw.grid)?;
+    let order = pce_order(&v, raw.pce, adaptive.is_some())?;
     let (quantities, waveform_samples) = output(&v, raw.output)?;
     if let Some(s) = raw.solver {
         s.apply(&mut scenario.solver, &scenario.network)
@@ -417,7 +416,9 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<&Path>) -> Result<Case, 
         .map(|f| field::field(&v, f, &scenario.network, applied))
         .transpose()?;
     let inputs = inputs::inputs(&v, raw.input, &scenario, &network, field.as_ref())?;
-    if SparseGrid::count(inputs.len(), max_level, crate::uq::Rule::GaussPatterson) > 1_000_000 {
+    if adaptive.is_none()
+        && SparseGrid::count(inputs.len(), max_level, crate::uq::Rule::GaussPatterson) > 1_000_000
+    {
         return Err(v.invalid(
             "grid.max_level",
             max_level.to_string(),
@@ -439,6 +440,7 @@ pub fn parse(text: &str, origin: &str, base_dir: Option<&Path>) -> Result<Case, 
         level,
         max_level,
         order,
+        adaptive,
         quantities,
         waveform_samples,
         field,
@@ -476,17 +478,32 @@ fn network_scenario(v: &V<'_>, network: &str, base_dir: Option<&Path>) -> Res<Sc
     preset::load(&full)
 }
 
-/// `[grid]`: the default level and the largest allowed.
-fn grid(v: &V<'_>, grid: Option<RawGrid>) -> Res<(usize, usize)> {
+/// `[grid]`: the default level and the largest allowed, or the adaptive grid's settings
+/// (level 1 and max level 1: an adaptive study has no level to choose).
+fn grid(v: &V<'_>, grid: Option<RawGrid>) -> Res<(usize, usize, Option<AdaptiveSettings>)> {
     let grid = grid.ok_or_else(|| v.missing("grid", "a [grid] table with level"))?;
     match &grid.rule {
         None | Some(Closed::Known(GridRule::GaussPatterson)) => {}
+        Some(Closed::Known(GridRule::Adaptive)) => return adaptive_grid(v, &grid),
         Some(Closed::Unknown(r)) => {
             return Err(v.invalid(
                 "grid.rule",
                 format!("\"{r}\""),
-                "\"gauss-patterson\" (nested levels)",
+                "\"gauss-patterson\" (nested levels) or \"adaptive\" (dimension-adaptive, with \
+                 tolerance and budget)",
             ))
+        }
+    }
+    for (key, given) in [
+        ("grid.tolerance", grid.tolerance.map(num)),
+        ("grid.budget", grid.budget.map(|b| b.to_string())),
+    ] {
+        if let Some(value) = given {
+            return Err(v.invalid(
+                key,
+                value,
+                "nothing with rule = \"gauss-patterson\" (a key of rule = \"adaptive\")",
+            ));
         }
     }
     let level = grid
@@ -507,7 +524,70 @@ fn grid(v: &V<'_>, grid: Option<RawGrid>) -> Res<(usize, usize)> {
             format!("1..={max_level} (grid.max_level)"),
         ));
     }
-    Ok((level, max_level))
+    Ok((level, max_level, None))
+}
+
+/// `[grid] rule = "adaptive"`: `tolerance` (a number > 0) and `budget` (runs, 1..=1e6); no
+/// level.
+fn adaptive_grid(v: &V<'_>, grid: &RawGrid) -> Res<(usize, usize, Option<AdaptiveSettings>)> {
+    for (key, given) in [("grid.level", grid.level), ("grid.max_level", grid.max_level)] {
+        if let Some(l) = given {
+            return Err(v.invalid(
+                key,
+                l.to_string(),
+                "nothing with rule = \"adaptive\" (the grid grows to its tolerance or budget; \
+                 give those)",
+            ));
+        }
+    }
+    let tolerance = grid.tolerance.ok_or_else(|| {
+        v.missing(
+            "grid.tolerance",
+            "the error estimate at which the adaptive grid stops (a number > 0, e.g. 0.01)",
+        )
+    })?;
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(v.invalid("grid.tolerance", num(tolerance), "a finite number > 0"));
+    }
+    let budget = grid.budget.ok_or_else(|| {
+        v.missing(
+            "grid.budget",
+            "the largest number of runs of the adaptive grid (1..=1000000)",
+        )
+    })?;
+    if !(1..=1_000_000).contains(&budget) {
+        return Err(v.invalid(
+            "grid.budget",
+            budget.to_string(),
+            "a number of runs in 1..=1000000",
+        ));
+    }
+    let settings = AdaptiveSettings::new(tolerance, budget)
+        .map_err(|e| v.invalid("grid", e.to_string(), "a tolerance > 0 and a budget >= 1"))?;
+    Ok((1, 1, Some(settings)))
+}
+
+/// `[pce] order` (0..=10): required on a level grid; refused on an adaptive grid, whose
+/// chaos is its index set's (the order is then the largest of its terms, known after a run).
+fn pce_order(v: &V<'_>, pce: Option<RawPce>, adaptive: bool) -> Res<usize> {
+    let order = pce.and_then(|p| p.order);
+    if adaptive {
+        return match order {
+            None => Ok(0),
+            Some(p) => Err(v.invalid(
+                "pce.order",
+                p.to_string(),
+                "nothing with grid.rule = \"adaptive\" (its chaos is the union of its index \
+                 sets' boxes, see the README)",
+            )),
+        };
+    }
+    let order =
+        order.ok_or_else(|| v.missing("pce.order", "the total order of the polynomial chaos"))?;
+    if order > 10 {
+        return Err(v.invalid("pce.order", order.to_string(), "0..=10"));
+    }
+    Ok(order)
 }
 
 /// `[output]`: the quantities (each once) and the waveform samples per cycle.

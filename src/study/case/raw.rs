@@ -152,6 +152,8 @@ impl Family {
 pub(super) enum GridRule {
     #[serde(rename = "gauss-patterson")]
     GaussPatterson,
+    #[serde(rename = "adaptive")]
+    Adaptive,
 }
 
 /// `[field] kernel`.
@@ -191,6 +193,9 @@ pub(super) struct RawGrid {
     pub(super) rule: Option<Closed<GridRule>>,
     pub(super) level: Option<usize>,
     pub(super) max_level: Option<usize>,
+    /// `rule = "adaptive"`: the error estimate to stop at, and the largest number of runs.
+    pub(super) tolerance: Option<f64>,
+    pub(super) budget: Option<usize>,
 }
 
 #[derive(Deserialize)]

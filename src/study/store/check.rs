@@ -23,6 +23,7 @@
 use crate::analysis::Qoi;
 use crate::study::case::{fnv1a64, Case};
 use crate::study::record::{QoiValues, Waveforms};
+use crate::uq::quadrature::gp_node;
 use crate::uq::SparseGrid;
 use std::collections::HashMap;
 
@@ -160,6 +161,8 @@ pub struct RecordCheck {
     keys: HashMap<String, (usize, usize)>,
     grid: SparseGrid,
     case: Case,
+    /// An adaptive study's check before its grid is known ([`RecordCheck::any_point`]).
+    any_point: bool,
 }
 
 /// `a` and `b` agree to `rel` of the larger magnitude (exactly when both are 0).
@@ -185,6 +188,20 @@ impl RecordCheck {
             keys,
             grid: grid.clone(),
             case: case.clone(),
+            any_point: false,
+        }
+    }
+
+    /// The checks of an adaptive study's records before its grid is known (the grid is what
+    /// replaying them gives, [`crate::study::adaptive_run::replay`]): any well-formed key of
+    /// the case's dimension, its xi and inputs those of the key, any level; every other check
+    /// as [`RecordCheck::new`]. The replayed grid's own check then applies in full.
+    pub fn any_point(case: &Case, case_hash: &str) -> RecordCheck {
+        let root = SparseGrid::new(case.dim(), 1, crate::uq::Rule::GaussPatterson)
+            .expect("a case has 1..=MAX_DIM inputs");
+        RecordCheck {
+            any_point: true,
+            ..RecordCheck::new(case, &root, case_hash)
         }
     }
 
@@ -203,14 +220,19 @@ impl RecordCheck {
                 ));
             }
         }
-        let Some(&(k, first)) = self.keys.get(v.key) else {
-            return match v.key.parse::<crate::uq::PointKey>() {
-                Ok(_) => Verdict::OutsideGrid,
-                Err(_) => Verdict::Bad(format!("key `{}` is not a grid point key", v.key)),
-            };
+        let (k, xi, first) = match self.keys.get(v.key) {
+            Some(&(k, first)) => (k, self.grid.point(k).to_vec(), Some(first)),
+            None => match v.key.parse::<crate::uq::PointKey>() {
+                Ok(key) if self.any_point && key.as_slice().len() == self.case.dim() => {
+                    let xi = key.as_slice().iter().filter_map(|&i| gp_node(i)).collect();
+                    (0, xi, None)
+                }
+                Ok(_) => return Verdict::OutsideGrid,
+                Err(_) => return Verdict::Bad(format!("key `{}` is not a grid point key", v.key)),
+            },
         };
         match self
-            .point(v, k, first)
+            .point(v, &xi, first)
             .and_then(|()| self.outcome(&v.outcome))
         {
             Ok(()) => Verdict::Use(k),
@@ -218,15 +240,14 @@ impl RecordCheck {
         }
     }
 
-    /// The level, reference point and inputs of point `k`.
-    fn point(&self, v: &View<'_>, k: usize, first: usize) -> Result<(), String> {
-        if v.level != first {
+    /// The level (`None`: any), reference point and inputs of a point.
+    fn point(&self, v: &View<'_>, xi: &[f64], first: Option<usize>) -> Result<(), String> {
+        if let Some(first) = first.filter(|&f| v.level != f) {
             return Err(format!(
                 "level {} is not the level {first} at which this point first appears",
                 v.level
             ));
         }
-        let xi = self.grid.point(k);
         if v.xi.len() != xi.len() || v.xi.iter().zip(xi).any(|(a, b)| !((a - b).abs() <= 1e-12)) {
             return Err(format!("xi {:?} is not the point {xi:?} of this key", v.xi));
         }

@@ -35,6 +35,8 @@ pub struct Manifest {
     pub case_hash: String,
     pub case_text: String,
     pub dim: usize,
+    /// `gauss-patterson` (the isotropic grid of `level`) or `adaptive` (`level` and `points`
+    /// are then those of the first generation; the grid is what replaying the records gives).
     pub rule: String,
     /// Highest level requested so far (the report's target).
     pub level: usize,
@@ -127,7 +129,12 @@ impl Manifest {
             case_hash: format!("{:016x}", case.hash),
             case_text: case.text.clone(),
             dim: case.dim(),
-            rule: "gauss-patterson".into(),
+            rule: if case.adaptive.is_some() {
+                "adaptive"
+            } else {
+                "gauss-patterson"
+            }
+            .into(),
             level,
             points,
             inputs: case.input_names(),

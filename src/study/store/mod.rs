@@ -252,6 +252,12 @@ pub trait SampleSink {
     fn stored_states(&self) -> Result<Vec<(String, StoredState)>, StoreError> {
         Ok(Vec::new())
     }
+
+    /// The samples the sink already holds (an adaptive study replays them,
+    /// [`crate::study::adaptive_run`]); none by default.
+    fn stored_samples(&self) -> Result<Vec<StoredSample>, StoreError> {
+        Ok(Vec::new())
+    }
 }
 
 /// A sink that keeps nothing.

@@ -9,6 +9,7 @@ use super::check::RecordCheck;
 use super::manifest::{remove_stale_tmp, NetworkCheck};
 use super::read::{records, samples, ReadReport, StoredSample};
 use super::{read_manifest, Follower, Manifest, StoreError};
+use crate::study::adaptive_run::replay;
 use crate::study::case;
 use crate::study::record::SampleRecord;
 use crate::study::stats::PointResult;
@@ -16,7 +17,8 @@ use crate::study::Study;
 use std::path::{Path, PathBuf};
 
 /// A study directory opened for reading: its manifest and the study the manifest's case
-/// defines at the manifest's level (the highest level requested so far).
+/// defines at the manifest's level (the highest level requested so far); for an adaptive
+/// case, at the grid its records give ([`crate::study::adaptive_run::replay`]).
 #[derive(Clone, Debug)]
 pub struct StudyDir {
     pub dir: PathBuf,
@@ -56,7 +58,14 @@ pub fn open(dir: &Path) -> Result<StudyDir, StoreError> {
         manifest.case_dir.as_deref().map(Path::new),
     )
     .map_err(|e| bad(e.to_string()))?;
-    let study = Study::new(case, Some(manifest.level)).map_err(|e| bad(e.to_string()))?;
+    let study = if case.adaptive.is_some() {
+        // The grid is what the records give: replayed through an any-point check first.
+        let any = RecordCheck::any_point(&case, &manifest.case_hash);
+        let (stored, _) = samples(dir, &any)?;
+        replay(&case, &stored).map_err(|e| bad(e.to_string()))?.study
+    } else {
+        Study::new(case, Some(manifest.level)).map_err(|e| bad(e.to_string()))?
+    };
     let check = RecordCheck::new(&study.case, &study.grid, &manifest.case_hash);
     let network = NetworkCheck::of(&manifest, &study.case);
     Ok(StudyDir {

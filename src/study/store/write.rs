@@ -153,14 +153,16 @@ impl Store {
         // The lock first: a refused writer changes nothing (not even the manifest's level).
         let lock = RecordLock::acquire(dir, &path, shard)?;
         let manifest = init(dir, case, level, points)?;
-        let grid =
-            SparseGrid::new(case.dim(), manifest.level, Rule::GaussPatterson).map_err(|e| {
-                StoreError::StoredCase {
+        let check = if case.adaptive.is_some() {
+            RecordCheck::any_point(case, &manifest.case_hash)
+        } else {
+            let grid = SparseGrid::new(case.dim(), manifest.level, Rule::GaussPatterson)
+                .map_err(|e| StoreError::StoredCase {
                     dir: dir.display().to_string(),
                     message: e.to_string(),
-                }
-            })?;
-        let check = RecordCheck::new(case, &grid, &manifest.case_hash);
+                })?;
+            RecordCheck::new(case, &grid, &manifest.case_hash)
+        };
         let (samples, rep) = samples(dir, &check)?;
         for (file, keep) in &rep.discard {
             if *file == path {
@@ -235,5 +237,9 @@ impl<W: Write> SampleSink for Store<W> {
 
     fn stored_states(&self) -> Result<Vec<(String, StoredState)>, StoreError> {
         states(&self.dir, &self.check)
+    }
+
+    fn stored_samples(&self) -> Result<Vec<StoredSample>, StoreError> {
+        Ok(samples(&self.dir, &self.check)?.0)
     }
 }

@@ -255,6 +255,50 @@ impl IndexSet {
     }
 }
 
+impl IndexSet {
+    /// The linear map of [`IndexSet::project`]: the basis and the `keys.len() x terms` matrix
+    /// `M` with `c_alpha = sum_x M[x, alpha] f(x)` (every point of the set among the keys),
+    /// so that a study projects through the same [`crate::uq::pce::Projector`] as for an
+    /// isotropic grid. Equal to [`IndexSet::project`] up to the order of the sums.
+    pub fn projection_matrix(&self, keys: &[PointKey]) -> Result<(Basis, Mat<f64>), UqError> {
+        let position = positions(keys);
+        let basis = self.basis()?;
+        let row: HashMap<&[u8], usize> = basis.terms().enumerate().map(|(t, a)| (a, t)).collect();
+        let mut m = Mat::<f64>::zeros(keys.len(), basis.len());
+        for (k, c) in self.combination_coefficients() {
+            let mut pts = Vec::new();
+            let mut missing = false;
+            for_each_tensor_point(k, false, &mut |packed, w| match position.get(&packed) {
+                Some(&p) => pts.push((p, w)),
+                None => missing = true,
+            });
+            if missing {
+                return Err(invalid_index(k, "an index whose points are all among the keys"));
+            }
+            let mut terms = Vec::new();
+            for_each_box_term(k, &mut |a| terms.push(row[a]));
+            let p1 = k.iter().map(|&v| half_degree(v)).max().unwrap_or(0) + 1;
+            let mut phi = vec![0.0; self.dim * p1];
+            for &(p, w) in &pts {
+                for (j, &node) in keys[p].as_slice().iter().enumerate() {
+                    let x = gp_node(node).expect("keys index the 127-point rule");
+                    orthonormal_all(x, &mut phi[j * p1..(j + 1) * p1]);
+                }
+                for &t in &terms {
+                    let v: f64 = basis
+                        .term(t)
+                        .iter()
+                        .enumerate()
+                        .map(|(j, &a)| phi[j * p1 + usize::from(a)])
+                        .product();
+                    m[(p, t)] += c as f64 * w * v;
+                }
+            }
+        }
+        Ok((basis, m))
+    }
+}
+
 fn positions(keys: &[PointKey]) -> HashMap<u128, usize> {
     keys.iter()
         .enumerate()

@@ -1,0 +1,221 @@
+//! Adaptive studies (issue 20, "Adaptive grids"): the `[grid] rule = "adaptive"` keys and
+//! their errors, a study run generation by generation into a store, resumed, on 1 or 2
+//! threads, and its statistics against the library's own chaos of the index set.
+
+mod common;
+
+use pulsescope::study::adaptive_run::replay;
+use pulsescope::study::case;
+use pulsescope::study::stats::PointResult;
+use pulsescope::study::store::{self, Store};
+use pulsescope::study::{run, run_shard, Outcome, Shard, Study, StudyEvent};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+
+/// The small inflow case of `tests/common` (coarse mesh) on an adaptive grid.
+fn adaptive_text(tolerance: &str, budget: &str) -> String {
+    let text = common::small_inflow_case("adapt", 2, 2, 1, r#""pp", "p_mean""#, 8);
+    let grid = "[grid]\nlevel = 2\nmax_level = 2\n[pce]\norder = 1\n";
+    assert!(text.contains(grid));
+    text.replace(
+        grid,
+        &format!("[grid]\nrule = \"adaptive\"\ntolerance = {tolerance}\nbudget = {budget}\n"),
+    )
+}
+
+fn parse(text: &str) -> Result<case::Case, String> {
+    case::parse(text, "adapt.toml", None).map_err(|e| e.to_string())
+}
+
+/// The error names the file, the key, the value as written and what is allowed.
+fn assert_names(err: &str, key: &str, value: &str, allowed: &str) {
+    for part in ["adapt.toml", key, value, allowed] {
+        assert!(err.contains(part), "`{part}` not in: {err}");
+    }
+}
+
+/// Good settings load; every bad one is refused with its key, its value and what is allowed.
+#[test]
+fn adaptive_grid_keys_and_their_errors() {
+    let c = parse(&adaptive_text("0.01", "40")).expect("adaptive case");
+    let s = c.adaptive.expect("adaptive settings");
+    assert_eq!((s.tolerance, s.budget), (0.01, 40));
+    assert_eq!((c.level, c.max_level, c.order), (1, 1, 0));
+    for (tol, budget, key, value, allowed) in [
+        ("0.0", "40", "grid.tolerance", "0", "a finite number > 0"),
+        ("-1e-3", "40", "grid.tolerance", "-0.001", "a finite number > 0"),
+        ("nan", "40", "grid.tolerance", "NaN", "a finite number > 0"),
+        ("inf", "40", "grid.tolerance", "inf", "a finite number > 0"),
+        ("0.01", "0", "grid.budget", "0", "1..=1000000"),
+        ("0.01", "2000000", "grid.budget", "2000000", "1..=1000000"),
+    ] {
+        let err = parse(&adaptive_text(tol, budget)).expect_err("bad setting");
+        assert_names(&err, key, value, allowed);
+    }
+    let text = adaptive_text("0.01", "40");
+    let missing = |line: &str| parse(&text.replace(line, "")).expect_err("missing key");
+    assert!(missing("tolerance = 0.01\n").contains("grid.tolerance"));
+    assert!(missing("budget = 40\n").contains("grid.budget"));
+    let with = |extra: &str| {
+        parse(&text.replace("[grid]\n", &format!("[grid]\n{extra}\n"))).expect_err("refused")
+    };
+    assert_names(&with("level = 3"), "grid.level", "3", "nothing with rule = \"adaptive\"");
+    assert_names(
+        &with("max_level = 4"),
+        "grid.max_level",
+        "4",
+        "nothing with rule = \"adaptive\"",
+    );
+    let order = parse(&text.replace("[output]", "[pce]\norder = 2\n[output]")).expect_err("order");
+    assert_names(&order, "pce.order", "2", "nothing with grid.rule = \"adaptive\"");
+    // The adaptive keys on a level grid, and an unknown rule.
+    let iso = common::small_inflow_case("adapt", 2, 2, 1, r#""pp""#, 8);
+    let tol = parse(&iso.replace("[grid]\n", "[grid]\ntolerance = 0.1\n")).expect_err("tol");
+    assert_names(&tol, "grid.tolerance", "0.1", "rule = \"adaptive\"");
+    let rule = parse(&iso.replace("[grid]\n", "[grid]\nrule = \"smolyak\"\n")).expect_err("rule");
+    assert_names(&rule, "grid.rule", "\"smolyak\"", "\"adaptive\"");
+    // `--level` has no meaning for an adaptive case.
+    let c = parse(&adaptive_text("0.01", "40")).expect("case");
+    let err = Study::new(c, Some(2)).expect_err("--level").to_string();
+    assert!(err.contains("--level") && err.contains("adaptive"), "{err}");
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("study_adaptive_{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// What a finished adaptive study gives: its index set (sorted), its points (keys, in
+/// generation order) and the mean, std and first-order indices of every output.
+type StudyResult = (Vec<Vec<u8>>, Vec<String>, Vec<Vec<f64>>);
+
+fn study_into(dir: &PathBuf, threads: usize, cancel_after: Option<usize>) -> Outcome {
+    let c = parse(&adaptive_text("1e-4", "12")).expect("case");
+    let study = Study::new(c, None).expect("study");
+    let (mut st, _, _) =
+        Store::open(dir, &study.case, study.level, study.grid.len(), None).expect("store");
+    let (tx, rx) = mpsc::channel();
+    let cancel = AtomicBool::new(false);
+    let (summary, _) = std::thread::scope(|s| {
+        let cancel = &cancel;
+        s.spawn(move || {
+            let mut n = 0;
+            for e in rx {
+                if matches!(e, StudyEvent::SampleFinished { .. }) {
+                    n += 1;
+                    if cancel_after == Some(n) {
+                        cancel.store(true, Ordering::Relaxed);
+                    }
+                }
+            }
+        });
+        let r = run(&study, Vec::new(), &mut st, threads, &tx, cancel).expect("run");
+        drop(tx);
+        r
+    });
+    summary.outcome
+}
+
+fn result_of(dir: &PathBuf) -> StudyResult {
+    let d = store::open(dir).expect("open the adaptive store");
+    assert_eq!(d.manifest.rule, "adaptive");
+    let contents = d.read().expect("read");
+    let r = replay(&d.study.case, &contents.samples).expect("replay");
+    let set: Vec<Vec<u8>> = r.grid.index_set().iter().map(<[u8]>::to_vec).collect();
+    let keys = d.study.grid.keys().iter().map(|k| k.to_string()).collect();
+    let st = d.study.statistics(&contents.points).expect("statistics");
+    let stats = st.statistics.expect("a complete generation");
+    assert_eq!(stats.level, d.study.level, "the last generation is complete");
+    let per_output = stats
+        .arteries
+        .iter()
+        .flat_map(|a| a.quantities.iter())
+        .map(|q| {
+            let mut v = vec![q.stats.mean, q.stats.std];
+            v.extend(&q.stats.first);
+            v
+        })
+        .collect();
+    (set, keys, per_output)
+}
+
+/// One study uninterrupted on 1 thread, the same on 2 threads, and the same cancelled after
+/// its 5th sample then resumed: the same index set, the same points and bit-identical
+/// statistics (the refinement is a function of the values; warm starts use only earlier
+/// generations; a resumed run reads its donors' states back as a fresh one uses them).
+#[test]
+fn resumed_and_threaded_studies_match_an_uninterrupted_one() {
+    let (a, b, c) = (fresh_dir("one"), fresh_dir("two"), fresh_dir("resumed"));
+    assert_eq!(study_into(&a, 1, None), Outcome::Complete);
+    assert_eq!(study_into(&b, 2, None), Outcome::Complete);
+    assert_eq!(study_into(&c, 1, Some(5)), Outcome::Cancelled);
+    let partial = store::read_samples(&c).expect("partial store").0.len();
+    assert!((5..12).contains(&partial), "{partial} samples kept");
+    assert_eq!(study_into(&c, 2, None), Outcome::Complete);
+    let (ra, rb, rc) = (result_of(&a), result_of(&b), result_of(&c));
+    assert!(ra.0.len() >= 3, "refined beyond the root: {:?}", ra.0);
+    assert!(ra.1.len() <= 12, "within the budget: {} runs", ra.1.len());
+    assert_eq!(ra, rb, "1 vs 2 threads");
+    assert_eq!(ra, rc, "uninterrupted vs cancelled and resumed");
+}
+
+/// The study's statistics (the index set's projection map through the stats context) are
+/// those of the library's chaos of the same grid ([`AdaptiveGrid::pce`], tested against the
+/// isotropic Smolyak grid and exact polynomials in tests/uq_adaptive.rs): mean and std of
+/// every output to 1e-10 relative (the two differ only in the order of their sums).
+#[test]
+fn statistics_are_the_adaptive_grids_chaos() {
+    let dir = fresh_dir("pce");
+    assert_eq!(study_into(&dir, 2, None), Outcome::Complete);
+    let d = store::open(&dir).expect("open");
+    let contents = d.read().expect("read");
+    let r = replay(&d.study.case, &contents.samples).expect("replay");
+    let lib = r.grid.pce().expect("chaos").statistics();
+    let st = d.study.statistics(&contents.points).expect("statistics");
+    let stats = st.statistics.expect("statistics");
+    assert!(stats.order >= 2, "order of the index set's terms: {}", stats.order);
+    let mut checked = 0;
+    for (a, art) in stats.arteries.iter().enumerate() {
+        for (q, qs) in art.quantities.iter().enumerate() {
+            let col = d.study.ctx.artery_column(q, a);
+            let want = &lib[col];
+            let close = |x: f64, y: f64| (x - y).abs() <= 1e-10 * y.abs().max(1e-300);
+            assert!(close(qs.stats.mean, want.mean), "{a} {q} mean");
+            assert!(close(qs.stats.std, want.std), "{a} {q} std");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 2 * d.study.case.scenario.network.vessels.len());
+    // Every point of the grid ran (no failure), and the manifest says the grid is adaptive.
+    assert!(contents
+        .points
+        .iter()
+        .all(|p| matches!(p, PointResult::Ok(_))));
+}
+
+/// `--shard` on an adaptive case is refused before anything runs, and says why.
+#[test]
+fn an_adaptive_study_is_not_sharded() {
+    let c = parse(&adaptive_text("0.01", "12")).expect("case");
+    let study = Study::new(c, None).expect("study");
+    let (tx, _rx) = mpsc::channel();
+    let cancel = AtomicBool::new(false);
+    let shard = Shard::new(1, 2).expect("shard");
+    let err = run_shard(
+        &study,
+        Vec::new(),
+        &mut store::NullSink,
+        1,
+        &tx,
+        &cancel,
+        Some(shard),
+    )
+    .expect_err("refused")
+    .to_string();
+    assert!(
+        err.contains("cannot be sharded") && err.contains("depend on every value"),
+        "{err}"
+    );
+}
