@@ -270,6 +270,10 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
     };
     let mut notes = read_notes(&rep, 20);
     notes.extend(opened.network.note());
+    if study.case.adaptive.is_some() {
+        let r = crate::study::adaptive_run::replay(&study.case, &stored)?;
+        notes.push(crate::study::adaptive_run::describe(&r.grid, &study.case.input_names()));
+    }
     let field = study.case.field.as_ref().map(|f| FieldInfo {
         arteries: f.arteries.clone(),
         length_m: f.length_m,

@@ -100,6 +100,10 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .map(|s| Shard::parse(s).map_err(|e| CliError::input(format!("--shard: {e}"))))
         .transpose()?;
     let (mut study, dir) = a.target.resolve()?;
+    if study.case.adaptive.is_some() {
+        // Refused before the store is touched (the runner refuses it too).
+        crate::study::adaptive_run::check_shard(shard)?;
+    }
     study.warm_start = !a.cold;
     let threads = a.threads.unwrap_or_else(default_threads);
     let (mut store, stored, rep) = Store::open(
@@ -112,14 +116,18 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     store::check_start_mode(&dir, &stored, study.warm_start)
         .map_err(|e| CliError::input(e.to_string()))?;
     let prior = study.points_from_store(&stored)?;
-    let already = prior
+    let already = if study.case.adaptive.is_some() {
+        stored.len()
+    } else {
+        prior
         .iter()
         .enumerate()
         .filter(|(k, p)| {
             shard.is_none_or(|s| s.owns(*k))
                 && !matches!(p, crate::study::stats::PointResult::Missing)
-        })
-        .count();
+            })
+            .count()
+    };
     announce(&study, &dir, shard, threads, already, &rep);
     // A store from before network hashes: what it was computed on cannot be checked (a changed
     // network would be refused; see store::NetworkCheck).
@@ -153,8 +161,11 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     // An adaptive study's grid grew while it ran: its statistics are those of the store.
     let (study, points) = if study.case.adaptive.is_some() {
         let d = store::open(&dir)?;
-        let points = d.read()?.points;
-        (d.study, points)
+        let c = d.read()?;
+        let r = crate::study::adaptive_run::replay(&d.study.case, &c.samples)?;
+        let inputs = d.study.case.input_names();
+        eprintln!("{}", crate::study::adaptive_run::describe(&r.grid, &inputs));
+        (d.study, c.points)
     } else {
         (study, points)
     };
@@ -228,12 +239,17 @@ fn announce(
     already: usize,
     rep: &ReadReport,
 ) {
+    let grid = match study.case.adaptive {
+        Some(s) => format!(
+            "adaptive grid (tolerance {:e}, budget {} runs)",
+            s.tolerance, s.budget
+        ),
+        None => format!("level {}: {} points", study.level, study.grid.len()),
+    };
     eprintln!(
-        "study `{}` (id {}) level {}: {} points in {} dimensions{}, {} threads; writing to {}",
+        "study `{}` (id {}) {grid} in {} dimensions{}, {} threads; writing to {}",
         study.case.name,
         study.id,
-        study.level,
-        study.grid.len(),
         study.case.dim(),
         shard.map_or(String::new(), |s| format!(
             ", shard {s} ({} points)",

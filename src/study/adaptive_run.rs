@@ -43,7 +43,7 @@ use super::runner::{pool, Shard, Study, StudyError};
 use super::sample::{prediction_weights, run_point, Donor, WarmStart};
 use super::stats::{PointResult, StatsContext};
 use super::store::{SampleSink, StoredSample};
-use crate::uq::adaptive::AdaptiveGrid;
+use crate::uq::adaptive::{AdaptiveGrid, Stop};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::ops::Range;
@@ -170,14 +170,7 @@ pub fn run(
     cancel: &AtomicBool,
     shard: Option<Shard>,
 ) -> Result<(Summary, Study, Vec<PointResult>), StudyError> {
-    if let Some(s) = shard.filter(|s| s.count > 1) {
-        return Err(StudyError::Adaptive(format!(
-            "--shard {s}: a study with grid.rule = \"adaptive\" cannot be sharded: the points \
-             of each generation depend on every value of the generations before it, so the \
-             shards would wait for each other at every generation; run it unsharded (its runs \
-             still spread over --threads)"
-        )));
-    }
+    check_shard(shard)?;
     let pool = pool(threads)?;
     let replayed = replay(&study.case, &sink.stored_samples()?)?;
     let mut run = AdaptiveRun::new(study, replayed, threads.max(1), events);
@@ -213,6 +206,19 @@ pub fn run(
         summary: summary.clone(),
     });
     Ok((summary, run.study, run.points))
+}
+
+/// Refuses a shard of more than one (see the module docs: not sharded).
+pub fn check_shard(shard: Option<Shard>) -> Result<(), StudyError> {
+    match shard.filter(|s| s.count > 1) {
+        Some(s) => Err(StudyError::Adaptive(format!(
+            "--shard {s}: a study with grid.rule = \"adaptive\" cannot be sharded: the points \
+             of each generation depend on every value of the generations before it, so the \
+             shards would wait for each other at every generation; run it unsharded (its runs \
+             still spread over --threads)"
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// The state of an adaptive run: the grid, the study at it, what is known of every point.
@@ -519,3 +525,52 @@ impl<'a> AdaptiveRun<'a> {
 
 /// The linear prediction's weights, or why there are none (then the nearest donor's state).
 type WeightsOrWhy = Result<Vec<f64>, String>;
+
+/// An index as users read it: its Gauss-Patterson level per input, `(2,1,1)`.
+pub fn index_text(k: &[u8]) -> String {
+    let parts: Vec<String> = k.iter().map(u8::to_string).collect();
+    format!("({})", parts.join(","))
+}
+
+/// What a generation adds, in a few characters: `adding (2,1,1) +2 more` (the first index
+/// in lexicographic order, and how many others); empty if nothing.
+pub fn adding_text(added: &[Vec<u8>]) -> String {
+    match added {
+        [] => String::new(),
+        [k] => format!("adding {}", index_text(k)),
+        [k, rest @ ..] => format!("adding {} +{} more", index_text(k), rest.len()),
+    }
+}
+
+/// One line on an adaptive grid: its settings, generations, runs, index set, the highest
+/// level per input, its error estimate and why it stopped (or what it adds next).
+pub fn describe(grid: &AdaptiveGrid, inputs: &[String]) -> String {
+    let s = grid.settings();
+    let highest: Vec<String> = grid
+        .index_set()
+        .max_levels()
+        .iter()
+        .zip(inputs)
+        .map(|(l, n)| format!("{n} {l}"))
+        .collect();
+    let state = match grid.stop() {
+        Some(Stop::Tolerance) => "stopped: the estimate reached the tolerance".to_string(),
+        Some(Stop::Budget) => "stopped: the next refinement would pass the budget".to_string(),
+        Some(Stop::Exhausted) => "stopped: every direction is at level 7".to_string(),
+        None => match grid.generations().last() {
+            Some(g) => format!("not finished: {}", adding_text(&g.added)),
+            None => String::new(),
+        },
+    };
+    format!(
+        "adaptive grid (tolerance {:e}, budget {} runs): {} generations, {} runs, {} index sets, \
+         highest levels {}; error estimate {:.3e}; {state}",
+        s.tolerance,
+        s.budget,
+        grid.generations().len(),
+        grid.len(),
+        grid.index_set().len(),
+        highest.join(" · "),
+        grid.error_estimate(),
+    )
+}
