@@ -374,3 +374,44 @@ fn bad_parameters_are_errors_naming_field_and_value() {
         .to_string();
     assert!(msg.contains("[0, 1] twice"), "{msg}");
 }
+
+/// While a generation is pending, the chaos is that of the evaluated generations: for
+/// f = 1 + x_1 + x_2^2 on [-1, 1]^2 (uniform), after the root and its neighbours (2, 1),
+/// (1, 2) — rules exact to degree 5 in each direction — the mean is 1 + 1/3 and the variance
+/// Var(x_1) + Var(x_2^2) = 1/3 + 4/45, exactly (1e-12), with the next generation's points
+/// still without values; the same projection through [`Projector::from_map`] of the
+/// [`IndexSet::projection_matrix`] gives the same coefficients' statistics.
+#[test]
+fn chaos_of_the_evaluated_generations_while_one_is_pending() {
+    let settings = AdaptiveSettings::new(1e-12, 100).expect("settings");
+    let mut grid = AdaptiveGrid::start(2, settings).expect("grid");
+    let f = |x: &[f64]| 1.0 + x[0] + x[1] * x[1];
+    for _ in 0..2 {
+        let batch = grid.pending().expect("pending");
+        let (first, rows): (usize, Vec<f64>) = (
+            batch.first,
+            batch.points.chunks_exact(2).map(f).collect(),
+        );
+        for (i, v) in rows.iter().enumerate() {
+            grid.record(first + i, &[*v]).expect("record");
+        }
+    }
+    assert!(grid.pending().is_some(), "a third generation is pending");
+    let n = grid.weights().len();
+    assert_eq!(n, 5, "the root and the 2 + 2 new points of (2, 1) and (1, 2)");
+    let st = &grid.pce().expect("chaos").statistics()[0];
+    assert_close(st.mean, 4.0 / 3.0, 1e-12, 1e-12);
+    assert_close(st.variance, 1.0 / 3.0 + 4.0 / 45.0, 1e-12, 1e-12);
+    let evaluated: Vec<Vec<u8>> = vec![vec![1, 1], vec![2, 1], vec![1, 2]];
+    let set = IndexSet::from_indices(2, &evaluated).expect("evaluated set");
+    let (basis, map) = set.projection_matrix(&grid.keys()[..n]).expect("map");
+    let pr = Projector::from_map(basis, map, &grid.points()[..2 * n]).expect("projector");
+    assert!(pr.gram_deviation() <= GRAM_TOLERANCE, "{}", pr.gram_deviation());
+    let values: Vec<f64> = grid.points()[..2 * n].chunks_exact(2).map(f).collect();
+    let pce = pr
+        .project(faer::MatRef::from_row_major_slice(&values, n, 1))
+        .expect("project");
+    let st2 = &pce.statistics()[0];
+    assert_close(st2.mean, st.mean, 1e-12, 1e-12);
+    assert_close(st2.variance, st.variance, 1e-12, 1e-12);
+}

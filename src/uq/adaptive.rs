@@ -533,9 +533,9 @@ impl AdaptiveGrid {
                 allowed: "a chaos after the first generation's runs",
             });
         }
-        let m = self.n_outputs.unwrap_or(0);
+        let (m, n) = (self.n_outputs.unwrap_or(0), self.weights.len());
         self.evaluated_set()
-            .project(&self.keys, &self.values[..self.weights.len() * m], m)
+            .project(&self.keys[..n], &self.values[..n * m], m)
     }
 
     /// The set whose points all have values: without a pending generation's indices.
