@@ -34,7 +34,7 @@ use pulsescope::study::{store, Qoi, Study};
 use pulsescope::uq::adaptive::{AdaptiveGrid, AdaptiveSettings, IndexSet};
 use pulsescope::uq::{OutputStatistics, Pce, PointKey};
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
@@ -62,10 +62,15 @@ fn index_error(u: &[OutputStatistics], reference: &[OutputStatistics], cols: &[u
     let mut worst: f64 = 0.0;
     for (&c, r) in cols.iter().zip(reference) {
         let s = &u[c];
-        if !(r.std > 1e-9 * r.mean.abs()) || !r.std.is_finite() {
+        if r.std.is_nan() || r.std <= 1e-9 * r.mean.abs() || !r.std.is_finite() {
             continue;
         }
-        for (a, b) in s.first.iter().chain(&s.total).zip(r.first.iter().chain(&r.total)) {
+        for (a, b) in s
+            .first
+            .iter()
+            .chain(&s.total)
+            .zip(r.first.iter().chain(&r.total))
+        {
             if a.is_finite() && b.is_finite() {
                 worst = worst.max((a - b).abs());
             }
@@ -94,7 +99,7 @@ struct Row {
     capped: bool,
 }
 
-fn case_row(name: &str, dir: &PathBuf, extra_cap: usize) -> Res<Row> {
+fn case_row(name: &str, dir: &Path, extra_cap: usize) -> Res<Row> {
     let t0 = Instant::now();
     let d = store::open(dir)?;
     let study: &Study = &d.study;
@@ -111,7 +116,11 @@ fn case_row(name: &str, dir: &PathBuf, extra_cap: usize) -> Res<Row> {
         })
         .collect();
     if rows.iter().any(Option::is_none) {
-        return Err(format!("{}: the reference has missing or failed points", dir.display()).into());
+        return Err(format!(
+            "{}: the reference has missing or failed points",
+            dir.display()
+        )
+        .into());
     }
     let rows: Vec<&[f64]> = rows.into_iter().flatten().collect();
     // The reference: the deep grid's sparse pseudo-spectral chaos, on the measured columns.
@@ -138,8 +147,59 @@ fn case_row(name: &str, dir: &PathBuf, extra_cap: usize) -> Res<Row> {
             spa: index_error(&spa, &reference, &identity),
         });
     }
-    eprintln!("{name}: reference and isotropic levels in {:.1} s", t0.elapsed().as_secs_f64());
-    // The adaptive trajectory.
+    eprintln!(
+        "{name}: reference and isotropic levels in {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    let target = iso
+        .iter()
+        .map(|r| r.study.min(r.spa))
+        .fold(f64::INFINITY, f64::min);
+    let columns = Columns {
+        drive: &drive_cols,
+        measured: m,
+    };
+    let (adaptive, extra, capped) =
+        trajectory(study, &rows, &columns, &reference, target, extra_cap)?;
+    eprintln!(
+        "{name}: adaptive trajectory ({} generations, {extra} runs beyond the reference) in \
+         {:.1} s",
+        adaptive.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(Row {
+        case: name.to_string(),
+        dim: study.case.dim(),
+        reference: format!("isotropic level {level}, {} runs", study.grid.len()),
+        iso,
+        adaptive,
+        extra,
+        capped,
+    })
+}
+
+/// The output columns the adaptive grid is driven by (the measured artery columns first).
+struct Columns<'a> {
+    drive: &'a [usize],
+    measured: usize,
+}
+
+/// Runs and index error after each generation, fresh runs made, whether the cap stopped it.
+type Trajectory = (Vec<(usize, f64)>, usize, bool);
+
+/// The adaptive grid's trajectory (runs, error after each generation) until its error is at
+/// most `target`, the budget (the reference's runs) is used or `extra_cap` fresh runs were
+/// needed; with the fresh runs made and whether the cap stopped it.
+fn trajectory(
+    study: &Study,
+    rows: &[&[f64]],
+    cols: &Columns<'_>,
+    reference: &[OutputStatistics],
+    target: f64,
+    extra_cap: usize,
+) -> Res<Trajectory> {
+    let pick = |v: &[f64]| cols.drive.iter().map(|&c| v[c]).collect::<Vec<f64>>();
+    let identity: Vec<usize> = (0..cols.measured).collect();
     let by_key: HashMap<String, usize> = study
         .grid
         .keys()
@@ -147,10 +207,6 @@ fn case_row(name: &str, dir: &PathBuf, extra_cap: usize) -> Res<Row> {
         .enumerate()
         .map(|(k, key)| (key.to_string(), k))
         .collect();
-    let target = iso
-        .iter()
-        .map(|r| r.study.min(r.spa))
-        .fold(f64::INFINITY, f64::min);
     let settings = AdaptiveSettings::new(1e-12, study.grid.len())?;
     let mut grid = AdaptiveGrid::start(study.case.dim(), settings)?;
     let (mut adaptive, mut extra, mut capped) = (Vec::new(), 0usize, false);
@@ -171,7 +227,7 @@ fn case_row(name: &str, dir: &PathBuf, extra_cap: usize) -> Res<Row> {
             break;
         }
         for (i, v) in values.iter().enumerate() {
-            let row: Vec<f64> = pick(v, &drive_cols)
+            let row: Vec<f64> = pick(v)
                 .into_iter()
                 .map(|x| if x.is_finite() { x } else { 0.0 })
                 .collect();
@@ -179,27 +235,13 @@ fn case_row(name: &str, dir: &PathBuf, extra_cap: usize) -> Res<Row> {
         }
         let pce: Pce = grid.pce()?;
         let st = pce.statistics();
-        let err = index_error(&st, &reference, &identity);
+        let err = index_error(&st, reference, &identity);
         adaptive.push((grid.weights().len(), err));
         if err <= target {
             break;
         }
     }
-    eprintln!(
-        "{name}: adaptive trajectory ({} generations, {extra} runs beyond the reference) in \
-         {:.1} s",
-        adaptive.len(),
-        t0.elapsed().as_secs_f64()
-    );
-    Ok(Row {
-        case: name.to_string(),
-        dim: study.case.dim(),
-        reference: format!("isotropic level {level}, {} runs", study.grid.len()),
-        iso,
-        adaptive,
-        extra,
-        capped,
-    })
+    Ok((adaptive, extra, capped))
 }
 
 /// A cold run of the reference's case at a point its grid does not have: its output vector.
@@ -209,8 +251,16 @@ fn fresh_run(study: &Study, key: &PointKey, level: usize, index: usize) -> Res<V
         .iter()
         .map(|&i| pulsescope::uq::quadrature::gp_node(i).expect("a node of the 127-point rule"))
         .collect();
-    let rec = run_point(&study.case, index, key.to_string(), level, &xi, None, &|| false)
-        .ok_or("a run was cancelled")?;
+    let rec = run_point(
+        &study.case,
+        index,
+        key.to_string(),
+        level,
+        &xi,
+        None,
+        &|| false,
+    )
+    .ok_or("a run was cancelled")?;
     match study.point_from_record(&rec) {
         PointResult::Ok(v) => Ok(v),
         _ => Err(format!("the run at {key} failed: {:?}", rec.failure()).into()),

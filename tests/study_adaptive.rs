@@ -9,7 +9,7 @@ use pulsescope::study::case;
 use pulsescope::study::stats::PointResult;
 use pulsescope::study::store::{self, Store};
 use pulsescope::study::{run, run_shard, Outcome, Shard, Study, StudyEvent};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 
@@ -44,7 +44,13 @@ fn adaptive_grid_keys_and_their_errors() {
     assert_eq!((c.level, c.max_level, c.order), (1, 1, 0));
     for (tol, budget, key, value, allowed) in [
         ("0.0", "40", "grid.tolerance", "0", "a finite number > 0"),
-        ("-1e-3", "40", "grid.tolerance", "-0.001", "a finite number > 0"),
+        (
+            "-1e-3",
+            "40",
+            "grid.tolerance",
+            "-0.001",
+            "a finite number > 0",
+        ),
         ("nan", "40", "grid.tolerance", "NaN", "a finite number > 0"),
         ("inf", "40", "grid.tolerance", "inf", "a finite number > 0"),
         ("0.01", "0", "grid.budget", "0", "1..=1000000"),
@@ -60,7 +66,12 @@ fn adaptive_grid_keys_and_their_errors() {
     let with = |extra: &str| {
         parse(&text.replace("[grid]\n", &format!("[grid]\n{extra}\n"))).expect_err("refused")
     };
-    assert_names(&with("level = 3"), "grid.level", "3", "nothing with rule = \"adaptive\"");
+    assert_names(
+        &with("level = 3"),
+        "grid.level",
+        "3",
+        "nothing with rule = \"adaptive\"",
+    );
     assert_names(
         &with("max_level = 4"),
         "grid.max_level",
@@ -68,7 +79,12 @@ fn adaptive_grid_keys_and_their_errors() {
         "nothing with rule = \"adaptive\"",
     );
     let order = parse(&text.replace("[output]", "[pce]\norder = 2\n[output]")).expect_err("order");
-    assert_names(&order, "pce.order", "2", "nothing with grid.rule = \"adaptive\"");
+    assert_names(
+        &order,
+        "pce.order",
+        "2",
+        "nothing with grid.rule = \"adaptive\"",
+    );
     // The adaptive keys on a level grid, and an unknown rule.
     let iso = common::small_inflow_case("adapt", 2, 2, 1, r#""pp""#, 8);
     let tol = parse(&iso.replace("[grid]\n", "[grid]\ntolerance = 0.1\n")).expect_err("tol");
@@ -91,7 +107,7 @@ fn fresh_dir(name: &str) -> PathBuf {
 /// generation order) and the mean, std and first-order indices of every output.
 type StudyResult = (Vec<Vec<u8>>, Vec<String>, Vec<Vec<f64>>);
 
-fn study_into(dir: &PathBuf, threads: usize, cancel_after: Option<usize>) -> Outcome {
+fn study_into(dir: &Path, threads: usize, cancel_after: Option<usize>) -> Outcome {
     let c = parse(&adaptive_text("1e-4", "12")).expect("case");
     let study = Study::new(c, None).expect("study");
     let (mut st, _, _) =
@@ -118,7 +134,7 @@ fn study_into(dir: &PathBuf, threads: usize, cancel_after: Option<usize>) -> Out
     summary.outcome
 }
 
-fn result_of(dir: &PathBuf) -> StudyResult {
+fn result_of(dir: &Path) -> StudyResult {
     let d = store::open(dir).expect("open the adaptive store");
     assert_eq!(d.manifest.rule, "adaptive");
     let contents = d.read().expect("read");
@@ -127,7 +143,10 @@ fn result_of(dir: &PathBuf) -> StudyResult {
     let keys = d.study.grid.keys().iter().map(|k| k.to_string()).collect();
     let st = d.study.statistics(&contents.points).expect("statistics");
     let stats = st.statistics.expect("a complete generation");
-    assert_eq!(stats.level, d.study.level, "the last generation is complete");
+    assert_eq!(
+        stats.level, d.study.level,
+        "the last generation is complete"
+    );
     let per_output = stats
         .arteries
         .iter()
@@ -175,7 +194,11 @@ fn statistics_are_the_adaptive_grids_chaos() {
     let lib = r.grid.pce().expect("chaos").statistics();
     let st = d.study.statistics(&contents.points).expect("statistics");
     let stats = st.statistics.expect("statistics");
-    assert!(stats.order >= 2, "order of the index set's terms: {}", stats.order);
+    assert!(
+        stats.order >= 2,
+        "order of the index set's terms: {}",
+        stats.order
+    );
     let mut checked = 0;
     for (a, art) in stats.arteries.iter().enumerate() {
         for (q, qs) in art.quantities.iter().enumerate() {

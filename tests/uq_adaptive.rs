@@ -388,17 +388,18 @@ fn chaos_of_the_evaluated_generations_while_one_is_pending() {
     let f = |x: &[f64]| 1.0 + x[0] + x[1] * x[1];
     for _ in 0..2 {
         let batch = grid.pending().expect("pending");
-        let (first, rows): (usize, Vec<f64>) = (
-            batch.first,
-            batch.points.chunks_exact(2).map(f).collect(),
-        );
+        let (first, rows): (usize, Vec<f64>) =
+            (batch.first, batch.points.chunks_exact(2).map(f).collect());
         for (i, v) in rows.iter().enumerate() {
             grid.record(first + i, &[*v]).expect("record");
         }
     }
     assert!(grid.pending().is_some(), "a third generation is pending");
     let n = grid.weights().len();
-    assert_eq!(n, 5, "the root and the 2 + 2 new points of (2, 1) and (1, 2)");
+    assert_eq!(
+        n, 5,
+        "the root and the 2 + 2 new points of (2, 1) and (1, 2)"
+    );
     let st = &grid.pce().expect("chaos").statistics()[0];
     assert_close(st.mean, 4.0 / 3.0, 1e-12, 1e-12);
     assert_close(st.variance, 1.0 / 3.0 + 4.0 / 45.0, 1e-12, 1e-12);
@@ -406,7 +407,11 @@ fn chaos_of_the_evaluated_generations_while_one_is_pending() {
     let set = IndexSet::from_indices(2, &evaluated).expect("evaluated set");
     let (basis, map) = set.projection_matrix(&grid.keys()[..n]).expect("map");
     let pr = Projector::from_map(basis, map, &grid.points()[..2 * n]).expect("projector");
-    assert!(pr.gram_deviation() <= GRAM_TOLERANCE, "{}", pr.gram_deviation());
+    assert!(
+        pr.gram_deviation() <= GRAM_TOLERANCE,
+        "{}",
+        pr.gram_deviation()
+    );
     let values: Vec<f64> = grid.points()[..2 * n].chunks_exact(2).map(f).collect();
     let pce = pr
         .project(faer::MatRef::from_row_major_slice(&values, n, 1))

@@ -240,6 +240,19 @@ fn rows<'a>(
 }
 
 /// `report DIR` (`report DIR --compare B` is `compare_cmd::compare`, dispatched by the caller).
+/// The line on an adaptive study's grid ([`crate::study::adaptive_run::describe`]).
+fn adaptive_note(
+    study: &crate::study::Study,
+    stored: &[store::StoredSample],
+) -> Result<Option<String>, CliError> {
+    if study.case.adaptive.is_none() {
+        return Ok(None);
+    }
+    let r = crate::study::adaptive_run::replay(&study.case, stored)?;
+    let inputs = study.case.input_names();
+    Ok(Some(crate::study::adaptive_run::describe(&r.grid, &inputs)))
+}
+
 pub fn report(a: &ReportArgs) -> Result<(), CliError> {
     if let Some(n) = a.columns {
         output::check_columns(n).map_err(CliError::input)?;
@@ -270,10 +283,7 @@ pub fn report(a: &ReportArgs) -> Result<(), CliError> {
     };
     let mut notes = read_notes(&rep, 20);
     notes.extend(opened.network.note());
-    if study.case.adaptive.is_some() {
-        let r = crate::study::adaptive_run::replay(&study.case, &stored)?;
-        notes.push(crate::study::adaptive_run::describe(&r.grid, &study.case.input_names()));
-    }
+    notes.extend(adaptive_note(study, &stored)?);
     let field = study.case.field.as_ref().map(|f| FieldInfo {
         arteries: f.arteries.clone(),
         length_m: f.length_m,

@@ -120,11 +120,11 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         stored.len()
     } else {
         prior
-        .iter()
-        .enumerate()
-        .filter(|(k, p)| {
-            shard.is_none_or(|s| s.owns(*k))
-                && !matches!(p, crate::study::stats::PointResult::Missing)
+            .iter()
+            .enumerate()
+            .filter(|(k, p)| {
+                shard.is_none_or(|s| s.owns(*k))
+                    && !matches!(p, crate::study::stats::PointResult::Missing)
             })
             .count()
     };

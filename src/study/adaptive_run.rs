@@ -119,8 +119,7 @@ pub struct Replayed {
 pub fn replay(case: &Case, stored: &[StoredSample]) -> Result<Replayed, StudyError> {
     let base = Study::adaptive_start(case.clone(), None)?;
     let mut grid = AdaptiveGrid::start(case.dim(), case.adaptive.expect("an adaptive case"))?;
-    let by_key: HashMap<&str, &StoredSample> =
-        stored.iter().map(|s| (s.key.as_str(), s)).collect();
+    let by_key: HashMap<&str, &StoredSample> = stored.iter().map(|s| (s.key.as_str(), s)).collect();
     let mut points = Vec::new();
     while let Some(batch) = grid.pending() {
         let (first, level) = (batch.first, batch.generation + 1);
@@ -241,12 +240,7 @@ struct AdaptiveRun<'a> {
 }
 
 impl<'a> AdaptiveRun<'a> {
-    fn new(
-        study: &Study,
-        r: Replayed,
-        threads: usize,
-        events: &'a Sender<StudyEvent>,
-    ) -> Self {
+    fn new(study: &Study, r: Replayed, threads: usize, events: &'a Sender<StudyEvent>) -> Self {
         let count = |f: fn(&PointResult) -> bool| r.points.iter().filter(|p| f(p)).count();
         let resumed = count(|p| !matches!(p, PointResult::Missing));
         let resumed_failed = count(|p| matches!(p, PointResult::Failed(_)));
@@ -315,11 +309,7 @@ impl<'a> AdaptiveRun<'a> {
         self.send(StudyEvent::LevelCompleted {
             study: self.study.id,
             level,
-            failures: st
-                .failures
-                .into_iter()
-                .filter(|f| f.index < upto)
-                .collect(),
+            failures: st.failures.into_iter().filter(|f| f.index < upto).collect(),
             statistics: st.statistics.map(Box::new),
         });
         Ok(())
@@ -375,7 +365,10 @@ impl<'a> AdaptiveRun<'a> {
         }
         let xs: Vec<&[f64]> = all.iter().map(|c| grid.point(c.2)).collect();
         let weights = prediction_weights(x, &xs);
-        Some((all.into_iter().map(|(_, key, j)| (key, j)).collect(), weights))
+        Some((
+            all.into_iter().map(|(_, key, j)| (key, j)).collect(),
+            weights,
+        ))
     }
 
     /// Runs the points of `range` (generation `level`) without a result on the pool; the
@@ -475,7 +468,11 @@ impl<'a> AdaptiveRun<'a> {
         self.failed += usize::from(failure.is_some());
         let progress = Progress {
             level,
-            done: self.points.iter().filter(|p| !matches!(p, PointResult::Missing)).count(),
+            done: self
+                .points
+                .iter()
+                .filter(|p| !matches!(p, PointResult::Missing))
+                .count(),
             failed: self.failed,
             total: self.grid.len(),
             resumed: self.resumed,

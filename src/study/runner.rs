@@ -53,12 +53,12 @@
 //! not recorded), no new one starts, and `Finished` reports `Cancelled`.
 
 use super::case::Case;
-pub use super::shard::{Shard, ShardError};
 use super::event::{InputInfo, Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::{FailedPoint, StudyId};
 use super::interpolant::smolyak_weights;
 use super::record::{SampleOutcome, SampleRecord, StoredState, COLD_BY_REQUEST};
 use super::sample::{prediction_weights, run_point, Donor, WarmStart};
+pub use super::shard::{Shard, ShardError};
 use super::stats::{study_statistics, PointResult, StatsContext, StudyStatistics};
 use super::store::{SampleSink, StoredSample};
 use crate::uq::{PointKey, Rule, SparseGrid, UqError};
@@ -198,13 +198,13 @@ impl Study {
         let q = s.quantities.as_deref().unwrap_or(&[]);
         let mut values = Vec::with_capacity(self.case.quantities.len());
         for qoi in &self.case.quantities {
-            let v = q
-                .iter()
-                .find(|v| v.qoi == *qoi)
-                .ok_or_else(|| StudyError::StoredQuantities {
-                    key: s.key.clone(),
-                    qoi: qoi.name().into(),
-                })?;
+            let v =
+                q.iter()
+                    .find(|v| v.qoi == *qoi)
+                    .ok_or_else(|| StudyError::StoredQuantities {
+                        key: s.key.clone(),
+                        qoi: qoi.name().into(),
+                    })?;
             values.push(v.values.clone());
         }
         Ok(PointResult::Ok(self.ctx.output_vector(&values)))

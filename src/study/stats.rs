@@ -431,7 +431,11 @@ pub fn study_statistics(
     }
     // The statistics of the last complete level, with the change from the one before it
     // (only these two are fitted: an adaptive study has many levels).
-    let complete: Vec<usize> = levels.iter().filter(|s| s.complete).map(|s| s.level).collect();
+    let complete: Vec<usize> = levels
+        .iter()
+        .filter(|s| s.complete)
+        .map(|s| s.level)
+        .collect();
     let mut prev: Option<(usize, Vec<OutputStatistics>)> = None;
     let mut best = None;
     for &l in &complete[complete.len().saturating_sub(2)..] {

@@ -80,8 +80,8 @@ use crate::analysis::Qoi;
 use crate::inflow::{Inflow, Stevens};
 use crate::network::VesselIdx;
 use crate::preset::{self, PresetError, Scenario};
-use crate::uq::{Distribution, SparseGrid};
 use crate::uq::adaptive::AdaptiveSettings;
+use crate::uq::{Distribution, SparseGrid};
 use raw::{Closed, GridRule, ParameterName, RawCase, RawGrid, RawOutput, RawPce};
 use std::path::Path;
 
@@ -530,7 +530,10 @@ fn grid(v: &V<'_>, grid: Option<RawGrid>) -> Res<(usize, usize, Option<AdaptiveS
 /// `[grid] rule = "adaptive"`: `tolerance` (a number > 0) and `budget` (runs, 1..=1e6); no
 /// level.
 fn adaptive_grid(v: &V<'_>, grid: &RawGrid) -> Res<(usize, usize, Option<AdaptiveSettings>)> {
-    for (key, given) in [("grid.level", grid.level), ("grid.max_level", grid.max_level)] {
+    for (key, given) in [
+        ("grid.level", grid.level),
+        ("grid.max_level", grid.max_level),
+    ] {
         if let Some(l) = given {
             return Err(v.invalid(
                 key,

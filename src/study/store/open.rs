@@ -62,7 +62,9 @@ pub fn open(dir: &Path) -> Result<StudyDir, StoreError> {
         // The grid is what the records give: replayed through an any-point check first.
         let any = RecordCheck::any_point(&case, &manifest.case_hash);
         let (stored, _) = samples(dir, &any)?;
-        replay(&case, &stored).map_err(|e| bad(e.to_string()))?.study
+        replay(&case, &stored)
+            .map_err(|e| bad(e.to_string()))?
+            .study
     } else {
         Study::new(case, Some(manifest.level)).map_err(|e| bad(e.to_string()))?
     };

@@ -153,16 +153,17 @@ impl Store {
         // The lock first: a refused writer changes nothing (not even the manifest's level).
         let lock = RecordLock::acquire(dir, &path, shard)?;
         let manifest = init(dir, case, level, points)?;
-        let check = if case.adaptive.is_some() {
-            RecordCheck::any_point(case, &manifest.case_hash)
-        } else {
-            let grid = SparseGrid::new(case.dim(), manifest.level, Rule::GaussPatterson)
-                .map_err(|e| StoreError::StoredCase {
-                    dir: dir.display().to_string(),
-                    message: e.to_string(),
-                })?;
-            RecordCheck::new(case, &grid, &manifest.case_hash)
-        };
+        let check =
+            if case.adaptive.is_some() {
+                RecordCheck::any_point(case, &manifest.case_hash)
+            } else {
+                let grid = SparseGrid::new(case.dim(), manifest.level, Rule::GaussPatterson)
+                    .map_err(|e| StoreError::StoredCase {
+                        dir: dir.display().to_string(),
+                        message: e.to_string(),
+                    })?;
+                RecordCheck::new(case, &grid, &manifest.case_hash)
+            };
         let (samples, rep) = samples(dir, &check)?;
         for (file, keep) in &rep.discard {
             if *file == path {

@@ -273,7 +273,10 @@ impl IndexSet {
                 None => missing = true,
             });
             if missing {
-                return Err(invalid_index(k, "an index whose points are all among the keys"));
+                return Err(invalid_index(
+                    k,
+                    "an index whose points are all among the keys",
+                ));
             }
             let mut terms = Vec::new();
             for_each_box_term(k, &mut |a| terms.push(row[a]));
