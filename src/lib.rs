@@ -31,7 +31,8 @@
 //! study/             case/ (case presets, KL field), sample (grid point -> scenario -> record),
 //!                    interpolant (Smolyak weights for warm-start predictions), scan
 //!                    (deterministic sweeps), runner (rayon pool, levels, warm-start
-//!                    donors), event, id, record, stats, convergence (hold-out errors, level
+//!                    donors), adaptive_run (a `grid.rule = "adaptive"` study, generation by
+//!                    generation), shard, event, id, record, stats, convergence (hold-out errors, level
 //!                    changes, verdicts), surrogate (the last complete level's
 //!                    chaos at given inputs), store/ (the only module that knows the study
 //!                    directory's files: open, read + check, write + lock, manifest, follow),

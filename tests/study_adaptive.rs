@@ -242,3 +242,57 @@ fn an_adaptive_study_is_not_sharded() {
         "{err}"
     );
 }
+
+/// `pulsescope study` and `report` on an adaptive case file: the announce and the summary
+/// name the grid, a second `study` resumes everything (0 runs), `report` has the grid's line;
+/// `--shard` and `--level` are refused and leave no directory behind.
+#[test]
+fn the_command_line_runs_resumes_and_reports_an_adaptive_study() {
+    let root = fresh_dir("cli");
+    std::fs::create_dir_all(&root).expect("dir");
+    let file = root.join("adapt.toml");
+    std::fs::write(&file, adaptive_text("1e-4", "12")).expect("case file");
+    let (case, out) = (file.to_str().expect("path"), root.join("st"));
+    let out_s = out.to_str().expect("path");
+    let first = common::run(&["study", "--case", case, "--out", out_s, "--threads", "1"]);
+    let err = common::text(&first.stderr);
+    assert!(first.status.success(), "{err}");
+    assert!(
+        err.contains("adaptive grid (tolerance 1e-4, budget 12 runs)"),
+        "{err}"
+    );
+    assert!(
+        err.contains("stopped: the next refinement would pass the budget"),
+        "{err}"
+    );
+    let again = common::run(&["study", "--case", case, "--out", out_s, "--threads", "2"]);
+    let text = common::text(&again.stdout);
+    assert!(
+        again.status.success() && text.contains("ran 0 samples"),
+        "{text}"
+    );
+    let report = common::run(&["report", out_s]);
+    let rep = common::text(&report.stdout);
+    assert!(
+        report.status.success() && rep.contains("adaptive grid ("),
+        "{rep}"
+    );
+    for (flag, value, says) in [
+        ("--shard", "0/2", "cannot be sharded"),
+        ("--level", "2", "--level"),
+    ] {
+        let other = root.join(format!("refused{}", flag.trim_start_matches('-')));
+        let o = common::run(&[
+            "study",
+            "--case",
+            case,
+            "--out",
+            other.to_str().expect("p"),
+            flag,
+            value,
+        ]);
+        let e = common::text(&o.stderr);
+        assert!(!o.status.success() && e.contains(says), "{flag}: {e}");
+        assert!(!other.exists(), "{flag}: {} was created", other.display());
+    }
+}
