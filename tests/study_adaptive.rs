@@ -218,6 +218,17 @@ fn statistics_are_the_adaptive_grids_chaos() {
         .all(|p| matches!(p, PointResult::Ok(_))));
 }
 
+/// What a generation adds, as the progress line and the report write it.
+#[test]
+fn index_sets_as_users_read_them() {
+    use pulsescope::study::adaptive_run::{adding_text, index_text};
+    assert_eq!(index_text(&[2, 1, 7]), "(2,1,7)");
+    assert_eq!(adding_text(&[]), "");
+    assert_eq!(adding_text(&[vec![1, 3]]), "adding (1,3)");
+    let three = [vec![2, 1, 1], vec![1, 2, 1], vec![1, 1, 2]];
+    assert_eq!(adding_text(&three), "adding (2,1,1) +2 more");
+}
+
 /// `--shard` on an adaptive case is refused before anything runs, and says why.
 #[test]
 fn an_adaptive_study_is_not_sharded() {

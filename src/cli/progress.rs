@@ -1,6 +1,7 @@
 //! The study's progress on stderr: an [`indicatif`] bar (runs done/total, level, rate, ETA,
 //! failures), hidden when stderr is not a terminal or with `--quiet`; failed samples and
-//! completed levels are printed as lines above it.
+//! completed levels (and an adaptive study's generations, with the index sets they add) are
+//! printed as lines above it.
 
 use super::output::fmt_secs;
 use crate::study::StudyEvent;
@@ -27,11 +28,19 @@ pub fn progress_loop(rx: Receiver<StudyEvent>, quiet: bool) {
     let start = Instant::now();
     let mut resumed = 0;
     let mut target = 0;
+    let mut adding = String::new();
     for ev in rx {
         match ev {
             StudyEvent::Planned(p) => {
                 resumed = p.resumed;
                 target = p.target_level;
+                // An adaptive study plans each generation: say which index sets it adds.
+                adding = crate::study::adaptive_run::adding_text(&p.adding);
+                if !quiet && !adding.is_empty() {
+                    let n = p.total - p.points_per_level.iter().rev().nth(1).unwrap_or(&0);
+                    let runs = if n == 1 { "run" } else { "runs" };
+                    bar.suspend(|| eprintln!("level {target}: {adding} ({n} {runs})"));
+                }
             }
             StudyEvent::SampleFinished { progress, .. }
             | StudyEvent::SampleFailed { progress, .. } => {
@@ -53,9 +62,11 @@ pub fn progress_loop(rx: Receiver<StudyEvent>, quiet: bool) {
                 bar.set_length(progress.total as u64);
                 bar.set_position(progress.done as u64);
                 bar.set_message(format!(
-                    "level {}/{} {:.2} runs/s ETA {} failures {}",
+                    "level {}/{}{}{} {:.2} runs/s ETA {} failures {}",
                     progress.level,
                     target,
+                    if adding.is_empty() { "" } else { " " },
+                    adding,
                     rate,
                     fmt_secs(eta),
                     progress.failed
