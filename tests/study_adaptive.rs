@@ -193,11 +193,17 @@ fn statistics_are_the_adaptive_grids_chaos() {
     let r = replay(&d.study.case, &contents.samples).expect("replay");
     let lib = r.grid.pce().expect("chaos").statistics();
     let st = d.study.statistics(&contents.points).expect("statistics");
-    let stats = st.statistics.expect("statistics");
+    let stats = st.statistics.clone().expect("statistics");
     assert!(
         stats.order >= 2,
         "order of the index set's terms: {}",
         stats.order
+    );
+    let listed = st.levels.last().map(|l| l.order);
+    assert_eq!(
+        listed,
+        Some(stats.order),
+        "the level list's order is the chaos's"
     );
     let mut checked = 0;
     for (a, art) in stats.arteries.iter().enumerate() {
@@ -216,6 +222,50 @@ fn statistics_are_the_adaptive_grids_chaos() {
         .points
         .iter()
         .all(|p| matches!(p, PointResult::Ok(_))));
+}
+
+/// A run that fails stops the refinement: with Qmax widened to [100, 1200] ml/s (past the
+/// loader's check, as tests/study_runner.rs does) the first generation's points at
+/// xi_3 = +-sqrt(3/5) include Qmax = 224 ml/s, which admits no Stevens phase. The study ends
+/// complete with failures after that generation, its statistics those of generation 1 (the
+/// root), and the failure is in the events with its reason.
+#[test]
+fn a_failed_run_stops_the_refinement() {
+    let mut c = parse(&adaptive_text("1e-4", "12")).expect("case");
+    c.inputs[2].distribution = pulsescope::uq::Distribution::uniform(100.0, 1200.0).expect("u");
+    let study = Study::new(c, None).expect("study");
+    let (tx, rx) = mpsc::channel();
+    let cancel = AtomicBool::new(false);
+    let (summary, points) =
+        run(&study, Vec::new(), &mut store::NullSink, 2, &tx, &cancel).expect("run");
+    drop(tx);
+    let events: Vec<StudyEvent> = rx.iter().collect();
+    let failed: Vec<String> = events
+        .iter()
+        .filter_map(|e| match e {
+            StudyEvent::SampleFailed { failure, .. } => Some(failure.reason.clone()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(failed.len(), 1, "{failed:?}");
+    assert!(failed[0].contains("no phase angle"), "{}", failed[0]);
+    assert_eq!(summary.outcome, Outcome::CompleteWithFailures);
+    assert_eq!(summary.last_complete_level, Some(1));
+    assert_eq!(
+        points.len(),
+        7,
+        "the root and the first generation, nothing after"
+    );
+    let last = events.iter().rev().find_map(|e| match e {
+        StudyEvent::LevelCompleted {
+            level,
+            failures,
+            statistics,
+            ..
+        } => Some((*level, failures.len(), statistics.as_ref().map(|s| s.level))),
+        _ => None,
+    });
+    assert_eq!(last, Some((2, 1, Some(1))));
 }
 
 /// What a generation adds, as the progress line and the report write it.

@@ -60,7 +60,8 @@ pub struct StudyTarget {
     /// Case: inflow | proximal | proximal-distal | FILE.
     #[arg(long)]
     pub case: String,
-    /// Target level (default: the case's grid.level; at most its grid.max_level).
+    /// Target level (default: the case's grid.level; at most its grid.max_level; none for a
+    /// case with grid.rule = "adaptive", which grows to its tolerance or budget).
     #[arg(long, value_parser = super::level_arg)]
     pub level: Option<usize>,
     /// Network to run the case on: a built-in network preset (network55-paper-beta,

@@ -529,8 +529,9 @@ pub fn index_text(k: &[u8]) -> String {
     format!("({})", parts.join(","))
 }
 
-/// What a generation adds, in a few characters: `adding (2,1,1) +2 more` (the first index
-/// in lexicographic order, and how many others); empty if nothing.
+/// What a generation adds, in a few characters: `adding (2,1,1) +2 more` (its first index,
+/// the refined one's neighbour in the first input it can grow in, and how many others);
+/// empty if nothing.
 pub fn adding_text(added: &[Vec<u8>]) -> String {
     match added {
         [] => String::new(),

@@ -26,6 +26,7 @@ use crate::analysis::Qoi;
 use crate::network::Network;
 use crate::uq::adaptive::IndexSet;
 use crate::uq::pce::{Projector, GRAM_TOLERANCE};
+use crate::uq::quadrature::gp_degree;
 use crate::uq::{Basis, OutputStatistics, Pce, Rule, SparseGrid, StatisticsDiff, UqError};
 use serde::{Deserialize, Serialize};
 
@@ -301,12 +302,20 @@ impl StatsContext {
     }
 
     /// The order of the chaos at a level: [`StatsContext::projector`]'s, without projecting
-    /// for an adaptive study (the largest total degree of its index set's terms).
+    /// for an adaptive study (the largest total degree of its index set's terms: the box of
+    /// index `k` reaches `sum_j floor(p(k_j) / 2)`, `p` the Gauss-Patterson exactness).
     pub fn order_at(&self, level: usize) -> Result<usize, UqError> {
-        match self.adaptive_set(level)? {
-            Some(set) => Ok(set.basis()?.order()),
-            None => Ok(self.projector(level)?.0),
-        }
+        let Some(gens) = &self.adaptive else {
+            return Ok(self.projector(level)?.0);
+        };
+        let box_order =
+            |k: &Vec<u8>| -> usize { k.iter().map(|&l| gp_degree(usize::from(l)) / 2).sum() };
+        Ok(gens[..level.min(gens.len())]
+            .iter()
+            .flatten()
+            .map(box_order)
+            .max()
+            .unwrap_or(0))
     }
 
     /// Projects the first `points_at(level)` rows (`rows[k]` = output vector of point k).

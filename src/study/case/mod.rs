@@ -8,7 +8,9 @@
 //!                                 path (relative to the case file); default
 //!                                 preset::DEFAULT_NETWORK; `study --network` overrides it
 //! [grid]   rule = "gauss-patterson", level (default target), max_level (largest --level allowed)
-//! [pce]    order                 total order of the Legendre chaos
+//!          | rule = "adaptive", tolerance (> 0), budget (runs, 1..=1e6): the dimension-adaptive
+//!            grid of [`crate::uq::adaptive`] (no level, no [pce] order)
+//! [pce]    order                 total order of the Legendre chaos (level grids only)
 //! [output] quantities = ["p_mean", "pp", "ad", "rm", "af"], waveform_samples (per cycle)
 //! [solver] overrides of the network preset's solver settings: the same keys and rules as a
 //!          preset's [solver] table ([`crate::preset::SolverSettings`])
