@@ -59,6 +59,9 @@ fn adaptive_grid_keys_and_their_errors() {
         let err = parse(&adaptive_text(tol, budget)).expect_err("bad setting");
         assert_names(&err, key, value, allowed);
     }
+    // A negative budget is not a number of runs (the TOML reader's error, with the line).
+    let neg = parse(&adaptive_text("0.01", "-3")).expect_err("negative budget");
+    assert!(neg.contains("adapt.toml") && neg.contains("budget = -3"), "{neg}");
     let text = adaptive_text("0.01", "40");
     let missing = |line: &str| parse(&text.replace(line, "")).expect_err("missing key");
     assert!(missing("tolerance = 0.01\n").contains("grid.tolerance"));
