@@ -52,6 +52,22 @@ pub struct StudyArgs {
     /// cycles and reaches the same periodic tolerance).
     #[arg(long)]
     pub cold: bool,
+    /// Run up to K points of equal period in lockstep on one mesh (1..=64; default 1, one
+    /// by one): the samples then differ from a point-by-point study's within the periodic
+    /// tolerance, not bit for bit (README, Performance).
+    #[arg(long, value_name = "K", value_parser = batch_arg)]
+    pub batch: Option<usize>,
+}
+
+/// `--batch K`: a whole number in 1..=[`crate::study::batch::MAX_BATCH`].
+fn batch_arg(s: &str) -> Result<usize, String> {
+    let max = crate::study::batch::MAX_BATCH;
+    match super::count_arg(s)? {
+        k if k > max => Err(format!(
+            "`{s}` is not allowed: at most {max} runs in a batch"
+        )),
+        k => Ok(k),
+    }
 }
 
 /// Which study: its case, target level and directory (shared by `study` and `slurm`).
@@ -106,6 +122,14 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         crate::study::adaptive_run::check_shard(shard)?;
     }
     study.warm_start = !a.cold;
+    study.batch = a.batch.unwrap_or(1);
+    if study.case.adaptive.is_some() && study.batch > 1 {
+        return Err(CliError::input(format!(
+            "--batch {}: not for a case with grid.rule = \"adaptive\" (its generations run \
+             point by point; leave --batch out)",
+            study.batch
+        )));
+    }
     let threads = a.threads.unwrap_or_else(default_threads);
     let (mut store, stored, rep) = Store::open(
         &dir,

@@ -34,6 +34,8 @@
 //!   complete with failures, its statistics those of the generation before.
 //! - Not sharded: a generation's points depend on every value of the generations before it,
 //!   so shards would wait for each other at every generation (`--shard` is refused).
+//! - Not batched (yet): a generation's points run one by one on the pool; `study --batch`
+//!   above 1 is refused for an adaptive case rather than ignored.
 
 use super::case::{fnv1a64, Case, CaseError};
 use super::event::{Outcome, Plan, Progress, StudyEvent, Summary};
@@ -98,6 +100,7 @@ impl Study {
             grid: g,
             ctx,
             warm_start: true,
+            batch: 1,
         }
     }
 }
@@ -170,6 +173,12 @@ pub fn run(
     shard: Option<Shard>,
 ) -> Result<(Summary, Study, Vec<PointResult>), StudyError> {
     check_shard(shard)?;
+    if study.batch > 1 {
+        return Err(StudyError::Adaptive(format!(
+            "batch {}: an adaptive study runs its points one by one (batch 1)",
+            study.batch
+        )));
+    }
     let pool = pool(threads)?;
     let replayed = replay(&study.case, &sink.stored_samples()?)?;
     let mut run = AdaptiveRun::new(study, replayed, threads.max(1), events);

@@ -28,6 +28,7 @@
 //! Nothing here draws: the CLI and the workbench are two consumers of the events.
 
 pub mod adaptive_run;
+pub mod batch;
 pub mod case;
 pub mod convergence;
 pub mod event;
