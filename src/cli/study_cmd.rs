@@ -117,19 +117,9 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .map(|s| Shard::parse(s).map_err(|e| CliError::input(format!("--shard: {e}"))))
         .transpose()?;
     let (mut study, dir) = a.target.resolve()?;
-    if study.case.adaptive.is_some() {
-        // Refused before the store is touched (the runner refuses it too).
-        crate::study::adaptive_run::check_shard(shard)?;
-    }
     study.warm_start = !a.cold;
     study.batch = a.batch.unwrap_or(1);
-    if study.case.adaptive.is_some() && study.batch > 1 {
-        return Err(CliError::input(format!(
-            "--batch {}: not for a case with grid.rule = \"adaptive\" (its generations run \
-             point by point; leave --batch out)",
-            study.batch
-        )));
-    }
+    adaptive_checks(&study, shard)?;
     let threads = a.threads.unwrap_or_else(default_threads);
     let (mut store, stored, rep) = Store::open(
         &dir,
@@ -183,17 +173,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
             wall_s: summary.wall_s,
         },
     );
-    // An adaptive study's grid grew while it ran: its statistics are those of the store.
-    let (study, points) = if study.case.adaptive.is_some() {
-        let d = store::open(&dir)?;
-        let c = d.read()?;
-        let r = crate::study::adaptive_run::replay(&d.study.case, &c.samples)?;
-        let inputs = d.study.case.input_names();
-        eprintln!("{}", crate::study::adaptive_run::describe(&r.grid, &inputs));
-        (d.study, c.points)
-    } else {
-        (study, points)
-    };
+    let (study, points) = adaptive_final(study, points, &dir)?;
     let st = study.statistics(&points)?;
     print_summary(&study, &dir, shard, &summary, &st);
     let resume = invocation(a, shard, &dir).to_shell();
@@ -214,6 +194,41 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         }),
         _ => Ok(()),
     }
+}
+
+/// What an adaptive study refuses, before the store is touched (the runner refuses it too):
+/// a shard of more than one, and batches.
+fn adaptive_checks(study: &Study, shard: Option<Shard>) -> Result<(), CliError> {
+    if study.case.adaptive.is_none() {
+        return Ok(());
+    }
+    crate::study::adaptive_run::check_shard(shard)?;
+    if study.batch > 1 {
+        return Err(CliError::input(format!(
+            "--batch {}: not for a case with grid.rule = \"adaptive\" (its generations run \
+             point by point; leave --batch out)",
+            study.batch
+        )));
+    }
+    Ok(())
+}
+
+/// The study and points the summary is of: an adaptive study's grid grew while it ran, so
+/// they are those of its store (and its grid's line goes to stderr).
+fn adaptive_final(
+    study: Study,
+    points: Vec<crate::study::stats::PointResult>,
+    dir: &Path,
+) -> Result<(Study, Vec<crate::study::stats::PointResult>), CliError> {
+    if study.case.adaptive.is_none() {
+        return Ok((study, points));
+    }
+    let d = store::open(dir)?;
+    let c = d.read()?;
+    let r = crate::study::adaptive_run::replay(&d.study.case, &c.samples)?;
+    let inputs = d.study.case.input_names();
+    eprintln!("{}", crate::study::adaptive_run::describe(&r.grid, &inputs));
+    Ok((d.study, c.points))
 }
 
 /// The signals that stop a study: the first one stops it as a cancel does (the runs in
