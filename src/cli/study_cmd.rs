@@ -76,7 +76,8 @@ pub struct StudyTarget {
     /// Case: inflow | proximal | proximal-distal | FILE.
     #[arg(long)]
     pub case: String,
-    /// Target level (default: the case's grid.level; at most its grid.max_level).
+    /// Target level (default: the case's grid.level; at most its grid.max_level; none for a
+    /// case with grid.rule = "adaptive", which grows to its tolerance or budget).
     #[arg(long, value_parser = super::level_arg)]
     pub level: Option<usize>,
     /// Network to run the case on: a built-in network preset (network55-paper-beta,
@@ -118,6 +119,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     let (mut study, dir) = a.target.resolve()?;
     study.warm_start = !a.cold;
     study.batch = a.batch.unwrap_or(1);
+    adaptive_checks(&study, shard)?;
     let threads = a.threads.unwrap_or_else(default_threads);
     let (mut store, stored, rep) = Store::open(
         &dir,
@@ -129,14 +131,18 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     store::check_start_mode(&dir, &stored, study.warm_start)
         .map_err(|e| CliError::input(e.to_string()))?;
     let prior = study.points_from_store(&stored)?;
-    let already = prior
-        .iter()
-        .enumerate()
-        .filter(|(k, p)| {
-            shard.is_none_or(|s| s.owns(*k))
-                && !matches!(p, crate::study::stats::PointResult::Missing)
-        })
-        .count();
+    let already = if study.case.adaptive.is_some() {
+        stored.len()
+    } else {
+        prior
+            .iter()
+            .enumerate()
+            .filter(|(k, p)| {
+                shard.is_none_or(|s| s.owns(*k))
+                    && !matches!(p, crate::study::stats::PointResult::Missing)
+            })
+            .count()
+    };
     announce(&study, &dir, shard, threads, already, &rep);
     // A store from before network hashes: what it was computed on cannot be checked (a changed
     // network would be refused; see store::NetworkCheck).
@@ -167,6 +173,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
             wall_s: summary.wall_s,
         },
     );
+    let (study, points) = adaptive_final(study, points, &dir)?;
     let st = study.statistics(&points)?;
     print_summary(&study, &dir, shard, &summary, &st);
     let resume = invocation(a, shard, &dir).to_shell();
@@ -187,6 +194,41 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         }),
         _ => Ok(()),
     }
+}
+
+/// What an adaptive study refuses, before the store is touched (the runner refuses it too):
+/// a shard of more than one, and batches.
+fn adaptive_checks(study: &Study, shard: Option<Shard>) -> Result<(), CliError> {
+    if study.case.adaptive.is_none() {
+        return Ok(());
+    }
+    crate::study::adaptive_run::check_shard(shard)?;
+    if study.batch > 1 {
+        return Err(CliError::input(format!(
+            "--batch {}: not for a case with grid.rule = \"adaptive\" (its generations run \
+             point by point; leave --batch out)",
+            study.batch
+        )));
+    }
+    Ok(())
+}
+
+/// The study and points the summary is of: an adaptive study's grid grew while it ran, so
+/// they are those of its store (and its grid's line goes to stderr).
+fn adaptive_final(
+    study: Study,
+    points: Vec<crate::study::stats::PointResult>,
+    dir: &Path,
+) -> Result<(Study, Vec<crate::study::stats::PointResult>), CliError> {
+    if study.case.adaptive.is_none() {
+        return Ok((study, points));
+    }
+    let d = store::open(dir)?;
+    let c = d.read()?;
+    let r = crate::study::adaptive_run::replay(&d.study.case, &c.samples)?;
+    let inputs = d.study.case.input_names();
+    eprintln!("{}", crate::study::adaptive_run::describe(&r.grid, &inputs));
+    Ok((d.study, c.points))
 }
 
 /// The signals that stop a study: the first one stops it as a cancel does (the runs in
@@ -237,12 +279,17 @@ fn announce(
     already: usize,
     rep: &ReadReport,
 ) {
+    let grid = match study.case.adaptive {
+        Some(s) => format!(
+            "adaptive grid (tolerance {:e}, budget {} runs)",
+            s.tolerance, s.budget
+        ),
+        None => format!("level {}: {} points", study.level, study.grid.len()),
+    };
     eprintln!(
-        "study `{}` (id {}) level {}: {} points in {} dimensions{}, {} threads; writing to {}",
+        "study `{}` (id {}) {grid} in {} dimensions{}, {} threads; writing to {}",
         study.case.name,
         study.id,
-        study.level,
-        study.grid.len(),
         study.case.dim(),
         shard.map_or(String::new(), |s| format!(
             ", shard {s} ({} points)",

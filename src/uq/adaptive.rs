@@ -84,7 +84,7 @@ pub use index_set::IndexSet;
 
 use super::pce::Pce;
 use super::quadrature::{gp_node, GP_MAX_LEVEL};
-use super::sparse_grid::{PointKey, MAX_POINTS};
+use super::sparse_grid::{PointKey, SparseGrid, MAX_POINTS};
 use super::UqError;
 use index_set::{backward, for_each_tensor_point, new_keys, new_point_count};
 use std::collections::{BTreeMap, HashMap};
@@ -505,6 +505,25 @@ impl AdaptiveGrid {
         &self.weights
     }
 
+    /// The points so far (a pending generation's included) as a grid whose levels are the
+    /// generations (generation `g` is level `g + 1`), with the combination weights of the
+    /// whole set: what a study matches its records against.
+    pub fn as_grid(&self) -> SparseGrid {
+        let mut starts = vec![0];
+        starts.extend(self.generations.iter().map(|g| g.points.end));
+        let weights = self
+            .set
+            .weights_of(&self.keys)
+            .expect("every point of the set is in the grid");
+        SparseGrid::from_parts(
+            self.dim(),
+            self.keys.clone(),
+            self.points.clone(),
+            weights,
+            starts,
+        )
+    }
+
     /// The chaos of the evaluated set (see the module docs), for every output.
     pub fn pce(&self) -> Result<Pce, UqError> {
         if self.weights.is_empty() {
@@ -514,9 +533,9 @@ impl AdaptiveGrid {
                 allowed: "a chaos after the first generation's runs",
             });
         }
-        let m = self.n_outputs.unwrap_or(0);
+        let (m, n) = (self.n_outputs.unwrap_or(0), self.weights.len());
         self.evaluated_set()
-            .project(&self.keys, &self.values[..self.weights.len() * m], m)
+            .project(&self.keys[..n], &self.values[..n * m], m)
     }
 
     /// The set whose points all have values: without a pending generation's indices.
