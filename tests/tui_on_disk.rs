@@ -157,6 +157,7 @@ fn a_hidden_case_complete_on_disk_shows_done_in_its_tab() {
             inputs: vec!["T".into(), "Qmean".into()],
             level_runs: vec![1, 5, 13],
             resumed: 13,
+            adding: String::new(),
         },
     ));
     assert_eq!(app.cases()[1].state, CaseState::Finished);

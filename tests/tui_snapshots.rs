@@ -102,6 +102,35 @@ fn main_screen_mid_study() {
     insta::assert_snapshot!("main_100x30", s);
 }
 
+/// An adaptive study's generation (issue 20): the status bar says which index sets it adds,
+/// from the `adding` of its plan, and stops saying it on a level grid's plan.
+#[test]
+fn adaptive_generation_named_in_the_status_bar() {
+    let mut app = mid_study(Theme::plain());
+    key(&mut app, KeyCode::Tab);
+    let proximal = app.cases()[1].id.expect("the proximal case was started");
+    let plan = |adding: &str| StudyMsg::Planned {
+        case: "proximal".into(),
+        inputs: ["T", "Qmean", "Qmax", "c0"].map(String::from).to_vec(),
+        level_runs: vec![1, 9, 15],
+        resumed: 0,
+        adding: adding.into(),
+    };
+    app.update(Event::Study(proximal, plan("adding (2,1,1,1) +2 more")));
+    let (s, _) = screen(&app, 120, 30);
+    let status = s.lines().last().expect("a screen has lines").to_string();
+    assert!(
+        s.contains("adding (2,1,1,1) +2 more"),
+        "the generation is not named:\n{s}"
+    );
+    app.update(Event::Study(proximal, plan("")));
+    let (s, _) = screen(&app, 120, 30);
+    assert!(
+        !s.contains("adding ("),
+        "a level grid names no index set:\n{s}\n(before: {status})"
+    );
+}
+
 #[test]
 fn case_switch_in_the_middle_of_a_study() {
     let mut app = mid_study(Theme::plain());
@@ -116,6 +145,7 @@ fn case_switch_in_the_middle_of_a_study() {
             inputs: ["T", "Qmean", "Qmax", "c0"].map(String::from).to_vec(),
             level_runs: vec![1, 9, 49, 209, 769],
             resumed: 0,
+            adding: String::new(),
         },
     ));
     for i in 0..3 {

@@ -24,6 +24,7 @@ impl Adapter {
                 inputs: p.inputs.iter().map(|i| i.name.clone()).collect(),
                 level_runs: p.points_per_level.clone(),
                 resumed: p.resumed,
+                adding: crate::study::adaptive_run::adding_text(&p.adding),
             }];
         }
         if self.study != Some(ev.study()) {

@@ -318,11 +318,13 @@ impl App {
                 inputs,
                 level_runs,
                 resumed,
+                adding,
             } => {
                 // Every point of the target level already on disk: nothing will run.
                 let complete = level_runs.last().is_some_and(|&n| resumed >= n);
                 c.inputs = inputs;
                 c.level_runs = level_runs;
+                c.adding = adding;
                 if c.state != CaseState::Watching {
                     c.state = if complete {
                         CaseState::Finished

@@ -66,6 +66,8 @@ pub struct CaseView {
     pub inputs: Vec<String>,
     /// Cumulative runs after each level.
     pub level_runs: Vec<usize>,
+    /// An adaptive study's current generation: the index sets it adds (empty on a level grid).
+    pub adding: String,
     /// Per sample index, every artery's quantities (None: not done, or failed).
     pub samples: Vec<Option<Vec<PerQoi<f64>>>>,
     pub failures: BTreeMap<usize, String>,

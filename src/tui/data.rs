@@ -71,6 +71,9 @@ pub enum StudyMsg {
         level_runs: Vec<usize>,
         /// Runs already in the store when the study was (re)started.
         resumed: usize,
+        /// On an adaptive grid, the index sets the current generation adds
+        /// (`adding (2,1,1) +2 more`); empty on a level grid.
+        adding: String,
     },
     /// A sample finished (possibly replayed from the store on resume).
     SampleDone { index: usize, result: SampleResult },

@@ -600,6 +600,7 @@ fn watch_dir(
         inputs: study.case.input_names(),
         level_runs: level_runs.clone(),
         resumed: 0,
+        adding: String::new(),
     }) {
         return Ok(());
     }

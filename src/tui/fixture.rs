@@ -223,6 +223,7 @@ pub fn load_study(
             inputs: inputs.iter().map(|s| s.to_string()).collect(),
             level_runs: level_runs.to_vec(),
             resumed: 0,
+            adding: String::new(),
         },
     ));
     for i in 0..done {

@@ -46,6 +46,11 @@ pub fn summary(app: &App) -> Vec<Span<'static>> {
         out.push(Span::raw(format!("L{}/{}", c.current_level(), levels)));
         out.push(sep());
     }
+    // An adaptive study's generation in progress: the index sets it adds.
+    if !c.adding.is_empty() && c.state != CaseState::Finished {
+        out.push(Span::raw(c.adding.clone()));
+        out.push(sep());
+    }
     out.push(Span::raw(format!("{}/{} runs", c.done, c.total())));
     if !c.failures.is_empty() {
         out.push(sep());
