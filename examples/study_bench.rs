@@ -9,7 +9,8 @@
 //! cargo run --release --example study_bench -- --case proximal-distal --level 5
 //! options: --threads N (default 2), --cold (no warm starts), --keep (keep the directories),
 //!          --batch K (points of equal period K at a time in lockstep, `study --batch`),
-//!          --first-cycle (a warm run may stop after its first cycle, `solver::periodic`)
+//!          --two-cycles (the cycle-to-cycle periodicity test alone: a warm run takes at
+//!          least two cycles; by default it may stop after its first, `solver::periodic`)
 //! ```
 //!
 //! Below each line: the histogram of cycles per run, by level (`L4:3c x110`: 110 runs of
@@ -44,7 +45,7 @@ fn options() -> Result<Options, Box<dyn Error>> {
         cold: false,
         keep: false,
         batch: 1,
-        first_cycle: false,
+        first_cycle: true,
     };
     let (mut case, mut level) = (None, None);
     let mut args = std::env::args().skip(1);
@@ -58,7 +59,7 @@ fn options() -> Result<Options, Box<dyn Error>> {
             "--cold" => o.cold = true,
             "--keep" => o.keep = true,
             "--batch" => o.batch = value("--batch")?.parse()?,
-            "--first-cycle" => o.first_cycle = true,
+            "--two-cycles" => o.first_cycle = false,
             other => return Err(format!("unknown argument `{other}` (see the file's docs)").into()),
         }
     }

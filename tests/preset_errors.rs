@@ -439,6 +439,29 @@ fn bad_solver_values() {
     assert_names(&e, "solver.probes[0].artery", "= 12");
 }
 
+/// `[solver] first_cycle_test` (issue 22): on by default, off when written so, and a value
+/// that is not a boolean names the key.
+#[test]
+fn first_cycle_test_key() {
+    let on = preset::parse(BASE, FILE).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        on.solver.first_cycle_test,
+        "the default is the first-cycle test"
+    );
+    let with = |v: &str| {
+        edit(
+            BASE,
+            0,
+            "max_cycles = 20",
+            &format!("max_cycles = 20\nfirst_cycle_test = {v}"),
+        )
+    };
+    let off = preset::parse(&with("false"), FILE).unwrap_or_else(|e| panic!("{e}"));
+    assert!(!off.solver.first_cycle_test);
+    let e = error(&with("1"));
+    assert!(e.to_string().contains("first_cycle_test"), "{e}");
+}
+
 #[test]
 fn windkessel_with_non_positive_values() {
     for (from, to, field, value) in [

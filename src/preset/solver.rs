@@ -15,6 +15,8 @@
 //! (and the run as a whole: elements, steps per cycle, memory; see super::budget)
 //! lts_levels           0..=6                            strides up to 2^6 = 64 fine steps
 //! accelerate, adapt_order   true | false
+//! first_cycle_test     true | false                     a warm run may stop after its first
+//!                                                       cycle (solver::periodic); default true
 //! probes               [{ artery = id, fraction in [0, 1] }]  (an artery of the network)
 //! ```
 //!
@@ -48,6 +50,7 @@ pub struct SolverSettings {
     pub samples_per_cycle: Option<usize>,
     pub lts_levels: Option<usize>,
     pub accelerate: Option<bool>,
+    pub first_cycle_test: Option<bool>,
     pub adapt_order: Option<bool>,
     pub probes: Option<Vec<ProbeSetting>>,
 }
@@ -208,13 +211,16 @@ impl SolverSettings {
         Ok(())
     }
 
-    /// init, accelerate, periodic_tolerance, max_cycles, samples_per_cycle.
+    /// init, accelerate, first_cycle_test, periodic_tolerance, max_cycles, samples_per_cycle.
     fn apply_run_control(&self, cfg: &mut SolverConfig) -> SettingRes<()> {
         if let Some(i) = self.init {
             cfg.init = i;
         }
         if let Some(a) = self.accelerate {
             cfg.accelerate = a;
+        }
+        if let Some(f) = self.first_cycle_test {
+            cfg.first_cycle_test = f;
         }
         if let Some(t) = self.periodic_tolerance {
             cfg.periodic_tolerance = positive(

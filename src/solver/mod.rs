@@ -87,9 +87,13 @@ pub struct SolverConfig {
     /// point, relative to that point's pulse pressure.
     pub periodic_tolerance: f64,
     /// Lets a warm-started run stop after its first cycle when its end state repeats its start
-    /// state within the tolerance ([`periodic`]); off by default (the cycle-to-cycle test
-    /// alone). Set in code only (not a preset key, not serialised).
-    #[serde(skip)]
+    /// state within the tolerance ([`periodic`]); on by default (issue 22: 1.55 cycles a run
+    /// instead of 2.28 at proximal-distal level 5, every mean within 1e-4, std within 6.1e-4
+    /// relative and Sobol' index within 1.3e-3 of the cycle-to-cycle test alone). The preset
+    /// and case key `[solver] first_cycle_test = false` keeps the cycle-to-cycle test alone.
+    /// A cold run (`pulsescope run`) is not affected. Not serialised: a store's records of
+    /// either setting agree within the periodic tolerance, as those of `study --batch` do.
+    #[serde(skip, default = "default_true")]
     pub first_cycle_test: bool,
     /// Cycle cap.
     pub max_cycles: usize,
@@ -119,7 +123,7 @@ impl Default for SolverConfig {
             lts_levels: 3,
             accelerate: true,
             periodic_tolerance: 1e-3,
-            first_cycle_test: false,
+            first_cycle_test: true,
             max_cycles: 30,
             samples_per_cycle: 100,
             probes: Vec::new(),
