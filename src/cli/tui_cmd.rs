@@ -35,6 +35,10 @@ pub struct TuiArgs {
     /// 9, keys 1-9); default: the built-in cases. Its study is `<studies>/<case name>`.
     #[arg(long = "case", value_name = "NAME|FILE", conflicts_with = "watch")]
     pub cases: Vec<String>,
+    /// Draw this study directory's mean waveforms faintly behind the visible study's (read
+    /// once at start; its arteries must be the workbench network's).
+    #[arg(long, value_name = "DIR")]
+    pub compare: Option<PathBuf>,
 }
 
 /// The values of `--color`.
@@ -91,6 +95,7 @@ impl Default for TuiArgs {
             no_mouse: !o.mouse,
             network: o.network,
             cases: o.cases,
+            compare: o.compare,
         }
     }
 }
@@ -106,6 +111,7 @@ impl From<&TuiArgs> for crate::tui::Options {
             mouse: !a.no_mouse,
             network: a.network.clone(),
             cases: a.cases.clone(),
+            compare: a.compare.clone(),
         }
     }
 }
@@ -117,9 +123,9 @@ pub fn tui(a: &TuiArgs) -> Result<(), CliError> {
             code: 128 + n,
             message: e.to_string(),
         },
-        e @ (crate::tui::LaunchError::Case(_) | crate::tui::LaunchError::CaseAndWatch) => {
-            CliError::input(e.to_string())
-        }
+        e @ (crate::tui::LaunchError::Case(_)
+        | crate::tui::LaunchError::CaseAndWatch
+        | crate::tui::LaunchError::Compare(_)) => CliError::input(e.to_string()),
         e => CliError::failed(e.to_string()),
     })
 }

@@ -67,6 +67,8 @@ pub struct App {
     views: Views,
     /// Parents, path distances and the schematic layout (empty without a network).
     topology: Topology,
+    /// A second study drawn faintly behind the visible one (`--compare`).
+    compared: Option<std::sync::Arc<super::compare::Compared>>,
     next_id: RunId,
 }
 
@@ -112,6 +114,7 @@ impl App {
             area: None,
             views: Views::default(),
             topology: Topology::default(),
+            compared: None,
             next_id: 1,
         }
     }
@@ -164,6 +167,11 @@ impl App {
         if let Some(c) = self.cases.get_mut(case) {
             c.input_info = inputs;
         }
+    }
+
+    /// Draws study `c` faintly behind the visible study's waveforms (`--compare`).
+    pub fn set_compared(&mut self, c: super::compare::Compared) {
+        self.compared = Some(std::sync::Arc::new(c));
     }
 
     /// Turns the workbench into a follower of one study directory that another process fills

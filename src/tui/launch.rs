@@ -30,6 +30,9 @@ pub struct Options {
     pub network: Option<String>,
     /// The cases to open as tabs (`--case NAME|FILE`, in order; empty: the built-in cases).
     pub cases: Vec<String>,
+    /// A study directory whose mean waveforms are drawn faintly behind the visible study's
+    /// (`--compare DIR`, read once at start).
+    pub compare: Option<PathBuf>,
 }
 
 impl Default for Options {
@@ -44,6 +47,7 @@ impl Default for Options {
             mouse: true,
             network: None,
             cases: Vec::new(),
+            compare: None,
         }
     }
 }
@@ -66,6 +70,8 @@ pub enum LaunchError {
     Case(#[from] super::open_cases::CaseOptionError),
     #[error("--case and --watch: --watch follows one study directory; give one or the other")]
     CaseAndWatch,
+    #[error(transparent)]
+    Compare(#[from] super::compare::CompareError),
     #[error("terminal: {0}")]
     Terminal(#[from] std::io::Error),
     /// Studies stopped with an error (`case: message`, one a line); printed when the
@@ -79,7 +85,8 @@ pub enum LaunchError {
 
 /// Opens the workbench: the studies of the built-in cases (or of `options.cases`) under
 /// `options.studies`, or the study directory `options.watch` another process fills. Every
-/// case is resolved and checked before the terminal is taken.
+/// case, and the `options.compare` study, is resolved and checked before the terminal is
+/// taken.
 pub fn launch(options: Options) -> Result<(), LaunchError> {
     if options.watch.is_some() && !options.cases.is_empty() {
         return Err(LaunchError::CaseAndWatch);
@@ -101,6 +108,10 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
         threads: threads.max(1),
         network: options.network.clone(),
     };
+    let compared = match &options.compare {
+        Some(dir) => Some(super::compare::load(dir, &sc.network)?),
+        None => None,
+    };
     let (tx, rx) = channel();
     let scenario = Arc::new(sc);
     if let Some(dir) = &options.watch {
@@ -120,13 +131,19 @@ pub fn launch(options: Options) -> Result<(), LaunchError> {
         let mut app = App::for_network(&scenario.network, &[&name], params, theme);
         app.set_case_inputs(0, super::inputs::InputInfo::of_case(&opened.study.case));
         let id: RunId = app.watch_first_case(&opened.study.case.scenario.network.name);
+        if let Some(c) = compared {
+            app.set_compared(c);
+        }
         let mut workers = Workers::new(tx.clone(), Arc::clone(&scenario), config, &[]);
         workers.watch(dir.clone(), id);
         return ended(run(app, tx, rx, &mut workers, options.mouse)?);
     }
     let cases =
         super::open_cases::resolve(&options.cases, options.network.as_deref(), &options.studies)?;
-    let app = App::for_cases(&scenario.network, &cases, params, theme);
+    let mut app = App::for_cases(&scenario.network, &cases, params, theme);
+    if let Some(c) = compared {
+        app.set_compared(c);
+    }
     let mut workers = Workers::for_cases(tx.clone(), scenario, config, &cases);
     ended(run(app, tx, rx, &mut workers, options.mouse)?)
 }

@@ -23,6 +23,7 @@
 pub mod adapter;
 pub mod app;
 pub mod case;
+pub mod compare;
 pub mod convergence;
 pub mod data;
 pub mod engine;

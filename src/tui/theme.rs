@@ -10,12 +10,13 @@
 //! chosen by hand in the 256-colour palette and among the 16 ANSI colours. The choice is not
 //! the nearest match: at 16 colours, where the nearest match would merge colours, the
 //! selection becomes white on blue, the ±std band a `░` fill, the status bar loses its
-//! background (a black bar hides default-coloured text on light terminals), and the four
-//! curves (nominal, mean, scan, previous) take four different ANSI colours (gray, light cyan,
-//! light yellow, dark gray). Without colour, selection and emphasis fall back to reverse video
-//! and bold, and each curve has its own pen ([`Theme::pen`]: nominal `•`, mean bold braille,
-//! scan plain braille, previous a dim `·`). At 16 colours the run loop writes the named
-//! colours as the 16-colour SGR codes ([`super::sgr16`]).
+//! background (a black bar hides default-coloured text on light terminals), and the five
+//! curves (nominal, mean, scan, previous, compared) take five different ANSI colours (gray,
+//! light cyan, light yellow, dark gray, magenta). Without colour, selection and emphasis fall
+//! back to reverse video and bold, and each curve has its own pen ([`Theme::pen`]: nominal
+//! `•`, mean bold braille, scan plain braille, previous a dim `·`, a compared study's mean a
+//! dim `∘`). At 16 colours the run loop writes the named colours as the 16-colour SGR codes
+//! ([`super::sgr16`]).
 
 use ratatui::style::{Color, Modifier, Style};
 
@@ -32,6 +33,8 @@ pub enum Pen {
     Dots,
     /// One dim `·` a column.
     Faint,
+    /// One dim `∘` a column (a compared study's curve, `--compare`).
+    Ring,
 }
 
 impl Pen {
@@ -40,6 +43,7 @@ impl Pen {
         match self {
             Pen::Dots => Some("•"),
             Pen::Faint => Some("·"),
+            Pen::Ring => Some("∘"),
             Pen::Line | Pen::Bold => None,
         }
     }
@@ -306,9 +310,12 @@ impl Theme {
     pub const MEAN: Tone = tone((78, 201, 176), 79, Color::LightCyan); // #5fd7af
     pub const SCAN: Tone = tone((229, 192, 82), 179, Color::LightYellow); // #d7af5f
     pub const PREVIOUS: Tone = tone((100, 100, 100), 241, Color::DarkGray); // #626262
+    /// A compared study's mean (`--compare`), faint behind the visible study's curves.
+    pub const COMPARED: Tone = tone((95, 95, 135), 60, Color::Magenta); // #5f5f87
 
     /// How the curve of tone `t` is drawn: a braille line with colour; without colour nominal
-    /// `•`, mean bold braille, scan plain braille, previous dim `·` (the ±std band is `░`).
+    /// `•`, mean bold braille, scan plain braille, previous dim `·`, compared dim `∘` (the ±std
+    /// band is `░`).
     pub fn pen(&self, t: Tone) -> Pen {
         if self.has_color() {
             Pen::Line
@@ -318,6 +325,8 @@ impl Theme {
             Pen::Bold
         } else if t == Theme::PREVIOUS {
             Pen::Faint
+        } else if t == Theme::COMPARED {
+            Pen::Ring
         } else {
             Pen::Line
         }
@@ -328,7 +337,7 @@ impl Theme {
         let st = Style::default().fg(self.line(c));
         match pen {
             Pen::Bold => st.add_modifier(Modifier::BOLD),
-            Pen::Faint => st.add_modifier(Modifier::DIM),
+            Pen::Faint | Pen::Ring => st.add_modifier(Modifier::DIM),
             Pen::Line | Pen::Dots => st,
         }
     }
@@ -342,6 +351,7 @@ impl Theme {
             Pen::Line | Pen::Bold => "⠤⠤",
             Pen::Dots => "••",
             Pen::Faint => "··",
+            Pen::Ring => "∘∘",
         };
         (text, self.pen_style(pen, self.curve(t)))
     }

@@ -95,6 +95,10 @@ impl App {
     pub fn views(&self) -> Views {
         self.views
     }
+    /// The study drawn behind the visible one (`--compare`).
+    pub fn compared(&self) -> Option<&crate::tui::compare::Compared> {
+        self.compared.as_deref()
+    }
     pub fn topology(&self) -> &Topology {
         &self.topology
     }

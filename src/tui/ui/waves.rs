@@ -1,6 +1,6 @@
 //! The waveform pane: p, Q and A of the selected artery over one cycle (the nominal run, the
-//! study's mean ± std band, the scan's runs), or in the path view the selected quantity along
-//! the path from the aortic root.
+//! study's mean ± std band and a compared study's mean behind them, the scan's runs), or in
+//! the path view the selected quantity along the path from the aortic root.
 
 use crate::tui::app::{App, Mode};
 use crate::tui::data::unit_suffix;
@@ -66,19 +66,7 @@ pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
     }
     let c = app.visible();
     let waves = c.waves.get(v).filter(|w| w[0].n() > 0);
-    let legend = waves_legend(app, waves, c.done);
-    let units = SERIES
-        .iter()
-        .map(|(n, u)| format!("{n} {u}"))
-        .collect::<Vec<_>>()
-        .join(" · ");
-    let lw: usize = legend.iter().map(|s| s.width()).sum();
-    buf.set_line(inner.x, inner.y, &Line::from(legend), inner.width);
-    if lw + units.chars().count() + 1 < inner.width as usize {
-        let x = inner.x + inner.width - units.chars().count() as u16;
-        buf.set_string(x, inner.y, &units, t.dim());
-    }
-    let plots = Rect::new(inner.x, inner.y + 1, inner.width, inner.height - 1);
+    let plots = legend_rows(app, waves, c.done, inner, buf);
     let each = plots.height / 3;
     let panes: Vec<Waveform> = (0..3)
         .map(|k| {
@@ -115,6 +103,64 @@ pub(super) fn render_waves(app: &App, area: Rect, buf: &mut Buffer) {
         ),
         buf,
     );
+}
+
+/// The legend's row (two rows when the compared study's item does not fit on the first),
+/// with the units on the right where there is room; returns the rows left for the plots.
+fn legend_rows(
+    app: &App,
+    waves: Option<&[RunningWave; 3]>,
+    done: usize,
+    inner: Rect,
+    buf: &mut Buffer,
+) -> Rect {
+    let t = app.theme();
+    let legend = waves_legend(app, waves, done);
+    let compared = compared_legend(app);
+    let width = |l: &[Span]| l.iter().map(|s| s.width()).sum::<usize>();
+    let (lw, cw) = (width(&legend), width(&compared));
+    let one_row = lw + cw <= inner.width as usize;
+    let mut first = legend;
+    if one_row {
+        first.extend(compared.iter().cloned());
+    }
+    let lw = width(&first);
+    buf.set_line(inner.x, inner.y, &Line::from(first), inner.width);
+    let units = SERIES
+        .iter()
+        .map(|(n, u)| format!("{n} {u}"))
+        .collect::<Vec<_>>()
+        .join(" · ");
+    if lw + units.chars().count() + 1 < inner.width as usize {
+        let x = inner.x + inner.width - units.chars().count() as u16;
+        buf.set_string(x, inner.y, &units, t.dim());
+    }
+    let rows = if one_row || inner.height < 8 {
+        1
+    } else {
+        buf.set_line(inner.x, inner.y + 1, &Line::from(compared), inner.width);
+        2
+    };
+    Rect::new(inner.x, inner.y + rows, inner.width, inner.height - rows)
+}
+
+/// The compared study's legend item (`--compare`, study mode): its pen and name, and whether
+/// its inputs differ from the visible case's (only the curves are compared).
+fn compared_legend(app: &App) -> Vec<Span<'static>> {
+    let Some(b) = app.compared().filter(|_| app.mode() == Mode::Study) else {
+        return Vec::new();
+    };
+    let t = app.theme();
+    let c = app.visible();
+    let (glyph, st) = t.pen_sample(Theme::COMPARED);
+    let mut out = vec![
+        Span::styled(glyph, st),
+        Span::raw(format!(" compared: {} ", b.name)),
+    ];
+    if b.other_inputs(&c.input_info, &c.inputs) {
+        out.push(Span::styled("(other inputs: curves only) ", t.dim()));
+    }
+    out
 }
 
 /// The time axis of the waveforms, on the pane's bottom border under the plots: `0 s` and the
@@ -206,6 +252,9 @@ fn waves_curves(
     let series = |w: &crate::study::scan::MidpointWaveforms| conv(k, w.series()[k]);
     match app.mode() {
         Mode::Study => {
+            if let Some(b) = app.compared().and_then(|b| b.mean.get(v)) {
+                curves.push(curve(app, series(b), Theme::COMPARED));
+            }
             if let Some(n) = app.nominal_waves(v) {
                 curves.push(curve(app, series(n), Theme::NOMINAL));
             }

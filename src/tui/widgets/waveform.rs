@@ -8,7 +8,7 @@
 //!  78 ┊⠔⠁⠀⠀⠀⠀⠀⠀⠀⠈⠉   band cells: background colour (NO_COLOR: ░)
 //! ```
 //!
-//! Without colour each curve has its own pen ([`Pen`]): `•` or a dim `·` one a column (under
+//! Without colour each curve has its own pen ([`Pen`]): `•`, a dim `·` or `∘` one a column (under
 //! the braille lines), a braille line plain or bold.
 
 use crate::tui::theme::{Pen, Theme};
@@ -229,7 +229,7 @@ fn dots(c: &Curve, glyph: &str, (lo, hi): (f64, f64), plot: Rect, theme: Theme, 
         }
         let r = ((hi - y) / (hi - lo) * rows).clamp(0.0, rows - 1e-9) as u16;
         let cell = &mut buf[(plot.x + cx, plot.y + r)];
-        if blank(cell) || matches!(cell.symbol(), "•" | "·") {
+        if blank(cell) || matches!(cell.symbol(), "•" | "·" | "∘") {
             cell.set_symbol(glyph).set_style(style);
         }
     }
