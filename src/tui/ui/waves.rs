@@ -116,8 +116,11 @@ fn legend_rows(
 ) -> Rect {
     let t = app.theme();
     let legend = waves_legend(app, waves, done);
-    let compared = compared_legend(app);
     let width = |l: &[Span]| l.iter().map(|s| s.width()).sum::<usize>();
+    let mut compared = compared_legend(app, "(other inputs: curves only) ");
+    if width(&compared) > inner.width as usize {
+        compared = compared_legend(app, "(other inputs) ");
+    }
     let (lw, cw) = (width(&legend), width(&compared));
     let one_row = lw + cw <= inner.width as usize;
     let mut first = legend;
@@ -144,9 +147,9 @@ fn legend_rows(
     Rect::new(inner.x, inner.y + rows, inner.width, inner.height - rows)
 }
 
-/// The compared study's legend item (`--compare`, study mode): its pen and name, and whether
-/// its inputs differ from the visible case's (only the curves are compared).
-fn compared_legend(app: &App) -> Vec<Span<'static>> {
+/// The compared study's legend item (`--compare`, study mode): its pen and name, and `remark`
+/// when its inputs differ from the visible case's (only the curves are compared).
+fn compared_legend(app: &App, remark: &'static str) -> Vec<Span<'static>> {
     let Some(b) = app.compared().filter(|_| app.mode() == Mode::Study) else {
         return Vec::new();
     };
@@ -158,7 +161,7 @@ fn compared_legend(app: &App) -> Vec<Span<'static>> {
         Span::raw(format!(" compared: {} ", b.name)),
     ];
     if b.other_inputs(&c.input_info, &c.inputs) {
-        out.push(Span::styled("(other inputs: curves only) ", t.dim()));
+        out.push(Span::styled(remark, t.dim()));
     }
     out
 }
