@@ -281,6 +281,16 @@ fn a_bad_compared_directory_is_refused_by_name() {
         msg.contains("has 55 arteries") && msg.contains("has 37") && msg.contains("/b"),
         "{msg}"
     );
+    // The same count, other arteries (two swapped).
+    let mut swapped = net.clone();
+    swapped.vessels.swap(1, 2);
+    let e = compare::load(&b, &swapped).expect_err("other order");
+    let (v1, v2) = (&net.vessels[1], &net.vessels[2]);
+    let want = format!(
+        "artery 1 is #{} {} of `network55` in its network, #{} {}",
+        v1.id, v1.name, v2.id, v2.name
+    );
+    assert!(e.to_string().contains(&want), "{e}\nwanted: {want}");
     // Runs without waveforms (the synthetic store of tests/common keeps none).
     let text = synthetic::two_input_case("nowaves", 3, 3, r#""pp""#);
     let nw = root.join("nowaves");

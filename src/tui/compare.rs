@@ -55,19 +55,15 @@ pub enum CompareError {
         our_count: usize,
     },
     #[error(
-        "--compare {dir}: artery {index} of its network `{theirs}` is #{their_id} {their_name}, \
-         of the workbench's `{ours}` #{our_id} {our_name}; only studies on the same arteries \
-         can be compared"
+        "--compare {dir}: artery {index} is {theirs} in its network, {ours} in the \
+         workbench's; only studies on the same arteries can be compared"
     )]
     Artery {
         dir: String,
         index: usize,
+        /// `#id name` of network `name`.
         theirs: String,
-        their_id: u32,
-        their_name: String,
         ours: String,
-        our_id: u32,
-        our_name: String,
     },
     #[error(
         "--compare {dir}: none of its {records} records has waveforms (no ok run yet, or a \
@@ -154,16 +150,18 @@ fn same_arteries(dir: &str, theirs: &Network, ours: &Network) -> Result<(), Comp
         .position(|(a, b)| a.id != b.id);
     match differs {
         None => Ok(()),
-        Some(i) => Err(CompareError::Artery {
-            dir: dir.to_string(),
-            index: i,
-            theirs: theirs.name.clone(),
-            their_id: theirs.vessels[i].id,
-            their_name: theirs.vessels[i].name.clone(),
-            ours: ours.name.clone(),
-            our_id: ours.vessels[i].id,
-            our_name: ours.vessels[i].name.clone(),
-        }),
+        Some(i) => {
+            let at = |n: &Network| {
+                let v = &n.vessels[i];
+                format!("#{} {} of `{}`", v.id, v.name, n.name)
+            };
+            Err(CompareError::Artery {
+                dir: dir.to_string(),
+                index: i,
+                theirs: at(theirs),
+                ours: at(ours),
+            })
+        }
     }
 }
 
