@@ -190,6 +190,23 @@ fn resumed_and_threaded_studies_match_an_uninterrupted_one() {
 /// those of the library's chaos of the same grid ([`AdaptiveGrid::pce`], tested against the
 /// isotropic Smolyak grid and exact polynomials in tests/uq_adaptive.rs): mean and std of
 /// every output to 1e-10 relative (the two differ only in the order of their sums).
+/// The workbench's look at a hidden adaptive case's store (`tui::on_disk::complete`, its tab's
+/// ✓): complete only once the refinement has stopped, not as soon as the points of the grid
+/// it started from (the root) are on disk.
+#[test]
+fn an_adaptive_store_is_complete_only_when_the_refinement_stopped() {
+    let dir = fresh_dir("peek");
+    let spec = dir.with_extension("toml");
+    std::fs::write(&spec, adaptive_text("1e-4", "12")).expect("case file");
+    let spec = spec.to_str().expect("utf-8 path").to_string();
+    let complete = || pulsescope::tui::on_disk::complete(&spec, None, &dir, None);
+    assert!(!complete(), "no store yet");
+    assert_eq!(study_into(&dir, 1, Some(3)), Outcome::Cancelled);
+    assert!(!complete(), "three points of a refinement that goes on");
+    assert_eq!(study_into(&dir, 1, None), Outcome::Complete);
+    assert!(complete(), "the finished study");
+}
+
 #[test]
 fn statistics_are_the_adaptive_grids_chaos() {
     let dir = fresh_dir("pce");

@@ -331,6 +331,27 @@ fn bad_input_is_refused_clearly() {
     let o = run(&["report", &tmp("nothing-here").display().to_string()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("not a study directory"));
+
+    // `--batch` (issue 22): its range, and not with `--shard` (the batches would depend on the
+    // shard count); nothing is created.
+    let fresh = tmp("batch-refused");
+    let out = fresh.display().to_string();
+    for (k, wanted) in [("0", "1..=64"), ("65", "at most 64"), ("x", "1..=64")] {
+        let o = run(&["study", "--case", &a, "--batch", k, "--out", &out]);
+        assert_eq!(o.status.code(), Some(2), "--batch {k}");
+        let e = text(&o.stderr);
+        assert!(
+            e.contains("--batch") && e.contains(wanted),
+            "--batch {k}: {e}"
+        );
+    }
+    let o = run(&[
+        "study", "--case", &a, "--batch", "4", "--shard", "0/2", "--out", &out,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(e.contains("--batch 4") && e.contains("--shard 0/2"), "{e}");
+    assert!(!fresh.exists(), "a refused study creates nothing");
 }
 
 /// A study started with `--cold` is not resumed warm (nor a warm one cold): the resume is

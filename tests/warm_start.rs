@@ -584,3 +584,48 @@ fn the_prediction_blends_pressures_through_each_donors_wall() {
     assert!((got.p_estimate_pa - (1.0e4 + c)).abs() < 1e-8);
     assert!((got.period_s - (0.86 + 1e-5 * c)).abs() < 1e-14);
 }
+
+/// The first-cycle test of a warm run (`solver::periodic`, on by default since issue 22).
+/// Reference: a run started from the periodic end state of a converged cold run starts on its
+/// periodic orbit, so it must stop after one cycle with a first-cycle error below the
+/// tolerance [`TOL`], and its midpoint pressure peaks and troughs must be the cold run's within
+/// 2 x TOL of each vessel's PP (the cold run's last cycle agrees with its previous one within
+/// TOL; its end state starts that cycle again). With the test off the same start takes at
+/// least two cycles: the cycle-to-cycle test needs two.
+#[test]
+fn a_warm_run_on_its_orbit_stops_after_one_cycle() {
+    let sc = inflow(1).scenario;
+    let (net, inflow, cfg) = (&sc.network, &sc.inflow, &sc.solver);
+    assert!(cfg.first_cycle_test, "on by default");
+    let cold = simulate_from(net, inflow, cfg, None, &|| false).expect("cold run");
+    assert!(
+        cold.converged && cold.cycles >= 2,
+        "cold: {} cycles",
+        cold.cycles
+    );
+    let warm = simulate_from(net, inflow, cfg, Some(&cold.end_state), &|| false).expect("warm");
+    assert_eq!(warm.cycles, 1, "history {:?}", warm.periodic_history);
+    assert!(
+        warm.converged && warm.periodic_error < TOL,
+        "{}",
+        warm.periodic_error
+    );
+    for (w, c) in warm.midpoints.iter().zip(&cold.midpoints) {
+        let range = |p: &[f64]| {
+            let max = p.iter().copied().fold(f64::MIN, f64::max);
+            let min = p.iter().copied().fold(f64::MAX, f64::min);
+            (max, min)
+        };
+        let ((wmax, wmin), (cmax, cmin)) = (range(&w.p), range(&c.p));
+        let pp = cmax - cmin;
+        assert!(
+            (wmax - cmax).abs() <= 2.0 * TOL * pp && (wmin - cmin).abs() <= 2.0 * TOL * pp,
+            "vessel {}: warm {wmin}..{wmax} Pa, cold {cmin}..{cmax} Pa",
+            w.vessel
+        );
+    }
+    let mut off = cfg.clone();
+    off.first_cycle_test = false;
+    let two = simulate_from(net, inflow, &off, Some(&cold.end_state), &|| false).expect("off");
+    assert!(two.cycles >= 2, "{} cycles", two.cycles);
+}

@@ -81,6 +81,7 @@ fn not_a_study(dir: &str) -> String {
         threads: None,
         quiet: false,
         cold: false,
+        batch: None,
     }
     .to_shell();
     let what = if path.is_dir() {

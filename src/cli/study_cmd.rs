@@ -62,9 +62,10 @@ pub struct StudyArgs {
 /// `--batch K`: a whole number in 1..=[`crate::study::batch::MAX_BATCH`].
 fn batch_arg(s: &str) -> Result<usize, String> {
     let max = crate::study::batch::MAX_BATCH;
-    match super::count_arg(s)? {
+    let k = super::count_arg(s).map_err(|e| format!("{e} (1..={max} runs in a batch)"))?;
+    match k {
         k if k > max => Err(format!(
-            "`{s}` is not allowed: at most {max} runs in a batch"
+            "`{s}` is not allowed: at most {max} runs in a batch (1..={max})"
         )),
         k => Ok(k),
     }
@@ -120,6 +121,15 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     study.warm_start = !a.cold;
     study.batch = a.batch.unwrap_or(1);
     adaptive_checks(&study, shard)?;
+    if let (Some(s), true) = (shard, study.batch > 1) {
+        // A shard's batches would be cut from its own points, so its samples would depend on
+        // the shard count (a study's samples depend on the grid alone).
+        return Err(CliError::input(format!(
+            "--batch {} with --shard {s}: not allowed together (a shard's batches would depend \
+             on the shard count); leave one out",
+            study.batch
+        )));
+    }
     let threads = a.threads.unwrap_or_else(default_threads);
     let (mut store, stored, rep) = Store::open(
         &dir,
@@ -267,6 +277,7 @@ pub(super) fn invocation(a: &StudyArgs, shard: Option<Shard>, dir: &Path) -> Stu
         threads: a.threads.map(ThreadsArg::Count),
         quiet: a.quiet,
         cold: a.cold,
+        batch: a.batch.filter(|&k| k > 1),
     }
 }
 
@@ -427,6 +438,7 @@ mod tests {
             threads: None,
             quiet: false,
             cold: false,
+            batch: None,
         };
         let full = StudyInvocation {
             case: "/cases/my case.toml".into(),
@@ -437,6 +449,7 @@ mod tests {
             threads: Some(ThreadsArg::Count(3)),
             quiet: true,
             cold: true,
+            batch: Some(4),
         };
         for inv in [base, full] {
             let args = inv.to_args();

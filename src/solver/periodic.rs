@@ -1,5 +1,5 @@
-//! The first-cycle periodicity test of a warm-started run (opt-in:
-//! [`SolverConfig::first_cycle_test`]).
+//! The first-cycle periodicity test of a warm-started run (on by default; off with
+//! `[solver] first_cycle_test = false`: [`SolverConfig::first_cycle_test`]).
 //!
 //! The cycle-to-cycle test (`simulate`) stops a run when its midpoint pressure waveforms of
 //! cycles k and k - 1 agree within the tolerance, relative to each vessel's pulse pressure, so

@@ -725,8 +725,10 @@ pub fn simulate_with(
 
 /// [`simulate_with`] from a given start: `Some(state)` starts from the periodic state of
 /// another run (a warm start, see `warm_state`), `None` from `cfg.init` (cold). The cycle
-/// loop, the periodicity check and its tolerance are the same either way: a warm-started run
-/// stops only when two of its own consecutive cycles agree, so it needs at least two cycles.
+/// loop, the periodicity check and its tolerance are the same either way, except that a
+/// warm-started run may also stop after its first cycle when its end state repeats its start
+/// (`cfg.first_cycle_test`, on by default: `solver::periodic`); otherwise it stops when two
+/// of its own consecutive cycles agree.
 /// A state that does not fit this run's discretisation is [`SolverError::StartState`], before
 /// any step is taken.
 pub fn simulate_from(

@@ -7,10 +7,12 @@
 //! Every run keeps its own start (cold, the prediction from its donors or the nearest donor,
 //! chosen as [`run_point`] chooses it) and its own periodicity test; its samples differ from
 //! a point-by-point study's within the periodic tolerance (the time step is the batch's), not
-//! bit for bit. A point that cannot join a batch (its start needs [`run_point`]'s fallbacks,
-//! its scenario has another mesh, blood or solver settings than the batch's first, or the
-//! batch fails) runs alone through [`run_point`], so a failure and its reason are those of a
-//! point-by-point study.
+//! bit for bit. A point whose start needs [`run_point`]'s fallbacks runs alone through
+//! [`run_point`]; so does every member of a batch in which one scenario has another mesh,
+//! blood or solver settings than the first's, or which fails as a whole (a failure and its
+//! reason are then those of a point-by-point study). A case's points share their mesh and
+//! settings unless an input changes them, so that fallback is rare; splitting such a batch
+//! instead is not done.
 //!
 //! The batches are a function of the level's points alone ([`plan`]): not of the thread
 //! count, nor of what a resumed study already holds (a batch with a missing point is run

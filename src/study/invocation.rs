@@ -9,7 +9,7 @@ use super::runner::Shard;
 use std::path::PathBuf;
 
 /// `pulsescope study --case CASE [--network NET] [--level L] --out DIR [--shard K/N]
-/// [--threads T] [--quiet] [--cold]`.
+/// [--threads T] [--quiet] [--cold] [--batch K]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyInvocation {
     /// A built-in case name or a case file path.
@@ -27,6 +27,9 @@ pub struct StudyInvocation {
     pub quiet: bool,
     /// Every run from the windkessel estimate (no warm starts).
     pub cold: bool,
+    /// Points of equal period run K at a time in lockstep (`None`: one at a time); a resume
+    /// with the same K gives the same samples.
+    pub batch: Option<usize>,
 }
 
 /// The shard a process runs.
@@ -89,6 +92,9 @@ impl StudyInvocation {
         }
         if self.cold {
             w.push(text("--cold"));
+        }
+        if let Some(k) = self.batch {
+            w.extend([text("--batch"), Word::Text(k.to_string())]);
         }
         w
     }
@@ -159,6 +165,7 @@ mod tests {
             threads: Some(ThreadsArg::CpusPerTask),
             quiet: true,
             cold: false,
+            batch: None,
         };
         let expand = |cpus: Option<&str>| -> Vec<String> {
             let mut c = std::process::Command::new("sh");

@@ -33,7 +33,9 @@
 //! mostly the period: the state at the cycle start holds the waves of the previous beat, whose
 //! travel times do not scale with T.
 //!
-//! The convergence criterion is unchanged: a run stops when two of its own cycles agree.
+//! The convergence criterion is the solver's: a run stops when two of its own cycles agree or,
+//! warm-started, when its first cycle ends where it started (`solver::periodic`), both within
+//! the same periodic tolerance.
 //! Every lower level is complete before level l starts, so the donors of a point
 //! are the same for any thread count and completion order, and after a resume (the state is
 //! read back from the record, [`SampleSink::stored_states`], and a fresh record's state is

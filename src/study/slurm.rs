@@ -147,6 +147,7 @@ pub fn task(job: &ArrayJob) -> StudyInvocation {
         threads: Some(ThreadsArg::CpusPerTask),
         quiet: true,
         cold: false,
+        batch: None,
     }
 }
 

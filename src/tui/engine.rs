@@ -550,6 +550,7 @@ fn spawn_detached(
         threads: Some(ThreadsArg::Count(threads)),
         quiet: true,
         cold: false,
+        batch: None,
     }
     .to_args();
     let command = |prog: &Path, pre: &[&Path]| -> Result<u32, EngineError> {

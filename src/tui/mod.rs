@@ -36,7 +36,7 @@ pub mod inputs;
 pub mod keys;
 pub mod launch;
 pub mod layout;
-mod on_disk;
+pub mod on_disk;
 pub mod open_cases;
 mod run_loop;
 mod running;

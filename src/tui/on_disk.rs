@@ -21,6 +21,9 @@ pub fn complete(spec: &str, network: Option<&str>, dir: &Path, level: Option<usi
     let Ok(case) = crate::study::case::resolve_on(spec, network) else {
         return false;
     };
+    if case.adaptive.is_some() {
+        return adaptive_complete(case, dir);
+    }
     let Ok(study) = Study::new(case, level) else {
         return false;
     };
@@ -40,6 +43,26 @@ pub fn complete(spec: &str, network: Option<&str>, dir: &Path, level: Option<usi
         && contents.points[..n]
             .iter()
             .all(|p| !matches!(p, PointResult::Missing))
+}
+
+/// Whether the adaptive study of `case` in `dir` has ended: its records, replayed through
+/// the grid, make the refinement stop (tolerance, budget, every direction at its top level),
+/// or a point of its pending generation failed (a failure stops the refinement). A store
+/// with only the first generations on disk is not complete, however many of its points are.
+fn adaptive_complete(case: crate::study::case::Case, dir: &Path) -> bool {
+    let Ok(opened) = store::open(dir) else {
+        return false;
+    };
+    if opened.manifest.case_hash != format!("{:016x}", case.hash) {
+        return false;
+    }
+    let Ok(contents) = opened.read() else {
+        return false;
+    };
+    let Ok(r) = crate::study::adaptive_run::replay(&case, &contents.samples) else {
+        return false;
+    };
+    r.grid.stop().is_some() || r.points.iter().any(|p| matches!(p, PointResult::Failed(_)))
 }
 
 /// The statistics of level `level` alone, from `points` of the whole grid (the points above
