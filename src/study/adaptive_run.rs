@@ -40,8 +40,8 @@
 use super::case::{fnv1a64, Case, CaseError};
 use super::event::{Outcome, Plan, Progress, StudyEvent, Summary};
 use super::id::StudyId;
-use super::record::{SampleOutcome, SampleRecord, StoredState, COLD_BY_REQUEST};
-use super::runner::{pool, Shard, Study, StudyError};
+use super::record::{SampleRecord, StoredState};
+use super::runner::{pool, record_arrivals, Shard, Study, StudyError};
 use super::sample::{prediction_weights, run_point, Donor, WarmStart};
 use super::stats::{PointResult, StatsContext};
 use super::store::{SampleSink, StoredSample};
@@ -402,7 +402,7 @@ impl<'a> AdaptiveRun<'a> {
         }
         let donors: Vec<_> = todo.iter().map(|&k| self.donors(k, range.start)).collect();
         let (tx, rx) = mpsc::channel::<SampleRecord>();
-        let mut sink_error = None;
+        let mut result = Ok(());
         // The workers' own copies: the records are taken in (into `self`) as they come back.
         let (study, states) = (&self.study.clone(), &self.states.clone());
         std::thread::scope(|s| {
@@ -434,27 +434,11 @@ impl<'a> AdaptiveRun<'a> {
                     });
                 });
             });
-            for mut rec in rx {
-                if sink_error.is_some() {
-                    continue;
-                }
-                if !study.warm_start && level > 1 {
-                    if let SampleOutcome::Ok(o) = &mut rec.outcome {
-                        o.warm_refused = Some(COLD_BY_REQUEST.into());
-                    }
-                }
-                if let Err(e) = sink.record(&rec) {
-                    sink_error = Some(e);
-                    abort.store(true, Ordering::Relaxed);
-                    continue;
-                }
-                self.take(level, rec);
-            }
+            result = record_arrivals(rx, (study.warm_start, level), sink, &abort, |rec| {
+                self.take(level, rec)
+            });
         });
-        match sink_error {
-            Some(e) => Err(StudyError::Sink(e)),
-            None => Ok(()),
-        }
+        result
     }
 
     /// Takes in a record the sink has kept, and announces it.

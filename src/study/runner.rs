@@ -577,7 +577,7 @@ impl<'a> ShardRun<'a> {
         if todo.is_empty() || stop() {
             return Ok(());
         }
-        let mut sink_error = None;
+        let mut result = Ok(());
         let donors: Vec<_> = todo.iter().map(|&k| self.donors(k, level)).collect();
         let (tx, rx) = mpsc::channel::<SampleRecord>();
         std::thread::scope(|s| {
@@ -603,28 +603,11 @@ impl<'a> ShardRun<'a> {
                     super::batch::run_batches(study, batches, (&warm, &note), tx, stop);
                 });
             });
-            for mut rec in rx {
-                // After a failed write nothing more is written: the first error is the one.
-                if sink_error.is_some() {
-                    continue;
-                }
-                if !study.warm_start && level > 1 {
-                    if let SampleOutcome::Ok(o) = &mut rec.outcome {
-                        o.warm_refused = Some(COLD_BY_REQUEST.into());
-                    }
-                }
-                if let Err(e) = sink.record(&rec) {
-                    sink_error = Some(e);
-                    abort.store(true, Ordering::Relaxed);
-                    continue;
-                }
-                self.record(level, rec);
-            }
+            result = record_arrivals(rx, (study.warm_start, level), sink, &abort, |rec| {
+                self.record(level, rec)
+            });
         });
-        match sink_error {
-            Some(e) => Err(StudyError::Sink(e)),
-            None => Ok(()),
-        }
+        result
     }
 
     /// Takes in a record the sink has kept, and announces it.
@@ -717,5 +700,39 @@ impl<'a> ShardRun<'a> {
             cycles: self.cycles,
             warm_started: self.warm_started,
         }
+    }
+}
+
+/// Records the samples arriving on `rx` in their order: a cold-by-request note on those above
+/// level 1 of a study run cold, then `sink`, then `take` (what the study learns from a kept
+/// record). After a failed write nothing more is written and `abort` is raised; the first
+/// error is returned once the workers have sent their last record.
+pub(super) fn record_arrivals(
+    rx: mpsc::Receiver<SampleRecord>,
+    (warm_start, level): (bool, usize),
+    sink: &mut dyn SampleSink,
+    abort: &AtomicBool,
+    mut take: impl FnMut(SampleRecord),
+) -> Result<(), StudyError> {
+    let mut sink_error = None;
+    for mut rec in rx {
+        if sink_error.is_some() {
+            continue;
+        }
+        if !warm_start && level > 1 {
+            if let SampleOutcome::Ok(o) = &mut rec.outcome {
+                o.warm_refused = Some(COLD_BY_REQUEST.into());
+            }
+        }
+        if let Err(e) = sink.record(&rec) {
+            sink_error = Some(e);
+            abort.store(true, Ordering::Relaxed);
+            continue;
+        }
+        take(rec);
+    }
+    match sink_error {
+        Some(e) => Err(StudyError::Sink(e)),
+        None => Ok(()),
     }
 }

@@ -82,27 +82,7 @@ impl Projector {
                 weighted_phi[(k, t)] *= w;
             }
         }
-        let mut gram = Mat::<f64>::zeros(basis.len(), basis.len());
-        matmul(
-            gram.as_mut(),
-            Accum::Replace,
-            weighted_phi.transpose(),
-            phi.as_ref(),
-            1.0,
-            Par::Seq,
-        );
-        let mut dev: f64 = 0.0;
-        for a in 0..basis.len() {
-            for b in 0..basis.len() {
-                let target = if a == b { 1.0 } else { 0.0 };
-                dev = dev.max((gram[(a, b)] - target).abs());
-            }
-        }
-        Ok(Projector {
-            basis,
-            weighted_phi,
-            gram_deviation: dev,
-        })
+        Ok(Projector::with_map(basis, weighted_phi, &phi))
     }
 
     /// A projector from a given linear map `weighted_phi` (`n x terms`, `c = weighted_phi^T u`)
@@ -111,14 +91,27 @@ impl Projector {
     /// is `max |weighted_phi^T Phi - I|`: 0 (to round-off) when the map reproduces the basis.
     pub fn from_map(basis: Basis, weighted_phi: Mat<f64>, points: &[f64]) -> Result<Self, UqError> {
         let n = weighted_phi.nrows();
-        if points.len() != n * basis.dim() || weighted_phi.ncols() != basis.len() {
+        if weighted_phi.ncols() != basis.len() {
             return Err(UqError::Shape {
-                what: "projection map (points x terms)",
-                expected: n * basis.len(),
-                found: weighted_phi.nrows() * weighted_phi.ncols(),
+                what: "projection map columns (basis terms)",
+                expected: basis.len(),
+                found: weighted_phi.ncols(),
+            });
+        }
+        if points.len() != n * basis.dim() {
+            return Err(UqError::Shape {
+                what: "design points (map rows x dimension)",
+                expected: n * basis.dim(),
+                found: points.len(),
             });
         }
         let phi = basis.design_matrix(points);
+        Ok(Projector::with_map(basis, weighted_phi, &phi))
+    }
+
+    /// The projector of the map `weighted_phi` with its Gram deviation
+    /// `max |weighted_phi^T phi - I|` against the design matrix `phi`.
+    fn with_map(basis: Basis, weighted_phi: Mat<f64>, phi: &Mat<f64>) -> Self {
         let mut gram = Mat::<f64>::zeros(basis.len(), basis.len());
         matmul(
             gram.as_mut(),
@@ -135,11 +128,11 @@ impl Projector {
                 dev = dev.max((gram[(a, b)] - target).abs());
             }
         }
-        Ok(Projector {
+        Projector {
             basis,
             weighted_phi,
             gram_deviation: dev,
-        })
+        }
     }
 
     /// Binds `basis` to a grid.
