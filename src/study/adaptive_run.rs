@@ -471,19 +471,7 @@ impl<'a> AdaptiveRun<'a> {
             resumed: self.resumed,
             elapsed_s: self.start.elapsed().as_secs_f64(),
         };
-        let study = self.study.id;
-        self.send(match failure {
-            Some(failure) => StudyEvent::SampleFailed {
-                study,
-                failure,
-                progress,
-            },
-            None => StudyEvent::SampleFinished {
-                study,
-                sample: Box::new(rec),
-                progress,
-            },
-        });
+        self.send(StudyEvent::of_sample(self.study.id, failure, rec, progress));
     }
 
     fn summary(&self) -> Summary {

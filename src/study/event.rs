@@ -148,6 +148,27 @@ pub enum StudyEvent {
 }
 
 impl StudyEvent {
+    /// The event of one sample taken in: failed with `failure`, else finished with `rec`.
+    pub fn of_sample(
+        study: StudyId,
+        failure: Option<FailedPoint>,
+        rec: SampleRecord,
+        progress: Progress,
+    ) -> Self {
+        match failure {
+            Some(failure) => StudyEvent::SampleFailed {
+                study,
+                failure,
+                progress,
+            },
+            None => StudyEvent::SampleFinished {
+                study,
+                sample: Box::new(rec),
+                progress,
+            },
+        }
+    }
+
     /// The study this event belongs to.
     pub fn study(&self) -> StudyId {
         match self {

@@ -639,19 +639,7 @@ impl<'a> ShardRun<'a> {
             resumed: self.resumed,
             elapsed_s: self.start.elapsed().as_secs_f64(),
         };
-        let study = self.study.id;
-        self.send(match failure {
-            Some(failure) => StudyEvent::SampleFailed {
-                study,
-                failure,
-                progress,
-            },
-            None => StudyEvent::SampleFinished {
-                study,
-                sample: Box::new(rec),
-                progress,
-            },
-        });
+        self.send(StudyEvent::of_sample(self.study.id, failure, rec, progress));
     }
 
     /// After a level's runs: projects the levels up to `level` (cheap next to the runs) and
