@@ -380,3 +380,54 @@ fn the_command_line_runs_resumes_and_reports_an_adaptive_study() {
         assert!(!other.exists(), "{flag}: {} was created", other.display());
     }
 }
+
+/// The workbench's engine on an adaptive case (issue 20, "streams into the workbench like a
+/// level-by-level study"): after the last generation, the surrogate it sends (the E[q | input]
+/// pane's fit) is the one of the grid the records replay to — as many points as the finished
+/// study's grid (`adaptive_run::replay` of its store, the reference) — not the root's one
+/// point.
+#[test]
+fn the_workbench_fits_the_grid_an_adaptive_study_reached() {
+    use pulsescope::tui::data::StudyMsg;
+    use pulsescope::tui::engine::{StudyConfig, Workers};
+    use pulsescope::tui::{channel, open_cases, Effect, Engine, Event};
+    use std::sync::Arc;
+    use std::time::{Duration, Instant};
+    let root = fresh_dir("engine");
+    std::fs::create_dir_all(&root).expect("root");
+    let spec = root.join("adapt.toml");
+    std::fs::write(&spec, adaptive_text("1e-4", "12")).expect("case file");
+    let spec = spec.display().to_string();
+    let cases = open_cases::resolve(std::slice::from_ref(&spec), None, &root.join("studies"))
+        .expect("case");
+    let sc = Arc::new(pulsescope::preset::resolve("network55").expect("preset"));
+    let config = StudyConfig {
+        root: root.join("studies"),
+        level: None,
+        threads: 1,
+        network: None,
+    };
+    let (tx, rx) = channel();
+    let mut w = Workers::for_cases(tx, sc, config, &cases);
+    w.apply(Effect::RunStudy { case: 0, id: 3 });
+    let (t0, mut last_fit, mut finished) = (Instant::now(), None, false);
+    while !finished && t0.elapsed() < Duration::from_secs(120) {
+        if let Ok(Event::Study(_, m)) = rx.recv_timeout(Duration::from_millis(200)) {
+            match m {
+                StudyMsg::Surrogate(f) => last_fit = Some(f.0.points),
+                StudyMsg::Finished => finished = true,
+                StudyMsg::Error(e) => panic!("{e}"),
+                _ => {}
+            }
+        }
+    }
+    assert!(finished, "the study finished");
+    let d = store::open(&cases[0].dir).expect("store");
+    let stored = d.read().expect("read").samples;
+    let reference = replay(&d.study.case, &stored).expect("replay");
+    assert!(
+        reference.study.grid.len() > 1,
+        "the refinement went past the root"
+    );
+    assert_eq!(last_fit, Some(reference.study.grid.len()));
+}

@@ -14,7 +14,7 @@ use crate::preset::Scenario;
 use crate::study::case::CaseError;
 use crate::study::invocation::{StudyInvocation, ThreadsArg};
 use crate::study::stats::PointResult;
-use crate::study::store::{self, read_records};
+use crate::study::store::{self, read_records, StoredSample};
 use crate::study::{Store, StoreError, Study, StudyError, StudyEvent};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -389,6 +389,9 @@ impl CaseJob<'_> {
             }
         }
         let prior = study.points_from_store(&stored)?;
+        // An adaptive study's grid grows with every generation: its fit and convergence are
+        // those of the grid its records replay to (`adaptive_run::replay`), not of the root's.
+        let mut seen = stored.clone();
         let (etx, erx) = std::sync::mpsc::channel::<StudyEvent>();
         let mut known = prior.clone();
         let study = &study;
@@ -402,11 +405,15 @@ impl CaseJob<'_> {
                     let mut adapter = Adapter::default();
                     for ev in erx {
                         let mut msgs = adapter.convert(&ev);
-                        track_point(study, &keys, &ev, &mut known);
-                        if let &StudyEvent::LevelCompleted { level, .. } = &ev {
-                            own_level(study, &known, level, &mut msgs);
-                            msgs.extend(surrogate_msg(study, &known));
-                            msgs.extend(convergence_msg(study, &known));
+                        if study.case.adaptive.is_some() {
+                            msgs.extend(adaptive_fit_msgs(study, &ev, &mut seen));
+                        } else {
+                            track_point(study, &keys, &ev, &mut known);
+                            if let &StudyEvent::LevelCompleted { level, .. } = &ev {
+                                own_level(study, &known, level, &mut msgs);
+                                msgs.extend(surrogate_msg(study, &known));
+                                msgs.extend(convergence_msg(study, &known));
+                            }
                         }
                         for m in msgs {
                             if tx.send(Event::Study(id, m)).is_err() {
@@ -476,6 +483,34 @@ fn unused_notice(dir: &Path, rejected: usize, conflicts: usize) -> Option<String
 
 /// Whether the indices of the last complete level of `points` are converged, as a message
 /// (none before two levels are complete).
+/// An adaptive study's event: a finished sample joins `seen` (as the store would read it back);
+/// at the end of a generation, the surrogate and the convergence verdict of the grid `seen`
+/// replays to. Nothing when the replay fails (the study itself reports why).
+fn adaptive_fit_msgs(
+    study: &Study,
+    ev: &StudyEvent,
+    seen: &mut Vec<StoredSample>,
+) -> Vec<StudyMsg> {
+    match ev {
+        StudyEvent::SampleFinished { sample, .. } => {
+            let read_back = serde_json::to_string(sample.as_ref())
+                .ok()
+                .and_then(|line| serde_json::from_str::<StoredSample>(&line).ok());
+            seen.extend(read_back);
+            Vec::new()
+        }
+        StudyEvent::LevelCompleted { .. } => {
+            match crate::study::adaptive_run::replay(&study.case, seen) {
+                Ok(r) => (surrogate_msg(&r.study, &r.points).into_iter())
+                    .chain(convergence_msg(&r.study, &r.points))
+                    .collect(),
+                Err(_) => Vec::new(),
+            }
+        }
+        _ => Vec::new(),
+    }
+}
+
 fn convergence_msg(study: &Study, points: &[PointResult]) -> Option<StudyMsg> {
     super::convergence::of_points(&study.ctx, points).map(StudyMsg::Convergence)
 }
