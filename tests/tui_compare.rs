@@ -270,6 +270,12 @@ fn a_bad_compared_directory_is_refused_by_name() {
     assert!(matches!(e, CompareError::NotAStudy { .. }), "{e}");
     assert!(e.to_string().contains("manifest.json"), "{e}");
 
+    // A file where a study directory was named: not a study, not "no such directory".
+    let file = root.join("a-file.txt");
+    std::fs::write(&file, "x").expect("file");
+    let e = compare::load(&file, &net).expect_err("a file");
+    assert!(matches!(e, CompareError::NotAStudy { .. }), "{e}");
+
     // Another artery count than the workbench's network.
     let b = root.join("b");
     store_with_waves(&b, 1);

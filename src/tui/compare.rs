@@ -77,6 +77,10 @@ pub enum CompareError {
 /// run with waveforms.
 pub fn load(dir: &Path, network: &Network) -> Result<Compared, CompareError> {
     let d = dir.display().to_string();
+    if dir.exists() && !dir.is_dir() {
+        // A file (or anything else) where a study directory was named.
+        return Err(CompareError::NotAStudy { dir: d });
+    }
     if !dir.is_dir() {
         return Err(CompareError::Missing { dir: d });
     }
