@@ -13,7 +13,7 @@ use pulsescope::preset::{self, Scenario, StevensEdit};
 use pulsescope::solver::simulate::resample;
 use pulsescope::solver::{simulate, simulate_batch, BatchRun, Simulation, SolverError};
 use pulsescope::study::case;
-use pulsescope::study::stats::PointResult;
+use pulsescope::study::stats::{LevelStatistics, PointResult};
 use pulsescope::study::store::{NullSink, Store};
 use pulsescope::study::{run, Study, StudyStatistics};
 use pulsescope::units::mls_to_m3s;
@@ -175,6 +175,22 @@ fn small_study(batch: usize, threads: usize) -> (Study, StudyStatistics) {
 /// every artery's PP mean within the periodic tolerance (1e-2 in this case) of the mean, its
 /// standard deviation within the tolerance times the mean (the samples move by at most
 /// about that), and its first-order Sobol' indices within 0.01 (measured: 1.2e-3).
+/// `b`'s first quantity against the reference `a` at every artery: the mean within `tol`
+/// relative, the std within `tol` of the mean, the first-order Sobol' indices within 0.01.
+fn assert_same_statistics(a: &LevelStatistics, b: &LevelStatistics, tol: f64) {
+    let mut worst_sobol: f64 = 0.0;
+    for (a, b) in a.arteries.iter().zip(&b.arteries) {
+        let (sa, sb) = (&a.quantities[0].stats, &b.quantities[0].stats);
+        common::assert_close(sb.mean, sa.mean, tol, 0.0);
+        common::assert_close(sb.std, sa.std, 0.0, tol * sa.mean);
+        for (x, y) in sa.first.iter().zip(&sb.first) {
+            worst_sobol = worst_sobol.max((x - y).abs());
+        }
+    }
+    eprintln!("largest first-order Sobol' difference {worst_sobol:.2e}");
+    assert!(worst_sobol < 0.01, "{worst_sobol}");
+}
+
 #[test]
 fn a_batched_study_has_the_statistics_of_a_point_by_point_one() {
     let (study, one) = small_study(1, 2);
@@ -185,17 +201,7 @@ fn a_batched_study_has_the_statistics_of_a_point_by_point_one() {
         four.statistics.expect("statistics"),
     );
     assert_eq!(one.level, 3);
-    let mut worst_sobol: f64 = 0.0;
-    for (a, b) in one.arteries.iter().zip(&four.arteries) {
-        let (sa, sb) = (&a.quantities[0].stats, &b.quantities[0].stats);
-        common::assert_close(sb.mean, sa.mean, tol, 0.0);
-        common::assert_close(sb.std, sa.std, 0.0, tol * sa.mean);
-        for (x, y) in sa.first.iter().zip(&sb.first) {
-            worst_sobol = worst_sobol.max((x - y).abs());
-        }
-    }
-    eprintln!("largest first-order Sobol' difference {worst_sobol:.2e}");
-    assert!(worst_sobol < 0.01, "{worst_sobol}");
+    assert_same_statistics(&one, &four, tol);
 }
 
 /// A batched study's statistics are bit-identical for one and for two threads (the batches
@@ -284,15 +290,5 @@ fn the_first_cycle_test_keeps_the_statistics() {
     eprintln!("cycles: cycle-to-cycle test {cycles_two}, with the first-cycle test {cycles_one}");
     assert!(cycles_one < cycles_two, "{cycles_one} vs {cycles_two}");
     let tol = study.case.scenario.solver.periodic_tolerance;
-    let mut worst_sobol: f64 = 0.0;
-    for (a, b) in two.arteries.iter().zip(&one.arteries) {
-        let (sa, sb) = (&a.quantities[0].stats, &b.quantities[0].stats);
-        common::assert_close(sb.mean, sa.mean, tol, 0.0);
-        common::assert_close(sb.std, sa.std, 0.0, tol * sa.mean);
-        for (x, y) in sa.first.iter().zip(&sb.first) {
-            worst_sobol = worst_sobol.max((x - y).abs());
-        }
-    }
-    eprintln!("largest first-order Sobol' difference {worst_sobol:.2e}");
-    assert!(worst_sobol < 0.01, "{worst_sobol}");
+    assert_same_statistics(&two, &one, tol);
 }

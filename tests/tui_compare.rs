@@ -12,9 +12,6 @@ mod synthetic;
 use clap::Parser;
 use crossterm::event::{Event as TermEvent, KeyCode, KeyEvent, KeyModifiers};
 use pulsescope::cli::{Cli, Command};
-use pulsescope::study::case;
-use pulsescope::study::record::{QoiValues, SampleOutcome, SampleOutput, SampleRecord, Waveforms};
-use pulsescope::study::{Store, Study};
 use pulsescope::tui::compare::{self, CompareError, Compared};
 use pulsescope::tui::fixture;
 use pulsescope::tui::theme::Theme;
@@ -51,57 +48,19 @@ fn fresh(tag: &str) -> PathBuf {
 /// waveforms `W(a, k) * (1 + 0.2 xi1)`; returns the number of runs written.
 fn store_with_waves(dir: &Path, levels: usize) -> usize {
     let text = synthetic::two_input_case("sidecase", 3, 3, r#""pp""#);
-    let c = case::parse(&text, "sidecase.toml", None).expect("case parses");
-    let study = Study::new(c, None).expect("study");
-    let n = study.ctx.points_at(levels);
-    let (mut store, _, _) = Store::open(
-        dir,
-        &study.case,
-        study.level,
-        study.grid.points().len() / study.case.dim(),
-        None,
-    )
-    .expect("open the store");
-    let arteries = study.case.scenario.network.vessels.len();
-    for k in 0..n {
-        let xi = study.grid.point(k).to_vec();
+    let arteries = network55().vessels.len();
+    let waves = |xi: &[f64]| {
         let f = 1.0 + 0.2 * xi[0];
         let wave = |w: fn(usize, usize) -> f64| -> Vec<f32> {
             (0..arteries)
                 .flat_map(|a| (0..PHASES).map(move |j| (w(a, j) * f) as f32))
                 .collect()
         };
-        let rec = SampleRecord {
-            index: k,
-            key: study.key_text(k),
-            level: study.first_level(k),
-            inputs: study.case.physical(&xi),
-            xi: xi.clone(),
-            outcome: SampleOutcome::Ok(SampleOutput {
-                cycles: 3,
-                converged: true,
-                periodic_error: 1e-4,
-                elapsed_s: 0.0,
-                quantities: vec![QoiValues {
-                    qoi: pulsescope::study::Qoi::Pp,
-                    values: vec![5000.0 * f; arteries],
-                }],
-                waveforms: Waveforms {
-                    samples_per_cycle: PHASES,
-                    period_s: 0.86,
-                    p: wave(w_p),
-                    q: wave(w_q),
-                    a: wave(w_a),
-                },
-                state: None,
-                warm_from: None,
-                warm_refused: None,
-                warm_weights: Vec::new(),
-            }),
-        };
-        store.append(&rec).expect("append");
-    }
-    n
+        (wave(w_p), wave(w_q), wave(w_a))
+    };
+    let pp = |_: pulsescope::study::Qoi, _: usize, xi: &[f64]| 5000.0 * (1.0 + 0.2 * xi[0]);
+    let study = synthetic::write_store_with_waves(dir, &text, levels, &pp, &waves);
+    study.ctx.points_at(levels)
 }
 
 fn network55() -> pulsescope::network::Network {

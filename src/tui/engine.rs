@@ -493,10 +493,7 @@ fn adaptive_fit_msgs(
 ) -> Vec<StudyMsg> {
     match ev {
         StudyEvent::SampleFinished { sample, .. } => {
-            let read_back = serde_json::to_string(sample.as_ref())
-                .ok()
-                .and_then(|line| serde_json::from_str::<StoredSample>(&line).ok());
-            seen.extend(read_back);
+            seen.push(StoredSample::from(sample.as_ref()));
             Vec::new()
         }
         StudyEvent::LevelCompleted { .. } => {

@@ -15,6 +15,23 @@ pub type Model<'a> = &'a dyn Fn(Qoi, usize, &[f64]) -> f64;
 /// Writes the points of levels `1..=levels` of `case_text`'s grid (at the case's level) into a
 /// new store at `dir`, each with the values `model` gives; returns the study.
 pub fn write_store(dir: &Path, case_text: &str, levels: usize, model: Model<'_>) -> Study {
+    write_store_with_waves(dir, case_text, levels, model, &|_| {
+        (Vec::new(), Vec::new(), Vec::new())
+    })
+}
+
+/// The last-cycle waveforms (p, Q, A) of a run at reference point `xi`, artery by artery,
+/// each artery's phases together (`Waveforms`' layout).
+pub type Waves<'a> = &'a dyn Fn(&[f64]) -> (Vec<f32>, Vec<f32>, Vec<f32>);
+
+/// [`write_store`] with the waveforms `waves` gives each run.
+pub fn write_store_with_waves(
+    dir: &Path,
+    case_text: &str,
+    levels: usize,
+    model: Model<'_>,
+    waves: Waves<'_>,
+) -> Study {
     let _ = std::fs::remove_dir_all(dir);
     let c = case::parse(case_text, "synthetic.toml", None).expect("synthetic case parses");
     let study = Study::new(c, None).expect("synthetic study");
@@ -39,6 +56,7 @@ pub fn write_store(dir: &Path, case_text: &str, levels: usize, model: Model<'_>)
                 values: (0..arteries).map(|a| model(qoi, a, &xi)).collect(),
             })
             .collect();
+        let (p, q, a) = waves(&xi);
         let rec = SampleRecord {
             index: k,
             key: study.key_text(k),
@@ -54,9 +72,9 @@ pub fn write_store(dir: &Path, case_text: &str, levels: usize, model: Model<'_>)
                 waveforms: Waveforms {
                     samples_per_cycle: study.case.waveform_samples,
                     period_s: 0.86,
-                    p: Vec::new(),
-                    q: Vec::new(),
-                    a: Vec::new(),
+                    p,
+                    q,
+                    a,
                 },
                 state: None,
                 warm_from: None,

@@ -52,6 +52,32 @@ pub struct StoredSample {
     pub case: Option<String>,
 }
 
+impl From<&SampleRecord> for StoredSample {
+    /// The sample as reading its record back gives it (but the case hash, which the writer
+    /// adds to the line).
+    fn from(r: &SampleRecord) -> Self {
+        let (status, reason, out) = match &r.outcome {
+            SampleOutcome::Ok(o) => ("ok", None, Some(o)),
+            SampleOutcome::Failed { reason } => ("failed", Some(reason.clone()), None),
+        };
+        StoredSample {
+            index: r.index,
+            key: r.key.clone(),
+            level: r.level,
+            xi: r.xi.clone(),
+            inputs: r.inputs.clone(),
+            status: status.into(),
+            reason,
+            converged: out.map(|o| o.converged),
+            cycles: out.map(|o| o.cycles),
+            quantities: out.map(|o| o.quantities.clone()),
+            warm_from: out.and_then(|o| o.warm_from.clone()),
+            warm_refused: out.and_then(|o| o.warm_refused.clone()),
+            case: None,
+        }
+    }
+}
+
 impl StoredSample {
     /// Whether the sample ran to the end.
     pub fn is_ok(&self) -> bool {
